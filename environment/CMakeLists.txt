@@ -1,0 +1,9 @@
+# auvplan::environment: the world model and its collision queries (FCL broad phase).
+add_library(auvplan_environment
+  Geometry.cpp
+  MotionModel.cpp
+  World.cpp)
+add_library(auvplan::environment ALIAS auvplan_environment)
+target_link_libraries(auvplan_environment
+  PUBLIC auvplan_options auvplan_eigen
+  PRIVATE auvplan_fcl)

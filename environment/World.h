@@ -1,0 +1,164 @@
+#pragma once
+/**
+ * @file World.h
+ * @brief The world model: workspace bounds, the fish-cage net, static and moving
+ *        obstacles, points of interest, and the clearance queries planners need.
+ *
+ * Clearance conventions (all for a vehicle, a sphere of radius r):
+ *  - obstacle: distance between the vehicle centre and the obstacle surface minus r;
+ *  - net wall / net bottom: gap between vehicle surface and net minus netClearance;
+ *  - bounds: distance of the vehicle centre to the nearest bounds face (the centre
+ *    stays inside the bounds).
+ * Each is negative in violation. A query returns the smallest over its scope.
+ *
+ * Static geometry sits in an FCL dynamic AABB tree (broad phase); exact distances come
+ * from the closed forms of Geometry.h. Moving obstacles are indexed by the boxes they
+ * sweep over a time window, so that culling stays cheap with thousands of them.
+ * A World is immutable once built and safe to query from several threads.
+ */
+
+#include "environment/Geometry.h"
+#include "environment/MotionModel.h"
+
+#include <cstdint>
+#include <limits>
+#include <memory>
+#include <optional>
+#include <string>
+#include <vector>
+
+namespace auvplan::environment
+{
+/** @brief What a clearance value was measured against. */
+enum class ContactKind : std::uint8_t
+{
+    None,            ///< nothing in scope (clearance is +infinity)
+    Bounds,          ///< a face of the workspace bounds
+    NetWall,         ///< the cage net wall
+    NetBottom,       ///< the cage net bottom
+    StaticObstacle,  ///< world.obstacles[index]
+    MovingObstacle,  ///< world.moving_obstacles[index]
+};
+
+/** @brief Human-readable name of a contact kind ("static obstacle", "net wall", ...). */
+const char *toString(ContactKind kind);
+
+/** @brief Bit flags choosing what a query measures against. */
+enum QueryScope : unsigned
+{
+    kScopeBounds = 1u << 0,
+    kScopeNet = 1u << 1,
+    kScopeStatic = 1u << 2,
+    kScopeMoving = 1u << 3,
+    kScopeStaticWorld = kScopeBounds | kScopeNet | kScopeStatic,  ///< everything that does not move
+    kScopeObstacles = kScopeNet | kScopeStatic | kScopeMoving,    ///< what a vehicle can hit
+    kScopeAll = kScopeStaticWorld | kScopeMoving,
+};
+
+/** @brief Result of a clearance query: the smallest clearance and what it came from. */
+struct ClearanceResult
+{
+    double clearance{std::numeric_limits<double>::infinity()};
+    ContactKind kind{ContactKind::None};
+    int index{-1};  ///< obstacle index for StaticObstacle / MovingObstacle, else -1
+
+    /** @brief Keep the smaller of this and (value, kind, index). */
+    void consider(double value, ContactKind contactKind, int contactIndex = -1)
+    {
+        if (value < clearance)
+        {
+            clearance = value;
+            kind = contactKind;
+            index = contactIndex;
+        }
+    }
+    /** @brief A human-readable description, e.g. "0.42 m to static obstacle 3". */
+    std::string describe() const;
+};
+
+/** @brief Everything that makes up a world, as plain data. */
+struct WorldDescription
+{
+    Aabb bounds;
+    std::optional<Cage> cage;
+    std::vector<StaticShape> obstacles;
+    std::vector<MovingObstacle> movingObstacles;
+    std::vector<Vec3> pointsOfInterest;
+};
+
+class World;
+/** @brief Worlds are shared between planners, vehicles and the simulation. */
+using WorldPtr = std::shared_ptr<const World>;
+
+/** @brief The world model with its collision queries. Not copyable; share a WorldPtr. */
+class World
+{
+public:
+    /** @brief Build the world and its broad phase. Geometry must already be valid. */
+    explicit World(WorldDescription description);
+    ~World();
+    World(const World &) = delete;
+    World &operator=(const World &) = delete;
+
+    /** @brief Convenience: build and share. */
+    static WorldPtr create(WorldDescription description);
+
+    const Aabb &bounds() const { return description_.bounds; }
+    const std::optional<Cage> &cage() const { return description_.cage; }
+    const std::vector<StaticShape> &obstacles() const { return description_.obstacles; }
+    const std::vector<MovingObstacle> &movingObstacles() const { return description_.movingObstacles; }
+    const std::vector<Vec3> &pointsOfInterest() const { return description_.pointsOfInterest; }
+    const WorldDescription &description() const { return description_; }
+
+    /**
+     * @brief Smallest clearance of a vehicle of radius @p radius centred at @p p at time @p t.
+     *
+     * The static part goes through the broad phase (nearest-obstacle search). Moving
+     * obstacles (kScopeMoving) are taken at time @p t.
+     */
+    ClearanceResult clearance(const Vec3 &p, double radius, double t = 0.0,
+                              unsigned scope = kScopeStaticWorld) const;
+
+    /**
+     * @brief Exact smallest clearance along the segment [a, b] for static geometry
+     *        (swept sphere against spheres, boxes, the net and the bounds).
+     *
+     * Moving obstacles are not in scope here (they need time); see clearance().
+     */
+    ClearanceResult segmentClearance(const Vec3 &a, const Vec3 &b, double radius,
+                                     unsigned scope = kScopeStaticWorld) const;
+
+    /**
+     * @brief True when every point of [a, b] has static clearance >= @p margin.
+     *
+     * Exact, with early exit; the motion check of the planners.
+     */
+    bool segmentIsFree(const Vec3 &a, const Vec3 &b, double radius, double margin = 0.0) const;
+
+    /** @brief True when every segment of the polyline is free (see segmentIsFree()). */
+    bool pathIsFree(const std::vector<Vec3> &path, double radius, double margin = 0.0) const;
+
+    /** @brief Indices of static obstacles whose bounding boxes intersect @p region (broad phase). */
+    void staticObstaclesNear(const Aabb &region, std::vector<int> &indices) const;
+
+    /**
+     * @brief Indices of moving obstacles whose swept boxes over [t0, t1] intersect @p region.
+     */
+    void movingObstaclesNear(const Aabb &region, double t0, double t1, std::vector<int> &indices) const;
+
+    /** @brief The largest radius of any moving obstacle (0 when there are none). */
+    double maxMovingObstacleRadius() const { return maxMovingRadius_; }
+
+private:
+    struct BroadPhase;
+    struct MovingIndex;
+
+    ClearanceResult staticWorldClearance(const Vec3 &p, double radius, unsigned scope) const;
+
+    WorldDescription description_;
+    std::unique_ptr<BroadPhase> broadPhase_;
+    std::unique_ptr<MovingIndex> movingIndex_;
+    double maxMovingRadius_{0.0};
+};
+
+}  // namespace auvplan::environment

@@ -1,0 +1,1 @@
+# global library (see issues 3 and 4)

@@ -1,0 +1,1 @@
+# local library (see issues 3 and 4)

@@ -1,0 +1,42 @@
+#!/usr/bin/env bash
+# Install the Debian packages auvplan needs, when they are missing.
+# Idempotent: when everything is present it does nothing (no apt-get at all).
+# Uses sudo when not run as root. Debian 12 (bookworm).
+set -euo pipefail
+
+# Build tools, libraries, and what the figures and replay need.
+PACKAGES=(
+  g++ make cmake ninja-build pkg-config ccache git
+  libompl-dev libfcl-dev coinor-libipopt-dev libeigen3-dev libboost-dev
+  libyaml-cpp-dev libgtest-dev libgmock-dev nlohmann-json3-dev libfmt-dev libcli11-dev
+  libnlopt-cxx-dev
+  python3 python3-matplotlib python3-numpy
+)
+# Extra packages can be asked for by the caller (e.g. chromium for the replay test).
+PACKAGES+=("$@")
+
+missing=()
+for pkg in "${PACKAGES[@]}"; do
+  status=$(dpkg-query -W -f='${db:Status-Abbrev}' "$pkg" 2>/dev/null || true)
+  [[ "$status" == ii* ]] || missing+=("$pkg")
+done
+
+if [[ ${#missing[@]} -eq 0 ]]; then
+  echo "install-deps: all ${#PACKAGES[@]} packages present"
+  exit 0
+fi
+
+SUDO=()
+if [[ $(id -u) -ne 0 ]]; then
+  if command -v sudo >/dev/null 2>&1; then
+    SUDO=(sudo)
+  else
+    echo "install-deps: missing packages (${missing[*]}) and not root, and sudo is not available" >&2
+    exit 1
+  fi
+fi
+
+echo "install-deps: installing ${missing[*]}"
+export DEBIAN_FRONTEND=noninteractive
+"${SUDO[@]}" apt-get update -q
+"${SUDO[@]}" apt-get install -y -q --no-install-recommends "${missing[@]}"

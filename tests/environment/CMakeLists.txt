@@ -1,0 +1,6 @@
+auvplan_add_test_suite(test_environment
+  SOURCES
+    GeometryTest.cpp
+    MotionModelTest.cpp
+    WorldTest.cpp
+  LIBS auvplan_environment auvplan_fcl)
