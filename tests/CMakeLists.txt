@@ -16,4 +16,6 @@ function(auvplan_add_test_suite name)
 endfunction()
 
 add_subdirectory(environment)
+add_subdirectory(global)
+add_subdirectory(local)
 add_subdirectory(mission)

@@ -1,0 +1,142 @@
+#pragma once
+/**
+ * @file GlobalPlanner.h
+ * @brief The global planner contract: turn a start and a goal into collision-free
+ *        waypoints through the world. The local planner refines them later.
+ *
+ * Like ompl::base::Planner: one pure virtual plan() under a stop condition, a name, and a
+ * typed status with the result. A planner never returns waypoints that fail the world's
+ * exact segment check. Planners are not copyable; hold them in a std::unique_ptr.
+ */
+
+#include "environment/World.h"
+
+#include <chrono>
+#include <cstdint>
+#include <functional>
+#include <memory>
+#include <optional>
+#include <string>
+#include <vector>
+
+namespace auvplan::global
+{
+using environment::Vec3;
+
+/** @brief Outcome of a global planning request (one to one with what happened). */
+enum class PlanStatus
+{
+    ExactSolution,        ///< a valid path from start to goal
+    ApproximateSolution,  ///< a valid path that ends short of the goal (waypoints end where it stopped)
+    Timeout,              ///< the stop condition fired before any path was found
+    NoSolution,           ///< the planner gave up (or proved) there is no path
+    InvalidStart,         ///< the start is in collision, outside the bounds or the net clearance
+    InvalidGoal,          ///< the goal is in collision, outside the bounds or the net clearance
+    InvalidRequest,       ///< the request breaks its contract (non-finite numbers, radius <= 0, ...)
+};
+
+/** @brief "exact solution", "timeout", ... */
+const char *toString(PlanStatus status);
+
+/** @brief What to plan. Settings are an aggregate with defaults and a validate(). */
+struct PlanRequest
+{
+    Vec3 start{Vec3::Zero()};
+    Vec3 goal{Vec3::Zero()};
+    double vehicleRadius{0.5};
+    /** Clearance the path keeps beyond the vehicle radius (m); validity uses radius + clearance. */
+    double clearance{0.2};
+    /** Spacing |k| the returned waypoints are resampled at (m); corners are kept. */
+    double step{1.0};
+    /** Planning time limit (s), on top of any caller stop condition. */
+    double timeLimitS{1.0};
+    /** Stop as soon as a path at most this long is found; unset: run to the time limit
+        (anytime planners) or to the first solution (single-query planners). */
+    std::optional<double> costThreshold;
+    /** Seed of every random choice; the same seed gives the same path. */
+    std::uint64_t seed{1};
+    /** Intermediate points, used by planners that follow a given route ("waypoints"). */
+    std::vector<Vec3> viaPoints;
+
+    /** @brief Empty when the request is well formed, else what is wrong. */
+    std::string validate() const;
+};
+
+/** @brief What a planner returns. */
+struct PlanResult
+{
+    PlanStatus status{PlanStatus::NoSolution};
+    std::string message;             ///< why, in words (always set)
+    std::vector<Vec3> waypoints;     ///< start .. goal, resampled at request.step; empty unless usable
+    double length{0.0};              ///< path length (m)
+    double planningTimeS{0.0};       ///< wall time spent
+    std::string planner;             ///< name of the planner that produced it
+    std::uint64_t seed{0};           ///< the seed used, for replay
+
+    /** @brief True when the waypoints may be flown: ExactSolution (checked). */
+    bool usable() const { return status == PlanStatus::ExactSolution && !waypoints.empty(); }
+};
+
+/**
+ * @brief When to stop planning. Evaluated often; must be cheap. Combine with
+ *        StopCondition::after() for a time limit.
+ */
+class StopCondition
+{
+public:
+    /** @brief Never stops by itself (the request's time limit still applies). */
+    StopCondition() = default;
+    /** @brief Stops when @p shouldStop returns true. */
+    explicit StopCondition(std::function<bool()> shouldStop) : shouldStop_(std::move(shouldStop)) {}
+
+    /** @brief Stops @p seconds after construction. */
+    static StopCondition after(double seconds);
+
+    /** @brief True when planning must stop now. */
+    bool operator()() const { return shouldStop_ && shouldStop_(); }
+
+private:
+    std::function<bool()> shouldStop_;
+};
+
+/** @brief The global planner interface. Implement plan() and name(); register a factory. */
+class GlobalPlanner
+{
+public:
+    explicit GlobalPlanner(environment::WorldPtr world) : world_(std::move(world)) {}
+    virtual ~GlobalPlanner() = default;
+    GlobalPlanner(const GlobalPlanner &) = delete;
+    GlobalPlanner &operator=(const GlobalPlanner &) = delete;
+
+    /** @brief The registered name ("RRTstar", "waypoints", ...). */
+    virtual std::string name() const = 0;
+
+    /**
+     * @brief Plan from request.start to request.goal until a path is found (see
+     *        PlanRequest::costThreshold), request.timeLimitS passes, or @p stop fires.
+     *
+     * Implementations must check their output with checkPath() before returning it.
+     */
+    virtual PlanResult plan(const PlanRequest &request, const StopCondition &stop) = 0;
+
+    /** @brief plan() with only the request's time limit. */
+    PlanResult plan(const PlanRequest &request) { return plan(request, StopCondition{}); }
+
+    const environment::WorldPtr &world() const { return world_; }
+
+protected:
+    /**
+     * @brief The exact check every returned path passes: every segment free for a vehicle
+     *        of the request's radius (no collision by the world's exact segment check).
+     *        Returns an empty string when valid, else which segment fails and why.
+     */
+    std::string checkPath(const std::vector<Vec3> &path, const PlanRequest &request) const;
+
+private:
+    environment::WorldPtr world_;
+};
+
+/** @brief Makes a planner for a world. */
+using PlannerFactory = std::function<std::unique_ptr<GlobalPlanner>(const environment::WorldPtr &)>;
+
+}  // namespace auvplan::global

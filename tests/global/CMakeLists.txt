@@ -1,0 +1,1 @@
+# tests for auvplan::global (issue 3)

@@ -1,0 +1,1 @@
+# tests for auvplan::local (issue 4)
