@@ -1,1 +1,4 @@
-
+# Examples: plugging a user global planner and an OMPL planner allocator in by name.
+add_executable(custom_global_planner custom_global_planner.cpp)
+target_link_libraries(custom_global_planner PRIVATE auvplan_global auvplan_mission auvplan_options)
+target_compile_definitions(custom_global_planner PRIVATE AUVPLAN_SOURCE_DIR="${PROJECT_SOURCE_DIR}")

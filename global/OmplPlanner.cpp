@@ -1,0 +1,478 @@
+#include "global/OmplPlanner.h"
+
+#include "global/OmplProblem.h"
+#include "global/OmplRandomSession.h"
+#include "global/PathTools.h"
+#include "global/PlanningClearance.h"
+
+#include <ompl/base/Planner.h>
+#include <ompl/base/ProblemDefinition.h>
+#include <ompl/base/ScopedState.h>
+#include <ompl/base/objectives/PathLengthOptimizationObjective.h>
+#include <ompl/geometric/PathGeometric.h>
+#include <ompl/geometric/PathSimplifier.h>
+
+#include <atomic>
+#include <chrono>
+#include <cmath>
+#include <cstdlib>
+#include <functional>
+#include <optional>
+#include <exception>
+#include <limits>
+#include <mutex>
+#include <stdexcept>
+
+namespace auvplan::global
+{
+namespace
+{
+namespace ob = ompl::base;
+namespace og = ompl::geometric;
+using Clock = std::chrono::steady_clock;
+
+/// Distance (m) within which OMPL counts a state as reaching the goal state.
+constexpr double kGoalThreshold = 1e-6;
+
+/// Shortcutting rounds (each tries about as many shortcuts as the path has states).
+constexpr int kShortcutRounds = 5;
+
+/// B-spline smoothing passes; each subdivides the path once.
+constexpr unsigned kSmoothingSteps = 3;
+
+double secondsSince(Clock::time_point start)
+{
+    return std::chrono::duration<double>(Clock::now() - start).count();
+}
+
+Clock::time_point deadlineAfter(Clock::time_point start, double seconds)
+{
+    // Anything beyond a year is "no limit" (and +infinity must not overflow).
+    if (!(seconds < 3.15e7))
+        return Clock::time_point::max();
+    return start + std::chrono::duration_cast<Clock::duration>(std::chrono::duration<double>(seconds));
+}
+
+/// Why the termination condition fired first.
+enum class StopReason : int
+{
+    None = 0,
+    TimeLimit,
+    StopCondition,
+    Converged,
+};
+
+const char *describe(StopReason reason)
+{
+    switch (reason)
+    {
+        case StopReason::None:
+            return "planner returned";
+        case StopReason::TimeLimit:
+            return "time limit";
+        case StopReason::StopCondition:
+            return "stop condition";
+        case StopReason::Converged:
+            return "converged";
+    }
+    return "unknown";
+}
+
+/// Every this many termination-condition evaluations, the planner's "best cost" progress
+/// property is read (single-threaded planners only), for planners that report no solutions.
+constexpr std::size_t kBestCostPollPeriod = 32;
+
+/**
+ * Records the solutions a planner finds (its intermediate-solution reports, or its "best
+ * cost" progress property) and decides when planning has done enough:
+ *  - a target cost is given (PlanRequest::costThreshold, or +infinity for planners that do
+ *    not optimise): the best cost is at most the target (some planners, e.g. LBTRRT, do not
+ *    stop by themselves);
+ *  - convergence is enabled (optimising planner, no threshold): the best cost is within
+ *    `tolerance` of the straight-line lower bound, or no solution improved on the reference
+ *    cost by more than `tolerance` (relative) during `stallIterations` evaluations.
+ * Iterations are counted, not seconds, so that the plan does not depend on the machine's
+ * speed. Thread-safe (some planners report from a second thread).
+ */
+class SolutionMonitor
+{
+public:
+    struct Rule
+    {
+        std::optional<double> targetCost;
+        bool convergence{false};
+        double lowerBound{0.0};
+        double tolerance{0.01};
+        std::size_t stallIterations{1};
+    };
+
+    SolutionMonitor(const Rule &rule, const std::atomic<std::size_t> &iterations)
+      : rule_(rule)
+      , iterations_(iterations)
+    {
+    }
+
+    void start() { solveStart_ = Clock::now(); }
+
+    /// A solution of length @p cost exists; ignored unless it improves on the best.
+    void report(double cost)
+    {
+        std::lock_guard<std::mutex> lock(mutex_);
+        if (!(cost < best_))
+            return;
+        progress_.push_back({secondsSince(solveStart_), cost});
+        best_ = cost;
+        if (cost < reference_ * (1.0 - rule_.tolerance) || !(reference_ < std::numeric_limits<double>::infinity()))
+        {
+            reference_ = cost;
+            iterationsAtReference_ = iterations_.load();
+        }
+    }
+
+    bool done(std::size_t iterations) const
+    {
+        std::lock_guard<std::mutex> lock(mutex_);
+        if (progress_.empty())
+            return false;
+        if (rule_.targetCost && best_ <= *rule_.targetCost)
+            return true;
+        if (!rule_.convergence)
+            return false;
+        if (best_ <= rule_.lowerBound * (1.0 + rule_.tolerance))
+            return true;
+        return iterations - iterationsAtReference_ >= rule_.stallIterations;
+    }
+
+    std::vector<SolutionProgress> progress() const
+    {
+        std::lock_guard<std::mutex> lock(mutex_);
+        return progress_;
+    }
+
+private:
+    const Rule rule_;
+    const std::atomic<std::size_t> &iterations_;
+    Clock::time_point solveStart_{Clock::now()};
+    mutable std::mutex mutex_;
+    std::vector<SolutionProgress> progress_;
+    double best_{std::numeric_limits<double>::infinity()};
+    double reference_{std::numeric_limits<double>::infinity()};
+    std::size_t iterationsAtReference_{0};
+};
+
+/// The planner's "best cost" progress property, when it has one.
+std::function<std::string()> bestCostProperty(const ob::Planner &planner)
+{
+    for (const auto &[name, property] : planner.getPlannerProgressProperties())
+    {
+        if (name.rfind("best cost", 0) == 0)
+            return property;
+    }
+    return {};
+}
+
+std::vector<Vec3> toPoints(const og::PathGeometric &path)
+{
+    std::vector<Vec3> points;
+    points.reserve(path.getStateCount());
+    for (std::size_t i = 0; i < path.getStateCount(); ++i)
+        points.push_back(toVec3(path.getState(static_cast<unsigned>(i))));
+    return points;
+}
+
+bool everySegmentFree(const std::vector<Vec3> &points, const PlanningClearance &rule)
+{
+    for (std::size_t i = 0; i + 1 < points.size(); ++i)
+    {
+        if (!rule.segmentIsFree(points[i], points[i + 1]))
+            return false;
+    }
+    return true;
+}
+
+/// Shortens and smooths @p path; every change goes through the exact motion validator.
+og::PathGeometric simplifyPath(const ob::SpaceInformationPtr &si, const og::PathGeometric &path, bool smooth)
+{
+    og::PathGeometric work(path);
+    og::PathSimplifier simplifier(si);
+    simplifier.reduceVertices(work);
+    for (int round = 0; round < kShortcutRounds && simplifier.shortcutPath(work); ++round)
+    {
+    }
+    simplifier.reduceVertices(work);
+    simplifier.collapseCloseVertices(work);
+    if (smooth)
+        simplifier.smoothBSpline(work, kSmoothingSteps, work.length() / 100.0);
+    return work;
+}
+}  // namespace
+
+std::string OmplPlannerOptions::validate() const
+{
+    if (!(std::isfinite(convergenceTolerance) && convergenceTolerance >= 0.0 && convergenceTolerance < 1.0))
+        return "convergenceTolerance must be in [0, 1), got " + formatNumber(convergenceTolerance);
+    if (stallIterations == 0)
+        return "stallIterations must be > 0";
+    return {};
+}
+
+OmplPlanner::OmplPlanner(environment::WorldPtr world, std::string name, OmplPlannerAllocator allocator,
+                         OmplPlannerOptions options)
+  : GlobalPlanner(std::move(world))
+  , name_(std::move(name))
+  , allocator_(std::move(allocator))
+{
+    if (!this->world())
+        throw std::invalid_argument("OmplPlanner '" + name_ + "': the world must not be null");
+    if (!allocator_)
+        throw std::invalid_argument("OmplPlanner '" + name_ + "': the planner allocator is empty");
+    setOptions(options);
+    quietOmplConsole();
+}
+
+OmplPlanner::~OmplPlanner() = default;
+
+void OmplPlanner::setOptions(const OmplPlannerOptions &options)
+{
+    if (const std::string problem = options.validate(); !problem.empty())
+        throw std::invalid_argument("OmplPlanner '" + name_ + "': " + problem);
+    options_ = options;
+}
+
+PlanResult OmplPlanner::plan(const PlanRequest &request, const StopCondition &stop)
+{
+    const Clock::time_point started = Clock::now();
+    statistics_ = OmplPlanStatistics{};
+    PlanResult result;
+    result.planner = name_;
+    result.seed = request.seed;
+    const auto finish = [&](PlanStatus status, std::string message)
+    {
+        result.status = status;
+        result.message = name_ + ": " + std::move(message);
+        if (status != PlanStatus::ExactSolution && status != PlanStatus::ApproximateSolution)
+        {
+            result.waypoints.clear();
+            result.length = 0.0;
+        }
+        result.planningTimeS = secondsSince(started);
+        return result;
+    };
+
+    if (const std::string problem = request.validate(); !problem.empty())
+        return finish(PlanStatus::InvalidRequest, problem);
+    const PlanningClearance rule(world(), request.vehicleRadius, request.clearance);
+    if (const std::string problem = rule.pointProblem(request.start, "start"); !problem.empty())
+        return finish(PlanStatus::InvalidStart, problem);
+    if (const std::string problem = rule.pointProblem(request.goal, "goal"); !problem.empty())
+        return finish(PlanStatus::InvalidGoal, problem);
+
+    const auto accept = [&](std::vector<Vec3> waypoints, PlanStatus status, const PlanRequest &checkedAs,
+                            std::string message)
+    {
+        waypoints.front() = checkedAs.start;
+        waypoints.back() = checkedAs.goal;
+        if (const std::string problem = checkPath(waypoints, checkedAs); !problem.empty())
+            return finish(PlanStatus::NoSolution, "the processed path fails the exact check, not returned: " + problem);
+        result.waypoints = std::move(waypoints);
+        result.length = pathLength(result.waypoints);
+        return finish(status, std::move(message));
+    };
+
+    // A free straight segment is the shortest path: no need to sample for it.
+    const bool startIsGoal = request.start == request.goal;
+    if (startIsGoal || (options_.tryStraightLine && rule.segmentIsFree(request.start, request.goal)))
+    {
+        statistics_.stopReason = "straight line";
+        statistics_.rawCost = (request.goal - request.start).norm();
+        std::vector<Vec3> waypoints = subdivide({request.start, request.goal}, request.step);
+        return accept(std::move(waypoints), PlanStatus::ExactSolution,
+                      request, "exact solution: the straight line is free, " +
+                                   formatNumber(*statistics_.rawCost) + " m");
+    }
+
+    try
+    {
+        OmplRandomSession session(request.seed);
+        const ob::SpaceInformationPtr si = makeSpaceInformation(rule, [&session] { return session.samplerSeed(); });
+
+        auto pdef = std::make_shared<ob::ProblemDefinition>(si);
+        ob::ScopedState<> start(si->getStateSpace());
+        ob::ScopedState<> goal(si->getStateSpace());
+        setState(start.get(), request.start);
+        setState(goal.get(), request.goal);
+        pdef->setStartAndGoalStates(start, goal, kGoalThreshold);
+
+        const ob::PlannerPtr planner = allocator_(si);
+        if (!planner)
+            return finish(PlanStatus::NoSolution, "the OMPL planner allocator returned no planner");
+        statistics_.optimizing = planner->getSpecs().optimizingPaths;
+        statistics_.multithreaded = planner->getSpecs().multithreaded;
+
+        auto objective = std::make_shared<ob::PathLengthOptimizationObjective>(si);
+        if (request.costThreshold)
+            objective->setCostThreshold(ob::Cost(*request.costThreshold));
+        else if (!statistics_.optimizing)
+            objective->setCostThreshold(ob::Cost(std::numeric_limits<double>::infinity()));
+        // else: the default threshold is never met; the convergence monitor ends planning.
+        pdef->setOptimizationObjective(objective);
+
+        std::atomic<std::size_t> iterations{0};
+        SolutionMonitor::Rule stopRule;
+        if (request.costThreshold)
+            stopRule.targetCost = *request.costThreshold;
+        else if (!statistics_.optimizing)
+            stopRule.targetCost = std::numeric_limits<double>::infinity();
+        else
+            stopRule.convergence = options_.stopOnConvergence;
+        stopRule.lowerBound = (request.goal - request.start).norm();
+        stopRule.tolerance = options_.convergenceTolerance;
+        stopRule.stallIterations = options_.stallIterations;
+        SolutionMonitor monitor(stopRule, iterations);
+        pdef->setIntermediateSolutionCallback(
+            [&monitor](const ob::Planner *, const std::vector<const ob::State *> &, const ob::Cost cost)
+            { monitor.report(cost.value()); });
+        // Reading the property races with a planner's second thread: single-threaded planners only.
+        const std::function<std::string()> bestCost =
+            statistics_.multithreaded ? std::function<std::string()>{} : bestCostProperty(*planner);
+
+        planner->setProblemDefinition(pdef);
+        planner->setup();
+
+        const Clock::time_point deadline = deadlineAfter(started, request.timeLimitS);
+        std::atomic<int> stopReason{static_cast<int>(StopReason::None)};
+        std::mutex stopMutex;  // the caller's condition may not be thread-safe; some planners run threads
+        const auto fire = [&stopReason](StopReason reason)
+        {
+            int none = static_cast<int>(StopReason::None);
+            stopReason.compare_exchange_strong(none, static_cast<int>(reason));
+            return true;
+        };
+        const ob::PlannerTerminationCondition ptc(
+            [&]() -> bool
+            {
+                const std::size_t iteration = ++iterations;
+                if (Clock::now() >= deadline)
+                    return fire(StopReason::TimeLimit);
+                {
+                    std::lock_guard<std::mutex> lock(stopMutex);
+                    if (stop())
+                        return fire(StopReason::StopCondition);
+                }
+                if (bestCost && iteration % kBestCostPollPeriod == 0)
+                {
+                    const double cost = std::strtod(bestCost().c_str(), nullptr);
+                    if (std::isfinite(cost))
+                        monitor.report(cost);
+                }
+                if (monitor.done(iteration))
+                    return fire(StopReason::Converged);
+                return false;
+            });
+
+        monitor.start();
+        const Clock::time_point solveStarted = Clock::now();
+        const ob::PlannerStatus status = planner->solve(ptc);
+        statistics_.solveTimeS = secondsSince(solveStarted);
+        statistics_.omplStatus = status.asString();
+        statistics_.iterations = iterations.load();
+        statistics_.progress = monitor.progress();
+        const auto reason = static_cast<StopReason>(stopReason.load());
+        statistics_.stopReason = describe(reason);
+        if (reason == StopReason::Converged && stopRule.targetCost)
+            statistics_.stopReason = std::isinf(*stopRule.targetCost) ? "first solution" : "cost threshold met";
+        if (!statistics_.progress.empty())
+        {
+            statistics_.firstSolutionS = statistics_.progress.front().timeS;
+            statistics_.firstCost = statistics_.progress.front().cost;
+        }
+
+        const auto omplSays = " (OMPL: " + status.asString() + ", " + statistics_.stopReason + " after " +
+                              formatNumber(statistics_.solveTimeS) + " s)";
+        const bool stoppedFromOutside = reason == StopReason::TimeLimit || reason == StopReason::StopCondition;
+        const auto limitText = [&]
+        {
+            return reason == StopReason::TimeLimit ? "within the time limit of " + formatNumber(request.timeLimitS) + " s"
+                                                   : std::string("before the stop condition fired");
+        };
+
+        switch (static_cast<ob::PlannerStatus::StatusType>(status))
+        {
+            case ob::PlannerStatus::EXACT_SOLUTION:
+            case ob::PlannerStatus::APPROXIMATE_SOLUTION:
+                break;
+            case ob::PlannerStatus::TIMEOUT:
+                if (stoppedFromOutside)
+                    return finish(PlanStatus::Timeout, "no path found " + limitText() + omplSays);
+                return finish(PlanStatus::NoSolution, "the planner ended without a path" + omplSays);
+            case ob::PlannerStatus::INVALID_START:
+                return finish(PlanStatus::InvalidStart, "OMPL rejects the start " + formatPoint(request.start) + omplSays);
+            case ob::PlannerStatus::INVALID_GOAL:
+                return finish(PlanStatus::InvalidGoal, "OMPL rejects the goal " + formatPoint(request.goal) + omplSays);
+            default:  // UNKNOWN, UNRECOGNIZED_GOAL_TYPE, CRASH, ABORT
+                return finish(PlanStatus::NoSolution, "no path" + omplSays);
+        }
+
+        const bool exact = status == ob::PlannerStatus::EXACT_SOLUTION;
+        const auto solution = std::dynamic_pointer_cast<og::PathGeometric>(pdef->getSolutionPath());
+        if (!solution || solution->getStateCount() == 0)
+            return finish(PlanStatus::NoSolution, "OMPL reported a solution but returned no geometric path" + omplSays);
+        statistics_.rawCost = solution->length();
+        if (!statistics_.firstSolutionS)
+        {
+            statistics_.firstSolutionS = statistics_.solveTimeS;
+            statistics_.firstCost = statistics_.rawCost;
+        }
+        if (!exact)
+        {
+            const std::string shortBy = formatNumber(pdef->getSolutionDifference());
+            if (!options_.approximateSolutions)
+            {
+                if (stoppedFromOutside)
+                    return finish(PlanStatus::Timeout, "no path to the goal found " + limitText() +
+                                                           "; the best partial path ends " + shortBy +
+                                                           " m from the goal" + omplSays);
+                return finish(PlanStatus::NoSolution, "the planner ended with a partial path " + shortBy +
+                                                          " m short of the goal" + omplSays);
+            }
+        }
+
+        const Clock::time_point simplifyStarted = Clock::now();
+        std::vector<Vec3> points = toPoints(*solution);
+        if (options_.simplify && solution->getStateCount() > 2)
+        {
+            std::vector<Vec3> simplified = toPoints(simplifyPath(si, *solution, options_.smooth));
+            if (simplified.size() >= 2 && simplified.front() == points.front() && simplified.back() == points.back() &&
+                everySegmentFree(simplified, rule))
+            {
+                points = std::move(simplified);
+                statistics_.simplificationKept = true;
+            }
+        }
+        PlanRequest checkedAs = request;
+        if (exact)
+            points.back() = request.goal;  // within kGoalThreshold of it
+        else
+            checkedAs.goal = points.back();
+        std::vector<Vec3> waypoints = resample(points, request.step,
+                                               [&rule](const Vec3 &a, const Vec3 &b) { return rule.segmentIsFree(a, b); });
+        statistics_.simplifyTimeS = secondsSince(simplifyStarted);
+
+        std::string message = std::string(exact ? "exact solution" : "approximate solution") + ", " +
+                              formatNumber(pathLength(waypoints)) + " m in " + std::to_string(waypoints.size()) +
+                              " waypoints; first solution " + formatNumber(*statistics_.firstCost) + " m after " +
+                              formatNumber(*statistics_.firstSolutionS) + " s, OMPL's best " +
+                              formatNumber(*statistics_.rawCost) + " m";
+        if (!exact)
+            message += ", ending " + formatNumber((request.goal - points.back()).norm()) + " m from the goal";
+        message += omplSays;
+        return accept(std::move(waypoints), exact ? PlanStatus::ExactSolution : PlanStatus::ApproximateSolution,
+                      checkedAs, message);
+    }
+    catch (const std::exception &e)
+    {
+        return finish(PlanStatus::NoSolution, std::string("the OMPL planner failed: ") + e.what());
+    }
+}
+
+}  // namespace auvplan::global

@@ -1,0 +1,139 @@
+// The planner registry: built-in names, clear errors for unknown names, one-line
+// registration of a user planner (the example's grid A*) and of an OMPL allocator.
+#include "global/PlannerRegistry.h"
+
+#include "examples/GridAStarPlanner.h"
+#include "global/OmplPlanners.h"
+#include "global/OmplPlannerRegistry.h"
+#include "tests/global/GlobalTestSupport.h"
+
+#include <ompl/geometric/planners/est/EST.h>
+
+#include <gmock/gmock.h>
+#include <gtest/gtest.h>
+
+namespace auvplan::global
+{
+namespace
+{
+using ::testing::HasSubstr;
+
+TEST(PlannerRegistryTest, TheBuiltInPlannersAreRegistered)
+{
+    const PlannerRegistry &registry = PlannerRegistry::instance();
+    EXPECT_TRUE(registry.has(kDefaultGlobalPlanner));
+    EXPECT_TRUE(registry.has("waypoints"));
+    for (const std::string name : {"RRTstar", "InformedRRTstar", "BITstar", "ABITstar", "AITstar", "PRMstar",
+                                   "LazyPRMstar", "RRTConnect", "FMT", "SPARStwo"})
+        EXPECT_TRUE(registry.has(name)) << name;
+    for (const auto &info : builtinOmplPlanners())
+    {
+        EXPECT_TRUE(registry.has(info.name)) << info.name;
+        EXPECT_EQ(registry.description(info.name), info.description);
+    }
+    const std::vector<std::string> names = registry.names();
+    EXPECT_TRUE(std::is_sorted(names.begin(), names.end()));
+    EXPECT_GE(names.size(), builtinOmplPlanners().size() + 1);
+}
+
+TEST(PlannerRegistryTest, CreatedPlannersCarryTheirName)
+{
+    const auto world = test::sphereWorld();
+    for (const std::string name : {"RRTstar", "BITstar", "waypoints"})
+    {
+        const auto planner = PlannerRegistry::instance().create(name, world);
+        ASSERT_NE(planner, nullptr) << name;
+        EXPECT_EQ(planner->name(), name);
+        EXPECT_EQ(planner->world(), world);
+    }
+}
+
+TEST(PlannerRegistryTest, AnUnknownNameGivesNullAndAClearErrorListingTheKnownNames)
+{
+    std::string error;
+    EXPECT_EQ(PlannerRegistry::instance().create("rrtstar", test::sphereWorld(), &error), nullptr);
+    EXPECT_THAT(error, HasSubstr("unknown global planner 'rrtstar'"));
+    EXPECT_THAT(error, HasSubstr("did you mean 'RRTstar'?"));
+    EXPECT_THAT(error, HasSubstr("known planners: "));
+    EXPECT_THAT(error, HasSubstr("BITstar, "));
+    EXPECT_THAT(error, HasSubstr("waypoints"));
+
+    error.clear();
+    EXPECT_EQ(PlannerRegistry::instance().create("Dijkstra", test::sphereWorld(), &error), nullptr);
+    EXPECT_THAT(error, HasSubstr("unknown global planner 'Dijkstra'; known planners: "));
+    EXPECT_EQ(PlannerRegistry::instance().create("Dijkstra", test::sphereWorld()), nullptr);  // no error wanted
+}
+
+TEST(PlannerRegistryTest, MisuseThrows)
+{
+    PlannerRegistry registry;
+    EXPECT_TRUE(registry.names().empty());
+    EXPECT_THAT(registry.unknownNameMessage("x"), HasSubstr("(none)"));
+    const PlannerFactory factory = examples::GridAStarPlanner::factory();
+    registry.add("grid", factory);
+    EXPECT_THROW(registry.add("grid", factory), std::invalid_argument);
+    EXPECT_THROW(registry.add("", factory), std::invalid_argument);
+    EXPECT_THROW(registry.add("empty", PlannerFactory{}), std::invalid_argument);
+    EXPECT_THROW(registry.create("grid", nullptr), std::invalid_argument);
+    EXPECT_THROW(addOmpl("nothing", ompl::base::PlannerAllocator{}, "", {}, registry), std::invalid_argument);
+}
+
+TEST(PlannerRegistryTest, AUserPlannerIsRegisteredWithOneLineAndPlansByName)
+{
+    // The planner of examples/custom_global_planner.cpp.
+    PlannerRegistry registry;
+    registry.add("gridAstar", examples::GridAStarPlanner::factory(), "A* on a grid");
+    EXPECT_EQ(registry.description("gridAstar"), "A* on a grid");
+
+    const mission::Scenario scenario = test::loadScenario("case1_cluttered");
+    const auto planner = registry.create("gridAstar", scenario.world);
+    ASSERT_NE(planner, nullptr);
+    for (const test::Leg &leg : test::legsOf(scenario))
+    {
+        const PlanResult result = planner->plan(leg.request);
+        test::expectFlyable(*scenario.world, leg.request, result, leg.label);
+        // Deterministic: the same path again.
+        EXPECT_EQ(planner->plan(leg.request).waypoints, result.waypoints);
+    }
+
+    // The process-wide registry takes it the same way.
+    if (!PlannerRegistry::instance().has("gridAstar"))
+        PlannerRegistry::instance().add("gridAstar", examples::GridAStarPlanner::factory(), "A* on a grid");
+    EXPECT_NE(PlannerRegistry::instance().create("gridAstar", scenario.world), nullptr);
+}
+
+TEST(PlannerRegistryTest, TheUserPlannerReportsItsStatuses)
+{
+    examples::GridAStarPlanner planner(test::sphereWorld());
+    PlanRequest request;
+    request.start = {10, 10, 5};
+    request.goal = {18, 18, 5};
+    EXPECT_EQ(planner.plan(request).status, PlanStatus::InvalidStart);
+    request.start = {2, 2, 5};
+    request.goal = {10, 10, 6};
+    EXPECT_EQ(planner.plan(request).status, PlanStatus::InvalidGoal);
+    request.goal = {18, 18, 5};
+    const PlanResult stopped = planner.plan(request, StopCondition([] { return true; }));
+    EXPECT_EQ(stopped.status, PlanStatus::Timeout);
+    EXPECT_THAT(stopped.message, HasSubstr("stopped"));
+    EXPECT_EQ(planner.plan(request).status, PlanStatus::ExactSolution);
+}
+
+TEST(PlannerRegistryTest, AnOmplAllocatorIsPluggedInByName)
+{
+    PlannerRegistry registry;
+    addOmpl(
+        "EST", [](const ompl::base::SpaceInformationPtr &si) { return std::make_shared<ompl::geometric::EST>(si); },
+        "OMPL EST", {}, registry);
+    EXPECT_EQ(registry.description("EST"), "OMPL EST");
+    const mission::Scenario scenario = test::loadScenario("case1_cluttered");
+    const auto planner = registry.create("EST", scenario.world);
+    ASSERT_NE(planner, nullptr);
+    EXPECT_EQ(planner->name(), "EST");
+    test::Leg leg = test::legsOf(scenario).front();
+    const PlanResult result = planner->plan(leg.request);
+    test::expectFlyable(*scenario.world, leg.request, result, "EST");
+}
+
+}  // namespace
+}  // namespace auvplan::global
