@@ -1,1 +1,17 @@
-# local library (see issues 3 and 4)
+# auvplan::local: the NMPC local planner of the thesis on Ipopt, and the local-planner contract.
+add_library(auvplan_local
+  ActivePerception.cpp
+  CollisionPrediction.cpp
+  HorizonExtension.cpp
+  InitialPathUpdate.cpp
+  IpoptSolver.cpp
+  LocalPlanner.cpp
+  NmpcPlanner.cpp
+  NmpcProblem.cpp
+  Path.cpp
+  PathResolution.cpp
+  PlanCheck.cpp)
+add_library(auvplan::local ALIAS auvplan_local)
+target_link_libraries(auvplan_local
+  PUBLIC auvplan_environment
+  PRIVATE auvplan_ipopt)

@@ -1,1 +1,11 @@
-# tests for auvplan::local (issue 4)
+auvplan_add_test_suite(test_local
+  SOURCES
+    ActivePerceptionTest.cpp
+    CollisionPredictionTest.cpp
+    HorizonExtensionTest.cpp
+    InitialPathUpdateTest.cpp
+    IpoptSolverTest.cpp
+    NmpcPlannerTest.cpp
+    NmpcProblemTest.cpp
+    PathResolutionTest.cpp
+  LIBS auvplan_local)

@@ -1,0 +1,88 @@
+#include "local/CollisionPrediction.h"
+
+#include <algorithm>
+#include <cmath>
+#include <limits>
+#include <set>
+
+namespace auvplan::local
+{
+std::vector<PredictedCollision> collisionPrediction(const Path &states, const std::vector<double> &times,
+                                                    const std::vector<MovingObstacleEstimate> &obstacles,
+                                                    double vehicleRadius, double margin)
+{
+    std::vector<PredictedCollision> collisions;
+    for (const MovingObstacleEstimate &o : obstacles)
+    {
+        for (std::size_t i = 0; i < states.size() && i < times.size(); ++i)
+        {
+            const Vec3 predicted = o.predict(times[i]);  // eq. (15)
+            const double distance = (states[i] - predicted).norm();
+            if (distance <= vehicleRadius + o.radius + margin)
+                collisions.push_back({o.id, static_cast<int>(i), times[i], predicted, o.radius, distance});
+        }
+    }
+    return collisions;
+}
+
+namespace
+{
+/// Calls f(time, position, nearestState) along the flown path, every timeStep.
+template <class F>
+void flyAlong(const Path &path, double startTime, double speed, double timeStep, double timeHorizon, F f)
+{
+    const Polyline line(path);
+    const std::vector<double> times = timeStamps(path, speed, startTime);
+    const int steps = std::max(1, static_cast<int>(std::ceil(timeHorizon / timeStep)));
+    std::size_t state = 0;
+    for (int k = 0; k <= steps; ++k)
+    {
+        const double t = startTime + std::min(timeHorizon, k * timeStep);
+        const Vec3 p = line.pointAt((t - startTime) * speed);
+        while (state + 1 < times.size() && times[state + 1] <= t)
+            ++state;
+        // Nearest state in time: state or the next one.
+        int nearest = static_cast<int>(state);
+        if (state + 1 < times.size() && times[state + 1] - t < t - times[state])
+            nearest = static_cast<int>(state + 1);
+        f(t, p, nearest);
+    }
+}
+}  // namespace
+
+std::vector<PredictedCollision> predictCollisionsAlongPath(const Path &path, double startTime, double speed,
+                                                           const std::vector<MovingObstacleEstimate> &obstacles,
+                                                           double vehicleRadius, double margin, double timeStep,
+                                                           double timeHorizon)
+{
+    std::vector<PredictedCollision> collisions;
+    if (path.empty() || obstacles.empty())
+        return collisions;
+    std::set<std::pair<int, int>> seen;
+    flyAlong(path, startTime, speed, timeStep, timeHorizon, [&](double t, const Vec3 &p, int state) {
+        for (const MovingObstacleEstimate &o : obstacles)
+        {
+            const Vec3 predicted = o.predict(t);
+            const double distance = (p - predicted).norm();
+            if (distance <= vehicleRadius + o.radius + margin && seen.insert({o.id, state}).second)
+                collisions.push_back({o.id, state, t, predicted, o.radius, distance});
+        }
+    });
+    return collisions;
+}
+
+double predictedClearance(const Path &path, double startTime, double speed,
+                          const std::vector<MovingObstacleEstimate> &obstacles, double vehicleRadius,
+                          double timeStep, double timeHorizon)
+{
+    double best = std::numeric_limits<double>::infinity();
+    if (path.empty() || obstacles.empty())
+        return best;
+    flyAlong(path, startTime, speed, timeStep, timeHorizon, [&](double t, const Vec3 &p, int) {
+        for (const MovingObstacleEstimate &o : obstacles)
+            best = std::min(best, (p - o.predict(t)).norm() - o.radius - vehicleRadius);
+    });
+    return best;
+}
+
+}  // namespace auvplan::local

@@ -1,0 +1,423 @@
+#include "local/IpoptSolver.h"
+
+#include <IpIpoptApplication.hpp>
+#include <IpSolveStatistics.hpp>
+#include <IpTNLP.hpp>
+
+#include <chrono>
+#include <cmath>
+#include <cstdio>
+#include <cstdlib>
+#include <fstream>
+#include <limits>
+#include <regex>
+#include <sstream>
+#include <unistd.h>
+
+namespace auvplan::local
+{
+namespace
+{
+using Clock = std::chrono::steady_clock;
+
+/// The TNLP glue: forwards Ipopt's callbacks to the NmpcProblem.
+class NmpcTnlp final : public Ipopt::TNLP
+{
+public:
+    NmpcTnlp(const NmpcProblem &problem, Clock::time_point deadline, EvaluationFault fault)
+      : problem_(problem), deadline_(deadline), fault_(fault)
+    {
+    }
+
+    bool get_nlp_info(Ipopt::Index &n, Ipopt::Index &m, Ipopt::Index &nnzJacobian, Ipopt::Index &nnzHessian,
+                      IndexStyleEnum &style) override
+    {
+        n = problem_.numVariables();
+        m = problem_.numConstraints();
+        nnzJacobian = problem_.numJacobianNonzeros();
+        nnzHessian = problem_.numHessianNonzeros();
+        style = C_STYLE;
+        return true;
+    }
+
+    bool get_bounds_info(Ipopt::Index, Ipopt::Number *xLower, Ipopt::Number *xUpper, Ipopt::Index,
+                         Ipopt::Number *gLower, Ipopt::Number *gUpper) override
+    {
+        problem_.variableBounds(xLower, xUpper);
+        problem_.constraintBounds(gLower, gUpper);
+        return true;
+    }
+
+    bool get_starting_point(Ipopt::Index, bool initX, Ipopt::Number *x, bool initZ, Ipopt::Number *, Ipopt::Number *,
+                            Ipopt::Index, bool initLambda, Ipopt::Number *) override
+    {
+        if (initZ || initLambda)
+            return false;  // no multipliers are kept between cycles
+        if (initX)
+            problem_.initialPoint(x);
+        return true;
+    }
+
+    bool eval_f(Ipopt::Index, const Ipopt::Number *x, bool, Ipopt::Number &value) override
+    {
+        if (fault_ == EvaluationFault::EvaluationFails)
+            return false;
+        value = problem_.objective(x);
+        if (fault_ == EvaluationFault::NanInObjective && evaluations_++ > 0)
+            value = std::numeric_limits<double>::quiet_NaN();
+        return true;
+    }
+
+    bool eval_grad_f(Ipopt::Index, const Ipopt::Number *x, bool, Ipopt::Number *gradient) override
+    {
+        if (fault_ == EvaluationFault::EvaluationFails)
+            return false;
+        problem_.objectiveGradient(x, gradient);
+        return true;
+    }
+
+    bool eval_g(Ipopt::Index, const Ipopt::Number *x, bool, Ipopt::Index m, Ipopt::Number *g) override
+    {
+        if (fault_ == EvaluationFault::EvaluationFails)
+            return false;
+        problem_.constraints(x, g);
+        if (fault_ == EvaluationFault::NanInConstraints && constraintEvaluations_++ > 0 && m > 0)
+            g[0] = std::numeric_limits<double>::quiet_NaN();
+        return true;
+    }
+
+    bool eval_jac_g(Ipopt::Index, const Ipopt::Number *x, bool, Ipopt::Index, Ipopt::Index, Ipopt::Index *rows,
+                    Ipopt::Index *cols, Ipopt::Number *values) override
+    {
+        // The structure query must always succeed: Ipopt 3.11 does not check its result.
+        if (values == nullptr)
+        {
+            problem_.jacobianStructure(rows, cols);
+            return true;
+        }
+        if (fault_ == EvaluationFault::EvaluationFails)
+            return false;
+        problem_.jacobianValues(x, values);
+        return true;
+    }
+
+    bool eval_h(Ipopt::Index, const Ipopt::Number *x, bool, Ipopt::Number objectiveFactor, Ipopt::Index,
+                const Ipopt::Number *lambda, bool, Ipopt::Index, Ipopt::Index *rows, Ipopt::Index *cols,
+                Ipopt::Number *values) override
+    {
+        if (values == nullptr)
+        {
+            problem_.hessianStructure(rows, cols);
+            return true;
+        }
+        if (fault_ == EvaluationFault::EvaluationFails)
+            return false;
+        problem_.hessianValues(x, objectiveFactor, lambda, values);
+        return true;
+    }
+
+    bool intermediate_callback(Ipopt::AlgorithmMode, Ipopt::Index, Ipopt::Number, Ipopt::Number, Ipopt::Number,
+                               Ipopt::Number, Ipopt::Number, Ipopt::Number, Ipopt::Number, Ipopt::Number,
+                               Ipopt::Index, const Ipopt::IpoptData *, Ipopt::IpoptCalculatedQuantities *) override
+    {
+        if (Clock::now() > deadline_)
+        {
+            deadlinePassed_ = true;
+            return false;
+        }
+        return true;
+    }
+
+    void finalize_solution(Ipopt::SolverReturn, Ipopt::Index n, const Ipopt::Number *x, const Ipopt::Number *,
+                           const Ipopt::Number *, Ipopt::Index, const Ipopt::Number *, const Ipopt::Number *,
+                           Ipopt::Number objective, const Ipopt::IpoptData *,
+                           Ipopt::IpoptCalculatedQuantities *) override
+    {
+        solution_.assign(x, x + n);
+        objective_ = objective;
+    }
+
+    const std::vector<double> &solution() const { return solution_; }
+    double objective() const { return objective_; }
+    bool deadlinePassed() const { return deadlinePassed_; }
+
+private:
+    const NmpcProblem &problem_;
+    Clock::time_point deadline_;
+    EvaluationFault fault_;
+    int evaluations_{0};
+    int constraintEvaluations_{0};
+    bool deadlinePassed_{false};
+    std::vector<double> solution_;
+    double objective_{0.0};
+};
+
+SolverStatus fromIpopt(Ipopt::ApplicationReturnStatus status)
+{
+    switch (status)
+    {
+        case Ipopt::Solve_Succeeded:
+            return SolverStatus::Solved;
+        case Ipopt::Solved_To_Acceptable_Level:
+            return SolverStatus::SolvedToAcceptableLevel;
+        case Ipopt::Infeasible_Problem_Detected:
+            return SolverStatus::InfeasibleProblemDetected;
+        case Ipopt::Search_Direction_Becomes_Too_Small:
+            return SolverStatus::SearchDirectionTooSmall;
+        case Ipopt::Diverging_Iterates:
+            return SolverStatus::DivergingIterates;
+        case Ipopt::User_Requested_Stop:
+            return SolverStatus::UserRequestedStop;
+        case Ipopt::Feasible_Point_Found:
+            return SolverStatus::FeasiblePointFound;
+        case Ipopt::Maximum_Iterations_Exceeded:
+            return SolverStatus::MaximumIterationsExceeded;
+        case Ipopt::Restoration_Failed:
+            return SolverStatus::RestorationFailed;
+        case Ipopt::Error_In_Step_Computation:
+            return SolverStatus::ErrorInStepComputation;
+        case Ipopt::Maximum_CpuTime_Exceeded:
+            return SolverStatus::MaximumCpuTimeExceeded;
+        case Ipopt::Not_Enough_Degrees_Of_Freedom:
+            return SolverStatus::NotEnoughDegreesOfFreedom;
+        case Ipopt::Invalid_Problem_Definition:
+            return SolverStatus::InvalidProblemDefinition;
+        case Ipopt::Invalid_Option:
+            return SolverStatus::InvalidOption;
+        case Ipopt::Invalid_Number_Detected:
+            return SolverStatus::InvalidNumberDetected;
+        case Ipopt::Unrecoverable_Exception:
+            return SolverStatus::UnrecoverableException;
+        case Ipopt::NonIpopt_Exception_Thrown:
+            return SolverStatus::NonIpoptExceptionThrown;
+        case Ipopt::Insufficient_Memory:
+            return SolverStatus::InsufficientMemory;
+        case Ipopt::Internal_Error:
+            return SolverStatus::InternalError;
+    }
+    return SolverStatus::InternalError;
+}
+}  // namespace
+
+const char *toString(SolverStatus status)
+{
+    switch (status)
+    {
+        case SolverStatus::Solved:
+            return "solved";
+        case SolverStatus::SolvedToAcceptableLevel:
+            return "solved to acceptable level";
+        case SolverStatus::InfeasibleProblemDetected:
+            return "infeasible problem detected";
+        case SolverStatus::SearchDirectionTooSmall:
+            return "search direction becomes too small";
+        case SolverStatus::DivergingIterates:
+            return "diverging iterates";
+        case SolverStatus::UserRequestedStop:
+            return "user requested stop";
+        case SolverStatus::FeasiblePointFound:
+            return "feasible point found";
+        case SolverStatus::MaximumIterationsExceeded:
+            return "maximum iterations exceeded";
+        case SolverStatus::RestorationFailed:
+            return "restoration failed";
+        case SolverStatus::ErrorInStepComputation:
+            return "error in step computation";
+        case SolverStatus::MaximumCpuTimeExceeded:
+            return "maximum CPU time exceeded";
+        case SolverStatus::NotEnoughDegreesOfFreedom:
+            return "not enough degrees of freedom";
+        case SolverStatus::InvalidProblemDefinition:
+            return "invalid problem definition";
+        case SolverStatus::InvalidOption:
+            return "invalid option";
+        case SolverStatus::InvalidNumberDetected:
+            return "invalid number detected";
+        case SolverStatus::UnrecoverableException:
+            return "unrecoverable exception";
+        case SolverStatus::NonIpoptExceptionThrown:
+            return "non-Ipopt exception thrown";
+        case SolverStatus::InsufficientMemory:
+            return "insufficient memory";
+        case SolverStatus::InternalError:
+            return "internal error";
+        case SolverStatus::WallTimeExceeded:
+            return "wall time exceeded";
+        case SolverStatus::ClosedForm:
+            return "closed form";
+        case SolverStatus::InvalidInput:
+            return "invalid input";
+    }
+    return "unknown";
+}
+
+bool isConverged(SolverStatus status)
+{
+    return status == SolverStatus::Solved || status == SolverStatus::SolvedToAcceptableLevel ||
+           status == SolverStatus::FeasiblePointFound || status == SolverStatus::ClosedForm;
+}
+
+std::string SolveOptions::validate() const
+{
+    std::ostringstream why;
+    if (!(wallTimeLimitS > 0.0))
+        why << "wallTimeLimitS must be > 0; ";
+    if (maxIterations < 0)
+        why << "maxIterations must be >= 0; ";
+    if (!(tolerance > 0.0) || !(acceptableTolerance > 0.0))
+        why << "tolerances must be > 0; ";
+    std::string text = why.str();
+    if (text.size() >= 2)
+        text.resize(text.size() - 2);
+    return text;
+}
+
+struct IpoptSolver::Application
+{
+    Ipopt::SmartPtr<Ipopt::IpoptApplication> app;
+};
+
+IpoptSolver::IpoptSolver() : app_(std::make_unique<Application>())
+{
+    app_->app = IpoptApplicationFactory();
+    Ipopt::OptionsList &options = *app_->app->Options();
+    options.SetStringValue("sb", "yes");  // no banner
+    options.SetIntegerValue("print_level", 0);
+    options.SetStringValue("print_user_options", "no");
+    options.SetStringValue("hessian_approximation", "exact");
+    options.SetStringValue("linear_solver", "mumps");
+    app_->app->Initialize("");  // no ipopt.opt from the working directory
+}
+
+IpoptSolver::~IpoptSolver() = default;
+
+SolveReport IpoptSolver::solve(const NmpcProblem &problem, const SolveOptions &options)
+{
+    SolveReport report;
+    if (const std::string why = options.validate(); !why.empty())
+    {
+        report.status = SolverStatus::InvalidInput;
+        report.message = "invalid solve options: " + why;
+        return report;
+    }
+    if (const std::string why = problem.spec().validate(); !why.empty())
+    {
+        report.status = SolverStatus::InvalidInput;
+        report.message = "invalid problem: " + why;
+        return report;
+    }
+    Ipopt::OptionsList &o = *app_->app->Options();
+    o.SetIntegerValue("max_iter", options.maxIterations);
+    o.SetNumericValue("tol", options.tolerance);
+    o.SetNumericValue("acceptable_tol", options.acceptableTolerance);
+    o.SetIntegerValue("acceptable_iter", 5);
+    o.SetNumericValue("max_cpu_time", std::max(1e-3, 2.0 * options.wallTimeLimitS));
+    o.SetStringValue("mu_strategy", options.adaptiveBarrier ? "adaptive" : "monotone");
+    o.SetNumericValue("constr_mult_init_max", options.lightweightLinearAlgebra ? 0.0 : 1000.0);
+    o.SetIntegerValue("mumps_pivot_order", options.lightweightLinearAlgebra ? 0 : 7);
+    o.SetIntegerValue("min_refinement_steps", options.lightweightLinearAlgebra ? 0 : 1);
+    if (options.warmStart)
+    {
+        // A previous solution: start close to the central path with a small barrier and
+        // little push from the bounds, so Ipopt does not walk away from it.
+        o.SetNumericValue("mu_init", 1e-3);
+        o.SetNumericValue("bound_push", 1e-6);
+        o.SetNumericValue("bound_frac", 1e-6);
+    }
+    else
+    {
+        o.SetNumericValue("mu_init", 0.1);
+        o.SetNumericValue("bound_push", 1e-2);
+        o.SetNumericValue("bound_frac", 1e-2);
+    }
+
+    for (const auto &[key, value] : options.solverOptions)
+    {
+        char *end = nullptr;
+        const long integer = std::strtol(value.c_str(), &end, 10);
+        if (end != value.c_str() && *end == '\0' && o.SetIntegerValue(key, static_cast<Ipopt::Index>(integer), true, true))
+            continue;
+        const double number = std::strtod(value.c_str(), &end);
+        if (end != value.c_str() && *end == '\0' && o.SetNumericValue(key, number, true, true))
+            continue;
+        if (!o.SetStringValue(key, value, true, true))
+        {
+            report.status = SolverStatus::InvalidOption;
+            report.message = "ipopt does not accept option " + key + " = " + value;
+            return report;
+        }
+    }
+
+    const auto started = Clock::now();
+    const auto deadline = started + std::chrono::duration_cast<Clock::duration>(
+                                        std::chrono::duration<double>(options.wallTimeLimitS));
+    Ipopt::SmartPtr<NmpcTnlp> tnlp = new NmpcTnlp(problem, deadline, fault_);
+    Ipopt::ApplicationReturnStatus status = Ipopt::Internal_Error;
+    try
+    {
+        status = app_->app->OptimizeTNLP(Ipopt::SmartPtr<Ipopt::TNLP>(GetRawPtr(tnlp)));
+    }
+    catch (const std::exception &e)
+    {
+        status = Ipopt::NonIpopt_Exception_Thrown;
+        report.message = e.what();
+    }
+    report.wallTimeS = std::chrono::duration<double>(Clock::now() - started).count();
+    report.status = fromIpopt(status);
+    if (report.status == SolverStatus::UserRequestedStop && tnlp->deadlinePassed())
+        report.status = SolverStatus::WallTimeExceeded;
+    if (Ipopt::SmartPtr<Ipopt::SolveStatistics> stats = app_->app->Statistics(); Ipopt::IsValid(stats))
+        report.iterations = stats->IterationCount();
+    report.x = tnlp->solution();
+    report.objective = tnlp->objective();
+    if (!report.x.empty() && static_cast<int>(report.x.size()) == problem.numVariables())
+    {
+        bool finite = true;
+        for (const double v : report.x)
+            finite = finite && std::isfinite(v);
+        report.maxViolation = finite ? problem.maxViolation(report.x.data()) : std::numeric_limits<double>::infinity();
+        if (!finite)
+            report.x.clear();
+    }
+    else
+    {
+        report.x.clear();
+    }
+    if (report.message.empty())
+        report.message = std::string("ipopt: ") + toString(report.status);
+    return report;
+}
+
+int IpoptSolver::derivativeCheckErrors(const NmpcProblem &problem)
+{
+    char path[] = "/tmp/auvplan-derivative-check-XXXXXX";
+    const int fd = mkstemp(path);
+    if (fd < 0)
+        return -1;
+    close(fd);
+    IpoptSolver checker;
+    Ipopt::OptionsList &o = *checker.app_->app->Options();
+    o.SetStringValue("derivative_test", "second-order");
+    o.SetNumericValue("derivative_test_tol", 1e-4);
+    o.SetNumericValue("point_perturbation_radius", 0.0);
+    o.SetStringValue("output_file", path);
+    o.SetIntegerValue("file_print_level", 5);
+    checker.app_->app->Initialize("");  // opens output_file
+    SolveOptions options;
+    options.maxIterations = 0;
+    options.wallTimeLimitS = 10.0;
+    checker.solve(problem, options);
+
+    std::ifstream in(path);
+    const std::string text((std::istreambuf_iterator<char>(in)), std::istreambuf_iterator<char>());
+    std::remove(path);
+    std::smatch match;
+    static const std::regex pattern("Derivative checker detected (\\d+) error");
+    if (std::regex_search(text, match, pattern))
+        return std::stoi(match[1].str());
+    if (text.find("No errors detected by derivative checker") != std::string::npos)
+        return 0;
+    return -1;
+}
+
+}  // namespace auvplan::local

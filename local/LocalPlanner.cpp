@@ -1,0 +1,115 @@
+#include "local/LocalPlanner.h"
+
+#include "local/NmpcPlanner.h"
+
+#include <algorithm>
+#include <cmath>
+#include <sstream>
+
+namespace auvplan::local
+{
+std::string LocalPlannerSettings::validate() const
+{
+    std::ostringstream why;
+    if (horizon < 2)
+        why << "horizon must be >= 2, got " << horizon << "; ";
+    const auto positive = [&why](const char *name, double value) {
+        if (!(value > 0.0) || !std::isfinite(value))
+            why << name << " must be > 0, got " << value << "; ";
+    };
+    positive("step", step);
+    positive("rateHz", rateHz);
+    positive("observationDistance", observationDistance);
+    positive("vehicleRadius", vehicleRadius);
+    positive("speed", speed);
+    positive("commitTime", commitTime);
+    positive("stuckTime", stuckTime);
+    if (!(safetyMargin >= 0.0) || !(movingObstacleMargin >= 0.0))
+        why << "margins must be >= 0; ";
+    if (!(solverTimeFraction > 0.0 && solverTimeFraction <= 1.0))
+        why << "solverTimeFraction must be in (0, 1], got " << solverTimeFraction << "; ";
+    if (maxTurnAngle && !(*maxTurnAngle > 0.0 && *maxTurnAngle <= M_PI))
+        why << "maxTurnAngle must be in (0, pi]; ";
+    if (maxClimbAngle && !(*maxClimbAngle > 0.0 && *maxClimbAngle <= M_PI / 2))
+        why << "maxClimbAngle must be in (0, pi/2]; ";
+    std::string text = why.str();
+    if (text.size() >= 2)
+        text.resize(text.size() - 2);
+    return text;
+}
+
+const char *toString(LocalPlanStatus status)
+{
+    switch (status)
+    {
+        case LocalPlanStatus::Optimal:
+            return "optimal";
+        case LocalPlanStatus::ClosedForm:
+            return "closed form";
+        case LocalPlanStatus::Feasible:
+            return "feasible";
+        case LocalPlanStatus::PreviousPlan:
+            return "previous plan";
+        case LocalPlanStatus::ColdResolve:
+            return "cold re-solve";
+        case LocalPlanStatus::GlobalSegment:
+            return "global segment";
+        case LocalPlanStatus::Hold:
+            return "hold";
+        case LocalPlanStatus::Evade:
+            return "evade";
+        case LocalPlanStatus::Failed:
+            return "failed";
+    }
+    return "unknown";
+}
+
+LocalPlannerRegistry::LocalPlannerRegistry()
+{
+    add(
+        "nmpc",
+        [](const environment::WorldPtr &world, const LocalPlannerSettings &settings) {
+            return std::make_unique<NmpcPlanner>(world, settings);
+        },
+        "NMPC of the thesis on Ipopt (default)");
+}
+
+LocalPlannerRegistry &LocalPlannerRegistry::instance()
+{
+    static LocalPlannerRegistry registry;
+    return registry;
+}
+
+void LocalPlannerRegistry::add(const std::string &name, LocalPlannerFactory factory, const std::string &description)
+{
+    const auto it = std::find_if(entries_.begin(), entries_.end(), [&](const Entry &e) { return e.name == name; });
+    if (it != entries_.end())
+        *it = Entry{name, std::move(factory), description};
+    else
+        entries_.push_back(Entry{name, std::move(factory), description});
+}
+
+bool LocalPlannerRegistry::has(const std::string &name) const
+{
+    return std::any_of(entries_.begin(), entries_.end(), [&](const Entry &e) { return e.name == name; });
+}
+
+std::vector<std::string> LocalPlannerRegistry::names() const
+{
+    std::vector<std::string> out;
+    for (const auto &e : entries_)
+        out.push_back(e.name);
+    return out;
+}
+
+std::unique_ptr<LocalPlanner> LocalPlannerRegistry::create(const std::string &name,
+                                                           const environment::WorldPtr &world,
+                                                           const LocalPlannerSettings &settings) const
+{
+    for (const auto &e : entries_)
+        if (e.name == name)
+            return e.factory(world, settings);
+    return nullptr;
+}
+
+}  // namespace auvplan::local

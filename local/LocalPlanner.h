@@ -1,0 +1,158 @@
+#pragma once
+/**
+ * @file LocalPlanner.h
+ * @brief The local planner contract: every cycle, refine the global path near the vehicle
+ *        into a locally optimal path x_0 .. x_N that avoids static and moving obstacles.
+ *
+ * The NMPC of the thesis (NmpcPlanner) implements it; so can baselines (potential fields,
+ * sampling-based replanning), switched with `planner.local.algorithm`. A local planner never
+ * hands out a path it has not checked: every returned path passes the world's exact static
+ * check, and the moving-obstacle check over the commit time unless its status says Failed.
+ */
+
+#include "environment/World.h"
+#include "local/ActivePerception.h"
+#include "local/CollisionPrediction.h"
+#include "local/NlpSolver.h"
+#include "local/Path.h"
+
+#include <cstdint>
+#include <functional>
+#include <memory>
+#include <optional>
+#include <string>
+#include <vector>
+
+namespace auvplan::local
+{
+/** @brief Settings every local planner shares. Aggregate with defaults; validate() explains. */
+struct LocalPlannerSettings
+{
+    int horizon{10};                  ///< N, states in the prediction horizon
+    double step{1.0};                 ///< |k|, desired distance between path states (m)
+    double rateHz{5.0};               ///< fz, replanning rate
+    double observationDistance{2.0};  ///< d_obsrv
+    double vehicleRadius{0.5};        ///< r_robot
+    double speed{1.0};                ///< cruise speed along the plan (m/s)
+    double safetyMargin{0.05};        ///< clearance kept beyond the vehicle radius (m)
+    double movingObstacleMargin{0.3}; ///< extra clearance to predicted moving obstacles (m)
+    double commitTime{2.0};           ///< a plan must be predicted free of moving obstacles this long (s)
+    std::optional<double> maxTurnAngle;   ///< rad, between consecutive segments
+    std::optional<double> maxClimbAngle;  ///< rad, from the horizontal
+    double solverTimeFraction{0.5};   ///< share of the cycle period the solver may use
+    double stuckTime{8.0};            ///< no progress along the reference this long: report stuck (s)
+
+    double cyclePeriod() const { return 1.0 / rateHz; }
+    /** @brief Empty when valid, else what is wrong. */
+    std::string validate() const;
+};
+
+/** @brief What a cycle gets. */
+struct LocalPlanRequest
+{
+    double time{0.0};                      ///< simulated time now (s)
+    Vec3 position{Vec3::Zero()};           ///< x_0: the vehicle now
+    std::optional<Vec3> heading;           ///< unit direction of travel, when moving
+    std::vector<MovingObstacleEstimate> movingObstacles;  ///< what the vehicle perceives
+    std::vector<PointOfInterestTarget> pointsOfInterest;  ///< not yet observed
+};
+
+/** @brief How a cycle's path came about (the fallback chain, in order). */
+enum class LocalPlanStatus
+{
+    Optimal,        ///< the solver's locally optimal path
+    ClosedForm,     ///< the straight path is feasible, hence optimal; no solver call
+    Feasible,       ///< the solver stopped early (iterations, time) at a feasible, checked point
+    PreviousPlan,   ///< fallback: the previous plan, shifted, still valid
+    ColdResolve,    ///< fallback: solved again from a straight initial path, no warm start
+    GlobalSegment,  ///< fallback: the global path's next segment, valid as it is
+    Hold,           ///< fallback: stay in place (predicted safe)
+    Evade,          ///< fallback: move away from a predicted collision
+    Failed,         ///< nothing predicted safe: the least bad statically valid motion
+};
+
+/** @brief "optimal", "closed form", "hold", ... */
+const char *toString(LocalPlanStatus status);
+
+/** @brief What a cycle returns. */
+struct LocalPlanResult
+{
+    LocalPlanStatus status{LocalPlanStatus::Failed};
+    SolverStatus solverStatus{SolverStatus::InvalidInput};  ///< of the first (main) solve
+    std::string reason;            ///< why a fallback was taken; empty for Optimal/ClosedForm
+    Path path;                     ///< x_0 .. x_N; a single state means hold
+    double planningTimeS{0.0};
+    int iterations{0};             ///< solver iterations, all solves of the cycle
+    int solves{0};                 ///< solver calls this cycle
+    int intervals{0};              ///< n, after path resolution
+    int horizonExtension{0};       ///< states added by horizon extension
+    int obstaclesConsidered{0};    ///< obstacles in the NLP after culling
+    int constraints{0};            ///< NLP constraint rows
+    std::vector<PredictedCollision> predictedCollisions;  ///< what collision prediction found
+    std::optional<int> perceptionTarget;  ///< point of interest the path was pulled to
+    bool stuck{false};             ///< no progress for stuckTime: the global path should be replanned
+
+    bool isFallback() const
+    {
+        return status != LocalPlanStatus::Optimal && status != LocalPlanStatus::ClosedForm &&
+               status != LocalPlanStatus::Feasible;
+    }
+};
+
+/** @brief The local planner interface. Not copyable. */
+class LocalPlanner
+{
+public:
+    LocalPlanner(environment::WorldPtr world, LocalPlannerSettings settings)
+      : world_(std::move(world)), settings_(std::move(settings))
+    {
+    }
+    virtual ~LocalPlanner() = default;
+    LocalPlanner(const LocalPlanner &) = delete;
+    LocalPlanner &operator=(const LocalPlanner &) = delete;
+
+    virtual std::string name() const = 0;
+
+    /** @brief A new reference (the global path of a leg, start .. goal); forgets the previous plan. */
+    virtual void setReference(const Path &reference) = 0;
+
+    /** @brief One cycle. */
+    virtual LocalPlanResult plan(const LocalPlanRequest &request) = 0;
+
+    const LocalPlannerSettings &settings() const { return settings_; }
+    const environment::WorldPtr &world() const { return world_; }
+
+protected:
+    environment::WorldPtr world_;
+    LocalPlannerSettings settings_;
+};
+
+/** @brief Makes a local planner. */
+using LocalPlannerFactory =
+    std::function<std::unique_ptr<LocalPlanner>(const environment::WorldPtr &, const LocalPlannerSettings &)>;
+
+/** @brief Registry of local planners by name ("nmpc" built in). */
+class LocalPlannerRegistry
+{
+public:
+    static LocalPlannerRegistry &instance();
+
+    void add(const std::string &name, LocalPlannerFactory factory, const std::string &description = "");
+    bool has(const std::string &name) const;
+    std::vector<std::string> names() const;
+    /** @brief nullptr when unknown. */
+    std::unique_ptr<LocalPlanner> create(const std::string &name, const environment::WorldPtr &world,
+                                         const LocalPlannerSettings &settings) const;
+
+private:
+    LocalPlannerRegistry();
+    struct Entry
+    {
+        std::string name;
+        LocalPlannerFactory factory;
+        std::string description;
+    };
+    std::vector<Entry> entries_;
+};
+
+}  // namespace auvplan::local

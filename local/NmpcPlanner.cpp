@@ -1,0 +1,630 @@
+#include "local/NmpcPlanner.h"
+
+#include "local/HorizonExtension.h"
+#include "local/InitialPathUpdate.h"
+#include "local/IpoptSolver.h"
+#include "local/PathResolution.h"
+#include "local/PlanCheck.h"
+
+#include <algorithm>
+#include <chrono>
+#include <cmath>
+#include <limits>
+#include <set>
+#include <tuple>
+
+namespace auvplan::local
+{
+namespace
+{
+using Clock = std::chrono::steady_clock;
+
+/// Feasibility tolerance for accepting the straight line as the closed-form optimum.
+constexpr double kClosedFormTolerance = 1e-9;
+/// Feasibility tolerance for a solver point that did not converge.
+constexpr double kFeasibleTolerance = 1e-6;
+/// Violation of the whole NLP accepted in a solution (Ipopt's default constr_viol_tol).
+constexpr double kAcceptedViolation = 1e-4;
+/// Predicted collision points closer than this to an existing one are the same conflict (m).
+constexpr double kSameConflictDistance = 0.5;
+/// The turn limit holds for consecutive segments at least this fraction of the nominal length.
+constexpr double kTurnSpacing = 0.8;
+/// A relaxed keep-out stays this far inside the current distance (m).
+constexpr double kRelaxation = 1e-3;
+
+/// Distance of a clearance term from its bound at @p states (negative: violated).
+double termSlack(const NmpcProblemSpec &spec, const ClearanceTerm &term, const Path &states)
+{
+    const NlpObstacle &o = spec.obstacles[static_cast<std::size_t>(term.obstacle)];
+    const Vec3 p = (1.0 - term.alpha) * states[static_cast<std::size_t>(term.segment)] +
+                   term.alpha * states[static_cast<std::size_t>(term.segment + 1)];
+    if (o.shape == NlpObstacle::Shape::Sphere)
+        return (p - o.center).norm() - o.keepOut;
+    return environment::signedDistance(environment::Box{o.min, o.max}, p) - o.keepOut;
+}
+
+/// The part of @p full to solve first: clearance terms within @p activation of their bound
+/// at @p at, and the segment bound only when @p at breaks it.
+NmpcProblemSpec activeSubset(const NmpcProblemSpec &full, const Path &at, double activation)
+{
+    NmpcProblemSpec active = full;
+    active.clearanceTerms.clear();
+    for (const ClearanceTerm &t : full.clearanceTerms)
+        if (termSlack(full, t, at) < activation)
+            active.clearanceTerms.push_back(t);
+    if (full.maxSegmentLength && !full.minSegmentLength)
+    {
+        bool needed = false;
+        for (std::size_t i = 0; i + 1 < at.size(); ++i)
+            needed = needed || (at[i + 1] - at[i]).norm() > *full.maxSegmentLength;
+        if (!needed)
+            active.maxSegmentLength.reset();
+    }
+    return active;
+}
+
+/// Adds to @p active what of @p full is violated (or within @p activation / 4) at @p at;
+/// returns how many constraints were added.
+int addViolated(const NmpcProblemSpec &full, const Path &at, double activation, NmpcProblemSpec &active)
+{
+    int added = 0;
+    std::set<std::tuple<int, int, double>> present;
+    for (const ClearanceTerm &t : active.clearanceTerms)
+        present.insert({t.obstacle, t.segment, t.alpha});
+    for (const ClearanceTerm &t : full.clearanceTerms)
+    {
+        if (present.count({t.obstacle, t.segment, t.alpha}) == 0 && termSlack(full, t, at) < 0.25 * activation)
+        {
+            active.clearanceTerms.push_back(t);
+            ++added;
+        }
+    }
+    if (full.maxSegmentLength && !active.maxSegmentLength)
+    {
+        for (std::size_t i = 0; i + 1 < at.size(); ++i)
+        {
+            if ((at[i + 1] - at[i]).norm() > *full.maxSegmentLength)
+            {
+                active.maxSegmentLength = full.maxSegmentLength;
+                ++added;
+                break;
+            }
+        }
+    }
+    return added;
+}
+
+double secondsSince(Clock::time_point start)
+{
+    return std::chrono::duration<double>(Clock::now() - start).count();
+}
+
+Path straightLine(const Vec3 &a, const Vec3 &b, int intervals)
+{
+    Path path;
+    path.reserve(static_cast<std::size_t>(intervals + 1));
+    for (int i = 0; i <= intervals; ++i)
+        path.push_back(a + (b - a) * (static_cast<double>(i) / intervals));
+    path.back() = b;
+    return path;
+}
+
+/// Surface distance of a static shape from a point.
+double surfaceDistance(const environment::StaticShape &shape, const Vec3 &p)
+{
+    return environment::signedDistance(shape, p);
+}
+
+/// The moving obstacles that can come near the horizon region during the plan.
+std::vector<MovingObstacleEstimate> relevantMovingObstacles(const std::vector<MovingObstacleEstimate> &all,
+                                                            const Vec3 &center, double radius, double t0, double t1)
+{
+    std::vector<MovingObstacleEstimate> out;
+    for (const auto &o : all)
+    {
+        environment::Aabb swept = o.knownMotion ? o.knownMotion->sweptBounds(t0, t1)
+                                                : environment::Aabb::fromPoints(o.predict(t0), o.predict(t1));
+        swept = swept.inflated(o.radius);
+        const Vec3 nearest = center.cwiseMax(swept.min).cwiseMin(swept.max);
+        if ((nearest - center).norm() <= radius)
+            out.push_back(o);
+    }
+    return out;
+}
+}  // namespace
+
+NmpcOptions NmpcOptions::thesis()
+{
+    NmpcOptions o;
+    o.samplesPerSegment = 2;  // the state (eq. 5) and the midpoint (eq. 6)
+    o.segmentLengthFactor = 0.0;
+    o.cullObstacles = false;
+    o.perSampleCulling = false;
+    o.chordMargin = false;
+    o.warmStart = false;
+    o.closedForm = false;
+    o.maxPredictionRounds = 0;
+    o.solve.tolerance = 1e-8;  // Ipopt's defaults
+    o.solve.acceptableTolerance = 1e-6;
+    o.solve.maxIterations = 3000;
+    o.solve.adaptiveBarrier = false;
+    o.solve.lightweightLinearAlgebra = false;
+    o.lazyConstraints = false;
+    return o;
+}
+
+NmpcPlanner::NmpcPlanner(environment::WorldPtr world, LocalPlannerSettings settings, NmpcOptions options,
+                         std::unique_ptr<NlpSolver> solver)
+  : LocalPlanner(std::move(world), std::move(settings))
+  , options_(std::move(options))
+  , solver_(solver ? std::move(solver) : std::make_unique<IpoptSolver>())
+{
+}
+
+NmpcPlanner::~NmpcPlanner() = default;
+
+void NmpcPlanner::setReference(const Path &reference)
+{
+    reference_ = Polyline(reference);
+    progress_ = 0.0;
+    bestProgress_ = 0.0;
+    progressTimeSet_ = false;
+    previous_.reset();
+    lastContext_.reset();
+}
+
+HorizonContext NmpcPlanner::prepareHorizon(const LocalPlanRequest &request, LocalPlanResult &result)
+{
+    const LocalPlannerSettings &s = settings_;
+    HorizonContext ctx;
+    ctx.time = request.time;
+    ctx.start = request.position;
+    ctx.heading = request.heading;
+    ctx.pointsOfInterest = request.pointsOfInterest;
+
+    // Algorithm 1 along the global path.
+    const Path initial = referencePathUpdate(request.position, reference_, progress_, s.step);
+    if (initial.size() < 2)
+    {
+        ctx.end = request.position;
+        ctx.intervals = 0;
+        ctx.baseIntervals = 0;
+        return ctx;
+    }
+    const int last = static_cast<int>(initial.size()) - 1;
+    const int horizon = std::min(s.horizon, last);
+    const int maxIndex = std::min(last, std::max(horizon, options_.maxExtensionFactor * s.horizon));
+    const Path lookahead(initial.begin(), initial.begin() + maxIndex + 1);
+
+    // Algorithm 3 on the initial path: every predicted meeting becomes a static sphere.
+    const double duration = pathLength(lookahead) / s.speed;
+    const Vec3 middle = 0.5 * (lookahead.front() + lookahead.back());
+    const double reach = 0.5 * pathLength(lookahead) + s.vehicleRadius + s.movingObstacleMargin + 2.0 * s.step;
+    const std::vector<MovingObstacleEstimate> moving =
+        relevantMovingObstacles(request.movingObstacles, middle, reach, request.time, request.time + duration);
+    std::vector<PredictedCollision> collisions =
+        collisionPrediction(lookahead, timeStamps(lookahead, s.speed, request.time), moving, s.vehicleRadius,
+                            s.movingObstacleMargin);
+    const auto dense = predictCollisionsAlongPath(lookahead, request.time, s.speed, moving, s.vehicleRadius,
+                                                  s.movingObstacleMargin, kPredictionTimeStep, duration);
+    collisions.insert(collisions.end(), dense.begin(), dense.end());
+    for (const PredictedCollision &c : collisions)
+    {
+        const bool known = std::any_of(ctx.predicted.begin(), ctx.predicted.end(), [&](const NlpObstacle &o) {
+            return o.source == -(1 + c.obstacleId) && (o.center - c.obstaclePosition).norm() < kSameConflictDistance;
+        });
+        if (known)
+            continue;
+        NlpObstacle sphere;
+        sphere.shape = NlpObstacle::Shape::Sphere;
+        sphere.center = c.obstaclePosition;
+        sphere.keepOut = c.obstacleRadius + s.movingObstacleMargin;  // + vehicle radius and margins later
+        sphere.source = -(1 + c.obstacleId);
+        ctx.predicted.push_back(sphere);
+    }
+    result.predictedCollisions = collisions;
+
+    // Algorithm 4: move x_N past anything it would sit in (static or predicted).
+    const double keep = s.vehicleRadius + s.safetyMargin;
+    const auto collides = [&](int index) {
+        const Vec3 &p = initial[static_cast<std::size_t>(index)];
+        if (world_->clearance(p, s.vehicleRadius).clearance < s.safetyMargin)
+            return true;
+        return std::any_of(ctx.predicted.begin(), ctx.predicted.end(),
+                           [&](const NlpObstacle &o) { return (p - o.center).norm() < o.keepOut + keep; });
+    };
+    const int extended = extendHorizon(initial, horizon, collides, maxIndex);
+    result.horizonExtension = extended - horizon;
+    ctx.end = initial[static_cast<std::size_t>(extended)];
+    ctx.baseIntervals = extended;
+
+    const Path cold(initial.begin(), initial.begin() + extended + 1);
+    ctx.route = cold;
+    if (options_.warmStart && previous_ && previous_->size() >= 2)
+    {
+        // The previous solution from where the vehicle is now, then on along the new initial
+        // path to the new horizon end.
+        const Polyline before(*previous_);
+        Path route = before.between(before.project(request.position, 0.0, before.length()), before.length());
+        route.front() = request.position;
+        const Polyline ahead(cold);
+        const Path tail = ahead.between(ahead.project(route.back(), 0.0, ahead.length()), ahead.length());
+        route.insert(route.end(), tail.begin() + 1, tail.end());
+        if (pathLength(route) <= 1.5 * pathLength(cold) + s.step)
+        {
+            ctx.route = route;
+            ctx.warm = true;
+        }
+    }
+    // Algorithm 2: n intervals spaced |k| along the route.
+    const int maxIntervals = std::max(1, options_.maxResolutionFactor * std::max(1, extended));
+    ctx.intervals = std::clamp(resolutionIntervals(ctx.route, s.step), 1, maxIntervals);
+    return ctx;
+}
+
+NmpcProblemSpec NmpcPlanner::buildProblem(const HorizonContext &ctx, const NmpcOptions &options) const
+{
+    const LocalPlannerSettings &s = settings_;
+    const environment::World &world = *world_;
+    NmpcProblemSpec spec;
+    spec.start = ctx.start;
+    spec.end = ctx.end;
+    spec.intervals = std::max(1, ctx.intervals);
+    const int n = spec.intervals;
+    spec.initialGuess = options.warmStart && ctx.warm ? resolveAlong(ctx.route, n) : straightLine(ctx.start, ctx.end, n);
+
+    const bool bounded = options.segmentLengthFactor > 0.0;
+    const double L = options.segmentLengthFactor * s.step;
+    const int m = std::max(1, options.samplesPerSegment);
+    const double chord = options.chordMargin && bounded ? L / (2.0 * m) : 0.0;
+    const double keep = s.vehicleRadius + s.safetyMargin + chord;
+    const double total = bounded ? n * L : std::numeric_limits<double>::infinity();
+    const bool cull = options.cullObstacles && bounded;
+    const bool perSample = options.perSampleCulling && bounded;
+    if (bounded)
+        spec.maxSegmentLength = L;
+
+    // Adds obstacle o (surface distance function dist) with its clearance samples.
+    const auto addObstacle = [&](NlpObstacle o, double surfaceKeep, const auto &dist) {
+        const double d0 = dist(ctx.start);
+        const double dN = dist(ctx.end);
+        if (cull && d0 + dN >= total + 2.0 * surfaceKeep)
+            return;  // no path of n segments <= L can come within surfaceKeep
+        // Already closer than the keep-out at a fixed end: keep what there is (never below it).
+        const double effective = std::min({surfaceKeep, d0 - kRelaxation, dN - kRelaxation});
+        const double extra = effective - surfaceKeep;  // <= 0
+        o.keepOut += extra;
+        const int index = static_cast<int>(spec.obstacles.size());
+        bool any = false;
+        for (int i = 0; i < n; ++i)
+        {
+            for (int a = 0; a < m; ++a)
+            {
+                if (i == 0 && a == 0)
+                    continue;  // x_0 is fixed
+                const double alpha = static_cast<double>(a) / m;
+                const double position = i + alpha;
+                if (perSample && (d0 >= position * L + effective || dN >= (n - position) * L + effective))
+                    continue;
+                spec.clearanceTerms.push_back({index, i, alpha});
+                any = true;
+            }
+        }
+        if (any)
+            spec.obstacles.push_back(o);
+    };
+
+    std::vector<int> candidates;
+    if (cull)
+    {
+        const Vec3 middle = 0.5 * (ctx.start + ctx.end);
+        const environment::Aabb region{middle.array() - (0.5 * total + keep), middle.array() + (0.5 * total + keep)};
+        world.staticObstaclesNear(region, candidates);
+    }
+    else
+    {
+        candidates.resize(world.obstacles().size());
+        for (std::size_t j = 0; j < candidates.size(); ++j)
+            candidates[j] = static_cast<int>(j);
+    }
+    for (const int j : candidates)
+    {
+        const environment::StaticShape &shape = world.obstacles()[static_cast<std::size_t>(j)];
+        NlpObstacle o;
+        o.source = j;
+        if (const auto *sphere = std::get_if<environment::Sphere>(&shape))
+        {
+            o.shape = NlpObstacle::Shape::Sphere;
+            o.center = sphere->center;
+            o.keepOut = sphere->radius + keep;
+        }
+        else
+        {
+            const auto &box = std::get<environment::Box>(shape);
+            o.shape = NlpObstacle::Shape::Box;
+            o.min = box.min;
+            o.max = box.max;
+            o.keepOut = keep;
+        }
+        addObstacle(o, keep, [&shape](const Vec3 &p) { return surfaceDistance(shape, p); });
+    }
+    for (const NlpObstacle &predicted : ctx.predicted)
+    {
+        NlpObstacle o = predicted;
+        const double obstacleRadius = predicted.keepOut;  // its radius plus the moving margin
+        o.keepOut = obstacleRadius + keep;
+        addObstacle(o, keep, [&](const Vec3 &p) { return (p - predicted.center).norm() - obstacleRadius; });
+    }
+
+    // Bounds (the centre stays inside) and the net bottom as variable bounds; the net wall.
+    spec.hasStateBounds = true;
+    spec.stateBounds = world.bounds();
+    if (const auto &cage = world.cage())
+    {
+        const double bottom = cage->depth - s.vehicleRadius - cage->netClearance - s.safetyMargin;
+        spec.stateBounds.max.z() = std::min(spec.stateBounds.max.z(), std::max(bottom, std::max(ctx.start.z(), ctx.end.z())));
+        const auto radial = [&](const Vec3 &p) { return std::hypot(p.x() - cage->center.x(), p.y() - cage->center.y()); };
+        const double wall = cage->radius - s.vehicleRadius - cage->netClearance - s.safetyMargin;
+        const double rc = std::max({wall, radial(ctx.start) + kRelaxation, radial(ctx.end) + kRelaxation});
+        const Vec3 middle = 0.5 * (ctx.start + ctx.end);
+        if (!cull || radial(middle) + 0.5 * total >= rc)
+        {
+            spec.cageCenter = cage->center;
+            spec.cageMaxRadius = rc;
+        }
+    }
+    for (int k = 0; k < 3; ++k)
+        spec.stateBounds.max[k] = std::max(spec.stateBounds.max[k], spec.stateBounds.min[k]);
+
+    // Vehicle limits.
+    if (s.maxTurnAngle)
+    {
+        const double l = std::max(1e-6, pathLength(spec.initialGuess) / n);
+        // With every segment at least lmin long the second-difference bound limits the angle
+        // exactly (NmpcProblem.h); lmin leaves the segments room around the nominal l.
+        const double lmin = kTurnSpacing * l;
+        spec.maxSecondDifference = 2.0 * (1.0 - std::cos(*s.maxTurnAngle)) * lmin * lmin;
+        spec.minSegmentLength = lmin;
+        spec.nominalSegmentLength = l;
+        if (ctx.heading && ctx.heading->norm() > 0.5)
+            spec.initialDirection = ctx.heading->normalized();
+    }
+    if (s.maxClimbAngle)
+        spec.maxClimbTangent = std::tan(*s.maxClimbAngle);
+
+    // Active perception (eq. 7).
+    PerceptionSettings perception;
+    perception.vehicleRadius = s.vehicleRadius;
+    perception.observationDistance = s.observationDistance;
+    perception.reach = options.perceptionReach;
+    perception.weight = options.perceptionWeight;
+    if (const auto choice = activePerception(spec.initialGuess, ctx.pointsOfInterest, perception))
+        spec.perception = choice->term;
+    return spec;
+}
+
+std::optional<Path> NmpcPlanner::solveHorizon(HorizonContext &ctx, const LocalPlanRequest &request,
+                                              const NmpcOptions &options, double deadlineS, LocalPlanResult &result)
+{
+    const LocalPlannerSettings &s = settings_;
+    const auto started = Clock::now();
+    std::optional<Path> candidate;
+    for (int round = 0; round <= options.maxPredictionRounds; ++round)
+    {
+        const NmpcProblemSpec full = buildProblem(ctx, options);
+        const NmpcProblem problem(full);
+        if (round == 0)
+        {
+            result.intervals = problem.intervals();
+            result.constraints = problem.numConstraints();
+            result.obstaclesConsidered = static_cast<int>(full.obstacles.size());
+            if (full.perception)
+            {
+                for (const auto &poi : ctx.pointsOfInterest)
+                    if ((poi.point - full.perception->point).norm() < 1e-12)
+                        result.perceptionTarget = poi.index;
+            }
+            lastContext_ = ctx;
+        }
+        candidate.reset();
+        if (problem.intervals() == 1)
+        {
+            candidate = Path{ctx.start, ctx.end};
+            result.solverStatus = SolverStatus::ClosedForm;
+        }
+        else if (options.closedForm && !full.perception)
+        {
+            const Path straight = straightLine(ctx.start, ctx.end, problem.intervals());
+            const std::vector<double> x = problem.variablesFor(straight);
+            if (problem.maxViolation(x.data()) <= kClosedFormTolerance)
+            {
+                candidate = straight;
+                result.solverStatus = SolverStatus::ClosedForm;
+            }
+        }
+        if (!candidate)
+        {
+            // Lazy constraints: start with what is near its bound, add what the solution breaks.
+            NmpcProblemSpec active =
+                options.lazyConstraints ? activeSubset(full, full.initialGuess, options.activationDistance) : full;
+            const int lazyRounds = options.lazyConstraints ? options.maxLazyRounds : 0;
+            for (int lazy = 0; lazy <= lazyRounds; ++lazy)
+            {
+                const NmpcProblem subproblem(active);
+                SolveOptions solve = options.solve;
+                solve.wallTimeLimitS = std::max(1e-3, deadlineS - secondsSince(started));
+                solve.warmStart = (options.warmStart && ctx.warm) || lazy > 0;
+                const SolveReport report = solver_->solve(subproblem, solve);
+                ++result.solves;
+                result.iterations += report.iterations;
+                result.solverStatus = report.status;
+                if (!report.hasFeasiblePoint(kFeasibleTolerance))
+                {
+                    result.reason = std::string("solver: ") + toString(report.status);
+                    return std::nullopt;
+                }
+                candidate = subproblem.states(report.x.data());
+                if (!options.lazyConstraints)
+                    break;
+                if (addViolated(full, *candidate, options.activationDistance, active) == 0)
+                    break;
+                active.initialGuess = *candidate;
+                if (lazy == lazyRounds)
+                {
+                    result.reason = "constraints still violated after lazy rounds";
+                    return std::nullopt;
+                }
+            }
+            if (problem.maxViolation(problem.variablesFor(*candidate).data()) > kAcceptedViolation)
+            {
+                // The whole NLP must hold (the slack of active perception excepted: variablesFor sets it).
+                result.reason = "the solution violates the NLP";
+                return std::nullopt;
+            }
+        }
+        if (round == options.maxPredictionRounds || request.movingObstacles.empty())
+            break;
+        // Collision prediction along the optimised path (thesis Section 16).
+        const double duration = pathLength(*candidate) / s.speed;
+        const auto collisions =
+            predictCollisionsAlongPath(*candidate, request.time, s.speed, request.movingObstacles, s.vehicleRadius,
+                                       s.movingObstacleMargin, kPredictionTimeStep, duration);
+        bool added = false;
+        for (const PredictedCollision &c : collisions)
+        {
+            const bool known = std::any_of(ctx.predicted.begin(), ctx.predicted.end(), [&](const NlpObstacle &o) {
+                return o.source == -(1 + c.obstacleId) &&
+                       (o.center - c.obstaclePosition).norm() < kSameConflictDistance;
+            });
+            if (known)
+                continue;
+            NlpObstacle sphere;
+            sphere.center = c.obstaclePosition;
+            sphere.keepOut = c.obstacleRadius + s.movingObstacleMargin;
+            sphere.source = -(1 + c.obstacleId);
+            ctx.predicted.push_back(sphere);
+            result.predictedCollisions.push_back(c);
+            added = true;
+        }
+        if (!added)
+            break;
+        ctx.route = *candidate;
+        ctx.warm = true;
+    }
+    return candidate;
+}
+
+void NmpcPlanner::remember(const LocalPlanResult &result, double time)
+{
+    if (result.path.size() >= 2)
+        previous_ = result.path;
+    (void)time;
+}
+
+LocalPlanResult NmpcPlanner::plan(const LocalPlanRequest &request)
+{
+    const auto started = Clock::now();
+    const LocalPlannerSettings &s = settings_;
+    LocalPlanResult result;
+    const auto finish = [&](LocalPlanStatus status, Path path) {
+        result.status = status;
+        result.path = std::move(path);
+        result.planningTimeS = secondsSince(started);
+        remember(result, request.time);
+        return result;
+    };
+
+    if (reference_.empty())
+        setReference({request.position});
+    HorizonContext ctx = prepareHorizon(request, result);
+
+    // Stuck: no progress along the reference for stuckTime.
+    if (!progressTimeSet_ || progress_ > bestProgress_ + 0.05)
+    {
+        bestProgress_ = std::max(bestProgress_, progress_);
+        lastProgressTime_ = request.time;
+        progressTimeSet_ = true;
+    }
+    result.stuck = request.time - lastProgressTime_ > s.stuckTime;
+
+    const Path hold{request.position};
+    if (ctx.intervals == 0)
+    {
+        result.solverStatus = SolverStatus::ClosedForm;
+        return finish(LocalPlanStatus::ClosedForm, hold);
+    }
+
+    const double period = s.cyclePeriod();
+    const double mainBudget = s.solverTimeFraction * period;
+    std::optional<Path> candidate = solveHorizon(ctx, request, options_, mainBudget, result);
+    if (candidate)
+    {
+        const PlanCheckResult check = checkPlan(*world_, *candidate, request, s);
+        if (check.ok())
+        {
+            LocalPlanStatus status = LocalPlanStatus::Optimal;
+            if (result.solverStatus == SolverStatus::ClosedForm)
+                status = LocalPlanStatus::ClosedForm;
+            else if (!isConverged(result.solverStatus))
+                status = LocalPlanStatus::Feasible;
+            return finish(status, *candidate);
+        }
+        result.reason = "optimised path rejected: " + check.reason;
+    }
+    if (!options_.fallbacks)
+        return finish(LocalPlanStatus::Failed, hold);
+
+    // Fallback chain.
+    if (previous_ && previous_->size() >= 2)
+    {
+        const Polyline before(*previous_);
+        Path shifted = before.between(before.project(request.position, 0.0, before.length()), before.length());
+        shifted.front() = request.position;
+        if (pathLength(shifted) > 1e-3 && checkPlan(*world_, shifted, request, s).ok())
+            return finish(LocalPlanStatus::PreviousPlan, shifted);
+    }
+    if (ctx.warm || options_.closedForm)
+    {
+        NmpcOptions cold = options_;
+        cold.warmStart = false;
+        cold.closedForm = false;
+        HorizonContext coldContext = ctx;
+        coldContext.warm = false;
+        LocalPlanResult coldResult;
+        const double budget = std::max(1e-3, 0.9 * period - secondsSince(started));
+        if (const auto coldPath = solveHorizon(coldContext, request, cold, budget, coldResult))
+        {
+            result.solves += coldResult.solves;
+            result.iterations += coldResult.iterations;
+            if (checkPlan(*world_, *coldPath, request, s).ok())
+                return finish(LocalPlanStatus::ColdResolve, *coldPath);
+        }
+        else
+        {
+            result.solves += coldResult.solves;
+            result.iterations += coldResult.iterations;
+        }
+    }
+    {
+        Path segment{request.position};
+        const Path ahead = reference_.between(progress_, progress_ + s.horizon * s.step);
+        for (const Vec3 &p : ahead)
+            if ((p - segment.back()).norm() > 1e-6)
+                segment.push_back(p);
+        if (segment.size() >= 2 && checkPlan(*world_, segment, request, s).ok())
+            return finish(LocalPlanStatus::GlobalSegment, segment);
+    }
+    if (checkPlan(*world_, hold, request, s).ok())
+        return finish(LocalPlanStatus::Hold, hold);
+    if (const auto evade = evadePath(*world_, request, s))
+    {
+        const PlanCheckResult check = checkPlan(*world_, *evade, request, s);
+        if (!check.ok())
+            result.reason += "; no motion predicted safe: " + check.reason;
+        return finish(check.ok() ? LocalPlanStatus::Evade : LocalPlanStatus::Failed, *evade);
+    }
+    result.reason += "; no statically free motion";
+    return finish(LocalPlanStatus::Failed, hold);
+}
+
+}  // namespace auvplan::local

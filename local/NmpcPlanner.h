@@ -1,0 +1,121 @@
+#pragma once
+/**
+ * @file NmpcPlanner.h
+ * @brief Collision Avoidance (thesis Section 9.6, Algorithm 5 without its loop): the
+ *        assembled NMPC cycle on Ipopt, made robust.
+ *
+ * One cycle:
+ *  1. initial path update along the global path (Algorithm 1, InitialPathUpdate.h);
+ *  2. collision prediction on the initial path (Algorithm 3): predicted collision points
+ *     become static spheres;
+ *  3. prediction-horizon extension (Algorithm 4) past anything x_N would sit in;
+ *  4. path resolution (Algorithm 2): n states spaced |k| along the previous solution (warm
+ *     start) or the straight line (cold);
+ *  5. the NLP (NmpcProblem.h) with only the obstacles that can reach the horizon: an
+ *     obstacle whose surface is farther than (n L + keep-out) from both ends in sum cannot
+ *     touch any path of n segments of length <= L (sound culling, through the world's broad
+ *     phase); the closed-form optimum (the straight line) is used when it is feasible;
+ *  6. lazy constraints: the solve starts with the clearance terms near their bound at the
+ *     initial path; the solution is checked against all of them, and violated ones are added
+ *     and the NLP solved again from there (bounded), so the result satisfies the whole NLP;
+ *  7. collision prediction along the optimised path; new conflicts are added and the NLP
+ *     solved again (bounded);
+ *  8. the exact checks (PlanCheck.h); on failure the fallback chain: previous plan shifted,
+ *     cold re-solve, global-path segment, hold, evade.
+ *
+ * Clearance samples: with m samples per segment at alpha = 0, 1/m, ... (m = 2 is the thesis's
+ * state + midpoint, eq. 5 and 6) every point of a segment of length <= L lies within L/(2m) of
+ * a sample, and clearance is 1-Lipschitz, so keeping samples at safety + L/(2m) keeps the whole
+ * segment at >= safety.
+ */
+
+#include "local/LocalPlanner.h"
+#include "local/NmpcProblem.h"
+
+#include <memory>
+#include <optional>
+
+namespace auvplan::local
+{
+/** @brief Options of the NMPC formulation and solve. */
+struct NmpcOptions
+{
+    int samplesPerSegment{4};          ///< clearance samples per segment (2: the thesis's eq. 5 + 6)
+    double segmentLengthFactor{1.25};  ///< L = factor * |k| bounds every segment (0: no bound)
+    int maxResolutionFactor{2};        ///< path resolution keeps n <= factor * N
+    int maxExtensionFactor{3};         ///< horizon extension looks up to factor * N states ahead
+    int maxPredictionRounds{2};        ///< re-solves after collision prediction on the optimised path
+    bool cullObstacles{true};          ///< only obstacles that can reach the horizon enter the NLP
+    bool perSampleCulling{true};       ///< ... and only at the samples they can reach
+    bool chordMargin{true};            ///< add L/(2m) to the keep-out (whole segments stay clear)
+    bool warmStart{true};              ///< start from the previous solution, shifted
+    bool closedForm{true};             ///< skip the solver when the straight path is feasible
+    bool fallbacks{true};              ///< the fallback chain (off: report the failure as it is)
+    bool lazyConstraints{true};        ///< solve with the constraints near the initial path, add the rest when violated
+    double activationDistance{0.5};    ///< m: clearance terms this close to their bound at the start enter at once
+    int maxLazyRounds{3};              ///< re-solves that add violated constraints
+    double perceptionReach{6.0};       ///< m, points of interest this close to the path attract it
+    double perceptionWeight{100.0};
+    SolveOptions solve;                ///< wallTimeLimitS is set per cycle from the settings
+
+    /** @brief The thesis's formulation as written: every obstacle at every state and
+     *         midpoint, no segment bound, cold start, Ipopt's default options. */
+    static NmpcOptions thesis();
+};
+
+/** @brief Everything a cycle's NLP is built from (kept for benchmarks and diagnostics). */
+struct HorizonContext
+{
+    double time{0.0};
+    Vec3 start{Vec3::Zero()};       ///< x_0
+    Vec3 end{Vec3::Zero()};         ///< x_N
+    int baseIntervals{1};           ///< N (after extension), before path resolution
+    int intervals{1};               ///< n, after path resolution
+    Path route;                     ///< what the warm start follows (x_0 .. x_N)
+    bool warm{false};               ///< route comes from the previous solution
+    std::vector<NlpObstacle> predicted;  ///< spheres from collision prediction
+    std::optional<Vec3> heading;
+    std::vector<PointOfInterestTarget> pointsOfInterest;
+};
+
+/** @brief The NMPC local planner. */
+class NmpcPlanner final : public LocalPlanner
+{
+public:
+    /** @brief @p solver defaults to an IpoptSolver. */
+    NmpcPlanner(environment::WorldPtr world, LocalPlannerSettings settings, NmpcOptions options = {},
+                std::unique_ptr<NlpSolver> solver = nullptr);
+    ~NmpcPlanner() override;
+
+    std::string name() const override { return "nmpc"; }
+    void setReference(const Path &reference) override;
+    LocalPlanResult plan(const LocalPlanRequest &request) override;
+
+    const NmpcOptions &options() const { return options_; }
+    /** @brief The context of the last cycle's main NLP (empty before the first solve). */
+    const std::optional<HorizonContext> &lastContext() const { return lastContext_; }
+
+    /**
+     * @brief The NLP a cycle with @p context would solve under @p options (warm start when
+     *        options.warmStart and the context has a warm route).
+     */
+    NmpcProblemSpec buildProblem(const HorizonContext &context, const NmpcOptions &options) const;
+
+private:
+    HorizonContext prepareHorizon(const LocalPlanRequest &request, LocalPlanResult &result);
+    std::optional<Path> solveHorizon(HorizonContext &context, const LocalPlanRequest &request,
+                                     const NmpcOptions &options, double deadlineS, LocalPlanResult &result);
+    void remember(const LocalPlanResult &result, double time);
+
+    NmpcOptions options_;
+    std::unique_ptr<NlpSolver> solver_;
+    Polyline reference_;
+    double progress_{0.0};
+    double bestProgress_{0.0};
+    double lastProgressTime_{0.0};
+    bool progressTimeSet_{false};
+    std::optional<Path> previous_;
+    std::optional<HorizonContext> lastContext_;
+};
+
+}  // namespace auvplan::local

@@ -1,0 +1,545 @@
+#include "local/NmpcProblem.h"
+
+#include <algorithm>
+#include <cmath>
+#include <sstream>
+
+namespace auvplan::local
+{
+namespace
+{
+/// What the NLP calls infinity (Ipopt's default nlp_upper_bound_inf is 1e19).
+constexpr double kInfinity = 2e19;
+
+/// Entries of a 3 x 3 diagonal block kept (lower triangle), row-major.
+constexpr std::array<std::pair<int, int>, 6> kLowerTriangle{{{0, 0}, {1, 0}, {1, 1}, {2, 0}, {2, 1}, {2, 2}}};
+}  // namespace
+
+std::string NmpcProblemSpec::validate() const
+{
+    std::ostringstream why;
+    if (intervals < 1)
+        why << "intervals must be >= 1, got " << intervals << "; ";
+    if (static_cast<int>(initialGuess.size()) != intervals + 1)
+        why << "initialGuess must hold intervals + 1 = " << intervals + 1 << " states, got " << initialGuess.size()
+            << "; ";
+    for (const auto &s : initialGuess)
+        if (!s.allFinite())
+        {
+            why << "initialGuess has a non-finite state; ";
+            break;
+        }
+    if (!start.allFinite() || !end.allFinite())
+        why << "start and end must be finite; ";
+    for (const auto &t : clearanceTerms)
+    {
+        if (t.obstacle < 0 || t.obstacle >= static_cast<int>(obstacles.size()) || t.segment < 0 ||
+            t.segment >= intervals || t.alpha < 0.0 || t.alpha >= 1.0)
+        {
+            why << "a clearance term is out of range (obstacle " << t.obstacle << ", segment " << t.segment
+                << ", alpha " << t.alpha << "); ";
+            break;
+        }
+    }
+    if (perception && (perception->state < 1 || perception->state >= intervals))
+        why << "perception.state must be in [1, " << intervals - 1 << "], got " << perception->state << "; ";
+    if (maxSegmentLength && !(*maxSegmentLength > 0.0))
+        why << "maxSegmentLength must be > 0; ";
+    std::string text = why.str();
+    if (text.size() >= 2)
+        text.resize(text.size() - 2);
+    return text;
+}
+
+NmpcProblem::NmpcProblem(NmpcProblemSpec spec) : spec_(std::move(spec))
+{
+    numFree_ = std::max(0, spec_.intervals - 1);
+    numVariables_ = 3 * numFree_ + (spec_.perception ? 1 : 0);
+    bandwidth_ = spec_.maxSecondDifference ? 2 : 1;
+    buildRows();
+    buildSparsity();
+}
+
+Vec3 NmpcProblem::state(const double *x, int i) const
+{
+    if (i <= 0)
+        return spec_.start;
+    if (i >= spec_.intervals)
+        return spec_.end;
+    const double *s = x + 3 * (i - 1);
+    return {s[0], s[1], s[2]};
+}
+
+void NmpcProblem::addRow(Row row)
+{
+    // A row whose states are all fixed is a constant: nothing to optimise.
+    bool anyFree = false;
+    for (int m = 0; m < row.count; ++m)
+        anyFree = anyFree || (row.state[static_cast<std::size_t>(m)] >= 1 &&
+                              row.state[static_cast<std::size_t>(m)] < spec_.intervals);
+    if (anyFree)
+        rows_.push_back(row);
+}
+
+void NmpcProblem::buildRows()
+{
+    const int n = spec_.intervals;
+    for (const ClearanceTerm &t : spec_.clearanceTerms)
+    {
+        const NlpObstacle &o = spec_.obstacles[static_cast<std::size_t>(t.obstacle)];
+        Row row;
+        row.kind = o.shape == NlpObstacle::Shape::Sphere ? RowKind::SphereClearance : RowKind::BoxClearance;
+        row.parameter = t.obstacle;
+        if (t.alpha == 0.0)
+        {
+            row.count = 1;
+            row.state = {t.segment, 0, 0};
+            row.weight = {1.0, 0.0, 0.0};
+        }
+        else
+        {
+            row.count = 2;
+            row.state = {t.segment, t.segment + 1, 0};
+            row.weight = {1.0 - t.alpha, t.alpha, 0.0};
+        }
+        row.lower = o.shape == NlpObstacle::Shape::Sphere ? o.keepOut * o.keepOut : o.keepOut;
+        row.upper = kInfinity;
+        addRow(row);
+    }
+    if (spec_.cageCenter)
+    {
+        for (int i = 1; i < n; ++i)
+        {
+            Row row;
+            row.kind = RowKind::CageWall;
+            row.count = 1;
+            row.state = {i, 0, 0};
+            row.weight = {1.0, 0.0, 0.0};
+            row.lower = -kInfinity;
+            row.upper = spec_.cageMaxRadius * spec_.cageMaxRadius;
+            addRow(row);
+        }
+    }
+    if (spec_.maxSegmentLength || spec_.minSegmentLength)
+    {
+        for (int i = 0; i < n; ++i)
+        {
+            Row row;
+            row.kind = RowKind::SegmentLength;
+            row.count = 2;
+            row.state = {i + 1, i, 0};
+            row.weight = {1.0, -1.0, 0.0};
+            row.lower = spec_.minSegmentLength ? *spec_.minSegmentLength * *spec_.minSegmentLength : -kInfinity;
+            row.upper = spec_.maxSegmentLength ? *spec_.maxSegmentLength * *spec_.maxSegmentLength : kInfinity;
+            addRow(row);
+        }
+    }
+    if (spec_.maxSecondDifference)
+    {
+        if (spec_.initialDirection)
+        {
+            Row row;
+            row.kind = RowKind::Turn;
+            row.count = 2;
+            row.state = {1, 0, 0};
+            row.weight = {1.0, -1.0, 0.0};
+            row.offset = -spec_.nominalSegmentLength * *spec_.initialDirection;
+            row.lower = -kInfinity;
+            row.upper = *spec_.maxSecondDifference;
+            addRow(row);
+        }
+        for (int i = 1; i < n; ++i)
+        {
+            Row row;
+            row.kind = RowKind::Turn;
+            row.count = 3;
+            row.state = {i + 1, i, i - 1};
+            row.weight = {1.0, -2.0, 1.0};
+            row.lower = -kInfinity;
+            row.upper = *spec_.maxSecondDifference;
+            addRow(row);
+        }
+    }
+    if (spec_.maxClimbTangent)
+    {
+        for (int i = 0; i < n; ++i)
+        {
+            Row row;
+            row.kind = RowKind::Climb;
+            row.count = 2;
+            row.state = {i + 1, i, 0};
+            row.weight = {1.0, -1.0, 0.0};
+            row.lower = 0.0;
+            row.upper = kInfinity;
+            addRow(row);
+        }
+    }
+    if (spec_.perception)
+    {
+        const PerceptionTerm &p = *spec_.perception;
+        Row near;
+        near.kind = RowKind::PerceptionNear;
+        near.count = 1;
+        near.state = {p.state, 0, 0};
+        near.weight = {1.0, 0.0, 0.0};
+        near.slack = true;
+        near.lower = -kInfinity;
+        near.upper = p.maxDistance * p.maxDistance;
+        addRow(near);
+        Row far = near;
+        far.kind = RowKind::PerceptionFar;
+        far.slack = false;
+        far.lower = p.minDistance * p.minDistance;
+        far.upper = kInfinity;
+        addRow(far);
+    }
+}
+
+void NmpcProblem::addBlockLower(double *values, int a, int b, const Eigen::Matrix3d &h) const
+{
+    const int offset = hessianBlock(a, b);
+    if (a == b)
+    {
+        for (std::size_t e = 0; e < kLowerTriangle.size(); ++e)
+            values[offset + static_cast<int>(e)] += h(kLowerTriangle[e].first, kLowerTriangle[e].second);
+        return;
+    }
+    for (int r = 0; r < 3; ++r)
+        for (int c = 0; c < 3; ++c)
+            values[offset + 3 * r + c] += h(r, c);
+}
+
+int NmpcProblem::hessianBlock(int a, int b) const
+{
+    return blockOffsets_[static_cast<std::size_t>(a * (bandwidth_ + 1) + (a - b))];
+}
+
+void NmpcProblem::buildSparsity()
+{
+    // Jacobian: three entries per free state of a row, one for the slack.
+    const int slackColumn = 3 * numFree_;
+    for (std::size_t r = 0; r < rows_.size(); ++r)
+    {
+        const Row &row = rows_[r];
+        for (int m = 0; m < row.count; ++m)
+        {
+            const int s = row.state[static_cast<std::size_t>(m)];
+            if (s < 1 || s >= spec_.intervals)
+                continue;
+            for (int k = 0; k < 3; ++k)
+            {
+                jacobianRows_.push_back(static_cast<int>(r));
+                jacobianCols_.push_back(3 * (s - 1) + k);
+            }
+        }
+        if (row.slack)
+        {
+            jacobianRows_.push_back(static_cast<int>(r));
+            jacobianCols_.push_back(slackColumn);
+        }
+    }
+    // Hessian: block band of the free states; diagonal blocks keep their lower triangle.
+    blockOffsets_.assign(static_cast<std::size_t>(std::max(1, numFree_ * (bandwidth_ + 1))), -1);
+    for (int a = 0; a < numFree_; ++a)
+    {
+        for (int b = std::max(0, a - bandwidth_); b <= a; ++b)
+        {
+            blockOffsets_[static_cast<std::size_t>(a * (bandwidth_ + 1) + (a - b))] =
+                static_cast<int>(hessianRows_.size());
+            if (a == b)
+            {
+                for (const auto &[r, c] : kLowerTriangle)
+                {
+                    hessianRows_.push_back(3 * a + r);
+                    hessianCols_.push_back(3 * b + c);
+                }
+            }
+            else
+            {
+                for (int r = 0; r < 3; ++r)
+                    for (int c = 0; c < 3; ++c)
+                    {
+                        hessianRows_.push_back(3 * a + r);
+                        hessianCols_.push_back(3 * b + c);
+                    }
+            }
+        }
+    }
+}
+
+void NmpcProblem::variableBounds(double *lower, double *upper) const
+{
+    for (int f = 0; f < numFree_; ++f)
+    {
+        for (int k = 0; k < 3; ++k)
+        {
+            lower[3 * f + k] = spec_.hasStateBounds ? spec_.stateBounds.min[k] : -kInfinity;
+            upper[3 * f + k] = spec_.hasStateBounds ? spec_.stateBounds.max[k] : kInfinity;
+        }
+    }
+    if (hasSlack())
+    {
+        lower[3 * numFree_] = 0.0;
+        upper[3 * numFree_] = kInfinity;
+    }
+}
+
+void NmpcProblem::constraintBounds(double *lower, double *upper) const
+{
+    for (std::size_t r = 0; r < rows_.size(); ++r)
+    {
+        lower[r] = rows_[r].lower;
+        upper[r] = rows_[r].upper;
+    }
+}
+
+std::vector<double> NmpcProblem::variablesFor(const std::vector<Vec3> &states) const
+{
+    std::vector<double> x(static_cast<std::size_t>(numVariables_), 0.0);
+    for (int f = 0; f < numFree_; ++f)
+        for (int k = 0; k < 3; ++k)
+            x[static_cast<std::size_t>(3 * f + k)] = states[static_cast<std::size_t>(f + 1)][k];
+    if (hasSlack())
+    {
+        const PerceptionTerm &p = *spec_.perception;
+        const double d2 = (states[static_cast<std::size_t>(p.state)] - p.point).squaredNorm();
+        x[static_cast<std::size_t>(3 * numFree_)] = std::max(0.0, d2 - p.maxDistance * p.maxDistance);
+    }
+    return x;
+}
+
+void NmpcProblem::initialPoint(double *x) const
+{
+    const std::vector<double> v = variablesFor(spec_.initialGuess);
+    std::copy(v.begin(), v.end(), x);
+}
+
+std::vector<Vec3> NmpcProblem::states(const double *x) const
+{
+    std::vector<Vec3> out;
+    out.reserve(static_cast<std::size_t>(spec_.intervals + 1));
+    for (int i = 0; i <= spec_.intervals; ++i)
+        out.push_back(state(x, i));
+    return out;
+}
+
+double NmpcProblem::objective(const double *x) const
+{
+    double f = 0.0;
+    Vec3 previous = spec_.start;
+    for (int i = 1; i <= spec_.intervals; ++i)
+    {
+        const Vec3 current = state(x, i);
+        f += (current - previous).squaredNorm();  // eq. (3)
+        previous = current;
+    }
+    if (hasSlack())
+        f += spec_.perception->weight * x[3 * numFree_];
+    return f;
+}
+
+void NmpcProblem::objectiveGradient(const double *x, double *gradient) const
+{
+    for (int i = 1; i < spec_.intervals; ++i)
+    {
+        const Vec3 g = 2.0 * (2.0 * state(x, i) - state(x, i - 1) - state(x, i + 1));
+        for (int k = 0; k < 3; ++k)
+            gradient[3 * (i - 1) + k] = g[k];
+    }
+    if (hasSlack())
+        gradient[3 * numFree_] = spec_.perception->weight;
+}
+
+Vec3 NmpcProblem::samplePoint(const Row &row, const double *x) const
+{
+    Vec3 p = row.offset;
+    for (int m = 0; m < row.count; ++m)
+        p += row.weight[static_cast<std::size_t>(m)] * state(x, row.state[static_cast<std::size_t>(m)]);
+    return p;
+}
+
+double NmpcProblem::phi(const Row &row, const Vec3 &p, Vec3 *gradient, Eigen::Matrix3d *hessian) const
+{
+    switch (row.kind)
+    {
+        case RowKind::SphereClearance:
+        {
+            const Vec3 d = p - spec_.obstacles[static_cast<std::size_t>(row.parameter)].center;
+            if (gradient)
+                *gradient = 2.0 * d;
+            if (hessian)
+                *hessian = 2.0 * Eigen::Matrix3d::Identity();
+            return d.squaredNorm();
+        }
+        case RowKind::BoxClearance:
+        {
+            const NlpObstacle &o = spec_.obstacles[static_cast<std::size_t>(row.parameter)];
+            const environment::Box box{o.min, o.max};
+            Vec3 g;
+            const double sd = environment::signedDistance(box, p, &g);
+            if (gradient)
+                *gradient = g;
+            if (hessian)
+            {
+                hessian->setZero();
+                if (sd > 0.0)
+                {
+                    // Outside: sd = |o| over the axes where p is outside the slab; its Hessian is
+                    // (P - u u^T) / sd with P the projection onto those axes and u the gradient.
+                    for (int k = 0; k < 3; ++k)
+                        if (g[k] != 0.0)
+                            (*hessian)(k, k) = 1.0;
+                    *hessian = (*hessian - g * g.transpose()) / sd;
+                }
+            }
+            return sd;
+        }
+        case RowKind::CageWall:
+        {
+            const double dx = p.x() - spec_.cageCenter->x();
+            const double dy = p.y() - spec_.cageCenter->y();
+            if (gradient)
+                *gradient = Vec3(2.0 * dx, 2.0 * dy, 0.0);
+            if (hessian)
+                *hessian = Eigen::Vector3d(2.0, 2.0, 0.0).asDiagonal();
+            return dx * dx + dy * dy;
+        }
+        case RowKind::SegmentLength:
+        case RowKind::Turn:
+        {
+            if (gradient)
+                *gradient = 2.0 * p;
+            if (hessian)
+                *hessian = 2.0 * Eigen::Matrix3d::Identity();
+            return p.squaredNorm();
+        }
+        case RowKind::Climb:
+        {
+            const double t2 = *spec_.maxClimbTangent * *spec_.maxClimbTangent;
+            if (gradient)
+                *gradient = Vec3(2.0 * t2 * p.x(), 2.0 * t2 * p.y(), -2.0 * p.z());
+            if (hessian)
+                *hessian = Eigen::Vector3d(2.0 * t2, 2.0 * t2, -2.0).asDiagonal();
+            return t2 * (p.x() * p.x() + p.y() * p.y()) - p.z() * p.z();
+        }
+        case RowKind::PerceptionNear:
+        case RowKind::PerceptionFar:
+        {
+            const Vec3 d = p - spec_.perception->point;
+            if (gradient)
+                *gradient = 2.0 * d;
+            if (hessian)
+                *hessian = 2.0 * Eigen::Matrix3d::Identity();
+            return d.squaredNorm();
+        }
+    }
+    return 0.0;
+}
+
+void NmpcProblem::constraints(const double *x, double *g) const
+{
+    for (std::size_t r = 0; r < rows_.size(); ++r)
+    {
+        const Row &row = rows_[r];
+        g[r] = phi(row, samplePoint(row, x), nullptr, nullptr);
+        if (row.slack)
+            g[r] -= x[3 * numFree_];
+    }
+}
+
+void NmpcProblem::jacobianStructure(int *rows, int *cols) const
+{
+    std::copy(jacobianRows_.begin(), jacobianRows_.end(), rows);
+    std::copy(jacobianCols_.begin(), jacobianCols_.end(), cols);
+}
+
+void NmpcProblem::jacobianValues(const double *x, double *values) const
+{
+    std::size_t k = 0;
+    for (const Row &row : rows_)
+    {
+        Vec3 gradient;
+        phi(row, samplePoint(row, x), &gradient, nullptr);
+        for (int m = 0; m < row.count; ++m)
+        {
+            const int s = row.state[static_cast<std::size_t>(m)];
+            if (s < 1 || s >= spec_.intervals)
+                continue;
+            const double w = row.weight[static_cast<std::size_t>(m)];
+            for (int c = 0; c < 3; ++c)
+                values[k++] = w * gradient[c];
+        }
+        if (row.slack)
+            values[k++] = -1.0;
+    }
+}
+
+void NmpcProblem::hessianStructure(int *rows, int *cols) const
+{
+    std::copy(hessianRows_.begin(), hessianRows_.end(), rows);
+    std::copy(hessianCols_.begin(), hessianCols_.end(), cols);
+}
+
+void NmpcProblem::hessianValues(const double *x, double objectiveFactor, const double *lambda, double *values) const
+{
+    std::fill(values, values + hessianRows_.size(), 0.0);
+
+    // Objective: 4 I on the diagonal blocks, -2 I on the first sub-diagonal (eq. 3).
+    for (int a = 0; a < numFree_; ++a)
+    {
+        const int d = hessianBlock(a, a);
+        values[d + 0] += 4.0 * objectiveFactor;
+        values[d + 2] += 4.0 * objectiveFactor;
+        values[d + 5] += 4.0 * objectiveFactor;
+        if (a > 0)
+        {
+            const int o = hessianBlock(a, a - 1);
+            values[o + 0] -= 2.0 * objectiveFactor;
+            values[o + 4] -= 2.0 * objectiveFactor;
+            values[o + 8] -= 2.0 * objectiveFactor;
+        }
+    }
+    for (std::size_t r = 0; r < rows_.size(); ++r)
+    {
+        if (lambda[r] == 0.0)
+            continue;
+        const Row &row = rows_[r];
+        Eigen::Matrix3d h;
+        phi(row, samplePoint(row, x), nullptr, &h);
+        for (int m = 0; m < row.count; ++m)
+        {
+            const int sm = row.state[static_cast<std::size_t>(m)];
+            if (sm < 1 || sm >= spec_.intervals)
+                continue;
+            for (int l = 0; l < row.count; ++l)
+            {
+                const int sl = row.state[static_cast<std::size_t>(l)];
+                if (sl < 1 || sl > sm || sl >= spec_.intervals)
+                    continue;  // each unordered pair once, from the row (larger) side
+                const double scale =
+                    lambda[r] * row.weight[static_cast<std::size_t>(m)] * row.weight[static_cast<std::size_t>(l)];
+                addBlockLower(values, sm - 1, sl - 1, scale * h);
+            }
+        }
+    }
+}
+
+}  // namespace auvplan::local
+
+namespace auvplan::local
+{
+double NmpcProblem::maxViolation(const double *x) const
+{
+    std::vector<double> g(rows_.size());
+    constraints(x, g.data());
+    double worst = 0.0;
+    for (std::size_t r = 0; r < rows_.size(); ++r)
+        worst = std::max({worst, rows_[r].lower - g[r], g[r] - rows_[r].upper});
+    std::vector<double> lower(static_cast<std::size_t>(numVariables_));
+    std::vector<double> upper(static_cast<std::size_t>(numVariables_));
+    variableBounds(lower.data(), upper.data());
+    for (std::size_t v = 0; v < lower.size(); ++v)
+        worst = std::max({worst, lower[v] - x[v], x[v] - upper[v]});
+    return worst;
+}
+}  // namespace auvplan::local

@@ -1,0 +1,47 @@
+#pragma once
+/**
+ * @file PlanCheck.h
+ * @brief The checks every local plan passes before it is handed out, and the fallback
+ *        motions (hold, evade) that need no solver. Shared by all local planners.
+ */
+
+#include "local/LocalPlanner.h"
+
+#include <optional>
+#include <string>
+
+namespace auvplan::local
+{
+/** @brief Outcome of checking a plan. */
+struct PlanCheckResult
+{
+    bool staticFree{false};      ///< every segment free by the world's exact check
+    bool movingFree{false};      ///< predicted clear of moving obstacles over the commit time
+    double staticClearance{0.0}; ///< smallest exact static clearance along the path (m)
+    double movingClearance{0.0}; ///< smallest predicted clearance to moving obstacles (m)
+    std::string reason;          ///< what fails, in words
+
+    bool ok() const { return staticFree && movingFree; }
+};
+
+/**
+ * @brief Check @p path (starting at the vehicle) for @p request: exact static check of every
+ *        segment with the vehicle radius, and the predicted clearance to every moving
+ *        obstacle over settings.commitTime of flight (>= 0), sampled every 0.05 s.
+ */
+PlanCheckResult checkPlan(const environment::World &world, const Path &path, const LocalPlanRequest &request,
+                          const LocalPlannerSettings &settings);
+
+/** @brief Time step of the moving-obstacle checks (s). */
+inline constexpr double kPredictionTimeStep = 0.05;
+
+/**
+ * @brief A short straight motion away from predicted danger: the statically free
+ *        direction (26 grid directions and the one straight away from the nearest threat)
+ *        with the largest predicted clearance over the commit time. Nothing when no
+ *        direction is statically free.
+ */
+std::optional<Path> evadePath(const environment::World &world, const LocalPlanRequest &request,
+                              const LocalPlannerSettings &settings);
+
+}  // namespace auvplan::local

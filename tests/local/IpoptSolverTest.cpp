@@ -1,0 +1,147 @@
+// The Ipopt adapter: solutions, and every way a solve can end mapping to its own status.
+#include "local/IpoptSolver.h"
+
+#include <gtest/gtest.h>
+
+#include <set>
+
+namespace auvplan::local
+{
+namespace
+{
+NmpcProblemSpec straightProblem(int intervals)
+{
+    NmpcProblemSpec spec;
+    spec.start = Vec3(0, 0, 2);
+    spec.end = Vec3(10, 0, 2);
+    spec.intervals = intervals;
+    for (int i = 0; i <= intervals; ++i)
+        spec.initialGuess.push_back(spec.start + (spec.end - spec.start) * (double(i) / intervals) + Vec3(0, 0.3 * (i % 2), 0));
+    return spec;
+}
+
+/// A sphere right on the straight line (thesis Figure 6).
+NmpcProblemSpec obstacleOnTheLine()
+{
+    NmpcProblemSpec spec = straightProblem(10);
+    NlpObstacle o;
+    o.center = Vec3(5, 0.05, 2);
+    o.keepOut = 1.5;
+    spec.obstacles = {o};
+    for (int i = 0; i < spec.intervals; ++i)
+        for (const double a : {0.0, 0.5})
+            if (i > 0 || a > 0)
+                spec.clearanceTerms.push_back({0, i, a});
+    // Start off the line so the solver knows which side to take.
+    for (std::size_t i = 1; i + 1 < spec.initialGuess.size(); ++i)
+        spec.initialGuess[i].y() = 0.5;
+    return spec;
+}
+}  // namespace
+
+TEST(IpoptSolver, UnconstrainedOptimumIsTheEvenlySpacedLine)
+{
+    const NmpcProblem problem(straightProblem(5));
+    IpoptSolver solver;
+    const SolveReport report = solver.solve(problem, SolveOptions{});
+    ASSERT_EQ(report.status, SolverStatus::Solved) << report.message;
+    const auto states = problem.states(report.x.data());
+    for (int i = 0; i <= 5; ++i)
+        EXPECT_NEAR((states[static_cast<std::size_t>(i)] - Vec3(2.0 * i, 0, 2)).norm(), 0.0, 1e-4);
+    EXPECT_NEAR(report.objective, 5 * 4.0, 1e-3);  // eq. (3): five segments of 2 m
+}
+
+TEST(IpoptSolver, AvoidsAnObstacleOnTheStraightPath)
+{
+    const NmpcProblemSpec spec = obstacleOnTheLine();
+    const NmpcProblem problem(spec);
+    IpoptSolver solver;
+    const SolveReport report = solver.solve(problem, SolveOptions{});
+    ASSERT_TRUE(isConverged(report.status)) << report.message;
+    const auto states = problem.states(report.x.data());
+    for (std::size_t i = 0; i + 1 < states.size(); ++i)
+    {
+        EXPECT_GE((states[i] - spec.obstacles[0].center).norm(), 1.5 - 1e-4) << i;
+        EXPECT_GE((0.5 * (states[i] + states[i + 1]) - spec.obstacles[0].center).norm(), 1.5 - 1e-4) << i;
+    }
+    EXPECT_LE(report.maxViolation, 1e-4);
+    // It went around on the side it started on.
+    EXPECT_GT(states[5].y(), 1.0);
+}
+
+TEST(IpoptSolver, EveryFailureHasItsOwnStatus)
+{
+    IpoptSolver solver;
+    const NmpcProblem hard(obstacleOnTheLine());
+
+    SolveOptions oneIteration;
+    oneIteration.maxIterations = 1;
+    EXPECT_EQ(solver.solve(hard, oneIteration).status, SolverStatus::MaximumIterationsExceeded);
+
+    SolveOptions noTime;
+    noTime.wallTimeLimitS = 1e-9;
+    const SolveReport timeout = solver.solve(hard, noTime);
+    EXPECT_EQ(timeout.status, SolverStatus::WallTimeExceeded) << timeout.message;
+
+    SolveOptions badOption;
+    badOption.solverOptions = {{"no_such_option", "1"}};
+    EXPECT_EQ(solver.solve(hard, badOption).status, SolverStatus::InvalidOption);
+
+    SolveOptions invalid;
+    invalid.wallTimeLimitS = -1;
+    EXPECT_EQ(solver.solve(hard, invalid).status, SolverStatus::InvalidInput);
+
+    NmpcProblemSpec broken = obstacleOnTheLine();
+    broken.initialGuess.resize(3);
+    EXPECT_EQ(solver.solve(NmpcProblem(broken), SolveOptions{}).status, SolverStatus::InvalidInput);
+
+    solver.injectFault(EvaluationFault::NanInObjective);
+    const SolveReport nan = solver.solve(hard, SolveOptions{});
+    EXPECT_FALSE(isConverged(nan.status)) << toString(nan.status);
+    solver.injectFault(EvaluationFault::NanInConstraints);
+    const SolveReport nanG = solver.solve(hard, SolveOptions{});
+    EXPECT_FALSE(isConverged(nanG.status)) << toString(nanG.status);
+    solver.injectFault(EvaluationFault::EvaluationFails);
+    const SolveReport fails = solver.solve(hard, SolveOptions{});
+    EXPECT_FALSE(isConverged(fails.status)) << toString(fails.status);
+    EXPECT_FALSE(fails.hasFeasiblePoint());
+    solver.injectFault(EvaluationFault::None);
+    EXPECT_TRUE(isConverged(solver.solve(hard, SolveOptions{}).status));
+}
+
+TEST(IpoptSolver, InfeasibleProblemIsReportedNotSolved)
+{
+    // Both ends inside a huge sphere and the states boxed in: no way out.
+    NmpcProblemSpec spec = straightProblem(6);
+    NlpObstacle o;
+    o.center = Vec3(5, 0, 2);
+    o.keepOut = 50.0;
+    spec.obstacles = {o};
+    for (int i = 1; i < spec.intervals; ++i)
+        spec.clearanceTerms.push_back({0, i, 0.0});
+    spec.hasStateBounds = true;
+    spec.stateBounds = {Vec3(-1, -3, 0), Vec3(11, 3, 4)};
+    IpoptSolver solver;
+    SolveOptions options;
+    options.wallTimeLimitS = 10.0;  // let Ipopt reach its own verdict
+    options.maxIterations = 500;
+    const SolveReport report = solver.solve(NmpcProblem(spec), options);
+    EXPECT_FALSE(isConverged(report.status)) << toString(report.status);
+    EXPECT_TRUE(report.status == SolverStatus::InfeasibleProblemDetected ||
+                report.status == SolverStatus::RestorationFailed ||
+                report.status == SolverStatus::MaximumIterationsExceeded)
+        << toString(report.status) << " violation " << report.maxViolation;
+    EXPECT_FALSE(report.hasFeasiblePoint());
+}
+
+TEST(IpoptSolver, StatusNamesAreDistinct)
+{
+    std::set<std::string> names;
+    for (int s = 0; s <= static_cast<int>(SolverStatus::InvalidInput); ++s)
+        names.insert(toString(static_cast<SolverStatus>(s)));
+    EXPECT_EQ(names.size(), static_cast<std::size_t>(SolverStatus::InvalidInput) + 1);
+    EXPECT_TRUE(isConverged(SolverStatus::ClosedForm));
+    EXPECT_FALSE(isConverged(SolverStatus::WallTimeExceeded));
+}
+
+}  // namespace auvplan::local

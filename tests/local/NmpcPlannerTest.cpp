@@ -1,0 +1,344 @@
+// The assembled NMPC cycle (thesis Algorithm 5 without its loop, Figure 6) and the
+// receding-horizon behaviour, the fallback chain, culling and vehicle limits.
+#include "local/NmpcPlanner.h"
+#include "local/PlanCheck.h"
+
+#include <gtest/gtest.h>
+
+#include <random>
+
+namespace auvplan::local
+{
+namespace
+{
+using environment::Box;
+using environment::Sphere;
+using environment::WorldDescription;
+
+environment::WorldPtr worldWith(std::vector<environment::StaticShape> obstacles,
+                                std::vector<environment::MovingObstacle> moving = {})
+{
+    WorldDescription d;
+    d.bounds = {Vec3(-5, -10, 0), Vec3(40, 10, 10)};
+    d.obstacles = std::move(obstacles);
+    d.movingObstacles = std::move(moving);
+    return environment::World::create(std::move(d));
+}
+
+struct RunResult
+{
+    bool reached{false};
+    double minStaticClearance{1e9};
+    double minMovingDistance{1e9};  ///< centre distance minus radii, true motion
+    int cycles{0};
+    int iterations{0};
+    int fallbacks{0};
+    double maxTurn{0.0};
+    double maxClimb{0.0};
+};
+
+/// Receding horizon: plan, fly 1/fz along the plan, repeat (the mission issue's loop, minimal).
+RunResult fly(LocalPlanner &planner, const environment::World &world, Vec3 x, const Vec3 &goal, double timeLimit,
+              bool knownMotion = true)
+{
+    const LocalPlannerSettings &s = planner.settings();
+    planner.setReference({x, goal});
+    RunResult out;
+    double t = 0.0;
+    const double dt = s.cyclePeriod();
+    std::optional<Vec3> heading;
+    while (t < timeLimit)
+    {
+        if ((x - goal).norm() < 0.3)
+        {
+            out.reached = true;
+            break;
+        }
+        LocalPlanRequest request;
+        request.time = t;
+        request.position = x;
+        request.heading = heading;
+        for (std::size_t j = 0; j < world.movingObstacles().size(); ++j)
+        {
+            const auto &m = world.movingObstacles()[j];
+            MovingObstacleEstimate e;
+            e.id = static_cast<int>(j);
+            e.radius = m.radius;
+            e.position = m.motion.position(t);
+            e.velocity = m.motion.velocity(t);
+            e.observedAt = t;
+            e.knownMotion = knownMotion ? &m.motion : nullptr;
+            request.movingObstacles.push_back(e);
+        }
+        const LocalPlanResult r = planner.plan(request);
+        ++out.cycles;
+        out.iterations += r.iterations;
+        out.fallbacks += r.isFallback() ? 1 : 0;
+        out.maxTurn = std::max(out.maxTurn, maxTurnAngle(r.path, 0.2));
+        const Polyline line(r.path);
+        // Fly in small steps and measure with the true world.
+        for (int k = 1; k <= 10; ++k)
+        {
+            const double tau = t + dt * k / 10.0;
+            const Vec3 p = line.pointAt(s.speed * dt * k / 10.0);
+            out.minStaticClearance =
+                std::min(out.minStaticClearance, world.clearance(p, s.vehicleRadius, tau, environment::kScopeObstacles).clearance);
+            for (const auto &m : world.movingObstacles())
+                out.minMovingDistance =
+                    std::min(out.minMovingDistance, (p - m.motion.position(tau)).norm() - m.radius - s.vehicleRadius);
+        }
+        const Vec3 next = line.pointAt(s.speed * dt);
+        if ((next - x).norm() > 1e-6)
+            heading = (next - x).normalized();
+        x = next;
+        t += dt;
+    }
+    return out;
+}
+
+/// A solver that always returns what it is told.
+class ScriptedSolver final : public NlpSolver
+{
+public:
+    ScriptedSolver(SolverStatus status, bool returnGuess) : status_(status), returnGuess_(returnGuess) {}
+    std::string name() const override { return "scripted"; }
+    SolveReport solve(const NmpcProblem &problem, const SolveOptions &) override
+    {
+        ++calls;
+        SolveReport r;
+        r.status = status_;
+        if (returnGuess_)
+        {
+            r.x.resize(static_cast<std::size_t>(problem.numVariables()));
+            problem.initialPoint(r.x.data());
+            r.maxViolation = problem.maxViolation(r.x.data());
+        }
+        return r;
+    }
+    int calls{0};
+
+private:
+    SolverStatus status_;
+    bool returnGuess_;
+};
+}  // namespace
+
+TEST(NmpcPlanner, ObstacleOnTheStraightPathIsAvoided)
+{
+    // Figure 6: an obstacle across the straight path to the goal.
+    const auto world = worldWith({Sphere{Vec3(6, 0.1, 3), 1.5}});
+    LocalPlannerSettings s;
+    NmpcPlanner planner(world, s);
+    planner.setReference({Vec3(0, 0, 3), Vec3(20, 0, 3)});
+    LocalPlanRequest request;
+    request.position = Vec3(0, 0, 3);
+    const LocalPlanResult r = planner.plan(request);
+    ASSERT_EQ(r.status, LocalPlanStatus::Optimal) << r.reason;
+    EXPECT_TRUE(isConverged(r.solverStatus));
+    EXPECT_GE(r.solves, 1);
+    const PlanCheckResult check = checkPlan(*world, r.path, request, s);
+    EXPECT_TRUE(check.ok()) << check.reason;
+    EXPECT_GE(check.staticClearance, s.safetyMargin - 1e-3);
+    EXPECT_EQ(r.path.front(), request.position);
+    EXPECT_EQ(r.obstaclesConsidered, 1);
+}
+
+TEST(NmpcPlanner, FreeWaterNeedsNoSolver)
+{
+    const auto world = worldWith({Sphere{Vec3(20, 8, 3), 1.0}});
+    NmpcPlanner planner(world, LocalPlannerSettings{});
+    planner.setReference({Vec3(0, 0, 3), Vec3(30, 0, 3)});
+    LocalPlanRequest request;
+    request.position = Vec3(0, 0, 3);
+    const LocalPlanResult r = planner.plan(request);
+    EXPECT_EQ(r.status, LocalPlanStatus::ClosedForm);
+    EXPECT_EQ(r.solves, 0);
+    ASSERT_EQ(r.path.size(), 11u);
+    EXPECT_TRUE(r.path.back().isApprox(Vec3(10, 0, 3)));
+}
+
+TEST(NmpcPlanner, HorizonEndInsideAnObstacleIsExtended)
+{
+    // N = 10 at |k| = 1 puts x_N at x = 10, inside the sphere: it moves past it (Figure 4).
+    const auto world = worldWith({Sphere{Vec3(10, 0, 3), 1.5}});
+    NmpcPlanner planner(world, LocalPlannerSettings{});
+    planner.setReference({Vec3(0, 0, 3), Vec3(30, 0, 3)});
+    LocalPlanRequest request;
+    request.position = Vec3(0, 0, 3);
+    const LocalPlanResult r = planner.plan(request);
+    EXPECT_GE(r.horizonExtension, 2);
+    ASSERT_TRUE(planner.lastContext());
+    EXPECT_GT(world->clearance(planner.lastContext()->end, 0.5).clearance, 0.0);
+    EXPECT_FALSE(r.isFallback()) << r.reason;
+}
+
+TEST(NmpcPlanner, RecedingHorizonThroughClutterReachesTheGoal)
+{
+    // The nine spheres of case study A.1.
+    const auto world = worldWith({Sphere{Vec3(18, -1, 4.5), 2}, Sphere{Vec3(10, 0, 1.8), 1.5}, Sphere{Vec3(6, 1, 3), 1},
+                                  Sphere{Vec3(5, 4, 4), 2}, Sphere{Vec3(5, -4, 4), 2}, Sphere{Vec3(25, 4, 4), 2},
+                                  Sphere{Vec3(25, -4, 4), 2}, Sphere{Vec3(15, 4, 2), 1}, Sphere{Vec3(15, -4, 2), 1}});
+    NmpcPlanner planner(world, LocalPlannerSettings{});
+    const RunResult run = fly(planner, *world, Vec3(0, 0, 1), Vec3(29, 0, 6), 120.0);
+    EXPECT_TRUE(run.reached);
+    EXPECT_GT(run.minStaticClearance, 0.0);
+    EXPECT_EQ(run.fallbacks, 0);
+}
+
+TEST(NmpcPlanner, MovingObstacleOnACollisionCourseIsAvoided)
+{
+    // Crosses the straight path at x = 10 exactly when the vehicle would be there.
+    const environment::MotionModel crossing(environment::ConstantVelocityMotion{Vec3(10, -10, 3), Vec3(0, 1, 0)});
+    const auto world = worldWith({}, {environment::MovingObstacle{1.0, crossing}});
+    for (const bool known : {true, false})
+    {
+        NmpcPlanner planner(world, LocalPlannerSettings{});
+        const RunResult run = fly(planner, *world, Vec3(0, 0, 3), Vec3(25, 0, 3), 120.0, known);
+        EXPECT_TRUE(run.reached) << "known motion " << known;
+        EXPECT_GT(run.minMovingDistance, 0.0) << "known motion " << known;
+    }
+    // Without prediction it would have hit it: the straight run at 1 m/s meets it at t = 10.
+    EXPECT_LT((Vec3(10, 0, 3) - crossing.position(10.0)).norm(), 1.5);
+}
+
+TEST(NmpcPlanner, WarmStartSavesIterations)
+{
+    const auto world = worldWith({Sphere{Vec3(8, 0.3, 3), 1.5}, Sphere{Vec3(16, -0.4, 3), 1.5}});
+    NmpcOptions cold;
+    cold.warmStart = false;
+    NmpcPlanner warmPlanner(world, LocalPlannerSettings{});
+    NmpcPlanner coldPlanner(world, LocalPlannerSettings{}, cold);
+    const RunResult warm = fly(warmPlanner, *world, Vec3(0, 0, 3), Vec3(25, 0, 3), 60.0);
+    const RunResult coldRun = fly(coldPlanner, *world, Vec3(0, 0, 3), Vec3(25, 0, 3), 60.0);
+    ASSERT_TRUE(warm.reached);
+    ASSERT_TRUE(coldRun.reached);
+    EXPECT_LT(warm.iterations, coldRun.iterations);
+}
+
+TEST(NmpcPlanner, CullingKeepsTheNlpIndependentOfWorldSize)
+{
+    std::vector<environment::StaticShape> near{Sphere{Vec3(6, 0.2, 3), 1.5}};
+    std::vector<environment::StaticShape> many = near;
+    std::mt19937 rng(3);
+    std::uniform_real_distribution<double> u(0, 1);
+    for (int i = 0; i < 10000; ++i)  // far away from the horizon
+        many.emplace_back(Sphere{Vec3(25 + 15 * u(rng), -10 + 20 * u(rng), 10 * u(rng)), 0.3});
+    const auto small = worldWith(near);
+    const auto big = worldWith(many);
+    LocalPlanRequest request;
+    request.position = Vec3(0, 0, 3);
+    NmpcPlanner a(small, LocalPlannerSettings{});
+    NmpcPlanner b(big, LocalPlannerSettings{});
+    a.setReference({Vec3(0, 0, 3), Vec3(20, 0, 3)});
+    b.setReference({Vec3(0, 0, 3), Vec3(20, 0, 3)});
+    const LocalPlanResult ra = a.plan(request);
+    const LocalPlanResult rb = b.plan(request);
+    EXPECT_EQ(ra.obstaclesConsidered, rb.obstaclesConsidered);
+    EXPECT_EQ(ra.constraints, rb.constraints);
+    EXPECT_EQ(ra.path.size(), rb.path.size());
+    // The thesis's formulation as written would put all 10,001 into the NLP.
+    ASSERT_TRUE(b.lastContext());
+    EXPECT_EQ(b.buildProblem(*b.lastContext(), NmpcOptions::thesis()).obstacles.size(), 10001u);
+}
+
+TEST(NmpcPlanner, EverySolverFailureFallsBackWithoutCollision)
+{
+    const auto world = worldWith({Sphere{Vec3(5, 0, 3), 1.5}});
+    LocalPlannerSettings s;
+    for (int code = 0; code <= static_cast<int>(SolverStatus::InvalidInput); ++code)
+    {
+        const auto status = static_cast<SolverStatus>(code);
+        if (status == SolverStatus::ClosedForm)
+            continue;
+        for (const bool returnGuess : {false, true})
+        {
+            auto solver = std::make_unique<ScriptedSolver>(status, returnGuess);
+            NmpcPlanner planner(world, s, NmpcOptions{}, std::move(solver));
+            planner.setReference({Vec3(0, 0, 3), Vec3(20, 0, 3)});
+            LocalPlanRequest request;
+            request.position = Vec3(0, 0, 3);
+            const LocalPlanResult r = planner.plan(request);
+            // The initial guess goes straight through the sphere: whatever the solver says,
+            // the plan handed out is statically free.
+            const PlanCheckResult check = checkPlan(*world, r.path, request, s);
+            EXPECT_TRUE(check.staticFree) << toString(status) << ": " << check.reason;
+            EXPECT_TRUE(r.isFallback()) << toString(status);
+            EXPECT_FALSE(r.reason.empty());
+        }
+    }
+}
+
+TEST(NmpcPlanner, HoldsWhenNothingElseIsSafeAndEvadesWhenHoldingIsNot)
+{
+    // Walled in: the only free motion is none.
+    const auto world = worldWith({Box{Vec3(1, -10, 0), Vec3(2, 10, 10)}});
+    LocalPlannerSettings s;
+    NmpcPlanner planner(world, s, NmpcOptions{}, std::make_unique<ScriptedSolver>(SolverStatus::RestorationFailed, false));
+    planner.setReference({Vec3(0, 0, 3), Vec3(0.2, 0, 3)});
+    LocalPlanRequest request;
+    request.position = Vec3(0, 0, 3);
+    LocalPlanResult r = planner.plan(request);
+    EXPECT_TRUE(checkPlan(*world, r.path, request, s).staticFree);
+
+    // Something is coming at the vehicle: holding is not safe, it moves away.
+    MovingObstacleEstimate threat;
+    threat.radius = 1.0;
+    threat.position = Vec3(-4, 0, 3);
+    threat.velocity = Vec3(1.5, 0, 0);
+    request.movingObstacles = {threat};
+    NmpcPlanner evading(worldWith({}), s, NmpcOptions{}, std::make_unique<ScriptedSolver>(SolverStatus::RestorationFailed, false));
+    evading.setReference({Vec3(0, 0, 3), Vec3(0.1, 0, 3)});
+    r = evading.plan(request);
+    EXPECT_EQ(r.status, LocalPlanStatus::Evade) << r.reason;
+    EXPECT_GT(predictedClearance(r.path, 0.0, s.speed, request.movingObstacles, s.vehicleRadius, 0.05, s.commitTime), 0.0);
+}
+
+TEST(NmpcPlanner, VehicleLimitsAreRespected)
+{
+    const auto world = worldWith({Sphere{Vec3(8, 0.2, 3), 1.5}});
+    LocalPlannerSettings s;
+    s.maxTurnAngle = 0.35;   // 20 degrees
+    s.maxClimbAngle = 0.26;  // 15 degrees
+    NmpcPlanner planner(world, s);
+    const RunResult run = fly(planner, *world, Vec3(0, 0, 3), Vec3(20, 0, 3), 60.0);
+    EXPECT_TRUE(run.reached);
+    EXPECT_GT(run.minStaticClearance, 0.0);
+    EXPECT_LT(run.maxTurn, 0.35 + 1e-2);
+    EXPECT_LT(run.maxClimb, 0.26 + 1e-2);
+    // Unconstrained, the same detour turns harder.
+    NmpcPlanner free(world, LocalPlannerSettings{});
+    const RunResult freeRun = fly(free, *world, Vec3(0, 0, 3), Vec3(20, 0, 3), 60.0);
+    EXPECT_GT(freeRun.maxTurn, run.maxTurn);
+}
+
+TEST(NmpcPlanner, ReportsStuckWhenThereIsNoProgress)
+{
+    const auto world = worldWith({Box{Vec3(1, -10, 0), Vec3(2, 10, 10)}});
+    LocalPlannerSettings s;
+    s.stuckTime = 2.0;
+    NmpcPlanner planner(world, s);
+    planner.setReference({Vec3(0, 0, 3), Vec3(5, 0, 3)});  // straight through the wall
+    LocalPlanResult r;
+    for (double t = 0.0; t <= 3.0; t += 0.2)
+    {
+        LocalPlanRequest request;
+        request.time = t;
+        request.position = Vec3(0, 0, 3);
+        r = planner.plan(request);
+        EXPECT_TRUE(checkPlan(*world, r.path, request, s).staticFree);
+    }
+    EXPECT_TRUE(r.stuck);
+}
+
+TEST(NmpcPlanner, SettingsValidation)
+{
+    LocalPlannerSettings s;
+    EXPECT_EQ(s.validate(), "");
+    s.horizon = 1;
+    s.speed = 0;
+    const std::string why = s.validate();
+    EXPECT_NE(why.find("horizon"), std::string::npos);
+    EXPECT_NE(why.find("speed"), std::string::npos);
+}
+
+}  // namespace auvplan::local
