@@ -19,5 +19,6 @@ inline constexpr int kExitMissionFailed = 1;
 inline constexpr int kExitInvalidInput = 2;
 
 void addCheckCommand(CLI::App &app, int &exitCode);
+void addRunCommand(CLI::App &app, int &exitCode);
 
 }  // namespace auvplan::apps

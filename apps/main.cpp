@@ -16,6 +16,7 @@ int main(int argc, char **argv)
     app.require_subcommand(1);
     app.set_version_flag("--version", "auvplan " AUVPLAN_VERSION);
     int exitCode = auvplan::apps::kExitSuccess;
+    auvplan::apps::addRunCommand(app, exitCode);
     auvplan::apps::addCheckCommand(app, exitCode);
     try
     {

@@ -9,27 +9,38 @@ std::optional<PerceptionChoice> activePerception(const Path &guess, const std::v
 {
     if (guess.size() < 3 || pois.empty())
         return std::nullopt;
+    // The point the vehicle passes first: its nearest state has the smallest index (ties: the
+    // nearer point). Taking the globally nearest instead would let a point further along, whose
+    // viewpoint the initial path already passes closely, steal the constraint before the first
+    // one is observed.
+    std::size_t bestState = guess.size();
     double best = std::numeric_limits<double>::infinity();
     std::optional<PerceptionChoice> choice;
     for (const PointOfInterestTarget &poi : pois)
     {
+        std::size_t nearestState = 0;
+        double nearest = std::numeric_limits<double>::infinity();
         for (std::size_t i = 1; i + 1 < guess.size(); ++i)
         {
             const double d = (guess[i] - poi.point).norm();
-            if (d < best && d <= settings.reach)
+            if (d < nearest)
             {
-                best = d;
-                PerceptionTerm term;
-                term.point = poi.point;
-                term.state = static_cast<int>(i);
-                term.minDistance = settings.vehicleRadius + settings.touchMargin;
-                term.maxDistance =
-                    std::max(term.minDistance + 1e-3,
-                             settings.vehicleRadius + settings.target * settings.observationDistance);
-                term.weight = settings.weight;
-                choice = PerceptionChoice{poi.index, term};
+                nearest = d;
+                nearestState = i;
             }
         }
+        if (nearest > settings.reach || nearestState > bestState || (nearestState == bestState && nearest >= best))
+            continue;
+        best = nearest;
+        bestState = nearestState;
+        PerceptionTerm term;
+        term.point = poi.point;
+        term.state = static_cast<int>(nearestState);
+        term.minDistance = settings.vehicleRadius + settings.touchMargin;
+        term.maxDistance = std::max(term.minDistance + 1e-3,
+                                    settings.vehicleRadius + settings.target * settings.observationDistance);
+        term.weight = settings.weight;
+        choice = PerceptionChoice{poi.index, term};
     }
     return choice;
 }

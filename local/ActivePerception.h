@@ -44,8 +44,9 @@ struct PerceptionSettings
 };
 
 /**
- * @brief The point of interest nearest to @p guess (states 1 .. n-1) within reach, and the
- *        eq. (7) term on its nearest state; nothing when none is in reach or n < 2.
+ * @brief The point of interest in reach of @p guess (states 1 .. n-1) that the path passes
+ *        first (smallest index of its nearest state), and the eq. (7) term on that state;
+ *        nothing when none is in reach or n < 2.
  */
 std::optional<PerceptionChoice> activePerception(const Path &guess, const std::vector<PointOfInterestTarget> &pois,
                                                  const PerceptionSettings &settings);

@@ -42,6 +42,13 @@ struct LocalPlannerSpec
     std::optional<double> solverTimeFraction;           ///< share of the cycle period Ipopt may use
 };
 
+/** @brief How points of interest are inspected (`planner.inspection`, auvplan extension). */
+enum class Inspection
+{
+    Route,          ///< the global path visits a viewpoint of every point; active perception on each leg's own points
+    Opportunistic,  ///< the thesis: active perception on any unobserved point that comes in reach
+};
+
 /** @brief `planner`: every key optional; defaults are the planner's (thesis values). */
 struct PlannerSpec
 {
@@ -50,6 +57,7 @@ struct PlannerSpec
     double rateHz{5.0};               ///< fz, replanning rate
     double observationDistance{2.0};  ///< d_obsrv of the active-perception constraint
     Prediction prediction{Prediction::ConstantVelocity};
+    Inspection inspection{Inspection::Route};
     GlobalPlannerSpec global;
     LocalPlannerSpec local;
 };

@@ -1,5 +1,8 @@
 #include "mission/ScenarioLoader.h"
 
+#include "global/PlannerRegistry.h"
+#include "local/LocalPlanner.h"
+
 #include <fmt/format.h>
 #include <yaml-cpp/depthguard.h>
 #include <yaml-cpp/yaml.h>
@@ -440,7 +443,8 @@ private:
     void parsePlanner(const Node &node, int line, PlannerSpec &planner)
     {
         if (!check_.map(node, "planner", line,
-                        {"horizon", "step", "rate_hz", "observation_distance", "prediction", "global", "local"}))
+                        {"horizon", "step", "rate_hz", "observation_distance", "prediction", "inspection", "global",
+                         "local"}))
             return;
         if (const Node n = node["horizon"]; n.IsDefined())
         {
@@ -472,6 +476,19 @@ private:
                                  fmt::format("must be constant_velocity or known_motion, got \"{}\"", *v));
             }
         }
+        if (const Node n = node["inspection"]; n.IsDefined())
+        {
+            if (const auto v = check_.string(n, "planner.inspection", line))
+            {
+                if (*v == "route")
+                    planner.inspection = Inspection::Route;
+                else if (*v == "opportunistic")
+                    planner.inspection = Inspection::Opportunistic;
+                else
+                    check_.error(Checker::lineOf(n, line), "planner.inspection",
+                                 fmt::format("must be route or opportunistic, got \"{}\"", *v));
+            }
+        }
         if (const Node g = node["global"]; g.IsDefined())
         {
             const int gLine = Checker::keyLine(node, "global", line);
@@ -481,8 +498,12 @@ private:
                 {
                     if (const auto v = check_.string(n, "planner.global.algorithm", gLine))
                     {
+                        const auto &registry = global::PlannerRegistry::instance();
                         if (v->empty())
                             check_.error(Checker::lineOf(n, gLine), "planner.global.algorithm", "must not be empty");
+                        else if (!registry.has(*v))
+                            check_.error(Checker::lineOf(n, gLine), "planner.global.algorithm",
+                                         registry.unknownNameMessage(*v));
                         else
                             planner.global.algorithm = *v;
                     }
@@ -509,7 +530,19 @@ private:
                 if (const Node n = l["algorithm"]; n.IsDefined())
                 {
                     if (const auto v = check_.string(n, "planner.local.algorithm", lLine))
-                        planner.local.algorithm = *v;
+                    {
+                        const auto &registry = local::LocalPlannerRegistry::instance();
+                        if (!registry.has(*v))
+                        {
+                            std::string known;
+                            for (const auto &name : registry.names())
+                                known += (known.empty() ? "" : ", ") + name;
+                            check_.error(Checker::lineOf(n, lLine), "planner.local.algorithm",
+                                         fmt::format("unknown local planner '{}'; known planners: {}", *v, known));
+                        }
+                        else
+                            planner.local.algorithm = *v;
+                    }
                 }
                 if (const Node n = l["safety_margin"]; n.IsDefined())
                     planner.local.safetyMargin = check_.number(n, "planner.local.safety_margin", lLine, Rule::NonNegative)

@@ -1,0 +1,149 @@
+#include "mission/SafetyCheck.h"
+
+#include "mission/Mission.h"
+
+#include <fmt/format.h>
+
+#include <algorithm>
+#include <cmath>
+#include <limits>
+
+namespace auvplan::mission
+{
+namespace
+{
+/// Position of a track at time t (linear between samples, held at the ends).
+Vec3 positionAt(const std::vector<TrajectorySample> &trajectory, double t)
+{
+    if (t <= trajectory.front().time)
+        return trajectory.front().position;
+    if (t >= trajectory.back().time)
+        return trajectory.back().position;
+    const auto it = std::upper_bound(trajectory.begin(), trajectory.end(), t,
+                                     [](double value, const TrajectorySample &s) { return value < s.time; });
+    const TrajectorySample &b = *it;
+    const TrajectorySample &a = *(it - 1);
+    const double span = b.time - a.time;
+    const double u = span > 0.0 ? (t - a.time) / span : 0.0;
+    return a.position + u * (b.position - a.position);
+}
+
+void consider(SafetyReport &report, double clearance, const std::string &what, double t)
+{
+    if (clearance < report.minClearance)
+    {
+        report.minClearance = clearance;
+        report.minClearanceWhat = fmt::format("{} at t = {:.2f} s", what, t);
+    }
+    if (clearance < 0.0 && !report.collided)
+    {
+        report.collided = true;
+        report.firstCollision = fmt::format("{:.3f} m into {} at t = {:.2f} s", -clearance, what, t);
+    }
+}
+}  // namespace
+
+std::vector<SafetyReport> checkTrajectories(const environment::World &world, const std::vector<VehicleTrack> &tracks,
+                                            double subStep)
+{
+    std::vector<SafetyReport> reports(tracks.size());
+    for (auto &r : reports)
+        r.minClearance = std::numeric_limits<double>::infinity();
+    std::vector<int> nearby;
+    for (std::size_t i = 0; i < tracks.size(); ++i)
+    {
+        const VehicleTrack &track = tracks[i];
+        SafetyReport &report = reports[i];
+        const auto &samples = *track.trajectory;
+        if (samples.empty())
+            continue;
+        for (std::size_t k = 0; k < samples.size(); ++k)
+        {
+            const TrajectorySample &a = samples[k];
+            const TrajectorySample &b = k + 1 < samples.size() ? samples[k + 1] : samples[k];
+            // Static geometry and the net: exact along the segment.
+            const environment::ClearanceResult c = world.segmentClearance(
+                a.position, b.position, track.radius, environment::kScopeNet | environment::kScopeStatic);
+            if (c.kind != environment::ContactKind::None)
+                consider(report, c.clearance,
+                         c.index >= 0 ? fmt::format("{} {}", environment::toString(c.kind), c.index)
+                                      : std::string(environment::toString(c.kind)),
+                         a.time);
+            // Bounds: the centre stays inside (convex, endpoints suffice).
+            if (environment::boundsMargin(world.bounds(), a.position) < -1e-9 && !report.leftBounds)
+            {
+                report.leftBounds = true;
+                if (!report.collided)
+                {
+                    report.collided = true;
+                    report.firstCollision = fmt::format("left world.bounds at t = {:.2f} s", a.time);
+                }
+            }
+            // Moving obstacles: true positions, at the sub-step.
+            const int steps = std::max(1, static_cast<int>(std::ceil((b.time - a.time) / subStep)));
+            if (!world.movingObstacles().empty() && b.time > a.time)
+            {
+                const environment::Aabb region = environment::Aabb::fromPoints(a.position, b.position)
+                                                     .inflated(track.radius + world.maxMovingObstacleRadius());
+                world.movingObstaclesNear(region, a.time, b.time, nearby);
+                for (int s = 0; s <= steps; ++s)
+                {
+                    const double t = a.time + (b.time - a.time) * s / steps;
+                    const Vec3 p = a.position + (b.position - a.position) * (static_cast<double>(s) / steps);
+                    for (const int j : nearby)
+                    {
+                        const auto &o = world.movingObstacles()[static_cast<std::size_t>(j)];
+                        consider(report, (p - o.motion.position(t)).norm() - o.radius - track.radius,
+                                 fmt::format("moving obstacle {}", j), t);
+                    }
+                }
+            }
+            else if (k + 1 == samples.size() && !world.movingObstacles().empty())
+            {
+                // The last sample: the vehicle stays; nothing after the run is checked.
+                for (std::size_t j = 0; j < world.movingObstacles().size(); ++j)
+                {
+                    const auto &o = world.movingObstacles()[j];
+                    consider(report, (a.position - o.motion.position(a.time)).norm() - o.radius - track.radius,
+                             fmt::format("moving obstacle {}", j), a.time);
+                }
+            }
+        }
+    }
+    // Vehicle pairs, at the sub-step over the common time span.
+    for (std::size_t i = 0; i < tracks.size(); ++i)
+    {
+        for (std::size_t j = i + 1; j < tracks.size(); ++j)
+        {
+            const auto &a = *tracks[i].trajectory;
+            const auto &b = *tracks[j].trajectory;
+            if (a.empty() || b.empty())
+                continue;
+            const double t0 = std::max(a.front().time, b.front().time);
+            const double t1 = std::max(a.back().time, b.back().time);
+            const int steps = std::max(1, static_cast<int>(std::ceil((t1 - t0) / subStep)));
+            for (int s = 0; s <= steps; ++s)
+            {
+                const double t = t0 + (t1 - t0) * s / steps;
+                const double gap = (positionAt(a, t) - positionAt(b, t)).norm() - tracks[i].radius - tracks[j].radius;
+                consider(reports[i], gap, "vehicle " + tracks[j].name, t);
+                consider(reports[j], gap, "vehicle " + tracks[i].name, t);
+            }
+        }
+    }
+    // Nothing to measure against (no obstacle, net or other vehicle): report the bounds margin.
+    for (std::size_t i = 0; i < tracks.size(); ++i)
+    {
+        if (std::isinf(reports[i].minClearance) && !tracks[i].trajectory->empty())
+        {
+            double margin = std::numeric_limits<double>::infinity();
+            for (const auto &s : *tracks[i].trajectory)
+                margin = std::min(margin, environment::boundsMargin(world.bounds(), s.position));
+            reports[i].minClearance = margin;
+            reports[i].minClearanceWhat = "workspace bounds (nothing else in the world)";
+        }
+    }
+    return reports;
+}
+
+}  // namespace auvplan::mission
