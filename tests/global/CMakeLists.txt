@@ -7,5 +7,6 @@ auvplan_add_test_suite(test_global
     PlannerRegistryTest.cpp
     OmplProblemTest.cpp
     OmplPlannerTest.cpp
+    LegPlanningTest.cpp
     WaypointPlannerTest.cpp
   LIBS auvplan_global auvplan_mission)
