@@ -48,15 +48,20 @@ std::optional<Vec3> findViewpoint(const environment::World &world, const Vec3 &p
     return std::nullopt;
 }
 
-InspectionPlan planInspection(const Scenario &scenario)
+InspectionPlan planInspection(const Scenario &scenario, const std::string &globalPlanner)
 {
+    const auto fixedRoute = [&](const VehicleSpec &v) { return globalPlanner == "waypoints" && v.hasWaypoints; };
     InspectionPlan plan;
     plan.legs.resize(scenario.vehicles.size());
     for (std::size_t v = 0; v < scenario.vehicles.size(); ++v)
         plan.legs[v].resize(scenario.vehicles[v].goals.size());
     const auto &pois = scenario.world->pointsOfInterest();
     if (scenario.planner.inspection == Inspection::Opportunistic)
+    {
+        for (std::size_t k = 0; k < pois.size(); ++k)
+            plan.unrouted.push_back(static_cast<int>(k));
         return plan;
+    }
     for (std::size_t k = 0; k < pois.size(); ++k)
     {
         double best = std::numeric_limits<double>::infinity();
@@ -66,7 +71,7 @@ InspectionPlan planInspection(const Scenario &scenario)
         for (std::size_t v = 0; v < scenario.vehicles.size(); ++v)
         {
             const VehicleSpec &vehicle = scenario.vehicles[v];
-            if (scenario.planner.global.algorithm == "waypoints" && vehicle.hasWaypoints)
+            if (fixedRoute(vehicle))
                 continue;  // a fixed route: points are only observed on the way
             Vec3 from = vehicle.start;
             for (std::size_t leg = 0; leg < vehicle.goals.size(); ++leg)
@@ -93,7 +98,8 @@ InspectionPlan planInspection(const Scenario &scenario)
         }
         if (!bestView)
         {
-            plan.unreachable.push_back(static_cast<int>(k));
+            const bool anyRoutable = !std::all_of(scenario.vehicles.begin(), scenario.vehicles.end(), fixedRoute);
+            (anyRoutable ? plan.unreachable : plan.unrouted).push_back(static_cast<int>(k));
             continue;
         }
         plan.legs[bestVehicle][bestLeg].viewpoints.push_back({static_cast<int>(k), *bestView});

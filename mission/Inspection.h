@@ -37,6 +37,7 @@ struct InspectionPlan
 {
     std::vector<std::vector<LegInspection>> legs;  ///< [vehicle][leg]
     std::vector<int> unreachable;                  ///< points with no free viewpoint
+    std::vector<int> unrouted;                     ///< points left to active perception alone (fixed routes, opportunistic inspection)
 };
 
 /**
@@ -48,7 +49,11 @@ struct InspectionPlan
 std::optional<Vec3> findViewpoint(const environment::World &world, const Vec3 &poi, double radius, double clearance,
                                   double observationDistance, const Vec3 &preferred, double fraction = 0.5);
 
-/** @brief Assign every point of interest to a vehicle's leg by cheapest insertion. */
-InspectionPlan planInspection(const Scenario &scenario);
+/**
+ * @brief Assign every point of interest to a vehicle's leg by cheapest insertion. Vehicles
+ *        that fly a fixed route (global planner @p globalPlanner is "waypoints" and they give
+ *        waypoints) are not routed.
+ */
+InspectionPlan planInspection(const Scenario &scenario, const std::string &globalPlanner);
 
 }  // namespace auvplan::mission

@@ -79,7 +79,7 @@ public:
         if (!createVehicles())
             return std::move(result_);
 
-        const InspectionPlan inspection = planInspection(scenario_);
+        const InspectionPlan inspection = planInspection(scenario_, result_.globalPlanner);
         result_.unreachablePois = inspection.unreachable;
         for (const int k : inspection.unreachable)
             event(0.0, "", "poi_unreachable", fmt::format("point of interest {} has no free viewpoint", k));
@@ -394,9 +394,10 @@ private:
                 continue;
             const bool mine = std::any_of(v.legViewpoints.begin(), v.legViewpoints.end(),
                                           [id](const Viewpoint &view) { return view.poi == id; });
-            const bool unrouted = std::find(inspection_.unreachable.begin(), inspection_.unreachable.end(), id) !=
-                                  inspection_.unreachable.end();
-            if (scenario_.planner.inspection == Inspection::Opportunistic || mine || unrouted)
+            const auto listed = [id](const std::vector<int> &list) {
+                return std::find(list.begin(), list.end(), id) != list.end();
+            };
+            if (mine || listed(inspection_.unrouted) || listed(inspection_.unreachable))
                 request.pointsOfInterest.push_back({id, pois[k]});
         }
         return request;

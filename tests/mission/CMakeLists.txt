@@ -1,4 +1,7 @@
 auvplan_add_test_suite(test_mission
   SOURCES
+    MissionTest.cpp
+    RunOutputTest.cpp
+    SafetyCheckTest.cpp
     ScenarioLoaderTest.cpp
   LIBS auvplan_mission)
