@@ -30,6 +30,7 @@ struct RunArguments
     std::string localPlanner;
     bool quiet{false};
     bool plot{false};
+    bool deterministic{false};
 };
 
 /// A one-line live status on a terminal, redrawn at most ten times a second; nothing
@@ -115,6 +116,7 @@ int runCommand(const RunArguments &args)
     options.seed = args.seed;
     options.globalPlanner = args.globalPlanner;
     options.localPlanner = args.localPlanner;
+    options.deterministic = args.deterministic;
     options.onProgress = [&display](const mission::MissionProgress &p) { display.update(p); };
     options.onEvent = [&display, quiet = args.quiet](const mission::MissionEvent &e) {
         if (quiet)
@@ -151,12 +153,12 @@ int runCommand(const RunArguments &args)
             all.insert(all.end(), v.planningMs.begin(), v.planningMs.end());
             const mission::Percentiles p = mission::percentiles(v.planningMs);
             fmt::print("{}: goals {}/{}, {}, min clearance {:.3f} m ({}), path {:.1f} m in {:.1f} s, "
-                       "points of interest {}, {} cycles, {} fallbacks, {} global replans, planning p50 {:.2f} / p95 "
-                       "{:.2f} / max {:.2f} ms\n",
+                       "points of interest {}, {} cycles, {} fallbacks, {} global replans, global planning {:.2f} s, "
+                       "local planning p50 {:.2f} / p95 {:.2f} / max {:.2f} ms\n",
                        v.name, v.goalsReached, v.goals.size(), v.collided ? "COLLIDED" : "no collision",
                        v.minClearance, v.minClearanceWhat, v.pathLength, v.duration,
                        fmt::format("{}", fmt::join(v.poisObserved, ",")).empty() ? "none" : fmt::format("{}", fmt::join(v.poisObserved, ",")),
-                       v.cycles, v.fallbacks, v.globalReplans, p.p50, p.p95, p.max);
+                       v.cycles, v.fallbacks, v.globalReplans, v.globalPlanningS, p.p50, p.p95, p.max);
         }
         fmt::print("{}: {} in {:.1f} s simulated, {:.2f} s wall ({:.0f}x real time); files in {}/\n", scenario.name,
                    result.success ? "SUCCESS" : "FAILED", result.simulatedTime, result.wallTime,
@@ -180,6 +182,8 @@ void addRunCommand(CLI::App &app, int &exitCode)
     run->add_option("--global-planner", args->globalPlanner, "Global planner by name (default: planner.global.algorithm)");
     run->add_option("--local-planner", args->localPlanner, "Local planner by name (default: planner.local.algorithm)");
     run->add_flag("--quiet", args->quiet, "No progress and no report");
+    run->add_flag("--deterministic", args->deterministic,
+                  "No wall-clock deadlines in the local planner: byte-identical files for a scenario and seed on any machine");
     run->callback([args, &exitCode] { exitCode = runCommand(*args); });
 }
 

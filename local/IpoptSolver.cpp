@@ -310,7 +310,11 @@ SolveReport IpoptSolver::solve(const NmpcProblem &problem, const SolveOptions &o
     o.SetIntegerValue("max_iter", options.maxIterations);
     o.SetNumericValue("tol", options.tolerance);
     o.SetNumericValue("acceptable_tol", options.acceptableTolerance);
-    o.SetIntegerValue("acceptable_iter", 5);
+    // Lightweight: stop at the first iterate that is feasible to 1e-6 and optimal to the
+    // acceptable tolerance, and no second-order corrections (each costs a MUMPS solve).
+    o.SetIntegerValue("acceptable_iter", options.lightweightLinearAlgebra ? 1 : 15);
+    o.SetNumericValue("acceptable_constr_viol_tol", options.lightweightLinearAlgebra ? 1e-6 : 1e-2);
+    o.SetIntegerValue("max_soc", options.lightweightLinearAlgebra ? 0 : 4);
     o.SetNumericValue("max_cpu_time", std::max(1e-3, 2.0 * options.wallTimeLimitS));
     o.SetStringValue("mu_strategy", options.adaptiveBarrier ? "adaptive" : "monotone");
     o.SetNumericValue("constr_mult_init_max", options.lightweightLinearAlgebra ? 0.0 : 1000.0);

@@ -41,6 +41,10 @@ struct LocalPlannerSettings
     std::optional<double> maxClimbAngle;  ///< rad, from the horizontal
     double solverTimeFraction{0.5};   ///< share of the cycle period the solver may use
     double stuckTime{8.0};            ///< no progress along the reference this long: report stuck (s)
+    /** No wall-clock deadlines (solver iterations bound the work instead): the same inputs give
+        the same plans on any machine under any load. For replay, tests and profiling; a real
+        vehicle wants the deadline. */
+    bool deterministic{false};
 
     double cyclePeriod() const { return 1.0 / rateHz; }
     /** @brief Empty when valid, else what is wrong. */

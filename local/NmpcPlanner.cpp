@@ -555,7 +555,9 @@ LocalPlanResult NmpcPlanner::plan(const LocalPlanRequest &request)
     }
 
     const double period = s.cyclePeriod();
-    const double mainBudget = s.solverTimeFraction * period;
+    // Deterministic runs: no deadline that machine load could trip; iterations bound the work.
+    const double unbounded = 3600.0;
+    const double mainBudget = s.deterministic ? unbounded : s.solverTimeFraction * period;
     std::optional<Path> candidate = solveHorizon(ctx, request, options_, mainBudget, result);
     if (candidate)
     {
@@ -591,7 +593,7 @@ LocalPlanResult NmpcPlanner::plan(const LocalPlanRequest &request)
         HorizonContext coldContext = ctx;
         coldContext.warm = false;
         LocalPlanResult coldResult;
-        const double budget = std::max(1e-3, 0.9 * period - secondsSince(started));
+        const double budget = s.deterministic ? unbounded : std::max(1e-3, 0.9 * period - secondsSince(started));
         if (const auto coldPath = solveHorizon(coldContext, request, cold, budget, coldResult))
         {
             result.solves += coldResult.solves;

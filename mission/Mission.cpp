@@ -194,6 +194,7 @@ private:
                 return false;
             }
             v.settings = localSettingsFor(scenario_, *v.spec);
+            v.settings.deterministic = options_.deterministic;
             if (const std::string why = v.settings.validate(); !why.empty())
             {
                 result_.failure = "invalid local planner settings: " + why;
@@ -249,12 +250,14 @@ private:
         {
             request.clearance = 0.0;
             global::PlanResult retry = v.globalPlanner->plan(request);
+            v.outcome.globalPlanningS += retry.planningTimeS;
             if (retry.usable())
             {
                 retry.message += " (planned without the extra clearance: " + result.message + ")";
                 result = std::move(retry);
             }
         }
+        v.outcome.globalPlanningS += result.planningTimeS;
         global::LegPlan record;
         record.vehicle = v.outcome.name;
         record.leg = v.leg;
@@ -409,6 +412,9 @@ private:
         const local::LocalPlanResult r = v.localPlanner->plan(request);
         const double ms = 1000.0 * r.planningTimeS;
         v.outcome.planningMs.push_back(ms);
+        ++v.outcome.cycleStatuses[local::toString(r.status)];
+        v.outcome.solverCalls += r.solves;
+        v.outcome.solverIterations += r.iterations;
         v.outcome.plans.push_back({v.cycle, t, r.path, r.status, ms});
         ++v.cycle;
         ++v.outcome.cycles;

@@ -21,6 +21,7 @@
 
 #include <cstdint>
 #include <functional>
+#include <map>
 #include <optional>
 #include <string>
 #include <vector>
@@ -56,6 +57,7 @@ struct MissionOptions
     std::string localPlanner;            ///< overrides planner.local.algorithm when not empty
     double simulationStep{0.05};         ///< s, <= 0.05
     double safetySubStep{0.01};          ///< s, the independent check's sampling step
+    bool deterministic{false};           ///< no wall-clock deadlines in the local planner (see LocalPlannerSettings)
     std::function<void(const MissionProgress &)> onProgress;
     std::function<void(const MissionEvent &)> onEvent;
 
@@ -121,6 +123,10 @@ struct VehicleOutcome
     int fallbacks{0};
     int globalReplans{0};
     std::vector<double> planningMs;  ///< per cycle
+    double globalPlanningS{0.0};     ///< wall time in the global planner
+    std::map<std::string, int> cycleStatuses;  ///< local plan status -> cycles
+    int solverCalls{0};
+    int solverIterations{0};
 };
 
 /** @brief The whole run. */

@@ -94,6 +94,10 @@ json summaryJson(const MissionResult &result, const Scenario &scenario, const st
                       {"cycles", v.cycles},
                       {"fallbacks", v.fallbacks},
                       {"global_replans", v.globalReplans},
+                      {"global_planning_s", rounded(v.globalPlanningS, 1e-3)},
+                      {"cycle_statuses", v.cycleStatuses},
+                      {"solver_calls", v.solverCalls},
+                      {"solver_iterations", v.solverIterations},
                       {"planning_ms", percentileJson(percentiles(v.planningMs))}};
         if (v.collided)
             entry["collision"] = v.collisionDetail;
