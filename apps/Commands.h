@@ -20,5 +20,6 @@ inline constexpr int kExitInvalidInput = 2;
 
 void addCheckCommand(CLI::App &app, int &exitCode);
 void addRunCommand(CLI::App &app, int &exitCode);
+void addBenchCommand(CLI::App &app, int &exitCode);
 
 }  // namespace auvplan::apps

@@ -18,6 +18,7 @@ int main(int argc, char **argv)
     int exitCode = auvplan::apps::kExitSuccess;
     auvplan::apps::addRunCommand(app, exitCode);
     auvplan::apps::addCheckCommand(app, exitCode);
+    auvplan::apps::addBenchCommand(app, exitCode);
     try
     {
         app.parse(argc, argv);
