@@ -20,6 +20,10 @@
 #include <sstream>
 #include <thread>
 
+#if defined(__SANITIZE_ADDRESS__)
+#include <sanitizer/lsan_interface.h>
+#endif
+
 namespace auvplan::global
 {
 namespace
@@ -275,7 +279,7 @@ TEST(OmplTimeLimitTest, TheHardProblemIsSolvableGivenTime)
 {
     const auto world = test::trapWorld();
     PlanRequest request = test::trapRequest();
-    request.timeLimitS = 10.0;
+    request.timeLimitS = 60.0;  // about 1 s in a release build, 5 s with the sanitizers
     request.costThreshold = kInfinity;
     const PlanResult result = makeOmplPlanner("RRTConnect", world)->plan(request);
     test::expectFlyable(*world, request, result, "trap");
@@ -422,9 +426,39 @@ class BuiltinOmplPlannerTest : public ::testing::TestWithParam<std::string>
 {
 };
 
+/// OMPL 1.5.2 itself leaks states in these planners (found by LeakSanitizer: SST about 28 kB
+/// per plan, the others a few hundred bytes); their allocations are not leak-checked, so that
+/// the sanitizer preset still checks everything else.
+class OmplLeakExemption
+{
+public:
+    explicit OmplLeakExemption(const std::string &planner)
+      : active_(planner == "SST" || planner == "SORRTstar" || planner == "LazyPRM" || planner == "LazyPRMstar" ||
+                planner == "LazyLBTRRT")
+    {
+#if defined(__SANITIZE_ADDRESS__)
+        if (active_)
+            __lsan_disable();
+#endif
+    }
+    ~OmplLeakExemption()
+    {
+#if defined(__SANITIZE_ADDRESS__)
+        if (active_)
+            __lsan_enable();
+#endif
+    }
+    OmplLeakExemption(const OmplLeakExemption &) = delete;
+    OmplLeakExemption &operator=(const OmplLeakExemption &) = delete;
+
+private:
+    bool active_;
+};
+
 TEST_P(BuiltinOmplPlannerTest, SolvesCaseStudyOneInAShortBudget)
 {
     const mission::Scenario scenario = test::loadScenario("case1_cluttered");
+    const OmplLeakExemption exemption(GetParam());
     const auto planner = makeOmplPlanner(GetParam(), scenario.world);
     EXPECT_EQ(planner->name(), GetParam());
     test::Leg leg = test::legsOf(scenario).front();
