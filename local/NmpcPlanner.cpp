@@ -170,6 +170,7 @@ void NmpcPlanner::setReference(const Path &reference)
     bestProgress_ = 0.0;
     progressTimeSet_ = false;
     previous_.reset();
+    warmStartValid_ = false;
     lastContext_.reset();
 }
 
@@ -240,7 +241,7 @@ HorizonContext NmpcPlanner::prepareHorizon(const LocalPlanRequest &request, Loca
 
     const Path cold(initial.begin(), initial.begin() + extended + 1);
     ctx.route = cold;
-    if (options_.warmStart && previous_ && previous_->size() >= 2)
+    if (options_.warmStart && warmStartValid_ && previous_ && previous_->size() >= 2)
     {
         // The previous solution from where the vehicle is now, then on along the new initial
         // path to the new horizon end.
@@ -514,11 +515,12 @@ std::optional<Path> NmpcPlanner::solveHorizon(HorizonContext &ctx, const LocalPl
     return candidate;
 }
 
-void NmpcPlanner::remember(const LocalPlanResult &result, double time)
+void NmpcPlanner::remember(const LocalPlanResult &result)
 {
     if (result.path.size() >= 2)
         previous_ = result.path;
-    (void)time;
+    // A solution warm-starts the next cycle; after a failed solve the next one starts cold.
+    warmStartValid_ = !result.isFallback();
 }
 
 LocalPlanResult NmpcPlanner::plan(const LocalPlanRequest &request)
@@ -530,7 +532,7 @@ LocalPlanResult NmpcPlanner::plan(const LocalPlanRequest &request)
         result.status = status;
         result.path = std::move(path);
         result.planningTimeS = secondsSince(started);
-        remember(result, request.time);
+        remember(result);
         return result;
     };
 

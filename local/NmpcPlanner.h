@@ -105,7 +105,7 @@ private:
     HorizonContext prepareHorizon(const LocalPlanRequest &request, LocalPlanResult &result);
     std::optional<Path> solveHorizon(HorizonContext &context, const LocalPlanRequest &request,
                                      const NmpcOptions &options, double deadlineS, LocalPlanResult &result);
-    void remember(const LocalPlanResult &result, double time);
+    void remember(const LocalPlanResult &result);
 
     NmpcOptions options_;
     std::unique_ptr<NlpSolver> solver_;
@@ -115,6 +115,7 @@ private:
     double lastProgressTime_{0.0};
     bool progressTimeSet_{false};
     std::optional<Path> previous_;
+    bool warmStartValid_{false};
     std::optional<HorizonContext> lastContext_;
 };
 

@@ -1,11 +1,13 @@
 // The assembled NMPC cycle (thesis Algorithm 5 without its loop, Figure 6) and the
 // receding-horizon behaviour, the fallback chain, culling and vehicle limits.
+#include "local/IpoptSolver.h"
 #include "local/NmpcPlanner.h"
 #include "local/PlanCheck.h"
 
 #include <gtest/gtest.h>
 
 #include <random>
+#include <set>
 
 namespace auvplan::local
 {
@@ -121,7 +123,57 @@ private:
     SolverStatus status_;
     bool returnGuess_;
 };
+/// Ipopt, except that the calls listed in @p failing report a restoration failure.
+class FlakySolver final : public NlpSolver
+{
+public:
+    explicit FlakySolver(std::set<int> failing) : failing_(std::move(failing)) {}
+    std::string name() const override { return "flaky"; }
+    SolveReport solve(const NmpcProblem &problem, const SolveOptions &options) override
+    {
+        if (failing_.count(call_++))
+        {
+            SolveReport r;
+            r.status = SolverStatus::RestorationFailed;
+            return r;
+        }
+        return ipopt_.solve(problem, options);
+    }
+
+private:
+    std::set<int> failing_;
+    int call_{0};
+    IpoptSolver ipopt_;
+};
 }  // namespace
+
+TEST(NmpcPlanner, WarmStartIsDroppedAfterAFailure)
+{
+    const auto world = worldWith({Sphere{Vec3(6, 0.1, 3), 1.5}});
+    LocalPlannerSettings s;
+    // Call 0: cycle 0 (cold). Call 1: cycle 1 warm, fails; call 2: its cold re-solve.
+    NmpcPlanner planner(world, s, NmpcOptions{}, std::make_unique<FlakySolver>(std::set<int>{1}));
+    planner.setReference({Vec3(0, 0, 3), Vec3(20, 0, 3)});
+    std::vector<bool> warm;
+    std::vector<LocalPlanStatus> statuses;
+    Vec3 x(0, 0, 3);
+    for (int cycle = 0; cycle < 4; ++cycle)
+    {
+        LocalPlanRequest request;
+        request.time = 0.2 * cycle;
+        request.position = x;
+        const LocalPlanResult r = planner.plan(request);
+        ASSERT_TRUE(planner.lastContext());
+        warm.push_back(planner.lastContext()->warm);
+        statuses.push_back(r.status);
+        x = Polyline(r.path).pointAt(0.2);
+    }
+    EXPECT_FALSE(warm[0]);
+    EXPECT_TRUE(warm[1]);
+    EXPECT_EQ(statuses[1], LocalPlanStatus::PreviousPlan);  // the fallback after the failure
+    EXPECT_FALSE(warm[2]);                                  // no warm start from a failed cycle
+    EXPECT_TRUE(warm[3]);
+}
 
 TEST(NmpcPlanner, ObstacleOnTheStraightPathIsAvoided)
 {
