@@ -22,7 +22,6 @@
 #include <ompl/geometric/planners/rrt/BiTRRT.h>
 #include <ompl/geometric/planners/rrt/InformedRRTstar.h>
 #include <ompl/geometric/planners/rrt/LBTRRT.h>
-#include <ompl/geometric/planners/rrt/LazyLBTRRT.h>
 #include <ompl/geometric/planners/rrt/LazyRRT.h>
 #include <ompl/geometric/planners/rrt/RRT.h>
 #include <ompl/geometric/planners/rrt/RRTConnect.h>
@@ -81,7 +80,6 @@ const std::vector<OmplPlannerInfo> &builtinOmplPlanners()
         {"RRT", "OMPL RRT: rapidly-exploring random tree, first solution", allocate<og::RRT>()},
         {"LazyRRT", "OMPL Lazy RRT: RRT checking edges only on candidate paths", allocate<og::LazyRRT>()},
         {"LBTRRT", "OMPL LBT-RRT: lower-bound tree RRT, near-optimal", allocate<og::LBTRRT>()},
-        {"LazyLBTRRT", "OMPL Lazy LBT-RRT", allocate<og::LazyLBTRRT>()},
         {"TRRT", "OMPL T-RRT: transition-based RRT", allocate<og::TRRT>()},
         {"BiTRRT", "OMPL Bi-T-RRT: bidirectional T-RRT", allocate<og::BiTRRT>()},
         {"SPARS", "OMPL SPARS: sparse roadmap spanner (runs threads)", allocate<og::SPARS>()},

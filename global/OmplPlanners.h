@@ -5,12 +5,19 @@
  *
  * Registered: RRTstar (the default), InformedRRTstar, SORRTstar, RRTsharp, RRTXstatic,
  * BITstar, ABITstar, AITstar, PRMstar, LazyPRMstar, PRM, LazyPRM, FMT, BFMT, RRTConnect,
- * RRT, LazyRRT, LBTRRT, LazyLBTRRT, TRRT, BiTRRT, SPARS, SPARStwo, KPIECE1, BKPIECE1,
- * LBKPIECE1, SBL, STRIDE, PDST, SST, RLRT, BiRLRT.
+ * RRT, LazyRRT, LBTRRT, TRRT, BiTRRT, SPARS, SPARStwo, KPIECE1, BKPIECE1, LBKPIECE1,
+ * SBL, STRIDE, PDST, SST, RLRT, BiRLRT.
  * Left out: the parallel planners (pRRT, pSBL, CForest: not reproducible), planners that
  * need more than a state space (TSRRT needs a task space, VFRRT a vector field, XXL a
- * decomposition, QRRT a hierarchy of spaces), and the EST family, which the example
- * examples/custom_global_planner.cpp plugs in through an allocator.
+ * decomposition, QRRT a hierarchy of spaces), LazyLBTRRT (OMPL 1.5.2 aborts the process on
+ * an internal assertion, LPAstarOnGraph::removeEdge, e.g. on case study 1 with seed 17), and
+ * the EST family, which examples/custom_global_planner.cpp plugs in through an allocator.
+ *
+ * Within 1 s, first solution, 3 seeds a leg, straight-line shortcut off, every one solves
+ * every leg of case studies 1, 2, 4, 5 and 6 and the default mission (SST 8 of 9 legs on
+ * case 6 and the default mission). The narrow passage of case study 3 is beyond some of
+ * them: LazyRRT, BKPIECE1, LBKPIECE1 and SBL solve it for none of the 3 seeds, AITstar and
+ * LazyPRM for 1, BITstar, ABITstar and SST for 2; RRTConnect takes a few milliseconds.
  */
 
 #include "global/OmplPlanner.h"

@@ -427,14 +427,13 @@ class BuiltinOmplPlannerTest : public ::testing::TestWithParam<std::string>
 };
 
 /// OMPL 1.5.2 itself leaks states in these planners (found by LeakSanitizer: SST about 28 kB
-/// per plan, the others a few hundred bytes); their allocations are not leak-checked, so that
-/// the sanitizer preset still checks everything else.
+/// per plan, the others a few hundred bytes); their allocations are not leak-checked, so
+/// that the sanitizer preset still checks everything else.
 class OmplLeakExemption
 {
 public:
     explicit OmplLeakExemption(const std::string &planner)
-      : active_(planner == "SST" || planner == "SORRTstar" || planner == "LazyPRM" || planner == "LazyPRMstar" ||
-                planner == "LazyLBTRRT")
+      : active_(planner == "SST" || planner == "SORRTstar" || planner == "LazyPRM" || planner == "LazyPRMstar")
     {
 #if defined(__SANITIZE_ADDRESS__)
         if (active_)
