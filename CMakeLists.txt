@@ -35,6 +35,7 @@ add_subdirectory(local)
 add_subdirectory(mission)
 add_subdirectory(bench)   # the benchmark library is part of `auvplan bench`
 add_subdirectory(apps)
+add_subdirectory(tools)
 
 if(AUVPLAN_BUILD_EXAMPLES)
   add_subdirectory(examples)

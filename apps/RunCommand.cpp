@@ -167,7 +167,10 @@ int runCommand(const RunArguments &args)
             fmt::print("reason: {}\nreplay: auvplan run {}/scenario.yaml --seed {} --global-planner {}\n",
                        result.failure, out, result.seed, result.globalPlanner);
     }
-    (void)args.plot;
+    // --plot: the figures and the replay of the files just written; a mission that failed
+    // keeps exit status 1, a successful one whose plotting failed gets 2.
+    if (args.plot && plotRunDirectory(out, "", true, args.quiet) != kExitSuccess && result.success)
+        return kExitInvalidInput;
     return result.success ? kExitSuccess : kExitMissionFailed;
 }
 }  // namespace
@@ -182,6 +185,7 @@ void addRunCommand(CLI::App &app, int &exitCode)
     run->add_option("--global-planner", args->globalPlanner, "Global planner by name (default: planner.global.algorithm)");
     run->add_option("--local-planner", args->localPlanner, "Local planner by name (default: planner.local.algorithm)");
     run->add_flag("--quiet", args->quiet, "No progress and no report");
+    run->add_flag("--plot", args->plot, "Then write the figures and the replay (as `auvplan plot OUT`)");
     run->add_flag("--deterministic", args->deterministic,
                   "No wall-clock deadlines in the local planner: byte-identical files for a scenario and seed on any machine");
     run->callback([args, &exitCode] { exitCode = runCommand(*args); });

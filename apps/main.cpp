@@ -19,6 +19,7 @@ int main(int argc, char **argv)
     auvplan::apps::addRunCommand(app, exitCode);
     auvplan::apps::addCheckCommand(app, exitCode);
     auvplan::apps::addBenchCommand(app, exitCode);
+    auvplan::apps::addPlotCommand(app, exitCode);
     try
     {
         app.parse(argc, argv);

@@ -10,7 +10,8 @@ PACKAGES=(
   libompl-dev libfcl-dev coinor-libipopt-dev libeigen3-dev libboost-dev
   libyaml-cpp-dev libgtest-dev libgmock-dev nlohmann-json3-dev libfmt-dev libcli11-dev
   libnlopt-cxx-dev
-  python3 python3-matplotlib python3-numpy
+  python3 python3-matplotlib python3-numpy python3-yaml
+  chromium
 )
 # Extra packages can be asked for by the caller (e.g. chromium for the replay test).
 PACKAGES+=("$@")

@@ -1,0 +1,279 @@
+#!/usr/bin/env python3
+"""tools/auvplan_run.py, tools/plot_run.py and tools/plot_bench.py on small hand-made inputs:
+a synthetic run directory with every kind of object (cage, sphere, box, the three motion
+models, points of interest, two vehicles, per-cycle planning times) and a hand-made
+`auvplan bench nmpc --json` file.
+
+    test_plot_tools.py --source SOURCE_DIR     (run by ctest: tests/tools/CMakeLists.txt)
+"""
+
+import argparse
+import contextlib
+import importlib
+import io
+import json
+import os
+import shutil
+import subprocess
+import sys
+import tempfile
+import unittest
+
+import numpy as np
+
+SOURCE_DIR = None
+
+SCENARIO = """\
+format: auvplan-scenario/1
+name: synthetic
+vehicle: {radius: 0.4, speed: 1.0}
+planner: {horizon: 5, observation_distance: 1.5}
+world:
+  bounds: {min: [-12, -12, 0], max: [12, 12, 10]}
+  cage: {center: [0, 0], radius: 11, depth: 9, net_clearance: 0.5}
+  obstacles:
+    - sphere: {center: [0, 3, 4], radius: 1.5}
+    - box: {min: [-2, -6, 0], max: [2, -4, 6]}
+  moving_obstacles:
+    - radius: 0.8
+      motion: {constant_velocity: {start: [-8, 8, 2], velocity: [0.5, -0.5, 0]}}
+    - radius: 1.0
+      motion: {sinusoid: {center: [5, 0, 3], amplitude: [0, 4, 1], omega: 0.5, phase: 0.25}}
+    - radius: 0.6
+      motion: {waypoints: [[2, -5, 5, 5], [6, 5, 5, 5], [10, 5, -5, 7]]}
+  points_of_interest: [[-4, 2, 3], [6, -6, 4]]
+vehicles:
+  - name: alpha
+    start: [-8, 0, 1]
+    goals: [[8, 0, 5]]
+  - name: beta
+    start: [0, -9, 2]
+    goals: [[0, 9, 2], [4, 4, 1]]
+    radius: 0.6
+limits: {time_s: 100, goal_tolerance: 0.5}
+"""
+
+
+def write_synthetic_run(directory, with_cycles):
+    """A run directory as `auvplan run` writes it, with straight-line motion."""
+    os.makedirs(directory, exist_ok=True)
+    with open(os.path.join(directory, "scenario.yaml"), "w") as f:
+        f.write(SCENARIO)
+    legs = {"alpha": [np.array([-8.0, 0, 1]), np.array([8.0, 0, 5])],
+            "beta": [np.array([0.0, -9, 2]), np.array([0.0, 9, 2]), np.array([4.0, 4, 1])]}
+    times = np.round(np.arange(0.0, 20.0 + 1e-9, 0.05), 3)
+    with open(os.path.join(directory, "trajectory.csv"), "w") as traj, \
+            open(os.path.join(directory, "plans.csv"), "w") as plans, \
+            open(os.path.join(directory, "global_path.csv"), "w") as glob, \
+            open(os.path.join(directory, "cycles.csv"), "w") as cycles:
+        traj.write("vehicle,t,x,y,z\n")
+        plans.write("vehicle,cycle,t,index,x,y,z\n")
+        glob.write("vehicle,leg,index,x,y,z\n")
+        cycles.write("vehicle,cycle,t,planning_ms,status\n")
+        for name, points in legs.items():
+            route = np.array(points)
+            for leg in range(len(route) - 1):
+                for k, s in enumerate(np.linspace(0, 1, 6)):
+                    p = route[leg] + s * (route[leg + 1] - route[leg])
+                    glob.write(f"{name},{leg},{k},{p[0]:.6f},{p[1]:.6f},{p[2]:.6f}\n")
+            length = np.concatenate([[0], np.cumsum(np.linalg.norm(np.diff(route, axis=0), axis=1))])
+
+            def at(t):
+                d = min(t, length[-1])
+                return np.array([np.interp(d, length, route[:, k]) for k in range(3)])
+
+            for t in times:
+                p = at(t)
+                traj.write(f"{name},{t:.3f},{p[0]:.6f},{p[1]:.6f},{p[2]:.6f}\n")
+            for cycle, t in enumerate(np.arange(0.0, 20.0, 0.2)):
+                for k in range(6):
+                    p = at(t + k)
+                    plans.write(f"{name},{cycle},{t:.3f},{k},{p[0]:.6f},{p[1]:.6f},{p[2]:.6f}\n")
+                cycles.write(f"{name},{cycle},{t:.3f},{0.01 if cycle % 3 else 5.0 + cycle % 7:.3f},optimal\n")
+    if not with_cycles:
+        os.remove(os.path.join(directory, "cycles.csv"))
+    with open(os.path.join(directory, "global_replans.csv"), "w") as f:
+        f.write("vehicle,leg,replan,t,index,x,y,z\nbeta,1,0,12.5,0,0,9,2\nbeta,1,0,12.5,1,3,6,1.5\nbeta,1,0,12.5,2,4,4,1\n")
+    summary = {"scenario": "synthetic", "success": True, "planning_ms": {"p50": 0.01, "p95": 9.0, "max": 11.0},
+               "simulated_time_s": 20.0,
+               "vehicles": [{"name": "alpha", "goals_reached": 1, "goals_total": 1, "collided": False,
+                             "min_clearance_m": 0.3, "path_length_m": 16.5, "duration_s": 16.5, "pois_observed": [0],
+                             "planning_ms": {"p50": 0.01, "p95": 9.0, "max": 11.0}},
+                            {"name": "beta", "goals_reached": 2, "goals_total": 2, "collided": False,
+                             "min_clearance_m": 0.2, "path_length_m": 25.0, "duration_s": 20.0, "pois_observed": [],
+                             "planning_ms": {"p50": 0.01, "p95": 8.0, "max": 10.0}}]}
+    with open(os.path.join(directory, "summary.json"), "w") as f:
+        json.dump(summary, f)
+    with open(os.path.join(directory, "events.jsonl"), "w") as f:
+        f.write(json.dumps({"t": 6.5, "vehicle": "alpha", "type": "poi_observed",
+                            "detail": "point of interest 0 [-4.00, 2.00, 3.00] at 1.40 m"}) + "\n")
+
+
+def tools_python(script, *args):
+    """A tools/ script in a python3 of its own, as `auvplan plot` runs it."""
+    return subprocess.run([sys.executable, os.path.join(SOURCE_DIR, "tools", script), *args],
+                          capture_output=True, text=True, timeout=120)
+
+
+def tools_main(script, *args):
+    """A tools/ script's main() in this process (matplotlib is imported once): like tools_python."""
+    module = importlib.import_module(script[:-3])
+    out, err = io.StringIO(), io.StringIO()
+    with contextlib.redirect_stdout(out), contextlib.redirect_stderr(err):
+        code = module.main(list(args))
+    return subprocess.CompletedProcess(script, code, out.getvalue(), err.getvalue())
+
+
+class MotionModels(unittest.TestCase):
+    """auvplan_run evaluates the motion models as environment/MotionModel.cpp does."""
+
+    def test_three_motion_models(self):
+        import auvplan_run
+        cv = auvplan_run.MovingObstacle(1, {"constant_velocity": {"start": [1, 2, 3], "velocity": [0.5, 0, -1]}}, "m")
+        np.testing.assert_allclose(cv.position(2.0), [2, 2, 1])
+        sinus = auvplan_run.MovingObstacle(1, {"sinusoid": {"center": [8, 40, 1], "amplitude": [0, 40, 0],
+                                                             "omega": 0.2, "phase": 0}}, "m")
+        np.testing.assert_allclose(sinus.position(np.pi / 0.4), [8, 80, 1], atol=1e-9)
+        way = auvplan_run.MovingObstacle(1, {"waypoints": [[2, 0, 0, 0], [4, 2, 0, 0], [6, 2, 2, 0]]}, "m")
+        np.testing.assert_allclose(way.position(np.array([0.0, 3.0, 5.0, 9.0])),
+                                   [[0, 0, 0], [1, 0, 0], [2, 1, 0], [2, 2, 0]])  # held at the ends
+
+
+class PlotRun(unittest.TestCase):
+    def setUp(self):
+        self.dir = tempfile.mkdtemp(prefix="auvplan-plot-tools-")
+
+    def tearDown(self):
+        shutil.rmtree(self.dir, ignore_errors=True)
+
+    def test_synthetic_run_reads_back(self):
+        import auvplan_run
+        write_synthetic_run(self.dir, with_cycles=True)
+        run = auvplan_run.Run(self.dir)
+        self.assertEqual([v.name for v in run.vehicles], ["alpha", "beta"])
+        self.assertEqual(run.vehicles[1].radius, 0.6)
+        self.assertEqual(len(run.vehicles[0].plans), 100)
+        self.assertEqual(len(run.vehicles[1].global_legs), 2)
+        self.assertEqual(len(run.vehicles[1].replans), 1)
+        self.assertEqual(run.pois_observed, {0})
+        self.assertEqual(run.poi_observed_time, {0: 6.5})
+        self.assertEqual(len(run.vehicles[0].cycle_times), 100)
+        plans = run.vehicles[0].plans
+        self.assertEqual(plans.current(0.39), 1)
+        self.assertEqual(plans.nearest(0.39), 2)
+
+    def test_figures_with_per_cycle_planning_time(self):
+        write_synthetic_run(self.dir, with_cycles=True)
+        result = tools_python("plot_run.py", self.dir, "--no-replay", "--formats", "png")
+        self.assertEqual(result.returncode, 0, result.stderr)
+        figures = os.path.join(self.dir, "figures")
+        for stem in ("overview", "time_panels", "planning_time"):
+            for ext in ("png",):
+                path = os.path.join(figures, f"{stem}.{ext}")
+                self.assertTrue(os.path.isfile(path), path)
+                self.assertGreater(os.path.getsize(path), 10000, path)
+        self.assertFalse(os.path.exists(os.path.join(figures, "planning_time.txt")))
+        self.assertFalse(os.path.exists(os.path.join(self.dir, "replay.html")))
+
+    def test_without_per_cycle_planning_time_a_note_says_what_is_missing(self):
+        write_synthetic_run(self.dir, with_cycles=False)
+        result = tools_main("plot_run.py", self.dir, "--no-replay", "--no-time-panels", "--formats", "png")
+        self.assertEqual(result.returncode, 0, result.stderr)
+        with open(os.path.join(self.dir, "figures", "planning_time.txt")) as f:
+            note = f.read()
+        self.assertIn("vehicle,cycle,t,planning_ms,status", note)
+        self.assertFalse(os.path.exists(os.path.join(self.dir, "figures", "planning_time.png")))
+
+    def test_bad_input_exits_two(self):
+        result = tools_main("plot_run.py", os.path.join(self.dir, "nothing"))
+        self.assertEqual(result.returncode, 2)
+        self.assertIn("no such directory", result.stderr)
+        write_synthetic_run(self.dir, with_cycles=False)
+        with open(os.path.join(self.dir, "trajectory.csv"), "w") as f:
+            f.write("vehicle,t,x\n")
+        result = tools_main("plot_run.py", self.dir, "--no-replay")
+        self.assertEqual(result.returncode, 2)
+        self.assertIn("trajectory.csv: missing column(s) y, z", result.stderr)
+        result = tools_main("plot_run.py", self.dir, "--formats", "gif")
+        self.assertEqual(result.returncode, 2)
+        self.assertIn("unknown format(s) gif", result.stderr)
+
+    def test_replay_page_without_bundle_is_a_clear_error(self):
+        write_synthetic_run(self.dir, with_cycles=False)
+        result = tools_main("make_replay.py", self.dir, "--bundle", os.path.join(self.dir, "missing.js"))
+        self.assertEqual(result.returncode, 2)
+        self.assertIn("missing.js does not exist", result.stderr)
+
+    def test_replay_page_data_is_escaped_and_complete(self):
+        import auvplan_run
+        import make_replay
+        write_synthetic_run(self.dir, with_cycles=False)
+        bundle = os.path.join(self.dir, "bundle.js")
+        with open(bundle, "w") as f:
+            f.write("window.bundleRan = '</script>';\n")
+        out = make_replay.write_replay(auvplan_run.Run(self.dir), bundle, os.path.join(self.dir, "replay.html"))
+        with open(out) as f:
+            page = f.read()
+        self.assertEqual(page.lower().count("</script>"), 2)  # only the page's own two closing tags
+        start = page.index('<script type="application/json" id="auvplan-run">') + len(
+            '<script type="application/json" id="auvplan-run">')
+        data = json.loads(page[start:page.index("</script>", start)])
+        self.assertEqual(len(data["vehicles"]), 2)
+        self.assertEqual(len(data["spheres"]), 1)
+        self.assertEqual(len(data["boxes"]), 1)
+        self.assertEqual(len(data["moving"]), 3)
+        self.assertEqual(data["cage"]["radius"], 11.0)
+        self.assertEqual(data["vehicles"][0]["plan_offsets"][-1] * 3, len(data["vehicles"][0]["plans"]))
+
+
+class PlotBench(unittest.TestCase):
+    def setUp(self):
+        self.dir = tempfile.mkdtemp(prefix="auvplan-plot-bench-")
+
+    def tearDown(self):
+        shutil.rmtree(self.dir, ignore_errors=True)
+
+    def test_figure_19_from_hand_made_rows(self):
+        rows = []
+        for formulation, scale in (("auvplan", 0.4), ("seed", 1.0)):
+            for n in (10, 20, 40):
+                for obstacles in (0, 1, 4, 9):
+                    p50 = scale * (0.2 * n + 1.5 * obstacles + 1)
+                    rows.append({"formulation": formulation, "N": n, "obstacles": obstacles, "cycles": 20,
+                                 "p50_ms": p50, "p95_ms": 1.4 * p50, "iterations": 5 + obstacles, "mean_ms": p50})
+        path = os.path.join(self.dir, "bench.json")
+        with open(path, "w") as f:
+            json.dump(rows, f)
+        result = tools_python("plot_bench.py", path)
+        self.assertEqual(result.returncode, 0, result.stderr)
+        for ext in ("png", "svg"):
+            out = os.path.join(self.dir, f"planning_time_vs_horizon.{ext}")
+            self.assertTrue(os.path.isfile(out), out)
+            self.assertGreater(os.path.getsize(out), 10000)
+        # {"rows": [...]} and --out work too.
+        with open(path, "w") as f:
+            json.dump({"rows": rows[:4]}, f)
+        result = tools_main("plot_bench.py", path, "--out", os.path.join(self.dir, "sub"), "--formats", "png")
+        self.assertEqual(result.returncode, 0, result.stderr)
+        self.assertTrue(os.path.isfile(os.path.join(self.dir, "sub", "planning_time_vs_horizon.png")))
+
+    def test_bad_rows_exit_two(self):
+        path = os.path.join(self.dir, "bench.json")
+        for text, message in (("[", "not valid JSON"), ("[]", "non-empty list"),
+                              ('[{"formulation": "seed", "N": 10}]', "row 0: missing obstacles, p50_ms"),
+                              ('[{"formulation": "seed", "N": "ten", "obstacles": 0, "p50_ms": 1, "p95_ms": 2,'
+                               ' "iterations": 3}]', "row 0:")):
+            with open(path, "w") as f:
+                f.write(text)
+            result = tools_main("plot_bench.py", path)
+            self.assertEqual(result.returncode, 2, text)
+            self.assertIn(message, result.stderr)
+
+
+if __name__ == "__main__":
+    parser = argparse.ArgumentParser()
+    parser.add_argument("--source", required=True)
+    args, rest = parser.parse_known_args()
+    SOURCE_DIR = args.source
+    sys.path.insert(0, os.path.join(SOURCE_DIR, "tools"))
+    unittest.main(argv=[sys.argv[0]] + rest, verbosity=2)

@@ -1,0 +1,177 @@
+#!/usr/bin/env python3
+"""The replay page (RUN_DIR/replay.html) in a real headless browser, Debian's chromium.
+
+A real run of the default mission (net, boxes, spheres, moving obstacles, points of
+interest); its page is loaded from a file:// URL at two times through the URL fragment
+(#t=30, #t=end): the screenshot must show a drawn canvas (the scene's background and enough
+pixels that are not background), and the page's DOM (--dump-dom) must report the objects of
+the scenario and the time set.
+
+    test_replay_browser.py --source SOURCE_DIR --auvplan BUILD/auvplan --bundle BUNDLE
+
+Exit status: 0 passed; 1 failed; 77 skipped (ctest SKIP_RETURN_CODE) only when chromium is
+not installed or cannot start here, with the reason on stdout.
+"""
+
+import argparse
+import os
+import re
+import shutil
+import subprocess
+import sys
+import tempfile
+import time
+
+import numpy as np
+from matplotlib import image as mpimg
+
+SKIP = 77
+CHROMIUM_FLAGS = ["--headless", "--no-sandbox", "--disable-gpu", "--enable-unsafe-swiftshader",
+                  "--use-angle=swiftshader", "--disable-background-networking", "--disable-component-update",
+                  "--disable-sync", "--no-first-run", "--disable-quic", "--disable-extensions",
+                  "--hide-scrollbars", "--mute-audio"]
+BACKGROUND = np.array([0xee, 0xf3, 0xf7]) / 255.0  # COLOURS.background of tools/replay/src/replay.js
+WINDOW = (1000, 700)
+BAR_HEIGHT = 48  # the time bar under the canvas
+
+failures = []
+
+
+def check(condition, message):
+    print(("ok   " if condition else "FAIL ") + message)
+    if not condition:
+        failures.append(message)
+    return condition
+
+
+def chromium_binary():
+    for name in ("chromium", "chromium-browser"):
+        found = shutil.which(name)
+        if found:
+            return found
+    return "/usr/bin/chromium" if os.path.exists("/usr/bin/chromium") else None
+
+
+def chromium(binary, *args, timeout=90):
+    profile = tempfile.mkdtemp(prefix="auvplan-chromium-")
+    try:
+        return subprocess.run([binary, *CHROMIUM_FLAGS, f"--user-data-dir={profile}", *args],
+                              capture_output=True, text=True, timeout=timeout)
+    finally:
+        shutil.rmtree(profile, ignore_errors=True)
+
+
+def skip_unless_chromium_starts(binary, work):
+    """Exit 77 when chromium cannot start at all (not when the replay page is broken)."""
+    page = os.path.join(work, "hello.html")
+    with open(page, "w") as f:
+        f.write("<!doctype html><p id=hello>hello</p>")
+    try:
+        result = chromium(binary, "--dump-dom", "file://" + page, timeout=60)
+    except (OSError, subprocess.TimeoutExpired) as error:
+        print(f"SKIP: chromium ({binary}) cannot start here: {error}")
+        sys.exit(SKIP)
+    if "id=\"hello\"" not in result.stdout:
+        print(f"SKIP: chromium ({binary}) cannot start here (exit {result.returncode}):\n{result.stderr[-2000:]}")
+        sys.exit(SKIP)
+
+
+def status_of(dom):
+    match = re.search(r'<pre id="replay-status">(.*?)</pre>', dom, re.S)
+    if not match:
+        return {}
+    out = {}
+    for line in match.group(1).splitlines():
+        key, _, value = line.partition(":")
+        out[key.strip()] = value.strip()
+    return out
+
+
+def main():
+    parser = argparse.ArgumentParser()
+    parser.add_argument("--source", required=True)
+    parser.add_argument("--auvplan", required=True)
+    parser.add_argument("--bundle", required=True)
+    args = parser.parse_args()
+    sys.path.insert(0, os.path.join(args.source, "tools"))
+    import auvplan_run
+    import make_replay
+
+    binary = chromium_binary()
+    if not binary:
+        print("SKIP: chromium is not installed (scripts/install-deps.sh installs Debian's chromium)")
+        return SKIP
+    if not os.path.isfile(args.bundle):
+        print(f"FAIL the replay bundle {args.bundle} was not built (the auvplan_replay_bundle target fetches "
+              "three.js with npm; see the build's warnings)")
+        return 1
+
+    started = time.monotonic()
+    work = tempfile.mkdtemp(prefix="auvplan-replay-test-")
+    try:
+        run_dir = os.path.join(work, "run")
+        result = subprocess.run([args.auvplan, "run", os.path.join(args.source, "scenarios", "default_inspection.yaml"),
+                                 "--out", run_dir, "--quiet"], capture_output=True, text=True, timeout=300)
+        if not check(result.returncode == 0, f"auvplan run default_inspection (exit {result.returncode})"):
+            print(result.stdout, result.stderr)
+            return 1
+        run = auvplan_run.Run(run_dir)
+        page = make_replay.write_replay(run, args.bundle, os.path.join(run_dir, "replay.html"))
+        url = "file://" + os.path.abspath(page)
+        print(f"page: {page} ({os.path.getsize(page)} bytes)")
+
+        screenshot = os.path.join(work, "replay.png")
+        shot = chromium(binary, f"--window-size={WINDOW[0]},{WINDOW[1]}", f"--screenshot={screenshot}", url + "#t=30")
+        if not os.path.isfile(screenshot):
+            skip_unless_chromium_starts(binary, work)
+            check(False, f"chromium wrote a screenshot (exit {shot.returncode}): {shot.stderr[-1500:]}")
+            return 1
+        pixels = mpimg.imread(screenshot)[..., :3]
+        check(pixels.shape[:2] == (WINDOW[1], WINDOW[0]), f"screenshot is {WINDOW[0]}x{WINDOW[1]}: {pixels.shape}")
+        # The canvas, less the overlays at its edges (title, legend, status): its middle.
+        h, w = pixels.shape[0] - BAR_HEIGHT, pixels.shape[1]
+        middle = pixels[int(0.15 * h):int(0.85 * h), int(0.3 * w):int(0.7 * w)]
+        # Objects (vehicles, obstacles, net, paths) differ from the background by more than the
+        # faint water surface does (0.05..0.1); a page whose WebGL failed is white or background.
+        distance = np.abs(middle - BACKGROUND).max(axis=2)
+        white = np.abs(middle - 1.0).max(axis=2) < 0.02
+        cleared = float(np.mean((distance < 0.1) & ~white))
+        drawn = float(np.mean(distance > 0.1))
+        check(cleared > 0.2, f"the canvas is cleared to the scene background ({cleared:.1%} of the middle)")
+        check(drawn > 0.01, f"the scene is drawn: {drawn:.1%} of the middle is objects, not background")
+
+        dump = chromium(binary, f"--window-size={WINDOW[0]},{WINDOW[1]}", "--dump-dom", url + "#t=end")
+        status = status_of(dump.stdout)
+        if not status:
+            skip_unless_chromium_starts(binary, work)
+        check(bool(status), "the page writes #replay-status")
+        sc = run.scenario
+        expect = {
+            "scenario": run.name,
+            "vehicles": str(len(run.vehicles)),
+            "static_obstacles": f"{len(sc.spheres) + len(sc.boxes)} (spheres {len(sc.spheres)}, boxes {len(sc.boxes)})",
+            "moving_obstacles": str(len(sc.moving)),
+            "points_of_interest": f"{len(sc.pois)} (observed by now {len(run.pois_observed)})",
+            "net": "yes" if sc.cage else "no",
+            "global_paths": str(sum(len(v.global_legs) for v in run.vehicles)),
+            "time": f"{run.t_end:.2f} / {run.t_end:.2f}",
+            "webgl": "ok",
+        }
+        for key, value in expect.items():
+            check(status.get(key) == value, f"status {key}: {status.get(key)!r} == {value!r}")
+        last_cycles = " ".join(f"{v.name}={len(v.plans) - 1}" for v in run.vehicles)
+        check(status.get("plan_cycle") == last_cycles,
+              f"at the end the plan is the last cycle's: {status.get('plan_cycle')!r} == {last_cycles!r}")
+        canvas = status.get("canvas", "0x0").split("x")
+        check(int(canvas[0]) > 0 and int(canvas[1]) > 0, f"canvas has a size: {status.get('canvas')}")
+        print(f"{time.monotonic() - started:.1f} s")
+    finally:
+        shutil.rmtree(work, ignore_errors=True)
+    if failures:
+        print(f"{len(failures)} check(s) failed")
+        return 1
+    return 0
+
+
+if __name__ == "__main__":
+    sys.exit(main())

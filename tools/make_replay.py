@@ -1,0 +1,164 @@
+#!/usr/bin/env python3
+"""Write the interactive 3-D replay of an auvplan run: one self-contained HTML file.
+
+    make_replay.py RUN_DIR [--scenario FILE] [--out FILE] [--bundle FILE]
+
+The page (default RUN_DIR/replay.html) holds the run's data as JSON and the replay script
+bundled with three.js (tools/replay/src/replay.js, bundled at build time by
+tools/CMakeLists.txt into BUILD/tools/replay/replay.bundle.js); it loads nothing from the
+network. No browser is needed to write it.
+
+The bundle is --bundle, else $AUVPLAN_REPLAY_BUNDLE, else the newest
+build*/tools/replay/replay.bundle.js of this repository.
+
+Exit status: 0 written; 2 invalid input (not a run directory, no bundle); 3 a Python module
+is missing.
+"""
+
+import argparse
+import glob
+import html
+import json
+import os
+import re
+import sys
+
+try:
+    import numpy as np
+    import yaml  # noqa: F401  (auvplan_run needs it)
+except ImportError as _error:
+    sys.stderr.write(f"make_replay.py: {_error}; install python3-numpy and python3-yaml (scripts/install-deps.sh)\n")
+    sys.exit(3)
+
+sys.path.insert(0, os.path.dirname(os.path.abspath(__file__)))
+import auvplan_run  # noqa: E402
+from auvplan_run import RunFilesError  # noqa: E402
+
+TOOLS_DIR = os.path.dirname(os.path.abspath(__file__))
+TEMPLATE = os.path.join(TOOLS_DIR, "replay", "template.html")
+BUNDLE_NAME = os.path.join("tools", "replay", "replay.bundle.js")
+#: Decimals kept for positions and times in the page (mm, ms).
+DECIMALS = 3
+
+
+def find_bundle(explicit=None):
+    """The replay bundle to inline; RunFilesError with what to do when there is none."""
+    if explicit:
+        if not os.path.isfile(explicit):
+            raise RunFilesError(f"replay bundle {explicit} does not exist (build the auvplan_replay_bundle target: "
+                                "it fetches three.js with npm)")
+        return explicit
+    from_env = os.environ.get("AUVPLAN_REPLAY_BUNDLE")
+    if from_env:
+        return find_bundle(from_env)
+    repo = os.path.dirname(TOOLS_DIR)
+    found = [p for p in glob.glob(os.path.join(repo, "build*", BUNDLE_NAME)) if os.path.isfile(p)]
+    if not found:
+        raise RunFilesError("no replay bundle: build auvplan (its auvplan_replay_bundle target fetches three.js with "
+                            f"npm into BUILD/{BUNDLE_NAME}) or pass --bundle FILE")
+    return max(found, key=os.path.getmtime)
+
+
+def _flat(points):
+    return np.round(np.asarray(points, dtype=float), DECIMALS).reshape(-1).tolist()
+
+
+def replay_data(run):
+    """Everything the page draws, as JSON-ready values (NED, metres, seconds)."""
+    sc = run.scenario
+    vehicles = []
+    for v in run.vehicles:
+        offsets = [0]
+        for path in v.plans.paths:
+            offsets.append(offsets[-1] + len(path))
+        keep = ("goals_reached", "goals_total", "collided", "min_clearance_m", "path_length_m", "duration_s")
+        vehicles.append({
+            "name": v.name,
+            "colour": v.colour,
+            "radius": v.radius,
+            "start": None if v.start is None else v.start.tolist(),
+            "goals": v.goals.tolist(),
+            "t": np.round(v.t, DECIMALS).tolist(),
+            "path": _flat(v.path),
+            "global_legs": [_flat(points) for _, points in v.global_legs],
+            "replans": [{"leg": leg, "t": t, "path": _flat(points)} for leg, _, t, points in v.replans],
+            "plan_t": np.round(v.plans.times, DECIMALS).tolist(),
+            "plan_offsets": offsets,
+            "plans": _flat(np.concatenate(v.plans.paths)) if len(v.plans) else [],
+            "summary": {k: v.summary[k] for k in keep if k in v.summary},
+        })
+    cage = None
+    if sc.cage:
+        cage = {"center": sc.cage["center"].tolist(), "radius": sc.cage["radius"], "depth": sc.cage["depth"],
+                "net_clearance": sc.cage["net_clearance"]}
+    return {
+        "format": "auvplan-replay/1",
+        "scenario": run.name,
+        "success": run.success,
+        "t_end": round(run.t_end, DECIMALS),
+        "bounds": {"min": sc.bounds_min.tolist(), "max": sc.bounds_max.tolist()},
+        "cage": cage,
+        "spheres": [{"center": c.tolist(), "radius": r} for c, r in sc.spheres],
+        "boxes": [{"min": a.tolist(), "max": b.tolist()} for a, b in sc.boxes],
+        "moving": [{"radius": m.radius, "motion": m.as_json()} for m in sc.moving],
+        "pois": sc.pois.tolist(),
+        "pois_observed": sorted(run.pois_observed),
+        "poi_observed_time": {str(k): t for k, t in sorted(run.poi_observed_time.items())},
+        "observation_distance": sc.observation_distance,
+        "vehicles": vehicles,
+    }
+
+
+def render_html(run, bundle_text):
+    """The page's text."""
+    with open(TEMPLATE, encoding="utf-8") as stream:
+        template = stream.read()
+    # Inside <script>: no "</script" may appear; "<" escaped is still the same JSON / JS string.
+    data = json.dumps(replay_data(run), separators=(",", ":")).replace("<", "\\u003c")
+    script = re.sub(r"</(script)", r"<\\/\1", bundle_text, flags=re.IGNORECASE)
+    verdict = "success" if run.success else "FAILED"
+    values = {
+        "TITLE": html.escape(f"auvplan replay: {run.name}"),
+        "HEADING": html.escape(f"{run.name}: {verdict}, {len(run.vehicles)} vehicle(s), "
+                               f"{run.t_end:.1f} s simulated"),
+        "DATA": data,
+        "BUNDLE": script,
+    }
+    # One pass, so that nothing inserted is substituted again.
+    return re.sub(r"@@(TITLE|HEADING|DATA|BUNDLE)@@", lambda m: values[m.group(1)], template)
+
+
+def write_replay(run, bundle, out_path):
+    """Write the replay page of run to out_path; returns out_path."""
+    try:
+        with open(bundle, encoding="utf-8") as stream:
+            bundle_text = stream.read()
+    except OSError as error:
+        raise RunFilesError(f"replay bundle {bundle}: cannot read ({error.strerror})") from error
+    text = render_html(run, bundle_text)
+    tmp = out_path + ".tmp"
+    with open(tmp, "w", encoding="utf-8") as stream:
+        stream.write(text)
+    os.replace(tmp, out_path)
+    return out_path
+
+
+def main(argv=None):
+    parser = argparse.ArgumentParser(description="Write the 3-D replay page of an auvplan run directory.")
+    parser.add_argument("run_dir", help="directory written by `auvplan run ... --out DIR`")
+    parser.add_argument("--scenario", help="scenario file (default: RUN_DIR/scenario.yaml)")
+    parser.add_argument("--out", help="page to write (default: RUN_DIR/replay.html)")
+    parser.add_argument("--bundle", help="the three.js replay bundle (default: see above)")
+    args = parser.parse_args(argv)
+    try:
+        run = auvplan_run.Run(args.run_dir, args.scenario)
+        out = write_replay(run, find_bundle(args.bundle), args.out or os.path.join(args.run_dir, "replay.html"))
+    except RunFilesError as error:
+        sys.stderr.write(f"make_replay.py: {error}\n")
+        return 2
+    print(f"replay: {out}")
+    return 0
+
+
+if __name__ == "__main__":
+    sys.exit(main())

@@ -1,0 +1,517 @@
+#!/usr/bin/env python3
+"""Figures of an auvplan run, as in the thesis, and its interactive replay.
+
+    plot_run.py RUN_DIR [--scenario FILE] [--out DIR] [--formats png,svg] [--dpi 100]
+                [--replay-bundle FILE] [--no-replay] [--no-time-panels] [--quiet]
+
+From the files `auvplan run` wrote into RUN_DIR (docs/scenario-format.md) it writes into
+RUN_DIR/figures/ (or --out):
+
+- overview.{png,svg}: the x-y plane, the x-z plane (depth down) and a 3-D view; the executed
+  path coloured by depth, the global path dashed, obstacles to scale (spheres, boxes, the cage
+  net), moving obstacles' swept paths faintly, points of interest (observed or not), start
+  and goals (thesis Figures 13, 15, 17, 20, 22, 24);
+- time_panels.{png,svg}: each vehicle and its locally optimal plan at t0..t3, moving
+  obstacles where they are then, in the x-y and x-z planes (Figures 14, 16, 18, 21, 23, 25);
+- planning_time.{png,svg}: planning time per cycle over time when the run wrote per-cycle
+  times (cycles.csv), otherwise planning_time.txt saying what is missing;
+
+and RUN_DIR/replay.html, the 3-D replay (make_replay.py), unless --no-replay.
+
+Exit status: 0 done; 2 invalid input (not a run directory, unreadable files, the replay
+bundle missing); 3 python3 lacks numpy, matplotlib or yaml (the message says which).
+"""
+
+import argparse
+import os
+import sys
+
+try:
+    import numpy as np
+    import matplotlib
+    import yaml  # noqa: F401  (auvplan_run needs it; checked here to report it with the others)
+except ImportError as _error:
+    sys.stderr.write(f"plot_run.py: {_error}; install python3-numpy, python3-matplotlib and python3-yaml "
+                     "(scripts/install-deps.sh)\n")
+    sys.exit(3)
+
+matplotlib.use("Agg")
+import matplotlib.pyplot as plt  # noqa: E402
+from matplotlib import colors as mcolors  # noqa: E402
+from matplotlib.collections import LineCollection  # noqa: E402
+from matplotlib.lines import Line2D  # noqa: E402
+from matplotlib.patches import Circle, Patch, Rectangle  # noqa: E402
+from mpl_toolkits.mplot3d.art3d import Line3DCollection, Poly3DCollection  # noqa: E402
+
+sys.path.insert(0, os.path.dirname(os.path.abspath(__file__)))
+import auvplan_run  # noqa: E402
+from auvplan_run import RunFilesError  # noqa: E402
+
+#: Colour map of depth (thesis: "a colour gradient shows the path's depth").
+DEPTH_CMAP = "viridis"
+STATIC_FACE, STATIC_EDGE = "#9e9e9e", "#555555"
+MOVING_COLOUR = "#8e44ad"
+NET_COLOUR = "#1f77b4"
+START_COLOUR, GOAL_COLOUR = "#2ca02c", "#000000"
+POI_SEEN, POI_UNSEEN = "#ffbf00", "#d62728"
+#: Planes of the 2-D panels: (horizontal axis, vertical axis) indices into (x, y, z).
+PLANES = {"xy": (0, 1), "xz": (0, 2)}
+AXIS_LABELS = ("x (north) [m]", "y (east) [m]", "depth z [m]")
+MAX_PATH_POINTS = 2500  # executed path points per vehicle drawn (the path is subsampled beyond)
+
+
+def _subsample(points, limit=MAX_PATH_POINTS):
+    if len(points) <= limit:
+        return points
+    keep = np.unique(np.linspace(0, len(points) - 1, limit).round().astype(int))
+    return points[keep]
+
+
+def _depth_segments(points, i, j):
+    pts = points[:, [i, j]]
+    return np.stack([pts[:-1], pts[1:]], axis=1), 0.5 * (points[:-1, 2] + points[1:, 2])
+
+
+class Style:
+    """What every panel shares: the depth colour scale and the plotted extent."""
+
+    def __init__(self, run):
+        lo, hi = run.depth_range()
+        self.norm = mcolors.Normalize(vmin=lo, vmax=hi)
+        self.cmap = plt.get_cmap(DEPTH_CMAP)
+        self.lo, self.hi = run.extent()
+        self.margin = 0.03 * float(np.max(self.hi - self.lo))
+
+    def limits(self, axis):
+        return self.lo[axis] - self.margin, self.hi[axis] + self.margin
+
+
+def _sweep_times(run, count=400):
+    return np.linspace(0.0, max(run.t_end, 1e-3), count)
+
+
+# --- 2-D panels -----------------------------------------------------------------------------
+
+def draw_world_2d(ax, run, style, plane, sweeps=True):
+    """Bounds, net, static obstacles, moving obstacles' swept paths, points of interest."""
+    i, j = PLANES[plane]
+    sc = run.scenario
+    lo, hi = sc.bounds_min, sc.bounds_max
+    ax.add_patch(Rectangle((lo[i], lo[j]), hi[i] - lo[i], hi[j] - lo[j], fill=False, ec="0.6", lw=0.8, ls=":",
+                           zorder=1))
+    if sc.cage:
+        c, r, depth = sc.cage["center"], sc.cage["radius"], sc.cage["depth"]
+        if plane == "xy":
+            ax.add_patch(Circle((c[0], c[1]), r, fill=False, ec=NET_COLOUR, lw=1.4, zorder=2))
+        else:
+            ax.add_patch(Rectangle((c[0] - r, 0.0), 2 * r, depth, fill=False, ec=NET_COLOUR, lw=1.4, zorder=2))
+    for centre, radius in sc.spheres:
+        ax.add_patch(Circle((centre[i], centre[j]), radius, fc=STATIC_FACE, ec=STATIC_EDGE, alpha=0.65, lw=0.8,
+                            zorder=3))
+    for bmin, bmax in sc.boxes:
+        ax.add_patch(Rectangle((bmin[i], bmin[j]), bmax[i] - bmin[i], bmax[j] - bmin[j], fc=STATIC_FACE,
+                               ec=STATIC_EDGE, alpha=0.45, lw=0.8, zorder=3))
+    if sweeps:
+        times = _sweep_times(run)
+        for m in sc.moving:
+            p = m.position(times)
+            ax.plot(p[:, i], p[:, j], color=MOVING_COLOUR, alpha=0.35, lw=0.8, ls="-.", zorder=2)
+            for q in m.position(np.linspace(0.0, run.t_end, 9)):
+                ax.add_patch(Circle((q[i], q[j]), m.radius, fc=MOVING_COLOUR, ec="none", alpha=0.07, zorder=2))
+    draw_pois_2d(ax, run, plane)
+    ax.set_xlim(*style.limits(i))
+    ax.set_ylim(*style.limits(j))
+    ax.set_aspect("equal")
+    ax.set_xlabel(AXIS_LABELS[i])
+    ax.set_ylabel(AXIS_LABELS[j])
+    if plane == "xz":
+        ax.invert_yaxis()  # depth increases downward
+    ax.grid(True, lw=0.3, alpha=0.5)
+
+
+def draw_pois_2d(ax, run, plane, observed=None):
+    i, j = PLANES[plane]
+    seen = run.pois_observed if observed is None else observed
+    for k, p in enumerate(run.scenario.pois):
+        ok = k in seen
+        ax.plot(p[i], p[j], marker="*", ms=11, mfc=POI_SEEN if ok else "white", mec="black" if ok else POI_UNSEEN,
+                mew=1.0, ls="none", zorder=6)
+        if plane == "xy":
+            ax.add_patch(Circle((p[i], p[j]), run.scenario.observation_distance, fill=False, ec="0.5", lw=0.5,
+                                ls=":", zorder=2))
+
+
+def draw_start_goals_2d(ax, run, plane):
+    i, j = PLANES[plane]
+    for v in run.vehicles:
+        if v.start is not None:
+            ax.plot(v.start[i], v.start[j], "o", ms=7, mfc=START_COLOUR, mec=v.colour if len(run.vehicles) > 1
+                    else "black", mew=1.2, zorder=7)
+        for k, g in enumerate(v.goals):
+            ax.plot(g[i], g[j], marker="X", ms=8, mfc=GOAL_COLOUR, mec="white", mew=0.6, ls="none", zorder=7)
+            if len(v.goals) > 1:
+                ax.annotate(f"g{k + 1}", (g[i], g[j]), textcoords="offset points", xytext=(5, 4), fontsize=7,
+                            zorder=7)
+
+
+def draw_depth_path_2d(ax, points, style, plane, lw=2.2, zorder=5, halo=None):
+    """A path coloured by depth; halo: the vehicle colour drawn underneath."""
+    if len(points) < 2:
+        return
+    i, j = PLANES[plane]
+    if halo:
+        ax.plot(points[:, i], points[:, j], color=halo, lw=lw + 3.0, alpha=0.35, solid_capstyle="round",
+                zorder=zorder - 0.1)
+    segments, depth = _depth_segments(points, i, j)
+    ax.add_collection(LineCollection(segments, cmap=style.cmap, norm=style.norm, array=depth, lw=lw, zorder=zorder,
+                                     capstyle="round"))
+
+
+def draw_global_paths_2d(ax, run, plane, alpha=0.9):
+    i, j = PLANES[plane]
+    for v in run.vehicles:
+        for _, pts in v.global_legs:
+            ax.plot(pts[:, i], pts[:, j], ls="--", lw=1.0, color=v.colour, alpha=alpha, zorder=4)
+        for _, _, _, pts in v.replans:
+            ax.plot(pts[:, i], pts[:, j], ls=":", lw=1.0, color=v.colour, alpha=alpha, zorder=4)
+
+
+# --- 3-D panel ------------------------------------------------------------------------------
+
+def _clip(points, lo, hi):
+    """NaN where outside [lo, hi] (mplot3d does not clip to the axes)."""
+    out = points.astype(float).copy()
+    outside = np.any((out < lo) | (out > hi), axis=1)
+    out[outside] = np.nan
+    return out
+
+
+def draw_world_3d(ax, run, style):
+    sc = run.scenario
+    lo, hi = style.lo - style.margin, style.hi + style.margin
+    u, w = np.meshgrid(np.linspace(0, 2 * np.pi, 25), np.linspace(0, np.pi, 13))
+    for centre, radius in sc.spheres:
+        ax.plot_surface(centre[0] + radius * np.cos(u) * np.sin(w), centre[1] + radius * np.sin(u) * np.sin(w),
+                        centre[2] + radius * np.cos(w), color=STATIC_FACE, alpha=0.35, linewidth=0, shade=True)
+    for bmin, bmax in sc.boxes:
+        x0, y0, z0 = bmin
+        x1, y1, z1 = bmax
+        corners = np.array([[x0, y0, z0], [x1, y0, z0], [x1, y1, z0], [x0, y1, z0],
+                            [x0, y0, z1], [x1, y0, z1], [x1, y1, z1], [x0, y1, z1]])
+        faces = [[0, 1, 2, 3], [4, 5, 6, 7], [0, 1, 5, 4], [2, 3, 7, 6], [1, 2, 6, 5], [0, 3, 7, 4]]
+        ax.add_collection3d(Poly3DCollection([corners[f] for f in faces], facecolor=STATIC_FACE, edgecolor=STATIC_EDGE,
+                                             linewidths=0.4, alpha=0.25))
+    if sc.cage:
+        c, r, depth = sc.cage["center"], sc.cage["radius"], sc.cage["depth"]
+        a = np.linspace(0, 2 * np.pi, 73)
+        rings = []
+        for z in np.linspace(0.0, depth, 5):
+            ring = np.column_stack([c[0] + r * np.cos(a), c[1] + r * np.sin(a), np.full_like(a, z)])
+            rings += list(zip(ring[:-1], ring[1:]))
+        for b in np.linspace(0, 2 * np.pi, 17)[:-1]:
+            top = np.array([c[0] + r * np.cos(b), c[1] + r * np.sin(b), 0.0])
+            rings.append((top, top + [0.0, 0.0, depth]))
+        ax.add_collection3d(Line3DCollection(rings, colors=NET_COLOUR, linewidths=0.5, alpha=0.5))
+    times = _sweep_times(run)
+    for m in sc.moving:
+        p = _clip(m.position(times), lo, hi)
+        ax.plot(p[:, 0], p[:, 1], p[:, 2], color=MOVING_COLOUR, alpha=0.4, lw=0.8, ls="-.")
+    for k, p in enumerate(sc.pois):
+        ok = k in run.pois_observed
+        ax.scatter([p[0]], [p[1]], [p[2]], marker="*", s=110, c=POI_SEEN if ok else "white",
+                   edgecolors="black" if ok else POI_UNSEEN, depthshade=False)
+
+
+def draw_run_3d(ax, run, style):
+    for v in run.vehicles:
+        for _, pts in v.global_legs:
+            ax.plot(pts[:, 0], pts[:, 1], pts[:, 2], ls="--", lw=0.9, color=v.colour, alpha=0.9)
+        pts = _subsample(v.path)
+        if len(pts) >= 2:
+            if len(run.vehicles) > 1:
+                ax.plot(pts[:, 0], pts[:, 1], pts[:, 2], color=v.colour, lw=4.5, alpha=0.3)
+            segments = np.stack([pts[:-1], pts[1:]], axis=1)
+            ax.add_collection3d(Line3DCollection(segments, cmap=style.cmap, norm=style.norm,
+                                                 array=0.5 * (pts[:-1, 2] + pts[1:, 2]), linewidths=2.0))
+        if v.start is not None:
+            ax.scatter([v.start[0]], [v.start[1]], [v.start[2]], s=40, c=START_COLOUR, edgecolors="black",
+                       depthshade=False)
+        if len(v.goals):
+            ax.scatter(v.goals[:, 0], v.goals[:, 1], v.goals[:, 2], marker="X", s=50, c=GOAL_COLOUR,
+                       depthshade=False)
+
+
+def setup_3d(ax, style):
+    for axis, setter in enumerate((ax.set_xlim, ax.set_ylim, ax.set_zlim)):
+        setter(*style.limits(axis))
+    ax.invert_zaxis()  # depth increases downward
+    span = (style.hi - style.lo) + 2 * style.margin
+    ax.set_box_aspect(tuple(np.maximum(span, 0.15 * span.max())))
+    ax.set_xlabel(AXIS_LABELS[0], fontsize=8)
+    ax.set_ylabel(AXIS_LABELS[1], fontsize=8)
+    ax.set_zlabel(AXIS_LABELS[2], fontsize=8)
+    ax.tick_params(labelsize=7)
+    ax.view_init(elev=28, azim=-125)
+
+
+# --- figures --------------------------------------------------------------------------------
+
+def _legend_handles(run, include_plan=False, moving_now=False):
+    single = run.vehicles[0].colour if len(run.vehicles) == 1 else "0.3"
+    if include_plan:
+        handles = [Line2D([], [], color=plt.get_cmap(DEPTH_CMAP)(0.55), lw=1.6, marker="o", ms=3, mec="black",
+                          mew=0.3, label="locally optimal plan (colour: depth)"),
+                   Line2D([], [], color=single, lw=1.0, label="executed so far"),
+                   Line2D([], [], color=single, lw=1.0, ls="--", alpha=0.5, label="global path")]
+        handles += [Line2D([], [], marker="o", color="none", mfc=v.colour, mec="black", ms=9, label=v.name)
+                    for v in run.vehicles]
+    else:
+        handles = [Line2D([], [], color=plt.get_cmap(DEPTH_CMAP)(0.55), lw=2.2, label="executed path (colour: depth)"),
+                   Line2D([], [], color=single, lw=1.0, ls="--", label="global path")]
+        if len(run.vehicles) > 1:
+            handles += [Line2D([], [], color=v.colour, lw=5, alpha=0.6, label=v.name) for v in run.vehicles]
+    handles += [Line2D([], [], marker="o", color="none", mfc=START_COLOUR, mec="black", ms=7, label="start"),
+                Line2D([], [], marker="X", color="none", mfc=GOAL_COLOUR, mec="white", ms=8, label="goal")]
+    sc = run.scenario
+    if sc.spheres or sc.boxes:
+        handles.append(Patch(fc=STATIC_FACE, ec=STATIC_EDGE, alpha=0.65, label="static obstacle"))
+    if sc.moving:
+        handles.append(Patch(fc=MOVING_COLOUR, alpha=0.5 if moving_now else 0.15,
+                             label="moving obstacle (at t)" if moving_now else "moving obstacle (swept)"))
+    if sc.cage:
+        handles.append(Line2D([], [], color=NET_COLOUR, lw=1.4, label="net"))
+    if len(sc.pois):
+        handles += [Line2D([], [], marker="*", color="none", mfc=POI_SEEN, mec="black", ms=11, label="POI observed"),
+                    Line2D([], [], marker="*", color="none", mfc="white", mec=POI_UNSEEN, ms=11,
+                           label="POI not observed")]
+    return handles
+
+
+def _colourbar(fig, style, axes):
+    mappable = plt.cm.ScalarMappable(norm=style.norm, cmap=style.cmap)
+    bar = fig.colorbar(mappable, ax=axes, shrink=0.8, pad=0.02, fraction=0.025)
+    bar.set_label("depth z [m]")
+    bar.ax.invert_yaxis()  # deeper is lower, as in the x-z plane
+    return bar
+
+
+def _title(run):
+    parts = [run.name, "success" if run.success else "FAILED"]
+    for v in run.vehicles:
+        s = v.summary
+        if s:
+            parts.append(f"{v.name}: goals {s.get('goals_reached', '?')}/{s.get('goals_total', '?')}, "
+                         f"{s.get('path_length_m', 0):.1f} m in {s.get('duration_s', 0):.1f} s, "
+                         f"min clearance {s.get('min_clearance_m', float('nan')):.2f} m")
+    return " | ".join(parts)
+
+
+def _spans(style):
+    """Plotted extent (x, y, z) in metres; the x-z panel is kept at least a fifth as tall as wide."""
+    span = (style.hi - style.lo) + 2 * style.margin
+    return span[0], span[1], max(span[2], 0.2 * span[0])
+
+
+def _legend_axis(fig, spec, handles, ncol):
+    ax = fig.add_subplot(spec)
+    ax.axis("off")
+    ax.legend(handles=handles, loc="center", ncol=ncol, fontsize=8, frameon=False)
+
+
+def overview_figure(run, style):
+    """x-y plane, x-z plane and 3-D view of the whole run (thesis Figures 13, 15, 17, 20, 22, 24)."""
+    sx, sy, sz = _spans(style)
+    width = 6.0  # in, of the 2-D column
+    height = width * (sy + sz) / sx + 1.4
+    if height > 10.0 or height < 5.5:  # very tall or very flat worlds: scale the column
+        width *= (min(max(height, 5.5), 10.0) - 1.4) / (height - 1.4)
+        height = min(max(height, 5.5), 10.0)
+    handles = _legend_handles(run)
+    fig = plt.figure(figsize=(width + 8.0, height + 0.9), layout="constrained")
+    grid = fig.add_gridspec(3, 2, width_ratios=[width, 8.0], height_ratios=[sy, sz, 0.12 * (sy + sz)])
+    axes = []
+    for row, plane in enumerate(("xy", "xz")):
+        ax = fig.add_subplot(grid[row, 0], sharex=axes[0] if axes else None)
+        draw_world_2d(ax, run, style, plane)
+        draw_global_paths_2d(ax, run, plane)
+        for v in run.vehicles:
+            draw_depth_path_2d(ax, _subsample(v.path), style, plane,
+                               halo=v.colour if len(run.vehicles) > 1 else None)
+        draw_start_goals_2d(ax, run, plane)
+        ax.set_title("x-y plane" if plane == "xy" else "x-z plane (depth down)", fontsize=10)
+        axes.append(ax)
+    ax3 = fig.add_subplot(grid[0:2, 1], projection="3d")
+    draw_world_3d(ax3, run, style)
+    draw_run_3d(ax3, run, style)
+    setup_3d(ax3, style)
+    ax3.set_title("3-D view", fontsize=10)
+    _colourbar(fig, style, ax3)
+    fig.suptitle(_title(run), fontsize=10)
+    _legend_axis(fig, grid[2, :], handles, ncol=min(len(handles), 6))
+    return fig
+
+
+def panel_times(run, count=4):
+    """t0..t3: spread over the run from the first to the last planning cycle."""
+    cycle_times = [v.plans.times for v in run.vehicles if len(v.plans)]
+    if not cycle_times:
+        return list(np.linspace(0.0, run.t_end, count))
+    all_times = np.concatenate(cycle_times)
+    targets = np.linspace(all_times.min(), all_times.max(), count)
+    return [float(all_times[np.argmin(np.abs(all_times - t))]) for t in targets]
+
+
+def time_panels_figure(run, style, times):
+    """Vehicles and their locally optimal plans at t0..t3 (thesis Figures 14, 16, 18, 21, 23, 25)."""
+    n = len(times)
+    sx, sy, sz = _spans(style)
+    width = 4.2  # in, per column
+    height = width * (sy + sz) / sx
+    if height > 8.5:
+        width *= 8.5 / height
+        height = 8.5
+    handles = _legend_handles(run, include_plan=True, moving_now=True)
+    fig = plt.figure(figsize=(width * n + 1.2, height + 2.2), layout="constrained")
+    grid = fig.add_gridspec(3, n, height_ratios=[sy, sz, 0.1 * (sy + sz) + 0.08 * sx])
+    axes = []
+    for col, t in enumerate(times):
+        seen = {k for k, when in run.poi_observed_time.items() if when <= t + 1e-9}
+        for row, plane in enumerate(("xy", "xz")):
+            ax = fig.add_subplot(grid[row, col])
+            i, j = PLANES[plane]
+            draw_world_2d(ax, run, style, plane, sweeps=False)
+            draw_pois_2d(ax, run, plane, observed=seen)
+            draw_global_paths_2d(ax, run, plane, alpha=0.35)
+            draw_start_goals_2d(ax, run, plane)
+            for m in run.scenario.moving:
+                p = m.position(t)
+                ax.add_patch(Circle((p[i], p[j]), m.radius, fc=MOVING_COLOUR, ec=MOVING_COLOUR, alpha=0.5, zorder=4))
+            for v in run.vehicles:
+                if v.t.size:
+                    done = v.path[v.t <= t + 1e-9]
+                    if len(done) >= 2:
+                        ax.plot(done[:, i], done[:, j], color=v.colour, lw=1.0, alpha=0.7, zorder=5)
+                k = v.plans.nearest(t)
+                if k is not None:
+                    plan = v.plans.paths[k]
+                    draw_depth_path_2d(ax, plan, style, plane, lw=1.8, zorder=6)
+                    ax.scatter(plan[:, i], plan[:, j], c=plan[:, 2], cmap=style.cmap, norm=style.norm, s=9,
+                               edgecolors="black", linewidths=0.3, zorder=6.5)
+                p = v.position(t)
+                ax.add_patch(Circle((p[i], p[j]), v.radius, fc=v.colour, ec="black", lw=0.8, zorder=8))
+            if row == 0:
+                ax.set_title(f"$t_{col}$ = {t:.1f} s", fontsize=10)
+            if col > 0:
+                ax.set_ylabel("")
+            axes.append(ax)
+    _colourbar(fig, style, axes)
+    fig.suptitle(f"{run.name}: vehicles and their locally optimal plans at $t_0$..$t_{n - 1}$ "
+                 f"(top: x-y plane, bottom: x-z plane, depth down)", fontsize=10)
+    _legend_axis(fig, grid[2, :], handles, ncol=min(len(handles), 7))
+    return fig
+
+
+MISSING_CYCLE_TIMES = """\
+Planning time per cycle: not plotted.
+
+This run has no per-cycle planning time: plans.csv has no planning_ms column and there is
+no cycles.csv. summary.json only has the percentiles per vehicle:
+{percentiles}
+The figure needs a file cycles.csv with the header vehicle,cycle,t,planning_ms,status
+(one row per planning cycle: the wall-clock time of that cycle's local planning, in ms,
+and its plan status); plot_run.py plots it as soon as a run writes it.
+"""
+
+
+def planning_time_figure(run):
+    """Planning time of every cycle over time, with the p50/p95 of summary.json."""
+    fig, ax = plt.subplots(figsize=(12, 4.2))
+    for v in run.vehicles:
+        if not v.cycle_times:
+            continue
+        t = np.array([r[0] for r in v.cycle_times])
+        ms = np.maximum(np.array([r[1] for r in v.cycle_times]), 1e-3)
+        ax.plot(t, ms, ls="none", color=v.colour, marker=".", ms=4, alpha=0.8, label=f"{v.name} ({len(t)} cycles)")
+        p = v.summary.get("planning_ms", {})
+        for key, ls in (("p50", "--"), ("p95", ":")):
+            if key in p:
+                ax.axhline(max(float(p[key]), 1e-3), color=v.colour, lw=0.9, ls=ls, alpha=0.8,
+                           label=f"{v.name} {key} {float(p[key]):.2f} ms (summary.json)")
+    ax.set_yscale("log")
+    ax.set_xlabel("t [s]")
+    ax.set_ylabel("local planning time per cycle [ms]")
+    ax.set_title(f"{run.name}: planning time per cycle", fontsize=10)
+    ax.grid(True, which="both", lw=0.3, alpha=0.5)
+    ax.legend(fontsize=8, loc="center left", bbox_to_anchor=(1.01, 0.5), frameon=False)
+    fig.tight_layout()
+    return fig
+
+
+def save(fig, out_dir, stem, formats, dpi):
+    written = []
+    for fmt in formats:
+        path = os.path.join(out_dir, f"{stem}.{fmt}")
+        fig.savefig(path, dpi=dpi, metadata={"Date": None} if fmt == "svg" else None)
+        written.append(path)
+    plt.close(fig)
+    return written
+
+
+def render(run, out_dir, formats=("png", "svg"), dpi=100, time_panels=True):
+    """Write the figures of a run; returns the files written."""
+    os.makedirs(out_dir, exist_ok=True)
+    style = Style(run)
+    written = save(overview_figure(run, style), out_dir, "overview", formats, dpi)
+    if time_panels:
+        written += save(time_panels_figure(run, style, panel_times(run)), out_dir, "time_panels", formats, dpi)
+    note = os.path.join(out_dir, "planning_time.txt")
+    if any(v.cycle_times for v in run.vehicles):
+        written += save(planning_time_figure(run), out_dir, "planning_time", formats, dpi)
+        if os.path.exists(note):
+            os.remove(note)
+    else:
+        percentiles = "\n".join(f"  {v.name}: {v.summary.get('planning_ms', {})}" for v in run.vehicles)
+        with open(note, "w", encoding="utf-8") as stream:
+            stream.write(MISSING_CYCLE_TIMES.format(percentiles=percentiles))
+        written.append(note)
+    return written
+
+
+def main(argv=None):
+    parser = argparse.ArgumentParser(description="Figures and replay of an auvplan run directory.")
+    parser.add_argument("run_dir", help="directory written by `auvplan run ... --out DIR`")
+    parser.add_argument("--scenario", help="scenario file (default: RUN_DIR/scenario.yaml)")
+    parser.add_argument("--out", help="figure directory (default: RUN_DIR/figures)")
+    parser.add_argument("--formats", default="png,svg", help="comma-separated formats (default: png,svg)")
+    parser.add_argument("--dpi", type=float, default=100.0, help="resolution of raster formats (default: 100)")
+    parser.add_argument("--no-time-panels", action="store_true", help="only the overview figure")
+    parser.add_argument("--no-replay", action="store_true", help="do not write RUN_DIR/replay.html")
+    parser.add_argument("--replay-bundle", help="the three.js replay bundle (default: see make_replay.py)")
+    parser.add_argument("--quiet", action="store_true", help="print nothing but errors")
+    args = parser.parse_args(argv)
+    formats = [f.strip().lower() for f in args.formats.split(",") if f.strip()]
+    bad = [f for f in formats if f not in ("png", "svg", "pdf")]
+    if bad or not formats:
+        sys.stderr.write(f"plot_run.py: --formats: unknown format(s) {', '.join(bad) or '(none)'}; "
+                         "use png, svg or pdf\n")
+        return 2
+    try:
+        run = auvplan_run.Run(args.run_dir, args.scenario)
+        out_dir = args.out or os.path.join(args.run_dir, "figures")
+        written = render(run, out_dir, formats, args.dpi, not args.no_time_panels)
+        if not args.quiet:
+            print(f"figures: {out_dir}/ ({', '.join(os.path.basename(w) for w in written)})")
+        if not args.no_replay:
+            import make_replay
+            replay = make_replay.write_replay(run, make_replay.find_bundle(args.replay_bundle),
+                                              os.path.join(args.run_dir, "replay.html"))
+            if not args.quiet:
+                print(f"replay: {replay}")
+    except RunFilesError as error:
+        sys.stderr.write(f"plot_run.py: {error}\n")
+        return 2
+    return 0
+
+
+if __name__ == "__main__":
+    sys.exit(main())

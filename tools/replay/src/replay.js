@@ -1,0 +1,475 @@
+// The interactive 3-D replay of an auvplan run (RUN_DIR/replay.html).
+//
+// tools/make_replay.py writes the run's data as JSON into <script id="auvplan-run"> and
+// inlines this file, bundled with three.js and OrbitControls (tools/CMakeLists.txt), after
+// it: the page loads nothing from the network.
+//
+// Frame: the run is in NED (x north, y east, z down = depth). three.js is y-up, so a point
+// (x, y, z) is drawn at (y, -z, -x): east to the right, depth downward, north away from the
+// default camera; a rotation, not a mirror image.
+//
+// Time: the slider, the play button, the URL fragment (#t=12.5, #t=end, #t=3&play) and
+// window.auvplanReplay.setTime(t) all set the replayed time. <pre id="replay-status"> says
+// what the scene holds (counts of vehicles, obstacles, points of interest, ...), for people
+// and for tests that read the page's DOM.
+import * as THREE from 'three';
+import { OrbitControls } from 'three/examples/jsm/controls/OrbitControls.js';
+
+const COLOURS = {
+  background: 0xeef3f7,
+  bounds: 0x9aa5b1,
+  water: 0x4a90c2,
+  static: 0x8d8d8d,
+  moving: 0x8e44ad,
+  net: 0x1f77b4,
+  start: 0x2ca02c,
+  goal: 0x111111,
+  poiSeen: 0xffbf00,
+  poiUnseen: 0xffffff,
+};
+
+const data = JSON.parse(document.getElementById('auvplan-run').textContent);
+const statusElement = document.getElementById('replay-status');
+
+/** NED point -> three.js scene vector. */
+function toScene(p) {
+  return new THREE.Vector3(p[1], -p[2], -p[0]);
+}
+
+/** Flat [x0, y0, z0, x1, ...] NED -> Float32Array of scene positions. */
+function flatToScene(flat) {
+  const out = new Float32Array(flat.length);
+  for (let i = 0; i + 2 < flat.length; i += 3) {
+    out[i] = flat[i + 1];
+    out[i + 1] = -flat[i + 2];
+    out[i + 2] = -flat[i];
+  }
+  return out;
+}
+
+/** Position of a moving obstacle at time t: the scenario's motion models (environment/MotionModel.cpp). */
+function motionPosition(motion, t) {
+  if (motion.constant_velocity) {
+    const m = motion.constant_velocity;
+    return [0, 1, 2].map((k) => m.start[k] + m.velocity[k] * t);
+  }
+  if (motion.sinusoid) {
+    const m = motion.sinusoid;
+    const s = Math.sin(m.omega * t + (m.phase || 0));
+    return [0, 1, 2].map((k) => m.center[k] + m.amplitude[k] * s);
+  }
+  const rows = motion.waypoints; // [t, x, y, z], piecewise linear, held at the ends
+  if (t <= rows[0][0]) return rows[0].slice(1);
+  const last = rows[rows.length - 1];
+  if (t >= last[0]) return last.slice(1);
+  let i = 0;
+  while (i + 1 < rows.length && rows[i + 1][0] <= t) i += 1;
+  const a = rows[i];
+  const b = rows[i + 1];
+  const s = (t - a[0]) / (b[0] - a[0]);
+  return [1, 2, 3].map((k) => a[k] + s * (b[k] - a[k]));
+}
+
+/** Largest index i with times[i] <= t (0 when t is before the first). */
+function indexAtOrBefore(times, t) {
+  let lo = 0;
+  let hi = times.length - 1;
+  if (hi < 0 || t < times[0]) return 0;
+  while (lo < hi) {
+    const mid = (lo + hi + 1) >> 1;
+    if (times[mid] <= t + 1e-9) lo = mid;
+    else hi = mid - 1;
+  }
+  return lo;
+}
+
+function lineFromFlat(flat, material) {
+  const geometry = new THREE.BufferGeometry();
+  geometry.setAttribute('position', new THREE.BufferAttribute(flatToScene(flat), 3));
+  const line = new THREE.Line(geometry, material);
+  if (material.isLineDashedMaterial) line.computeLineDistances();
+  return line;
+}
+
+function translucent(colour, opacity) {
+  return new THREE.MeshLambertMaterial({ color: colour, transparent: opacity < 1, opacity, depthWrite: opacity >= 1 });
+}
+
+// --- the scene -------------------------------------------------------------------------------
+
+const container = document.getElementById('replay-view');
+let renderer;
+try {
+  renderer = new THREE.WebGLRenderer({ antialias: true, preserveDrawingBuffer: true });
+} catch (error) {
+  statusElement.textContent = `webgl: unavailable (${error.message})`;
+  document.getElementById('replay-error').textContent =
+    'This browser cannot draw WebGL, which the replay needs.';
+  throw error;
+}
+renderer.setPixelRatio(window.devicePixelRatio || 1);
+container.appendChild(renderer.domElement);
+
+const scene = new THREE.Scene();
+scene.background = new THREE.Color(COLOURS.background);
+scene.add(new THREE.HemisphereLight(0xffffff, 0x556677, 2.2));
+const sun = new THREE.DirectionalLight(0xffffff, 1.6);
+sun.position.set(-1, 3, 2);
+scene.add(sun);
+
+const bmin = data.bounds.min;
+const bmax = data.bounds.max;
+const lo = bmin.slice();
+const hi = bmax.slice();
+if (data.cage) {
+  const c = data.cage.center;
+  const r = data.cage.radius;
+  lo[0] = Math.min(lo[0], c[0] - r);
+  lo[1] = Math.min(lo[1], c[1] - r);
+  hi[0] = Math.max(hi[0], c[0] + r);
+  hi[1] = Math.max(hi[1], c[1] + r);
+  lo[2] = Math.min(lo[2], 0);
+  hi[2] = Math.max(hi[2], data.cage.depth);
+}
+const span = Math.max(hi[0] - lo[0], hi[1] - lo[1], hi[2] - lo[2], 1);
+const markerSize = Math.max(0.2, 0.012 * span);
+const counts = { vehicles: 0, static_obstacles: 0, spheres: 0, boxes: 0, moving_obstacles: 0,
+  points_of_interest: 0, net: 0, global_paths: 0 };
+
+// Bounds (dotted box) and the water surface (depth 0).
+{
+  const size = [bmax[1] - bmin[1], bmax[2] - bmin[2], bmax[0] - bmin[0]];
+  const box = new THREE.LineSegments(new THREE.EdgesGeometry(new THREE.BoxGeometry(...size)),
+    new THREE.LineDashedMaterial({ color: COLOURS.bounds, dashSize: markerSize, gapSize: markerSize }));
+  box.position.copy(toScene([(bmin[0] + bmax[0]) / 2, (bmin[1] + bmax[1]) / 2, (bmin[2] + bmax[2]) / 2]));
+  box.computeLineDistances();
+  scene.add(box);
+  const water = new THREE.Mesh(new THREE.PlaneGeometry(hi[1] - lo[1], hi[0] - lo[0]),
+    new THREE.MeshBasicMaterial({ color: COLOURS.water, transparent: true, opacity: 0.08, side: THREE.DoubleSide,
+      depthWrite: false }));
+  water.rotation.x = -Math.PI / 2;
+  water.position.copy(toScene([(lo[0] + hi[0]) / 2, (lo[1] + hi[1]) / 2, 0]));
+  scene.add(water);
+}
+
+// Static obstacles.
+const staticGroup = new THREE.Group();
+scene.add(staticGroup);
+for (const s of data.spheres) {
+  const mesh = new THREE.Mesh(new THREE.SphereGeometry(s.radius, 32, 16), translucent(COLOURS.static, 0.6));
+  mesh.position.copy(toScene(s.center));
+  staticGroup.add(mesh);
+  counts.spheres += 1;
+}
+for (const b of data.boxes) {
+  const size = [b.max[1] - b.min[1], b.max[2] - b.min[2], b.max[0] - b.min[0]];
+  const geometry = new THREE.BoxGeometry(...size);
+  const mesh = new THREE.Mesh(geometry, translucent(COLOURS.static, 0.4));
+  mesh.position.copy(toScene([0, 1, 2].map((k) => (b.min[k] + b.max[k]) / 2)));
+  mesh.add(new THREE.LineSegments(new THREE.EdgesGeometry(geometry), new THREE.LineBasicMaterial({ color: 0x555555 })));
+  staticGroup.add(mesh);
+  counts.boxes += 1;
+}
+counts.static_obstacles = counts.spheres + counts.boxes;
+
+// The net: a wireframe cylinder (rings at several depths, vertical lines, the bottom).
+if (data.cage) {
+  const { center, radius, depth } = data.cage;
+  const vertices = [];
+  const ringSegments = 72;
+  for (let ring = 0; ring <= 5; ring += 1) {
+    const z = (depth * ring) / 5;
+    for (let k = 0; k < ringSegments; k += 1) {
+      for (const a of [k, k + 1].map((j) => (2 * Math.PI * j) / ringSegments)) {
+        vertices.push(...toScene([center[0] + radius * Math.cos(a), center[1] + radius * Math.sin(a), z]).toArray());
+      }
+    }
+  }
+  for (let k = 0; k < 24; k += 1) {
+    const a = (2 * Math.PI * k) / 24;
+    const x = center[0] + radius * Math.cos(a);
+    const y = center[1] + radius * Math.sin(a);
+    vertices.push(...toScene([x, y, 0]).toArray(), ...toScene([x, y, depth]).toArray());
+    if (k < 12) {
+      const b = a + Math.PI;
+      vertices.push(...toScene([x, y, depth]).toArray(),
+        ...toScene([center[0] + radius * Math.cos(b), center[1] + radius * Math.sin(b), depth]).toArray());
+    }
+  }
+  const geometry = new THREE.BufferGeometry();
+  geometry.setAttribute('position', new THREE.Float32BufferAttribute(vertices, 3));
+  const net = new THREE.LineSegments(geometry,
+    new THREE.LineBasicMaterial({ color: COLOURS.net, transparent: true, opacity: 0.45 }));
+  net.name = 'net';
+  scene.add(net);
+  counts.net = 1;
+}
+
+// Moving obstacles: a sphere at the current time and the path it sweeps over the run.
+const movingGroup = new THREE.Group();
+scene.add(movingGroup);
+const moving = data.moving.map((m) => {
+  const mesh = new THREE.Mesh(new THREE.SphereGeometry(m.radius, 32, 16), translucent(COLOURS.moving, 0.7));
+  movingGroup.add(mesh);
+  const samples = [];
+  for (let k = 0; k <= 400; k += 1) samples.push(...motionPosition(m.motion, (data.t_end * k) / 400));
+  scene.add(lineFromFlat(samples, new THREE.LineBasicMaterial({ color: COLOURS.moving, transparent: true,
+    opacity: 0.3 })));
+  counts.moving_obstacles += 1;
+  return { mesh, motion: m.motion };
+});
+
+// Points of interest: gold once observed, red before.
+const poiGroup = new THREE.Group();
+scene.add(poiGroup);
+const poiMaterials = { seen: new THREE.MeshLambertMaterial({ color: COLOURS.poiSeen }),
+  unseen: new THREE.MeshLambertMaterial({ color: COLOURS.poiUnseen }) };
+const poiGeometry = new THREE.OctahedronGeometry(1.6 * markerSize);
+const poiEdges = new THREE.EdgesGeometry(poiGeometry);
+const pois = data.pois.map((p, k) => {
+  const mesh = new THREE.Mesh(poiGeometry, poiMaterials.unseen);
+  mesh.add(new THREE.LineSegments(poiEdges, new THREE.LineBasicMaterial({ color: 0x222222 })));
+  mesh.position.copy(toScene(p));
+  poiGroup.add(mesh);
+  const ring = new THREE.Mesh(new THREE.RingGeometry(data.observation_distance * 0.97, data.observation_distance, 48),
+    new THREE.MeshBasicMaterial({ color: 0x666666, transparent: true, opacity: 0.35, side: THREE.DoubleSide }));
+  ring.rotation.x = -Math.PI / 2;
+  mesh.add(ring);
+  counts.points_of_interest += 1;
+  const when = data.poi_observed_time[String(k)];
+  const observedAt = when !== undefined ? when : (data.pois_observed.includes(k) ? data.t_end : Infinity);
+  return { mesh, observedAt };
+});
+
+// Vehicles: sphere at their radius, executed trail, the plan of the current cycle, global path.
+const vehicles = data.vehicles.map((v) => {
+  const colour = new THREE.Color(v.colour);
+  const group = new THREE.Group();
+  scene.add(group);
+  const body = new THREE.Mesh(new THREE.SphereGeometry(v.radius, 32, 16), new THREE.MeshLambertMaterial({ color: colour }));
+  group.add(body);
+  const ghost = lineFromFlat(v.path, new THREE.LineBasicMaterial({ color: colour, transparent: true, opacity: 0.18 }));
+  group.add(ghost);
+  const trail = lineFromFlat(v.path, new THREE.LineBasicMaterial({ color: colour }));
+  group.add(trail);
+  for (const leg of v.global_legs) {
+    group.add(lineFromFlat(leg, new THREE.LineDashedMaterial({ color: colour, dashSize: 2 * markerSize,
+      gapSize: 1.5 * markerSize, transparent: true, opacity: 0.8 })));
+    counts.global_paths += 1;
+  }
+  const replans = v.replans.map((r) => {
+    const line = lineFromFlat(r.path, new THREE.LineDashedMaterial({ color: colour, dashSize: markerSize,
+      gapSize: markerSize }));
+    group.add(line);
+    return { line, t: r.t };
+  });
+  let longest = 2;
+  for (let k = 0; k + 1 < v.plan_offsets.length; k += 1) {
+    longest = Math.max(longest, v.plan_offsets[k + 1] - v.plan_offsets[k]);
+  }
+  const planGeometry = new THREE.BufferGeometry();
+  planGeometry.setAttribute('position', new THREE.BufferAttribute(new Float32Array(3 * longest), 3));
+  const planColour = colour.clone().lerp(new THREE.Color(0x000000), 0.35);
+  const planLine = new THREE.Line(planGeometry, new THREE.LineBasicMaterial({ color: planColour }));
+  const planPoints = new THREE.Points(planGeometry, new THREE.PointsMaterial({ color: planColour,
+    size: 1.3 * markerSize, sizeAttenuation: true }));
+  planLine.frustumCulled = false;
+  planPoints.frustumCulled = false;
+  group.add(planLine, planPoints);
+  const markers = [];
+  if (v.start) {
+    const start = new THREE.Mesh(new THREE.SphereGeometry(markerSize, 16, 8),
+      new THREE.MeshLambertMaterial({ color: COLOURS.start }));
+    start.position.copy(toScene(v.start));
+    markers.push(start);
+  }
+  for (const g of v.goals) {
+    const goal = new THREE.Mesh(new THREE.BoxGeometry(1.6 * markerSize, 1.6 * markerSize, 1.6 * markerSize),
+      new THREE.MeshLambertMaterial({ color: COLOURS.goal }));
+    goal.position.copy(toScene(g));
+    markers.push(goal);
+  }
+  group.add(...markers);
+  counts.vehicles += 1;
+  return { data: v, body, trail, replans, planGeometry, planLine, planPoints, cycle: -1 };
+});
+
+// --- camera and controls ---------------------------------------------------------------------
+
+const centre = toScene([(lo[0] + hi[0]) / 2, (lo[1] + hi[1]) / 2, (lo[2] + hi[2]) / 2]);
+const worldRadius = 0.5 * Math.hypot(hi[0] - lo[0], hi[1] - lo[1], hi[2] - lo[2]);
+const camera = new THREE.PerspectiveCamera(40, 1, 0.01 * span, 50 * span);
+const controls = new OrbitControls(camera, renderer.domElement);
+controls.target.copy(centre);
+let cameraMoved = false;
+controls.addEventListener('start', () => { cameraMoved = true; });
+
+/** The whole world in view, from above the south-west corner (until the user moves the camera). */
+function fitCamera() {
+  const halfFov = THREE.MathUtils.degToRad(camera.fov / 2);
+  const distance = (1.02 * worldRadius) / Math.sin(halfFov) / Math.min(1, camera.aspect);
+  camera.position.copy(centre).add(new THREE.Vector3(-0.5, 0.75, 0.9).normalize().multiplyScalar(distance));
+  controls.update();
+}
+
+// --- time ------------------------------------------------------------------------------------
+
+const slider = document.getElementById('replay-time');
+const timeLabel = document.getElementById('replay-time-label');
+const playButton = document.getElementById('replay-play');
+const speedSelect = document.getElementById('replay-speed');
+slider.max = String(data.t_end);
+let currentTime = 0;
+let playing = false;
+let frames = 0;
+
+function updateVehicle(v, t) {
+  const d = v.data;
+  const n = d.t.length;
+  if (n > 0) {
+    const i = indexAtOrBefore(d.t, t);
+    const j = Math.min(i + 1, n - 1);
+    const s = j > i && d.t[j] > d.t[i] ? Math.min(Math.max((t - d.t[i]) / (d.t[j] - d.t[i]), 0), 1) : 0;
+    const p = [0, 1, 2].map((k) => d.path[3 * i + k] + s * (d.path[3 * j + k] - d.path[3 * i + k]));
+    v.body.position.copy(toScene(p));
+    v.trail.geometry.setDrawRange(0, i + 1);
+  }
+  for (const r of v.replans) r.line.visible = t >= r.t;
+  const cycles = d.plan_t.length;
+  if (cycles === 0) {
+    v.planLine.visible = false;
+    v.planPoints.visible = false;
+    return;
+  }
+  const c = indexAtOrBefore(d.plan_t, t);
+  if (c !== v.cycle) {
+    v.cycle = c;
+    const from = d.plan_offsets[c];
+    const to = d.plan_offsets[c + 1];
+    const positions = v.planGeometry.attributes.position;
+    const scenePoints = flatToScene(d.plans.slice(3 * from, 3 * to));
+    positions.array.set(scenePoints);
+    positions.needsUpdate = true;
+    v.planGeometry.setDrawRange(0, to - from);
+    v.planGeometry.computeBoundingSphere();
+  }
+  v.planLine.visible = true;
+  v.planPoints.visible = true;
+}
+
+function writeStatus() {
+  const observed = pois.filter((p) => p.observedAt <= currentTime + 1e-9).length;
+  const cycles = vehicles.map((v) => `${v.data.name}=${v.cycle}`).join(' ');
+  const size = renderer.getSize(new THREE.Vector2());
+  statusElement.textContent = [
+    `scenario: ${data.scenario}`,
+    `vehicles: ${counts.vehicles}`,
+    `static_obstacles: ${counts.static_obstacles} (spheres ${counts.spheres}, boxes ${counts.boxes})`,
+    `moving_obstacles: ${counts.moving_obstacles}`,
+    `points_of_interest: ${counts.points_of_interest} (observed by now ${observed})`,
+    `net: ${counts.net ? 'yes' : 'no'}`,
+    `global_paths: ${counts.global_paths}`,
+    `time: ${currentTime.toFixed(2)} / ${data.t_end.toFixed(2)}`,
+    `plan_cycle: ${cycles}`,
+    `canvas: ${size.x}x${size.y}`,
+    `frames: ${frames}`,
+    'webgl: ok',
+  ].join('\n');
+}
+
+function render() {
+  renderer.render(scene, camera);
+  frames += 1;
+}
+
+function setTime(t) {
+  currentTime = Math.min(Math.max(Number(t) || 0, 0), data.t_end);
+  for (const v of vehicles) updateVehicle(v, currentTime);
+  for (const m of moving) m.mesh.position.copy(toScene(motionPosition(m.motion, currentTime)));
+  for (const p of pois) p.mesh.material = p.observedAt <= currentTime + 1e-9 ? poiMaterials.seen : poiMaterials.unseen;
+  slider.value = String(currentTime);
+  timeLabel.textContent = `t = ${currentTime.toFixed(2)} s / ${data.t_end.toFixed(2)} s`;
+  render();
+  writeStatus();
+}
+
+function setPlaying(on) {
+  playing = on && data.t_end > 0;
+  if (playing && currentTime >= data.t_end) setTime(0);
+  playButton.textContent = playing ? 'Pause' : 'Play';
+}
+
+function resize() {
+  const width = container.clientWidth || window.innerWidth;
+  const height = container.clientHeight || window.innerHeight;
+  renderer.setSize(width, height);
+  camera.aspect = width / Math.max(height, 1);
+  camera.updateProjectionMatrix();
+  if (!cameraMoved) fitCamera();
+  render();
+  writeStatus();
+}
+
+function readFragment() {
+  const params = new URLSearchParams(window.location.hash.replace(/^#/, ''));
+  if (params.has('t')) setTime(params.get('t') === 'end' ? data.t_end : parseFloat(params.get('t')));
+  if (params.has('play')) setPlaying(true);
+}
+
+slider.addEventListener('input', () => {
+  setPlaying(false);
+  setTime(parseFloat(slider.value));
+});
+playButton.addEventListener('click', () => setPlaying(!playing));
+controls.addEventListener('change', render);
+window.addEventListener('resize', resize);
+window.addEventListener('hashchange', readFragment);
+
+// Default speed: the offered one that plays the run in about 30 s.
+{
+  const wanted = Math.max(data.t_end / 30, 1);
+  const offered = Array.from(speedSelect.options, (o) => Number(o.value));
+  const best = offered.reduce((a, b) => (Math.abs(Math.log(b / wanted)) < Math.abs(Math.log(a / wanted)) ? b : a));
+  speedSelect.value = String(best);
+}
+
+let last = performance.now();
+function tick(now) {
+  const dt = Math.min((now - last) / 1000, 0.25);
+  last = now;
+  if (playing) {
+    const next = currentTime + dt * Number(speedSelect.value);
+    setTime(next);
+    if (next >= data.t_end) setPlaying(false);
+  }
+  requestAnimationFrame(tick);
+}
+
+// Legend.
+{
+  const legend = document.getElementById('replay-legend');
+  const hex = (c) => `#${new THREE.Color(c).getHexString()}`;
+  const entries = data.vehicles.map((v) => [v.colour, `${v.name} (trail, plan: points, global path: dashed)`]);
+  entries.push([hex(COLOURS.start), 'start'], [hex(COLOURS.goal), 'goal']);
+  if (counts.static_obstacles) entries.push([hex(COLOURS.static), 'static obstacle']);
+  if (counts.moving_obstacles) entries.push([hex(COLOURS.moving), 'moving obstacle (now; line: its path)']);
+  if (counts.net) entries.push([hex(COLOURS.net), 'net']);
+  if (counts.points_of_interest) {
+    entries.push([hex(COLOURS.poiSeen), 'point of interest, observed'], [hex(COLOURS.poiUnseen), 'not yet observed']);
+  }
+  for (const [colour, text] of entries) {
+    const row = document.createElement('div');
+    const swatch = document.createElement('span');
+    swatch.className = 'swatch';
+    swatch.style.background = colour;
+    row.append(swatch, document.createTextNode(text));
+    legend.appendChild(row);
+  }
+}
+
+window.auvplanReplay = { setTime, play: () => setPlaying(true), pause: () => setPlaying(false),
+  time: () => currentTime, counts, data, renderer, scene, camera };
+resize();
+setTime(0);
+readFragment();
+requestAnimationFrame(tick);
