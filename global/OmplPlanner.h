@@ -64,7 +64,7 @@ struct OmplPlannerOptions
     double convergenceTolerance{0.01};
     /** Termination-condition evaluations (about one per planner iteration) without an
         improvement above convergenceTolerance after which the cost counts as converged. */
-    std::size_t stallIterations{4000};
+    std::size_t stallIterations{1500};
     /** Return OMPL's approximate solutions as ApproximateSolution (the path ends short of the
         goal). Off: an approximate solution when time runs out is reported as Timeout. */
     bool approximateSolutions{false};

@@ -17,6 +17,15 @@ using environment::Box;
 using environment::Sphere;
 using environment::WorldDescription;
 
+/// Settings for tests: no wall-clock deadline, so results do not depend on machine load
+/// (the deadline itself is tested in IpoptSolverTest).
+LocalPlannerSettings testSettings()
+{
+    LocalPlannerSettings s = testSettings();
+    s.deterministic = true;
+    return s;
+}
+
 environment::WorldPtr worldWith(std::vector<environment::StaticShape> obstacles,
                                 std::vector<environment::MovingObstacle> moving = {})
 {
@@ -150,7 +159,7 @@ private:
 TEST(NmpcPlanner, WarmStartIsDroppedAfterAFailure)
 {
     const auto world = worldWith({Sphere{Vec3(6, 0.1, 3), 1.5}});
-    LocalPlannerSettings s;
+    LocalPlannerSettings s = testSettings();
     // Call 0: cycle 0 (cold). Call 1: cycle 1 warm, fails; call 2: its cold re-solve.
     NmpcPlanner planner(world, s, NmpcOptions{}, std::make_unique<FlakySolver>(std::set<int>{1}));
     planner.setReference({Vec3(0, 0, 3), Vec3(20, 0, 3)});
@@ -179,7 +188,7 @@ TEST(NmpcPlanner, ObstacleOnTheStraightPathIsAvoided)
 {
     // Figure 6: an obstacle across the straight path to the goal.
     const auto world = worldWith({Sphere{Vec3(6, 0.1, 3), 1.5}});
-    LocalPlannerSettings s;
+    LocalPlannerSettings s = testSettings();
     NmpcPlanner planner(world, s);
     planner.setReference({Vec3(0, 0, 3), Vec3(20, 0, 3)});
     LocalPlanRequest request;
@@ -198,7 +207,7 @@ TEST(NmpcPlanner, ObstacleOnTheStraightPathIsAvoided)
 TEST(NmpcPlanner, FreeWaterNeedsNoSolver)
 {
     const auto world = worldWith({Sphere{Vec3(20, 8, 3), 1.0}});
-    NmpcPlanner planner(world, LocalPlannerSettings{});
+    NmpcPlanner planner(world, testSettings());
     planner.setReference({Vec3(0, 0, 3), Vec3(30, 0, 3)});
     LocalPlanRequest request;
     request.position = Vec3(0, 0, 3);
@@ -213,7 +222,7 @@ TEST(NmpcPlanner, HorizonEndInsideAnObstacleIsExtended)
 {
     // N = 10 at |k| = 1 puts x_N at x = 10, inside the sphere: it moves past it (Figure 4).
     const auto world = worldWith({Sphere{Vec3(10, 0, 3), 1.5}});
-    NmpcPlanner planner(world, LocalPlannerSettings{});
+    NmpcPlanner planner(world, testSettings());
     planner.setReference({Vec3(0, 0, 3), Vec3(30, 0, 3)});
     LocalPlanRequest request;
     request.position = Vec3(0, 0, 3);
@@ -230,7 +239,7 @@ TEST(NmpcPlanner, RecedingHorizonThroughClutterReachesTheGoal)
     const auto world = worldWith({Sphere{Vec3(18, -1, 4.5), 2}, Sphere{Vec3(10, 0, 1.8), 1.5}, Sphere{Vec3(6, 1, 3), 1},
                                   Sphere{Vec3(5, 4, 4), 2}, Sphere{Vec3(5, -4, 4), 2}, Sphere{Vec3(25, 4, 4), 2},
                                   Sphere{Vec3(25, -4, 4), 2}, Sphere{Vec3(15, 4, 2), 1}, Sphere{Vec3(15, -4, 2), 1}});
-    NmpcPlanner planner(world, LocalPlannerSettings{});
+    NmpcPlanner planner(world, testSettings());
     const RunResult run = fly(planner, *world, Vec3(0, 0, 1), Vec3(29, 0, 6), 120.0);
     EXPECT_TRUE(run.reached);
     EXPECT_GT(run.minStaticClearance, 0.0);
@@ -244,7 +253,7 @@ TEST(NmpcPlanner, MovingObstacleOnACollisionCourseIsAvoided)
     const auto world = worldWith({}, {environment::MovingObstacle{1.0, crossing}});
     for (const bool known : {true, false})
     {
-        NmpcPlanner planner(world, LocalPlannerSettings{});
+        NmpcPlanner planner(world, testSettings());
         const RunResult run = fly(planner, *world, Vec3(0, 0, 3), Vec3(25, 0, 3), 120.0, known);
         EXPECT_TRUE(run.reached) << "known motion " << known;
         EXPECT_GT(run.minMovingDistance, 0.0) << "known motion " << known;
@@ -258,8 +267,8 @@ TEST(NmpcPlanner, WarmStartSavesIterations)
     const auto world = worldWith({Sphere{Vec3(8, 0.3, 3), 1.5}, Sphere{Vec3(16, -0.4, 3), 1.5}});
     NmpcOptions cold;
     cold.warmStart = false;
-    NmpcPlanner warmPlanner(world, LocalPlannerSettings{});
-    NmpcPlanner coldPlanner(world, LocalPlannerSettings{}, cold);
+    NmpcPlanner warmPlanner(world, testSettings());
+    NmpcPlanner coldPlanner(world, testSettings(), cold);
     const RunResult warm = fly(warmPlanner, *world, Vec3(0, 0, 3), Vec3(25, 0, 3), 60.0);
     const RunResult coldRun = fly(coldPlanner, *world, Vec3(0, 0, 3), Vec3(25, 0, 3), 60.0);
     ASSERT_TRUE(warm.reached);
@@ -279,8 +288,8 @@ TEST(NmpcPlanner, CullingKeepsTheNlpIndependentOfWorldSize)
     const auto big = worldWith(many);
     LocalPlanRequest request;
     request.position = Vec3(0, 0, 3);
-    NmpcPlanner a(small, LocalPlannerSettings{});
-    NmpcPlanner b(big, LocalPlannerSettings{});
+    NmpcPlanner a(small, testSettings());
+    NmpcPlanner b(big, testSettings());
     a.setReference({Vec3(0, 0, 3), Vec3(20, 0, 3)});
     b.setReference({Vec3(0, 0, 3), Vec3(20, 0, 3)});
     const LocalPlanResult ra = a.plan(request);
@@ -296,7 +305,7 @@ TEST(NmpcPlanner, CullingKeepsTheNlpIndependentOfWorldSize)
 TEST(NmpcPlanner, EverySolverFailureFallsBackWithoutCollision)
 {
     const auto world = worldWith({Sphere{Vec3(5, 0, 3), 1.5}});
-    LocalPlannerSettings s;
+    LocalPlannerSettings s = testSettings();
     for (int code = 0; code <= static_cast<int>(SolverStatus::InvalidInput); ++code)
     {
         const auto status = static_cast<SolverStatus>(code);
@@ -324,7 +333,7 @@ TEST(NmpcPlanner, HoldsWhenNothingElseIsSafeAndEvadesWhenHoldingIsNot)
 {
     // Walled in: the only free motion is none.
     const auto world = worldWith({Box{Vec3(1, -10, 0), Vec3(2, 10, 10)}});
-    LocalPlannerSettings s;
+    LocalPlannerSettings s = testSettings();
     NmpcPlanner planner(world, s, NmpcOptions{}, std::make_unique<ScriptedSolver>(SolverStatus::RestorationFailed, false));
     planner.setReference({Vec3(0, 0, 3), Vec3(0.2, 0, 3)});
     LocalPlanRequest request;
@@ -348,7 +357,7 @@ TEST(NmpcPlanner, HoldsWhenNothingElseIsSafeAndEvadesWhenHoldingIsNot)
 TEST(NmpcPlanner, VehicleLimitsAreRespected)
 {
     const auto world = worldWith({Sphere{Vec3(8, 0.2, 3), 1.5}});
-    LocalPlannerSettings s;
+    LocalPlannerSettings s = testSettings();
     s.maxTurnAngle = 0.35;   // 20 degrees
     s.maxClimbAngle = 0.26;  // 15 degrees
     NmpcPlanner planner(world, s);
@@ -358,7 +367,7 @@ TEST(NmpcPlanner, VehicleLimitsAreRespected)
     EXPECT_LT(run.maxTurn, 0.35 + 1e-2);
     EXPECT_LT(run.maxClimb, 0.26 + 1e-2);
     // Unconstrained, the same detour turns harder.
-    NmpcPlanner free(world, LocalPlannerSettings{});
+    NmpcPlanner free(world, testSettings());
     const RunResult freeRun = fly(free, *world, Vec3(0, 0, 3), Vec3(20, 0, 3), 60.0);
     EXPECT_GT(freeRun.maxTurn, run.maxTurn);
 }
@@ -366,7 +375,7 @@ TEST(NmpcPlanner, VehicleLimitsAreRespected)
 TEST(NmpcPlanner, ReportsStuckWhenThereIsNoProgress)
 {
     const auto world = worldWith({Box{Vec3(1, -10, 0), Vec3(2, 10, 10)}});
-    LocalPlannerSettings s;
+    LocalPlannerSettings s = testSettings();
     s.stuckTime = 2.0;
     NmpcPlanner planner(world, s);
     planner.setReference({Vec3(0, 0, 3), Vec3(5, 0, 3)});  // straight through the wall
@@ -384,7 +393,7 @@ TEST(NmpcPlanner, ReportsStuckWhenThereIsNoProgress)
 
 TEST(NmpcPlanner, SettingsValidation)
 {
-    LocalPlannerSettings s;
+    LocalPlannerSettings s = testSettings();
     EXPECT_EQ(s.validate(), "");
     s.horizon = 1;
     s.speed = 0;

@@ -18,11 +18,19 @@ Scenario load(const std::string &relative)
     return *r.scenario;
 }
 
+/// Runs without wall-clock deadlines: the verdict must not depend on machine load.
+MissionOptions deterministic()
+{
+    MissionOptions o;
+    o.deterministic = true;
+    return o;
+}
+
 /// Every goal reached, no collision, clearance positive; returns the result for more checks.
 MissionResult expectMissionSucceeds(const std::string &relative)
 {
     const Scenario scenario = load(relative);
-    MissionResult result = runMission(scenario);
+    MissionResult result = runMission(scenario, deterministic());
     EXPECT_TRUE(result.success) << relative << ": " << result.failure;
     for (std::size_t i = 0; i < result.vehicles.size(); ++i)
     {
@@ -110,7 +118,7 @@ TEST(Mission, DefaultMission)
 {
     const LoadResult r = loadScenarioFile(std::string(AUVPLAN_SOURCE_DIR) + "/scenarios/default_inspection.yaml");
     ASSERT_TRUE(r.ok());
-    const MissionResult result = runMission(*r.scenario);
+    const MissionResult result = runMission(*r.scenario, deterministic());
     EXPECT_TRUE(result.success) << result.failure;
     expectEveryPointObserved(result, r.scenario->world->pointsOfInterest().size());
 }
@@ -118,7 +126,7 @@ TEST(Mission, DefaultMission)
 TEST(Mission, WaypointRouteIsFlown)
 {
     const Scenario scenario = load("tests/mission/data/case1_waypoints.yaml");
-    const MissionResult result = runMission(scenario);
+    const MissionResult result = runMission(scenario, deterministic());
     ASSERT_TRUE(result.success) << result.failure;
     // The global path is the given route: start, the four points, the goal (resampled).
     const auto &route = result.vehicles[0].routes.at(0).waypoints;
@@ -138,7 +146,7 @@ TEST(Mission, WaypointRouteIsFlown)
 
 TEST(Mission, WaypointRouteWithTwoLegs)
 {
-    const MissionResult result = runMission(load("tests/mission/data/case6_waypoints.yaml"));
+    const MissionResult result = runMission(load("tests/mission/data/case6_waypoints.yaml"), deterministic());
     EXPECT_TRUE(result.success) << result.failure;
     ASSERT_EQ(result.vehicles[0].routes.size(), 2u);
     EXPECT_EQ(result.vehicles[0].goalsReached, 2u);
@@ -148,7 +156,7 @@ TEST(Mission, ACollidingRouteFailsTheGoalWithTheReason)
 {
     Scenario scenario = load("tests/mission/data/case6_waypoints.yaml");
     scenario.vehicles[0].waypoints[1].clear();  // leg 2 straight through o_0 and o_1
-    const MissionResult result = runMission(scenario);
+    const MissionResult result = runMission(scenario, deterministic());
     EXPECT_FALSE(result.success);
     EXPECT_EQ(result.vehicles[0].goalsReached, 1u);
     EXPECT_NE(result.vehicles[0].goals[1].reason.find("static obstacle"), std::string::npos)
@@ -159,7 +167,7 @@ TEST(Mission, ACollidingRouteFailsTheGoalWithTheReason)
 TEST(Mission, SameSeedSameTrajectory)
 {
     const Scenario scenario = load("scenarios/case1_cluttered.yaml");
-    MissionOptions options;
+    MissionOptions options = deterministic();
     options.seed = 42;
     const MissionResult a = runMission(scenario, options);
     const MissionResult b = runMission(scenario, options);
@@ -186,7 +194,7 @@ TEST(Mission, TimeLimitEndsTheRunWithAReason)
 {
     Scenario scenario = load("scenarios/case1_cluttered.yaml");
     scenario.limits.timeS = 5.0;
-    const MissionResult result = runMission(scenario);
+    const MissionResult result = runMission(scenario, deterministic());
     EXPECT_FALSE(result.success);
     EXPECT_NEAR(result.simulatedTime, 5.0, 1e-9);
     EXPECT_NE(result.vehicles[0].goals[0].reason.find("time limit"), std::string::npos);
