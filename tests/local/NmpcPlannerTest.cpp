@@ -21,7 +21,7 @@ using environment::WorldDescription;
 /// (the deadline itself is tested in IpoptSolverTest).
 LocalPlannerSettings testSettings()
 {
-    LocalPlannerSettings s = testSettings();
+    LocalPlannerSettings s;
     s.deterministic = true;
     return s;
 }
