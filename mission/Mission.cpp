@@ -200,7 +200,10 @@ private:
                 result_.failure = "invalid local planner settings: " + why;
                 return false;
             }
-            v.localPlanner = local::LocalPlannerRegistry::instance().create(result_.localPlanner, scenario_.world, v.settings);
+            v.localPlanner = options_.localPlannerFactory
+                                 ? options_.localPlannerFactory(scenario_.world, v.settings)
+                                 : local::LocalPlannerRegistry::instance().create(result_.localPlanner, scenario_.world,
+                                                                                  v.settings);
             if (!v.localPlanner)
             {
                 std::string known;

@@ -58,6 +58,9 @@ struct MissionOptions
     double simulationStep{0.05};         ///< s, <= 0.05
     double safetySubStep{0.01};          ///< s, the independent check's sampling step
     bool deterministic{false};           ///< no wall-clock deadlines in the local planner (see LocalPlannerSettings)
+    /** When set, makes every vehicle's local planner instead of the registry (tests, fault
+        injection, a planner that is not registered). */
+    local::LocalPlannerFactory localPlannerFactory;
     std::function<void(const MissionProgress &)> onProgress;
     std::function<void(const MissionEvent &)> onEvent;
 
