@@ -22,6 +22,8 @@ REQUIRED_FILES = ("summary.json", "trajectory.csv", "global_path.csv", "plans.cs
 #: Vehicle defaults of the scenario format (mission/Scenario.h).
 DEFAULT_VEHICLE_RADIUS = 0.5
 DEFAULT_OBSERVATION_DISTANCE = 2.0
+#: Smallest depth range of the depth colour scale (m).
+MIN_DEPTH_SPAN = 1.0
 
 #: Distinct vehicle colours, chosen to stand out against the depth colour map (viridis).
 VEHICLE_COLOURS = ("#d62728", "#ff7f0e", "#9467bd", "#e377c2", "#8c564b", "#17becf", "#1f3b99", "#7f7f7f")
@@ -366,8 +368,9 @@ class Run:
             return 0.0, 1.0
         z = np.concatenate(values)
         lo, hi = float(z.min()), float(z.max())
-        if hi - lo < 1e-6:
-            lo, hi = lo - 0.5, hi + 0.5
+        if hi - lo < MIN_DEPTH_SPAN:  # a level path is one colour, not a gradient of centimetres
+            middle = 0.5 * (lo + hi)
+            lo, hi = max(0.0, middle - 0.5 * MIN_DEPTH_SPAN), max(0.0, middle - 0.5 * MIN_DEPTH_SPAN) + MIN_DEPTH_SPAN
         return lo, hi
 
     def extent(self):

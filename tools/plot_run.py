@@ -280,10 +280,13 @@ def _legend_handles(run, include_plan=False, moving_now=False):
                              label="moving obstacle (at t)" if moving_now else "moving obstacle (swept)"))
     if sc.cage:
         handles.append(Line2D([], [], color=NET_COLOUR, lw=1.4, label="net"))
-    if len(sc.pois):
-        handles += [Line2D([], [], marker="*", color="none", mfc=POI_SEEN, mec="black", ms=11, label="POI observed"),
-                    Line2D([], [], marker="*", color="none", mfc="white", mec=POI_UNSEEN, ms=11,
-                           label="POI not observed")]
+    seen = [k in run.pois_observed for k in range(len(sc.pois))]
+    if any(seen) or (include_plan and seen):
+        handles.append(Line2D([], [], marker="*", color="none", mfc=POI_SEEN, mec="black", ms=11,
+                              label="POI observed"))
+    if not all(seen) or (include_plan and seen):
+        handles.append(Line2D([], [], marker="*", color="none", mfc="white", mec=POI_UNSEEN, ms=11,
+                              label="POI not observed" + ("" if include_plan else " (by the end)")))
     return handles
 
 
