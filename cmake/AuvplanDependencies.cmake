@@ -11,6 +11,7 @@ find_package(nlohmann_json 3.9 REQUIRED)
 find_package(fmt 8 REQUIRED)
 find_package(CLI11 2.1 REQUIRED)
 find_package(ompl 1.5 REQUIRED)
+find_package(NLopt 2.7 REQUIRED)   # SLSQP, the dense SQP baseline of the benchmarks
 pkg_check_modules(IPOPT REQUIRED IMPORTED_TARGET ipopt>=3.11)
 
 # OMPL ships variables, not a target.

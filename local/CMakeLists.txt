@@ -1,12 +1,14 @@
 # auvplan::local: the NMPC local planner of the thesis on Ipopt, and the local-planner contract.
 add_library(auvplan_local
   ActivePerception.cpp
+  ApfPlanner.cpp
   CollisionPrediction.cpp
   HorizonExtension.cpp
   InitialPathUpdate.cpp
   IpoptSolver.cpp
   LocalPlanner.cpp
   NmpcPlanner.cpp
+  NloptSolver.cpp
   NmpcProblem.cpp
   Path.cpp
   PathResolution.cpp
@@ -14,4 +16,4 @@ add_library(auvplan_local
 add_library(auvplan::local ALIAS auvplan_local)
 target_link_libraries(auvplan_local
   PUBLIC auvplan_environment
-  PRIVATE auvplan_ipopt)
+  PRIVATE auvplan_ipopt NLopt::nlopt)

@@ -1,5 +1,6 @@
 #include "local/LocalPlanner.h"
 
+#include "local/ApfPlanner.h"
 #include "local/NmpcPlanner.h"
 
 #include <algorithm>
@@ -72,6 +73,12 @@ LocalPlannerRegistry::LocalPlannerRegistry()
             return std::make_unique<NmpcPlanner>(world, settings);
         },
         "NMPC of the thesis on Ipopt (default)");
+    add(
+        "apf",
+        [](const environment::WorldPtr &world, const LocalPlannerSettings &settings) {
+            return std::make_unique<ApfPlanner>(world, settings);
+        },
+        "artificial potential field (baseline)");
 }
 
 LocalPlannerRegistry &LocalPlannerRegistry::instance()

@@ -10,6 +10,7 @@ add_library(auvplan_mission
   ${CMAKE_CURRENT_BINARY_DIR}/DefaultScenario.cpp
   Inspection.cpp
   Mission.cpp
+  RrtReplanPlanner.cpp
   RunOutput.cpp
   SafetyCheck.cpp
   ScenarioLoader.cpp)

@@ -3,6 +3,7 @@
 #include "global/PlannerRegistry.h"
 #include "local/ActivePerception.h"
 #include "mission/Inspection.h"
+#include "mission/RrtReplanPlanner.h"
 #include "mission/SafetyCheck.h"
 
 #include <fmt/format.h>
@@ -566,6 +567,7 @@ local::LocalPlannerSettings localSettingsFor(const Scenario &scenario, const Veh
 
 MissionResult runMission(const Scenario &scenario, const MissionOptions &options)
 {
+    registerMissionLocalPlanners();
     MissionRunner runner(scenario, options);
     return runner.run();
 }

@@ -2,6 +2,7 @@
 
 #include "global/PlannerRegistry.h"
 #include "local/LocalPlanner.h"
+#include "mission/RrtReplanPlanner.h"
 
 #include <fmt/format.h>
 #include <yaml-cpp/depthguard.h>
@@ -1014,6 +1015,7 @@ std::string LoadResult::errorText() const
 
 LoadResult loadScenarioText(const std::string &text, const std::string &displayName, const LoaderLimits &limits)
 {
+    registerMissionLocalPlanners();  // so that planner.local.algorithm may name them
     LoadResult result;
     if (text.size() > limits.maxFileBytes)
     {

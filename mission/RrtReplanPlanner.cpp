@@ -1,0 +1,128 @@
+#include "mission/RrtReplanPlanner.h"
+
+#include "global/PlannerRegistry.h"
+#include "local/PlanCheck.h"
+
+#include <algorithm>
+#include <chrono>
+#include <mutex>
+
+namespace auvplan::mission
+{
+using environment::Vec3;
+
+RrtReplanPlanner::RrtReplanPlanner(environment::WorldPtr world, local::LocalPlannerSettings settings,
+                                   std::string globalPlanner)
+  : local::LocalPlanner(std::move(world), std::move(settings)), globalPlanner_(std::move(globalPlanner))
+{
+}
+
+void RrtReplanPlanner::setReference(const local::Path &reference)
+{
+    reference_ = local::Polyline(reference);
+    progress_ = 0.0;
+    bestProgress_ = 0.0;
+    progressTimeSet_ = false;
+}
+
+local::LocalPlanResult RrtReplanPlanner::plan(const local::LocalPlanRequest &request)
+{
+    using local::LocalPlanStatus;
+    const auto started = std::chrono::steady_clock::now();
+    const local::LocalPlannerSettings &s = settings_;
+    local::LocalPlanResult result;
+    if (reference_.empty())
+        setReference({request.position});
+    progress_ = std::max(progress_ - s.step,
+                         reference_.project(request.position, progress_ - s.step, progress_ + 10.0 * s.step));
+    if (!progressTimeSet_ || progress_ > bestProgress_ + 0.05)
+    {
+        bestProgress_ = std::max(bestProgress_, progress_);
+        lastProgressTime_ = request.time;
+        progressTimeSet_ = true;
+    }
+    result.stuck = request.time - lastProgressTime_ > s.stuckTime;
+    const auto finish = [&](LocalPlanStatus status, local::Path path) {
+        result.status = status;
+        result.path = std::move(path);
+        result.planningTimeS = std::chrono::duration<double>(std::chrono::steady_clock::now() - started).count();
+        return result;
+    };
+
+    // The world as this cycle sees it: moving obstacles swept over the commit time.
+    environment::WorldDescription d = world_->description();
+    d.movingObstacles.clear();
+    for (const local::MovingObstacleEstimate &o : request.movingObstacles)
+    {
+        const Vec3 now = o.predict(request.time);
+        const Vec3 later = o.predict(request.time + s.commitTime);
+        d.obstacles.emplace_back(environment::Sphere{0.5 * (now + later),
+                                                     o.radius + 0.5 * (later - now).norm() + s.movingObstacleMargin});
+    }
+    const environment::WorldPtr snapshot = environment::World::create(std::move(d));
+
+    // The goal N |k| ahead on the global path, moved back to the first free point.
+    double s1 = std::min(reference_.length(), progress_ + s.horizon * s.step);
+    Vec3 goal = reference_.pointAt(s1);
+    while (s1 > progress_ && snapshot->clearance(goal, s.vehicleRadius).clearance < s.safetyMargin)
+    {
+        s1 -= 0.25 * s.step;
+        goal = reference_.pointAt(s1);
+    }
+    std::string error;
+    const auto planner = global::PlannerRegistry::instance().create(globalPlanner_, snapshot, &error);
+    if (planner && (goal - request.position).norm() > 1e-3)
+    {
+        global::PlanRequest plan;
+        plan.start = request.position;
+        plan.goal = goal;
+        plan.vehicleRadius = s.vehicleRadius;
+        plan.clearance = s.safetyMargin;
+        plan.step = s.step;
+        plan.timeLimitS = s.solverTimeFraction * s.cyclePeriod();
+        plan.seed = 1 + cycle_++;
+        const global::PlanResult r = planner->plan(plan);
+        result.solves = 1;
+        if (r.usable())
+        {
+            const local::PlanCheckResult check = local::checkPlan(*world_, r.waypoints, request, s);
+            result.intervals = static_cast<int>(r.waypoints.size()) - 1;
+            if (check.ok())
+            {
+                result.solverStatus = local::SolverStatus::Solved;
+                return finish(LocalPlanStatus::Optimal, r.waypoints);
+            }
+            result.reason = "RRT* path rejected: " + check.reason;
+        }
+        else
+        {
+            result.reason = std::string("RRT*: ") + global::toString(r.status) + ": " + r.message;
+        }
+    }
+    else if (!planner)
+    {
+        result.reason = error;
+    }
+    const local::Path hold{request.position};
+    if (local::checkPlan(*world_, hold, request, s).ok())
+        return finish(LocalPlanStatus::Hold, hold);
+    if (const auto evade = local::evadePath(*world_, request, s))
+        return finish(local::checkPlan(*world_, *evade, request, s).ok() ? LocalPlanStatus::Evade : LocalPlanStatus::Failed,
+                      *evade);
+    return finish(LocalPlanStatus::Failed, hold);
+}
+
+void registerMissionLocalPlanners()
+{
+    static std::once_flag once;
+    std::call_once(once, [] {
+        local::LocalPlannerRegistry::instance().add(
+            "rrt_replan",
+            [](const environment::WorldPtr &world, const local::LocalPlannerSettings &settings) {
+                return std::make_unique<RrtReplanPlanner>(world, settings);
+            },
+            "RRT* from scratch every cycle (baseline)");
+    });
+}
+
+}  // namespace auvplan::mission
