@@ -1,5 +1,6 @@
 #include "apps/Commands.h"
 #include "bench/NmpcBenchmark.h"
+#include "bench/SuiteBenchmarks.h"
 
 #include <CLI/CLI.hpp>
 #include <fmt/format.h>
@@ -20,7 +21,41 @@ struct NmpcArguments
     std::string json;
     std::string markdown;
     bool quick{false};
+    bool noSlsqp{false};
 };
+
+/// Arguments of the other benchmarks: a Markdown output and a quick (smoke) mode.
+struct SuiteArguments
+{
+    std::string markdown;
+    bool quick{false};
+    std::vector<std::string> scenarios;
+    std::vector<std::string> planners{"nmpc", "apf", "rrt_replan"};
+    int repetitions{3};
+};
+
+bool writeText(const std::string &path, const std::string &text)
+{
+    if (path.empty())
+        return true;
+    std::ofstream out(path);
+    out << text;
+    if (!out)
+    {
+        fmt::print(stderr, "auvplan bench: cannot write {}: {}\n", path, std::strerror(errno));
+        return false;
+    }
+    return true;
+}
+
+std::vector<std::string> caseStudyFiles()
+{
+    std::vector<std::string> files;
+    for (const char *name : {"case1_cluttered", "case2_multi_robot", "case3_narrow_passage", "case4_inspect_cage",
+                             "case5_inspect_cage_obstacles", "case6_obstacle_rich", "default_inspection"})
+        files.push_back(std::string(AUVPLAN_SOURCE_DIR) + "/scenarios/" + name + ".yaml");
+    return files;
+}
 
 std::string machineLine()
 {
@@ -47,6 +82,7 @@ int runNmpcBench(const NmpcArguments &args)
         options.obstacleCounts = {0, 9};
         options.maxCycles = 20;
     }
+    options.withSlsqp = !args.noSlsqp;
     fmt::print(stderr, "auvplan bench nmpc: {} (N x obstacles), receding horizon on case study A.1's straight path\n",
                machineLine());
     const auto rows = bench::runNmpcBenchmark(options, [](const bench::NmpcBenchmarkRow &r) {
@@ -55,21 +91,49 @@ int runNmpcBench(const NmpcArguments &args)
     });
     const std::string table = bench::toMarkdown(rows);
     fmt::print("{}", table);
-    const auto write = [](const std::string &path, const std::string &text) {
-        std::ofstream out(path);
-        out << text;
-        if (!out)
-        {
-            fmt::print(stderr, "auvplan bench nmpc: cannot write {}: {}\n", path, std::strerror(errno));
-            return false;
-        }
-        return true;
-    };
-    if (!args.json.empty() && !write(args.json, bench::toJson(rows)))
-        return kExitInvalidInput;
-    if (!args.markdown.empty() && !write(args.markdown, table))
+    if (!writeText(args.json, bench::toJson(rows)) || !writeText(args.markdown, table))
         return kExitInvalidInput;
     return kExitSuccess;
+}
+int runScalingBench(const SuiteArguments &args)
+{
+    fmt::print(stderr, "auvplan bench scaling: {}\n", machineLine());
+    const std::vector<int> sizes = args.quick ? std::vector<int>{10, 1000} : std::vector<int>{10, 100, 1000, 10000};
+    const auto rows = bench::runScalingBenchmark(sizes, args.quick ? 20 : 0);
+    const std::string table = bench::toMarkdown(rows);
+    fmt::print("{}", table);
+    return writeText(args.markdown, table) ? kExitSuccess : kExitInvalidInput;
+}
+
+int runLocalBench(const SuiteArguments &args)
+{
+    fmt::print(stderr, "auvplan bench local: {}\n", machineLine());
+    std::vector<std::string> files = args.scenarios.empty() ? caseStudyFiles() : args.scenarios;
+    if (args.quick)
+        files.resize(1);
+    const auto rows = bench::runLocalPlannerBenchmark(args.planners, files, [](const bench::LocalPlannerRow &r) {
+        fmt::print(stderr, "  {:28} {:10} {} goals {}/{} path {:.1f} m min clearance {:.3f} m\n", r.scenario, r.planner,
+                   r.success ? "ok    " : "FAILED", r.goalsReached, r.goalsTotal, r.pathLength, r.minClearance);
+    });
+    const std::string table = bench::toMarkdown(rows);
+    fmt::print("{}", table);
+    return writeText(args.markdown, table) ? kExitSuccess : kExitInvalidInput;
+}
+
+int runMissionsBench(const SuiteArguments &args)
+{
+    fmt::print(stderr, "auvplan bench missions: {}\n", machineLine());
+    std::vector<std::string> files = args.scenarios.empty() ? caseStudyFiles() : args.scenarios;
+    if (args.quick)
+        files.resize(1);
+    const auto rows = bench::runMissionBenchmark("/proc/self/exe", files, args.quick ? 1 : args.repetitions,
+                                                 [](const bench::MissionRow &r) {
+                                                     fmt::print(stderr, "  {:28} {:.0f}x real time, {:.1f} MB\n",
+                                                                r.scenario, r.realTimeFactor, r.peakRssMb);
+                                                 });
+    const std::string table = bench::toMarkdown(rows);
+    fmt::print("{}", table);
+    return writeText(args.markdown, table) ? kExitSuccess : kExitInvalidInput;
 }
 }  // namespace
 
@@ -82,7 +146,32 @@ void addBenchCommand(CLI::App &app, int &exitCode)
     n->add_option("--json", nmpc->json, "Write the rows as JSON");
     n->add_option("--markdown", nmpc->markdown, "Write the table as Markdown");
     n->add_flag("--quick", nmpc->quick, "A few cycles of N = 10, 20 and 0, 9 obstacles (a smoke test)");
+    n->add_flag("--no-slsqp", nmpc->noSlsqp, "Leave out NLopt's SLSQP (the slowest column)");
     n->callback([nmpc, &exitCode] { exitCode = runNmpcBench(*nmpc); });
+
+    const auto suite = [bench](const char *name, const char *help) {
+        auto args = std::make_shared<SuiteArguments>();
+        CLI::App *c = bench->add_subcommand(name, help);
+        c->add_option("--markdown", args->markdown, "Write the table as Markdown");
+        c->add_flag("--quick", args->quick, "A small smoke run");
+        return std::make_pair(c, args);
+    };
+    {
+        auto [c, args] = suite("scaling", "Per-cycle planning time against world size (10 .. 10,000 obstacles)");
+        c->callback([args = args, &exitCode] { exitCode = runScalingBench(*args); });
+    }
+    {
+        auto [c, args] = suite("local", "Local planners (nmpc, apf, rrt_replan) on the same missions");
+        c->add_option("--scenario", args->scenarios, "Scenario files (default: the six case studies and the default mission)");
+        c->add_option("--planners", args->planners, "Local planners by name")->delimiter(',');
+        c->callback([args = args, &exitCode] { exitCode = runLocalBench(*args); });
+    }
+    {
+        auto [c, args] = suite("missions", "Whole missions: real-time factor and peak memory, each in its own process");
+        c->add_option("--scenario", args->scenarios, "Scenario files (default: the six case studies and the default mission)");
+        c->add_option("--repetitions", args->repetitions, "Runs per scenario (the median wall time is reported)");
+        c->callback([args = args, &exitCode] { exitCode = runMissionsBench(*args); });
+    }
 }
 
 }  // namespace auvplan::apps

@@ -2,10 +2,11 @@
 
 # The benchmarks behind `auvplan bench` (always built: the command line links them).
 add_library(auvplan_bench
-  NmpcBenchmark.cpp)
+  NmpcBenchmark.cpp
+  SuiteBenchmarks.cpp)
 target_link_libraries(auvplan_bench
   PUBLIC auvplan_options
-  PRIVATE auvplan_local fmt::fmt nlohmann_json::nlohmann_json)
+  PRIVATE auvplan_local auvplan_mission fmt::fmt nlohmann_json::nlohmann_json)
 
 if(NOT AUVPLAN_BUILD_BENCH)
   return()

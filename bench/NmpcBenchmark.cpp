@@ -1,6 +1,7 @@
 #include "bench/NmpcBenchmark.h"
 
 #include "local/IpoptSolver.h"
+#include "local/NloptSolver.h"
 #include "local/NmpcPlanner.h"
 
 #include <fmt/format.h>
@@ -84,9 +85,19 @@ std::vector<NmpcBenchmarkRow> runNmpcBenchmark(const NmpcBenchmarkOptions &optio
             local::NmpcPlanner planner(world, settings);
             planner.setReference({kStart, kGoal});
             local::IpoptSolver seedSolver;
+
             const local::NmpcOptions thesis = local::NmpcOptions::thesis();
             local::SolveOptions seedOptions = thesis.solve;
             seedOptions.wallTimeLimitS = 60.0;
+            local::NloptSolver slsqp;
+            // SLSQP is dense: at N = 100 a cycle takes seconds, so long horizons sample cycles.
+            const int slsqpEvery = horizon <= 20 ? 1 : (horizon <= 50 ? 5 : 10);
+            local::SolveOptions slsqpOptions = seedOptions;
+            slsqpOptions.wallTimeLimitS = 5.0;
+            slsqpOptions.maxIterations = 1000;
+            std::vector<double> slsqpMs;
+            double slsqpIterations = 0.0;
+            int slsqpOk = 0;
 
             std::vector<double> oursMs, seedMs;
             double oursIterations = 0.0, seedIterations = 0.0;
@@ -120,6 +131,17 @@ std::vector<NmpcBenchmarkRow> runNmpcBenchmark(const NmpcBenchmarkOptions &optio
                     if (local::isConverged(report.status) && !report.x.empty() &&
                         world->pathIsFree(problem.states(report.x.data()), settings.vehicleRadius, 0.0))
                         ++seedOk;
+                    if (options.withSlsqp && cycle % slsqpEvery == 0)
+                    {
+                        const auto slsqpStarted = Clock::now();
+                        const local::NmpcProblem same(planner.buildProblem(*context, thesis));
+                        const local::SolveReport sq = slsqp.solve(same, slsqpOptions);
+                        slsqpMs.push_back(std::chrono::duration<double, std::milli>(Clock::now() - slsqpStarted).count());
+                        slsqpIterations += sq.iterations;
+                        if (local::isConverged(sq.status) && !sq.x.empty() &&
+                            world->pathIsFree(same.states(sq.x.data()), settings.vehicleRadius, 0.0))
+                            ++slsqpOk;
+                    }
                 }
                 const local::Polyline line(result.path);
                 x = line.pointAt(settings.speed * settings.cyclePeriod());
@@ -131,6 +153,13 @@ std::vector<NmpcBenchmarkRow> runNmpcBenchmark(const NmpcBenchmarkOptions &optio
             {
                 progress(rows[rows.size() - 2]);
                 progress(rows.back());
+            }
+            if (options.withSlsqp)
+            {
+                rows.push_back(summarise("slsqp", horizon, count, slsqpMs, slsqpIterations, slsqpOk,
+                                         static_cast<int>(slsqpMs.size())));
+                if (progress)
+                    progress(rows.back());
             }
         }
     }
@@ -156,25 +185,34 @@ std::string toJson(const std::vector<NmpcBenchmarkRow> &rows)
 
 std::string toMarkdown(const std::vector<NmpcBenchmarkRow> &rows)
 {
-    std::map<std::pair<int, int>, const NmpcBenchmarkRow *> seed;
+    std::map<std::pair<int, int>, const NmpcBenchmarkRow *> seed, slsqp;
     for (const NmpcBenchmarkRow &r : rows)
+    {
         if (r.formulation == "seed")
             seed[{r.horizon, r.obstacles}] = &r;
+        if (r.formulation == "slsqp")
+            slsqp[{r.horizon, r.obstacles}] = &r;
+    }
     std::string out = "| N | obstacles | cycles | auvplan p50 / p95 ms | auvplan iterations | auvplan solver share | "
-                      "seed p50 / p95 ms | seed iterations | seed success | speed-up (mean) |\n"
-                      "|---|---|---|---|---|---|---|---|---|---|\n";
+                      "seed p50 / p95 ms | seed iterations | seed success | speed-up (mean) | "
+                      "SLSQP (seed) p50 / p95 ms | SLSQP success |\n"
+                      "|---|---|---|---|---|---|---|---|---|---|---|---|\n";
     for (const NmpcBenchmarkRow &r : rows)
     {
         if (r.formulation != "auvplan")
             continue;
         const auto it = seed.find({r.horizon, r.obstacles});
         const NmpcBenchmarkRow *s = it == seed.end() ? nullptr : it->second;
-        out += fmt::format("| {} | {} | {} | {:.2f} / {:.2f} | {:.1f} | {:.0f} % | {} | {} | {} | {} |\n", r.horizon,
+        const auto q = slsqp.find({r.horizon, r.obstacles});
+        const NmpcBenchmarkRow *sq = q == slsqp.end() ? nullptr : q->second;
+        out += fmt::format("| {} | {} | {} | {:.2f} / {:.2f} | {:.1f} | {:.0f} % | {} | {} | {} | {} | {} | {} |\n", r.horizon,
                            r.obstacles, r.cycles, r.p50Ms, r.p95Ms, r.iterations, 100.0 * r.solverShare,
                            s ? fmt::format("{:.2f} / {:.2f}", s->p50Ms, s->p95Ms) : "-",
                            s ? fmt::format("{:.1f}", s->iterations) : "-",
                            s ? fmt::format("{:.0f} %", 100.0 * s->successRate) : "-",
-                           s && r.meanMs > 0 ? fmt::format("{:.1f}x", s->meanMs / r.meanMs) : "-");
+                           s && r.meanMs > 0 ? fmt::format("{:.1f}x", s->meanMs / r.meanMs) : "-",
+                           sq && sq->cycles > 0 ? fmt::format("{:.2f} / {:.2f} ({} cycles)", sq->p50Ms, sq->p95Ms, sq->cycles) : "-",
+                           sq && sq->cycles > 0 ? fmt::format("{:.0f} %", 100.0 * sq->successRate) : "-");
     }
     return out;
 }

@@ -22,7 +22,7 @@ namespace auvplan::bench
 /** @brief One row of the benchmark (the JSON row format of `auvplan bench nmpc --json`). */
 struct NmpcBenchmarkRow
 {
-    std::string formulation;  ///< "auvplan" or "seed"
+    std::string formulation;  ///< "auvplan", "seed" (thesis formulation on Ipopt) or "slsqp" (on SLSQP)
     int horizon{0};           ///< N
     int obstacles{0};
     int cycles{0};
@@ -40,6 +40,7 @@ struct NmpcBenchmarkOptions
     std::vector<int> horizons{10, 20, 50, 100};
     std::vector<int> obstacleCounts{0, 1, 4, 9};
     int maxCycles{0};  ///< 0: the whole run to the goal
+    bool withSlsqp{true};  ///< also solve the thesis's formulation with NLopt's SLSQP
 };
 
 /** @brief Runs the benchmark; @p progress (may be empty) gets a line per finished row. */

@@ -1,0 +1,88 @@
+#pragma once
+/**
+ * @file SuiteBenchmarks.h
+ * @brief The side-by-side benchmarks of docs/benchmarks.md besides the NMPC one
+ *        (NmpcBenchmark.h): world size, local planners on missions, whole missions.
+ */
+
+#include <functional>
+#include <string>
+#include <vector>
+
+namespace auvplan::bench
+{
+// --- Scaling with world size ------------------------------------------------------------
+
+/** @brief One world size. */
+struct ScalingRow
+{
+    int obstacles{0};        ///< total in the world: half static (spheres and boxes), half moving
+    int cycles{0};
+    double p50Ms{0.0};
+    double p95Ms{0.0};
+    double meanObstaclesInNlp{0.0};  ///< after culling (static and predicted)
+    double meanConstraints{0.0};
+    bool reached{false};
+    double minClearance{0.0};
+};
+
+/**
+ * @brief The NMPC flying the same 40 m route through the same cluttered core (nine spheres
+ *        along the route, two moving obstacles crossing it), in a cage of radius 150 m whose
+ *        other obstacles (static and moving, 50/50) are at least 12 m from the route. With
+ *        sound culling the far ones never enter the NLP: time per cycle stays flat.
+ */
+std::vector<ScalingRow> runScalingBenchmark(const std::vector<int> &sizes, int maxCycles = 0);
+std::string toMarkdown(const std::vector<ScalingRow> &rows);
+
+// --- Local planners on missions -----------------------------------------------------------
+
+/** @brief One local planner on one scenario. */
+struct LocalPlannerRow
+{
+    std::string planner;
+    std::string scenario;
+    bool success{false};
+    int goalsReached{0};
+    int goalsTotal{0};
+    bool collided{false};
+    double pathLength{0.0};
+    double minClearance{0.0};
+    double p50Ms{0.0};
+    double p95Ms{0.0};
+    std::string failure;
+};
+
+/** @brief Every planner on every scenario file (runs in this process, deterministic mode). */
+std::vector<LocalPlannerRow> runLocalPlannerBenchmark(const std::vector<std::string> &planners,
+                                                      const std::vector<std::string> &scenarioFiles,
+                                                      const std::function<void(const LocalPlannerRow &)> &progress = {});
+std::string toMarkdown(const std::vector<LocalPlannerRow> &rows);
+
+// --- Whole missions ---------------------------------------------------------------------
+
+/** @brief One scenario flown by the `auvplan` binary in its own process. */
+struct MissionRow
+{
+    std::string scenario;
+    bool success{false};
+    double simulatedS{0.0};
+    double wallS{0.0};           ///< median over the repetitions
+    double realTimeFactor{0.0};  ///< simulated / median wall
+    double peakRssMb{0.0};       ///< maximum resident set size of the process
+    double globalPlanningS{0.0};
+    double localP50Ms{0.0};
+    double localP95Ms{0.0};
+    int repetitions{0};
+};
+
+/**
+ * @brief Runs `@p auvplanBinary run FILE --quiet` @p repetitions times per scenario (real-time
+ *        mode, as a user runs it) and reads wall time and peak memory from the child's rusage.
+ */
+std::vector<MissionRow> runMissionBenchmark(const std::string &auvplanBinary,
+                                            const std::vector<std::string> &scenarioFiles, int repetitions,
+                                            const std::function<void(const MissionRow &)> &progress = {});
+std::string toMarkdown(const std::vector<MissionRow> &rows);
+
+}  // namespace auvplan::bench
