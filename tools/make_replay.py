@@ -156,7 +156,7 @@ def main(argv=None):
     except RunFilesError as error:
         sys.stderr.write(f"make_replay.py: {error}\n")
         return 2
-    print(f"replay: {out}")
+    print(f"replay page: {out}")
     return 0
 
 

@@ -509,7 +509,7 @@ def main(argv=None):
             replay = make_replay.write_replay(run, make_replay.find_bundle(args.replay_bundle),
                                               os.path.join(args.run_dir, "replay.html"))
             if not args.quiet:
-                print(f"replay: {replay}")
+                print(f"replay page: {replay}")
     except RunFilesError as error:
         sys.stderr.write(f"plot_run.py: {error}\n")
         return 2

@@ -103,7 +103,7 @@ TEST(PlotCommand, RunWithPlotThenPlotAgainWriteFiguresAndReplay)
     o = runAuvplan("plot " + dir.string());
     ASSERT_EQ(o.status, 0) << o.output;
     EXPECT_THAT(o.output, HasSubstr("figures: " + (dir / "figures").string()));
-    EXPECT_THAT(o.output, HasSubstr("replay: " + (dir / "replay.html").string()));
+    EXPECT_THAT(o.output, HasSubstr("replay page: " + (dir / "replay.html").string()));
     expectFiguresAndReplay(dir);
 
     fs::remove_all(dir);
