@@ -133,6 +133,7 @@ std::string writeRunFiles(const MissionResult &result, const Scenario &scenario,
 
     std::string trajectory = "vehicle,t,x,y,z\n";
     std::string plans = "vehicle,cycle,t,index,x,y,z\n";
+    std::string cycles = "vehicle,cycle,t,planning_ms,status\n";
     std::string global = std::string(global::kGlobalPathCsvHeader) + "\n";
     std::string replans = "vehicle,leg,replan,t,index,x,y,z\n";
     // trajectory.csv in time order, vehicles in scenario order at each time.
@@ -149,6 +150,8 @@ std::string writeRunFiles(const MissionResult &result, const Scenario &scenario,
             }
     for (const VehicleOutcome &v : result.vehicles)
     {
+        for (const PlanRecord &p : v.plans)
+            cycles += fmt::format("{},{},{:.3f},{:.3f},{}\n", v.name, p.cycle, p.time, p.planningMs, local::toString(p.status));
         for (const PlanRecord &p : v.plans)
             for (std::size_t i = 0; i < p.path.size(); ++i)
                 plans += fmt::format("{},{},{:.3f},{},{:.6f},{:.6f},{:.6f}\n", v.name, p.cycle, p.time, i,
@@ -173,6 +176,7 @@ std::string writeRunFiles(const MissionResult &result, const Scenario &scenario,
     for (const auto &[name, text] :
          std::vector<std::pair<std::string, std::string>>{{"trajectory.csv", trajectory},
                                                           {"plans.csv", plans},
+                                                          {"cycles.csv", cycles},
                                                           {"global_path.csv", global},
                                                           {"global_replans.csv", replans},
                                                           {"events.jsonl", events},

@@ -2,11 +2,13 @@
 /**
  * @file RunOutput.h
  * @brief The files a run writes (docs/scenario-format.md): summary.json, trajectory.csv,
- *        global_path.csv, plans.csv, plus events.jsonl and scenario.yaml (the input, so the run
- *        can be replayed with the seed in summary.json).
+ *        global_path.csv, plans.csv, plus events.jsonl, cycles.csv (planning time and status
+ *        per cycle), global_replans.csv and scenario.yaml (the input, so the run can be
+ *        replayed with the seed in summary.json).
  *
  * Everything but the timing fields of summary.json (planning_ms, wall_time_s,
- * real_time_factor) is a function of the scenario and the seed only.
+ * real_time_factor, global_planning_s) and the planning_ms column of cycles.csv is a function
+ * of the scenario and the seed only.
  */
 
 #include "mission/Mission.h"
