@@ -51,6 +51,7 @@ struct VehicleRun
     double nextPlanTime{0.0};
     int cycle{0};
     int replansThisLeg{0};
+    double legStartTime{0.0};
     std::vector<Viewpoint> legViewpoints;  ///< still to visit on this leg
     std::set<int> lastPredicted;           ///< obstacle ids predicted in the last cycle
     std::optional<int> lastPerception;     ///< point of interest the last plan was pulled to
@@ -346,6 +347,7 @@ private:
             return;
         }
         v.replansThisLeg = 0;
+        v.legStartTime = t;
         v.legViewpoints = inspection_.legs[v.index][v.leg].viewpoints;
         planLegRoute(v, t, "global_plan");
     }
@@ -493,6 +495,11 @@ private:
     {
         if (v.done)
             return;
+        if (scenario_.limits.legTimeS && t - v.legStartTime > *scenario_.limits.legTimeS + 1e-9)
+        {
+            failGoal(v, t, fmt::format("leg time limit ({:g} s) reached", *scenario_.limits.legTimeS));
+            return;
+        }
         if ((v.position - v.spec->goals[v.leg]).norm() <= scenario_.limits.goalTolerance)
         {
             GoalOutcome &goal = v.outcome.goals[v.leg];

@@ -80,6 +80,7 @@ struct Limits
 {
     double timeS{600.0};         ///< simulated-time limit for the whole mission
     double goalTolerance{0.5};   ///< a goal is reached when the centre is this close
+    std::optional<double> legTimeS;  ///< simulated-time limit per leg (auvplan extension)
 };
 
 /** @brief A whole scenario. */

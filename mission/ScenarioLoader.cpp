@@ -580,8 +580,10 @@ private:
 
     void parseLimits(const Node &node, int line, Limits &limits)
     {
-        if (!check_.map(node, "limits", line, {"time_s", "goal_tolerance"}))
+        if (!check_.map(node, "limits", line, {"time_s", "goal_tolerance", "leg_time_s"}))
             return;
+        if (const Node n = node["leg_time_s"]; n.IsDefined())
+            limits.legTimeS = check_.number(n, "limits.leg_time_s", line, Rule::Positive);
         if (const Node n = node["time_s"]; n.IsDefined())
             limits.timeS = check_.number(n, "limits.time_s", line, Rule::Positive).value_or(limits.timeS);
         if (const Node n = node["goal_tolerance"]; n.IsDefined())

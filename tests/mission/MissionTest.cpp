@@ -201,4 +201,18 @@ TEST(Mission, TimeLimitEndsTheRunWithAReason)
     EXPECT_NE(result.failure.find("time limit"), std::string::npos);
 }
 
+TEST(Mission, LegTimeLimitFailsTheLegAndGoesOn)
+{
+    Scenario scenario = load("scenarios/case6_obstacle_rich.yaml");
+    scenario.limits.legTimeS = 8.0;  // leg 1 needs about 19 s
+    const MissionResult result = runMission(scenario, deterministic());
+    EXPECT_FALSE(result.success);
+    const auto &goals = result.vehicles[0].goals;
+    ASSERT_EQ(goals.size(), 3u);
+    EXPECT_FALSE(goals[0].reached);
+    EXPECT_NE(goals[0].reason.find("leg time limit (8 s)"), std::string::npos) << goals[0].reason;
+    EXPECT_NEAR(goals[0].time, 8.0, 0.06);
+    EXPECT_FALSE(result.vehicles[0].collided);
+}
+
 }  // namespace auvplan::mission
