@@ -34,6 +34,13 @@ fi
 echo "benchmarks: missions" >&2
 "$AUVPLAN" bench missions "${QUICK[@]}" --markdown "$TMP/missions.md" >/dev/null
 cp "$TMP/nmpc.json" "$ROOT/docs/nmpc_benchmark.json"
+# The thesis's Figure 19 from the rows (python3 with matplotlib, as `auvplan plot` finds it).
+PY=${AUVPLAN_PYTHON:-}
+for candidate in $PY python3 /usr/bin/python3; do
+  if "$candidate" -c 'import matplotlib, numpy' 2>/dev/null; then PY=$candidate; break; fi
+done
+"$PY" "$ROOT/tools/plot_bench.py" "$ROOT/docs/nmpc_benchmark.json" --out "$ROOT/docs/figures" --formats png >/dev/null 2>&1 \
+  || echo "benchmarks: could not draw the Figure 19 plot (python3 with matplotlib?)" >&2
 
 {
 cat <<HEAD
@@ -56,7 +63,10 @@ Ipopt), and by NLopt's SLSQP (a dense SQP, standing in for the thesis's SQP solv
 seed formulation (every 5th cycle at N = 50, every 10th at N = 100: it is slow there).
 "Success" is a converged solve whose path passes the exact collision check. "Solver share":
 cycles where auvplan called Ipopt at all (the others had a feasible straight line: the exact
-optimum, no solve needed). Rows: \`docs/nmpc_benchmark.json\`.
+optimum, no solve needed). Rows: \`docs/nmpc_benchmark.json\`; drawn as the thesis's
+Figure 19 in \`docs/figures/planning_time_vs_horizon.png\`:
+
+![planning time against horizon length](figures/planning_time_vs_horizon.png)
 
 HEAD
 cat "$TMP/nmpc.md"
