@@ -3,6 +3,7 @@
 #include "local/IpoptSolver.h"
 #include "local/NloptSolver.h"
 #include "local/NmpcPlanner.h"
+#include "mission/RunOutput.h"
 
 #include <fmt/format.h>
 #include <nlohmann/json.hpp>
@@ -35,15 +36,6 @@ std::vector<Sphere> caseStudyOneObstacles()
     return spheres;
 }
 
-double percentile(std::vector<double> values, double q)
-{
-    if (values.empty())
-        return 0.0;
-    std::sort(values.begin(), values.end());
-    const auto index = static_cast<std::size_t>(std::ceil(q * static_cast<double>(values.size()))) - 1;
-    return values[std::min(values.size() - 1, index)];
-}
-
 NmpcBenchmarkRow summarise(const std::string &formulation, int horizon, int obstacles, const std::vector<double> &ms,
                            double iterations, int successes, int solverCycles)
 {
@@ -52,8 +44,9 @@ NmpcBenchmarkRow summarise(const std::string &formulation, int horizon, int obst
     row.horizon = horizon;
     row.obstacles = obstacles;
     row.cycles = static_cast<int>(ms.size());
-    row.p50Ms = percentile(ms, 0.50);
-    row.p95Ms = percentile(ms, 0.95);
+    const mission::Percentiles p = mission::percentiles(ms);
+    row.p50Ms = p.p50;
+    row.p95Ms = p.p95;
     double sum = 0.0;
     for (const double v : ms)
         sum += v;

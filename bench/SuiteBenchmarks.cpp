@@ -27,15 +27,6 @@ namespace
 {
 using environment::Vec3;
 
-double percentile(std::vector<double> values, double q)
-{
-    if (values.empty())
-        return 0.0;
-    std::sort(values.begin(), values.end());
-    const auto index = static_cast<std::size_t>(std::ceil(q * static_cast<double>(values.size()))) - 1;
-    return values[std::min(values.size() - 1, index)];
-}
-
 const Vec3 kRouteStart(-20.0, 0.0, 10.0);
 const Vec3 kRouteGoal(9.0, 0.0, 15.0);
 
@@ -170,8 +161,9 @@ std::vector<ScalingRow> runScalingBenchmark(const std::vector<int> &sizes, int m
             t += settings.cyclePeriod();
         }
         row.cycles = static_cast<int>(ms.size());
-        row.p50Ms = percentile(ms, 0.5);
-        row.p95Ms = percentile(ms, 0.95);
+        const mission::Percentiles p = mission::percentiles(ms);
+        row.p50Ms = p.p50;
+        row.p95Ms = p.p95;
         row.meanObstaclesInNlp = ms.empty() ? 0.0 : inNlp / static_cast<double>(ms.size());
         row.meanConstraints = ms.empty() ? 0.0 : constraints / static_cast<double>(ms.size());
         rows.push_back(row);
@@ -222,8 +214,9 @@ std::vector<LocalPlannerRow> runLocalPlannerBenchmark(const std::vector<std::str
                 row.minClearance = std::min(row.minClearance, v.minClearance);
                 ms.insert(ms.end(), v.planningMs.begin(), v.planningMs.end());
             }
-            row.p50Ms = percentile(ms, 0.5);
-            row.p95Ms = percentile(ms, 0.95);
+            const mission::Percentiles p = mission::percentiles(ms);
+            row.p50Ms = p.p50;
+            row.p95Ms = p.p95;
             if (progress)
                 progress(row);
             rows.push_back(row);
@@ -306,7 +299,7 @@ std::vector<MissionRow> runMissionBenchmark(const std::string &auvplanBinary,
                 row.globalPlanningS += v.value("global_planning_s", 0.0);
         }
         row.repetitions = static_cast<int>(walls.size());
-        row.wallS = percentile(walls, 0.5);
+        row.wallS = mission::percentiles(walls).p50;
         row.realTimeFactor = row.wallS > 0 ? row.simulatedS / row.wallS : 0.0;
         if (progress)
             progress(row);

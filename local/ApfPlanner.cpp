@@ -1,5 +1,6 @@
 #include "local/ApfPlanner.h"
 
+#include "local/InitialPathUpdate.h"
 #include "local/PlanCheck.h"
 
 #include <algorithm>
@@ -29,8 +30,7 @@ void ApfPlanner::setReference(const Path &reference)
 {
     reference_ = Polyline(reference);
     progress_ = 0.0;
-    bestProgress_ = 0.0;
-    progressTimeSet_ = false;
+    progressMonitor_.reset();
 }
 
 Vec3 ApfPlanner::force(const Vec3 &p, double progress, double t, const LocalPlanRequest &request) const
@@ -94,15 +94,8 @@ LocalPlanResult ApfPlanner::plan(const LocalPlanRequest &request)
     result.solverStatus = SolverStatus::ClosedForm;  // no NLP
     if (reference_.empty())
         setReference({request.position});
-    progress_ = std::max(progress_ - s.step,
-                         reference_.project(request.position, progress_ - s.step, progress_ + 10.0 * s.step));
-    if (!progressTimeSet_ || progress_ > bestProgress_ + 0.05)
-    {
-        bestProgress_ = std::max(bestProgress_, progress_);
-        lastProgressTime_ = request.time;
-        progressTimeSet_ = true;
-    }
-    result.stuck = request.time - lastProgressTime_ > s.stuckTime;
+    progress_ = advanceProgress(request.position, reference_, progress_, s.step);
+    result.stuck = progressMonitor_.update(progress_, request.time, s.stuckTime);
 
     const Vec3 goal = reference_.points().back();
     Path path{request.position};

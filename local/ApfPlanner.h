@@ -46,9 +46,7 @@ private:
     ApfOptions options_;
     Polyline reference_;
     double progress_{0.0};
-    double bestProgress_{0.0};
-    double lastProgressTime_{0.0};
-    bool progressTimeSet_{false};
+    ProgressMonitor progressMonitor_;
 };
 
 }  // namespace auvplan::local

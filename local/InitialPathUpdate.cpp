@@ -22,16 +22,21 @@ Path initialPathUpdate(const Vec3 &state, const Vec3 &goal, double step)
     return path;
 }
 
-Path referencePathUpdate(const Vec3 &state, const Polyline &reference, double &progress, double step)
+double advanceProgress(const Vec3 &state, const Polyline &reference, double progress, double step)
 {
-    if (reference.points().size() < 2)
-        return initialPathUpdate(state, reference.empty() ? state : reference.points().back(), step);
     // Search a window ahead of the last progress: the vehicle moves forward along the
     // reference, and a window keeps the projection from jumping to a later pass of a
     // path that folds back on itself.
     const double window = std::max(10.0 * step, 2.0 * (state - reference.pointAt(progress)).norm() + step);
     const double s = reference.project(state, progress - step, progress + window);
-    progress = std::max(progress - step, s);
+    return std::max(progress - step, s);
+}
+
+Path referencePathUpdate(const Vec3 &state, const Polyline &reference, double &progress, double step)
+{
+    if (reference.points().size() < 2)
+        return initialPathUpdate(state, reference.empty() ? state : reference.points().back(), step);
+    progress = advanceProgress(state, reference, progress, step);
     const double join = std::min(progress + step, reference.length());
     Path route{state};
     const Path rest = reference.between(join, reference.length());

@@ -19,6 +19,13 @@ namespace auvplan::local
 Path initialPathUpdate(const Vec3 &state, const Vec3 &goal, double step);
 
 /**
+ * @brief The vehicle's progress (arc length) along @p reference: its projection searched in
+ *        a window ahead of @p progress, never more than one @p step behind it (so that a path
+ *        folding back on itself does not make the vehicle jump to a later pass).
+ */
+double advanceProgress(const Vec3 &state, const Polyline &reference, double progress, double step);
+
+/**
  * @brief Algorithm 1 along a reference (the global path) instead of the straight line.
  *
  * The vehicle is projected onto @p reference at or after @p progress (updated: the new

@@ -291,21 +291,28 @@ IpoptSolver::IpoptSolver() : app_(std::make_unique<Application>())
 
 IpoptSolver::~IpoptSolver() = default;
 
+std::optional<SolveReport> rejectInvalidInput(const NmpcProblem &problem, const SolveOptions &options)
+{
+    std::string why = options.validate();
+    const char *what = "invalid solve options: ";
+    if (why.empty())
+    {
+        why = problem.spec().validate();
+        what = "invalid problem: ";
+    }
+    if (why.empty())
+        return std::nullopt;
+    SolveReport report;
+    report.status = SolverStatus::InvalidInput;
+    report.message = what + why;
+    return report;
+}
+
 SolveReport IpoptSolver::solve(const NmpcProblem &problem, const SolveOptions &options)
 {
+    if (auto rejected = rejectInvalidInput(problem, options))
+        return *rejected;
     SolveReport report;
-    if (const std::string why = options.validate(); !why.empty())
-    {
-        report.status = SolverStatus::InvalidInput;
-        report.message = "invalid solve options: " + why;
-        return report;
-    }
-    if (const std::string why = problem.spec().validate(); !why.empty())
-    {
-        report.status = SolverStatus::InvalidInput;
-        report.message = "invalid problem: " + why;
-        return report;
-    }
     Ipopt::OptionsList &o = *app_->app->Options();
     o.SetIntegerValue("max_iter", options.maxIterations);
     o.SetNumericValue("tol", options.tolerance);

@@ -16,6 +16,7 @@
 #include "local/NlpSolver.h"
 #include "local/Path.h"
 
+#include <algorithm>
 #include <cstdint>
 #include <functional>
 #include <memory>
@@ -101,6 +102,33 @@ struct LocalPlanResult
         return status != LocalPlanStatus::Optimal && status != LocalPlanStatus::ClosedForm &&
                status != LocalPlanStatus::Feasible;
     }
+};
+
+/**
+ * @brief Whether a vehicle still makes progress along its global path: stuck when the
+ *        progress (arc length) has not grown by more than 5 cm for longer than stuckTime.
+ */
+class ProgressMonitor
+{
+public:
+    void reset() { started_ = false; }
+    /** @brief Records @p progress at @p time; returns true when stuck. */
+    bool update(double progress, double time, double stuckTime)
+    {
+        if (!started_ || progress > best_ + kProgressEpsilon)
+        {
+            best_ = started_ ? std::max(best_, progress) : progress;
+            since_ = time;
+            started_ = true;
+        }
+        return time - since_ > stuckTime;
+    }
+
+private:
+    static constexpr double kProgressEpsilon = 0.05;  ///< m
+    bool started_{false};
+    double best_{0.0};
+    double since_{0.0};
 };
 
 /** @brief The local planner interface. Not copyable. */

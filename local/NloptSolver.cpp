@@ -82,19 +82,9 @@ SolverStatus fromNlopt(nlopt_result result)
 
 SolveReport NloptSolver::solve(const NmpcProblem &problem, const SolveOptions &options)
 {
+    if (auto rejected = rejectInvalidInput(problem, options))
+        return *rejected;
     SolveReport report;
-    if (const std::string why = options.validate(); !why.empty())
-    {
-        report.status = SolverStatus::InvalidInput;
-        report.message = "invalid solve options: " + why;
-        return report;
-    }
-    if (const std::string why = problem.spec().validate(); !why.empty())
-    {
-        report.status = SolverStatus::InvalidInput;
-        report.message = "invalid problem: " + why;
-        return report;
-    }
     const auto started = std::chrono::steady_clock::now();
     const unsigned n = static_cast<unsigned>(problem.numVariables());
     Context context;

@@ -10,6 +10,7 @@
 
 #include "local/NmpcProblem.h"
 
+#include <optional>
 #include <string>
 #include <utility>
 #include <vector>
@@ -89,6 +90,12 @@ struct SolveReport
         return !x.empty() && (isConverged(status) || maxViolation <= violationTolerance);
     }
 };
+
+/**
+ * @brief The report for invalid input (options or problem), or nothing when both are valid;
+ *        every NlpSolver starts with it.
+ */
+std::optional<SolveReport> rejectInvalidInput(const NmpcProblem &problem, const SolveOptions &options);
 
 /** @brief Solves NmpcProblems. Not copyable. */
 class NlpSolver

@@ -167,8 +167,7 @@ void NmpcPlanner::setReference(const Path &reference)
 {
     reference_ = Polyline(reference);
     progress_ = 0.0;
-    bestProgress_ = 0.0;
-    progressTimeSet_ = false;
+    progressMonitor_.reset();
     previous_.reset();
     warmStartValid_ = false;
     lastContext_.reset();
@@ -540,14 +539,7 @@ LocalPlanResult NmpcPlanner::plan(const LocalPlanRequest &request)
         setReference({request.position});
     HorizonContext ctx = prepareHorizon(request, result);
 
-    // Stuck: no progress along the reference for stuckTime.
-    if (!progressTimeSet_ || progress_ > bestProgress_ + 0.05)
-    {
-        bestProgress_ = std::max(bestProgress_, progress_);
-        lastProgressTime_ = request.time;
-        progressTimeSet_ = true;
-    }
-    result.stuck = request.time - lastProgressTime_ > s.stuckTime;
+    result.stuck = progressMonitor_.update(progress_, request.time, s.stuckTime);
 
     const Path hold{request.position};
     if (ctx.intervals == 0)

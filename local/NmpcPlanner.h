@@ -111,9 +111,7 @@ private:
     std::unique_ptr<NlpSolver> solver_;
     Polyline reference_;
     double progress_{0.0};
-    double bestProgress_{0.0};
-    double lastProgressTime_{0.0};
-    bool progressTimeSet_{false};
+    ProgressMonitor progressMonitor_;
     std::optional<Path> previous_;
     bool warmStartValid_{false};
     std::optional<HorizonContext> lastContext_;

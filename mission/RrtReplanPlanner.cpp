@@ -1,6 +1,7 @@
 #include "mission/RrtReplanPlanner.h"
 
 #include "global/PlannerRegistry.h"
+#include "local/InitialPathUpdate.h"
 #include "local/PlanCheck.h"
 
 #include <algorithm>
@@ -21,8 +22,7 @@ void RrtReplanPlanner::setReference(const local::Path &reference)
 {
     reference_ = local::Polyline(reference);
     progress_ = 0.0;
-    bestProgress_ = 0.0;
-    progressTimeSet_ = false;
+    progressMonitor_.reset();
 }
 
 local::LocalPlanResult RrtReplanPlanner::plan(const local::LocalPlanRequest &request)
@@ -33,15 +33,8 @@ local::LocalPlanResult RrtReplanPlanner::plan(const local::LocalPlanRequest &req
     local::LocalPlanResult result;
     if (reference_.empty())
         setReference({request.position});
-    progress_ = std::max(progress_ - s.step,
-                         reference_.project(request.position, progress_ - s.step, progress_ + 10.0 * s.step));
-    if (!progressTimeSet_ || progress_ > bestProgress_ + 0.05)
-    {
-        bestProgress_ = std::max(bestProgress_, progress_);
-        lastProgressTime_ = request.time;
-        progressTimeSet_ = true;
-    }
-    result.stuck = request.time - lastProgressTime_ > s.stuckTime;
+    progress_ = local::advanceProgress(request.position, reference_, progress_, s.step);
+    result.stuck = progressMonitor_.update(progress_, request.time, s.stuckTime);
     const auto finish = [&](LocalPlanStatus status, local::Path path) {
         result.status = status;
         result.path = std::move(path);

@@ -31,9 +31,7 @@ private:
     std::string globalPlanner_;
     local::Polyline reference_;
     double progress_{0.0};
-    double bestProgress_{0.0};
-    double lastProgressTime_{0.0};
-    bool progressTimeSet_{false};
+    local::ProgressMonitor progressMonitor_;
     std::uint64_t cycle_{0};
 };
 
