@@ -98,6 +98,15 @@ LocalPlanResult ApfPlanner::plan(const LocalPlanRequest &request)
     result.stuck = progressMonitor_.update(progress_, request.time, s.stuckTime);
 
     const Vec3 goal = reference_.points().back();
+    const Path hold{request.position};
+    if ((request.position - goal).norm() < 1e-6 && checkPlan(*world_, hold, request, s).ok())
+    {
+        // At the goal (or station keeping after the last one) and safe there: stay.
+        result.status = LocalPlanStatus::ClosedForm;
+        result.path = hold;
+        result.planningTimeS = std::chrono::duration<double>(std::chrono::steady_clock::now() - started).count();
+        return result;
+    }
     Path path{request.position};
     Vec3 p = request.position;
     double t = request.time;
@@ -135,7 +144,6 @@ LocalPlanResult ApfPlanner::plan(const LocalPlanRequest &request)
     {
         result.reason = "local minimum of the potential field";
     }
-    const Path hold{request.position};
     if (checkPlan(*world_, hold, request, s).ok())
         return finish(LocalPlanStatus::Hold, hold, result.reason);
     if (const auto evade = evadePath(*world_, request, s))

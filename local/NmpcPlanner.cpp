@@ -544,8 +544,17 @@ LocalPlanResult NmpcPlanner::plan(const LocalPlanRequest &request)
     const Path hold{request.position};
     if (ctx.intervals == 0)
     {
+        // At the end of the reference (the goal, or station keeping after the last one):
+        // stay, unless something is predicted to come at the vehicle.
         result.solverStatus = SolverStatus::ClosedForm;
-        return finish(LocalPlanStatus::ClosedForm, hold);
+        const PlanCheckResult check = checkPlan(*world_, hold, request, s);
+        if (check.ok())
+            return finish(LocalPlanStatus::ClosedForm, hold);
+        result.reason = "holding at the goal is not safe: " + check.reason;
+        if (const auto evade = evadePath(*world_, request, s))
+            return finish(checkPlan(*world_, *evade, request, s).ok() ? LocalPlanStatus::Evade : LocalPlanStatus::Failed,
+                          *evade);
+        return finish(LocalPlanStatus::Failed, hold);
     }
 
     const double period = s.cyclePeriod();

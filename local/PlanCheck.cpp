@@ -1,5 +1,7 @@
 #include "local/PlanCheck.h"
 
+#include <Eigen/Geometry>
+
 #include <cmath>
 #include <limits>
 #include <sstream>
@@ -46,14 +48,17 @@ PlanCheckResult checkPlan(const environment::World &world, const Path &path, con
     // Moving: predicted along the path as flown, over the commit time.
     result.movingClearance = predictedClearance(path, request.time, settings.speed, request.movingObstacles,
                                                 settings.vehicleRadius, kPredictionTimeStep, settings.commitTime);
-    result.movingFree = result.movingClearance >= 0.0;
+    // A plan that only just clears a predicted obstacle is not trusted: predictions err.
+    result.movingFree = result.movingClearance >= kMovingAcceptanceFraction * settings.movingObstacleMargin;
     if (!result.movingFree)
     {
         if (why.tellp() > 0)
             why << "; ";
-        why << "predicted to come within " << std::fixed;
+        why << std::fixed;
         why.precision(2);
-        why << -result.movingClearance << " m of a moving obstacle within " << settings.commitTime << " s";
+        why << "predicted clearance to a moving obstacle within " << settings.commitTime << " s is "
+            << result.movingClearance << " m, less than "
+            << kMovingAcceptanceFraction * settings.movingObstacleMargin << " m";
     }
     result.reason = why.str();
     return result;
@@ -82,19 +87,58 @@ std::optional<Path> evadePath(const environment::World &world, const LocalPlanRe
                 directions.back() = away.normalized();
         }
     }
-    const double distance = settings.speed * settings.commitTime;
+    // Sideways out of the nearest threat's way: a faster obstacle cannot be outrun, it can be
+    // stepped aside from.
+    const MovingObstacleEstimate *threat = nullptr;
+    double threatDistance = std::numeric_limits<double>::infinity();
+    for (const auto &o : request.movingObstacles)
+    {
+        const double d = (request.position - o.predict(request.time)).norm() - o.radius;
+        if (d < threatDistance)
+        {
+            threatDistance = d;
+            threat = &o;
+        }
+    }
+    if (threat)
+    {
+        const Vec3 v = threat->predict(request.time + 0.5) - threat->predict(request.time);
+        if (v.norm() > 1e-9)
+        {
+            const Vec3 side = v.cross(Vec3::UnitZ());
+            if (side.norm() > 1e-9)
+            {
+                directions.push_back(side.normalized());
+                directions.push_back(-side.normalized());
+            }
+            const Vec3 up = v.cross(side);
+            if (up.norm() > 1e-9)
+            {
+                directions.push_back(up.normalized());
+                directions.push_back(-up.normalized());
+            }
+        }
+    }
+    // Judge each direction over twice the commit time: first by the clearance within the
+    // commit time, then by the clearance after it (where a myopic choice gets cornered).
+    const double lookahead = 2.0 * settings.commitTime;
+    const double distance = settings.speed * lookahead;
     std::optional<Path> best;
-    double bestClearance = -std::numeric_limits<double>::infinity();
+    std::pair<double, double> bestScore{-std::numeric_limits<double>::infinity(), -std::numeric_limits<double>::infinity()};
     for (const Vec3 &u : directions)
     {
         const Path candidate{request.position, request.position + distance * u};
         if (!world.segmentIsFree(candidate[0], candidate[1], settings.vehicleRadius, 0.0))
             continue;
-        const double c = predictedClearance(candidate, request.time, settings.speed, request.movingObstacles,
-                                            settings.vehicleRadius, kPredictionTimeStep, settings.commitTime);
-        if (c > bestClearance)
+        const double soon = predictedClearance(candidate, request.time, settings.speed, request.movingObstacles,
+                                               settings.vehicleRadius, kPredictionTimeStep, settings.commitTime);
+        const double later = predictedClearance(candidate, request.time, settings.speed, request.movingObstacles,
+                                                settings.vehicleRadius, kPredictionTimeStep, lookahead);
+        // Within the commit time only the sign and a margin matter; beyond that, more is better.
+        const std::pair<double, double> score{std::min(soon, settings.movingObstacleMargin), later};
+        if (score > bestScore)
         {
-            bestClearance = c;
+            bestScore = score;
             best = candidate;
         }
     }

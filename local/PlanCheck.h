@@ -27,10 +27,15 @@ struct PlanCheckResult
 /**
  * @brief Check @p path (starting at the vehicle) for @p request: exact static check of every
  *        segment with the vehicle radius, and the predicted clearance to every moving
- *        obstacle over settings.commitTime of flight (>= 0), sampled every 0.05 s.
+ *        obstacle over settings.commitTime of flight (>= kMovingAcceptanceFraction *
+ *        settings.movingObstacleMargin), sampled every 0.05 s.
  */
 PlanCheckResult checkPlan(const environment::World &world, const Path &path, const LocalPlanRequest &request,
                           const LocalPlannerSettings &settings);
+
+/** @brief A plan's predicted clearance to moving obstacles must be at least this share of
+ *         settings.movingObstacleMargin (the NLP keeps the whole margin). */
+inline constexpr double kMovingAcceptanceFraction = 0.5;
 
 /** @brief Time step of the moving-obstacle checks (s). */
 inline constexpr double kPredictionTimeStep = 0.05;

@@ -100,11 +100,12 @@ public:
         const auto finished = [&] {
             return std::all_of(vehicles_.begin(), vehicles_.end(), [](const VehicleRun &v) { return v.done; });
         };
+        const bool somethingMoves = !world_.movingObstacles().empty() || vehicles_.size() > 1;
         long step = 0;
         while (!finished() && t < limit - 1e-9)
         {
             for (VehicleRun &v : vehicles_)
-                if (!v.done && t >= v.nextPlanTime - 1e-9)
+                if ((!v.done || somethingMoves) && t >= v.nextPlanTime - 1e-9)
                     planCycle(v, t);
             ++step;
             const double next = std::min(limit, step * dt);
@@ -341,9 +342,13 @@ private:
     {
         if (v.leg >= v.spec->goals.size())
         {
+            // Done: the vehicle keeps station where it is, and keeps planning while anything
+            // moves, so that it can get out of the way of moving obstacles and other vehicles.
             v.done = true;
             v.plan = local::Polyline(local::Path{v.position});
             v.planProgress = 0.0;
+            v.localPlanner->setReference({v.position});
+            v.nextPlanTime = t;
             return;
         }
         v.replansThisLeg = 0;
@@ -455,6 +460,8 @@ private:
                                   (v.position - world_.pointsOfInterest()[static_cast<std::size_t>(*r.perceptionTarget)]).norm()));
             v.lastPerception = r.perceptionTarget;
         }
+        if (v.done)
+            return;  // station keeping: no progress to show, no replanning
         if (options_.onProgress)
         {
             MissionProgress p;
@@ -483,7 +490,7 @@ private:
     void move(VehicleRun &v, double dt)
     {
         const Vec3 before = v.position;
-        if (!v.done && v.plan.points().size() >= 2)
+        if (v.plan.points().size() >= 2)
         {
             v.planProgress = std::min(v.plan.length(), v.planProgress + v.spec->speed * dt);
             v.position = v.plan.pointAt(v.planProgress);

@@ -42,6 +42,10 @@ local::LocalPlanResult RrtReplanPlanner::plan(const local::LocalPlanRequest &req
         return result;
     };
 
+    const local::Path hold{request.position};
+    if ((request.position - reference_.points().back()).norm() < 1e-6 && local::checkPlan(*world_, hold, request, s).ok())
+        return finish(LocalPlanStatus::ClosedForm, hold);  // at the goal and safe there: stay
+
     // The world as this cycle sees it: moving obstacles swept over the commit time.
     environment::WorldDescription d = world_->description();
     d.movingObstacles.clear();
@@ -96,7 +100,6 @@ local::LocalPlanResult RrtReplanPlanner::plan(const local::LocalPlanRequest &req
     {
         result.reason = error;
     }
-    const local::Path hold{request.position};
     if (local::checkPlan(*world_, hold, request, s).ok())
         return finish(LocalPlanStatus::Hold, hold);
     if (const auto evade = local::evadePath(*world_, request, s))

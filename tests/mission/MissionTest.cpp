@@ -215,4 +215,26 @@ TEST(Mission, LegTimeLimitFailsTheLegAndGoesOn)
     EXPECT_FALSE(result.vehicles[0].collided);
 }
 
+// Random scenarios where a vehicle was hit once: after its last goal by a moving obstacle
+// (random_95, random_530: the parked vehicle did not plan any more; it now keeps station and
+// gets out of the way), and by a faster fish school whose turns the constant-velocity
+// prediction misses (random_650: plans that only just cleared the prediction were accepted;
+// now half the moving-obstacle margin is required).
+class CampaignRegression : public ::testing::TestWithParam<const char *>
+{
+};
+
+TEST_P(CampaignRegression, NoCollision)
+{
+    const MissionResult result = runMission(load(std::string("tests/mission/data/regression/") + GetParam()), deterministic());
+    for (const VehicleOutcome &v : result.vehicles)
+    {
+        EXPECT_FALSE(v.collided) << v.name << ": " << v.collisionDetail;
+        EXPECT_EQ(v.goalsReached, v.goals.size()) << v.name;
+    }
+}
+
+INSTANTIATE_TEST_SUITE_P(Seeds, CampaignRegression,
+                         ::testing::Values("random_95.yaml", "random_530.yaml", "random_650.yaml"));
+
 }  // namespace auvplan::mission
