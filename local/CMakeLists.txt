@@ -16,4 +16,4 @@ add_library(auvplan_local
 add_library(auvplan::local ALIAS auvplan_local)
 target_link_libraries(auvplan_local
   PUBLIC auvplan_environment
-  PRIVATE auvplan_ipopt NLopt::nlopt)
+  PRIVATE auvplan_ipopt NLopt::nlopt fmt::fmt)

@@ -6,6 +6,8 @@
 #include "local/PathResolution.h"
 #include "local/PlanCheck.h"
 
+#include <fmt/format.h>
+
 #include <algorithm>
 #include <chrono>
 #include <cmath>
@@ -92,6 +94,36 @@ int addViolated(const NmpcProblemSpec &full, const Path &at, double activation, 
         }
     }
     return added;
+}
+
+/// The chord allowance L/(2m) of the clearance samples (0 without a segment bound).
+double chordAllowance(const NmpcOptions &options, const LocalPlannerSettings &settings)
+{
+    if (!options.chordMargin || options.segmentLengthFactor <= 0.0)
+        return 0.0;
+    return options.segmentLengthFactor * settings.step / (2.0 * std::max(1, options.samplesPerSegment));
+}
+
+/// A short move straight up the clearance gradient, out of the safety margin it is in.
+std::optional<Path> escapePath(const environment::World &world, const Vec3 &x, double radius, double target,
+                               double maxLength)
+{
+    const unsigned scope = environment::kScopeNet | environment::kScopeStatic;
+    const double here = world.clearance(x, radius, 0.0, scope).clearance;
+    Vec3 gradient;
+    constexpr double h = 1e-3;
+    for (int k = 0; k < 3; ++k)
+    {
+        Vec3 a = x, b = x;
+        a[k] += h;
+        b[k] -= h;
+        gradient[k] = (world.clearance(a, radius, 0.0, scope).clearance - world.clearance(b, radius, 0.0, scope).clearance) /
+                      (2.0 * h);
+    }
+    if (gradient.norm() < 1e-6)
+        return std::nullopt;
+    const double length = std::min(maxLength, target - here + 0.02);
+    return Path{x, x + length * gradient.normalized()};
 }
 
 double secondsSince(Clock::time_point start)
@@ -226,9 +258,12 @@ HorizonContext NmpcPlanner::prepareHorizon(const LocalPlanRequest &request, Loca
 
     // Algorithm 4: move x_N past anything it would sit in (static or predicted).
     const double keep = s.vehicleRadius + s.safetyMargin;
+    // x_N must lie outside the NLP's keep-out (safety margin plus the chord allowance), or its
+    // segment could not satisfy the clearance samples next to it.
+    const double keepClearance = s.safetyMargin + chordAllowance(options_, s);
     const auto collides = [&](int index) {
         const Vec3 &p = initial[static_cast<std::size_t>(index)];
-        if (world_->clearance(p, s.vehicleRadius).clearance < s.safetyMargin)
+        if (world_->clearance(p, s.vehicleRadius).clearance < keepClearance)
             return true;
         return std::any_of(ctx.predicted.begin(), ctx.predicted.end(),
                            [&](const NlpObstacle &o) { return (p - o.center).norm() < o.keepOut + keep; });
@@ -276,7 +311,7 @@ NmpcProblemSpec NmpcPlanner::buildProblem(const HorizonContext &ctx, const NmpcO
     const bool bounded = options.segmentLengthFactor > 0.0;
     const double L = options.segmentLengthFactor * s.step;
     const int m = std::max(1, options.samplesPerSegment);
-    const double chord = options.chordMargin && bounded ? L / (2.0 * m) : 0.0;
+    const double chord = chordAllowance(options, s);
     const double keep = s.vehicleRadius + s.safetyMargin + chord;
     const double total = bounded ? n * L : std::numeric_limits<double>::infinity();
     const bool cull = options.cullObstacles && bounded;
@@ -555,6 +590,25 @@ LocalPlanResult NmpcPlanner::plan(const LocalPlanRequest &request)
             return finish(checkPlan(*world_, *evade, request, s).ok() ? LocalPlanStatus::Evade : LocalPlanStatus::Failed,
                           *evade);
         return finish(LocalPlanStatus::Failed, hold);
+    }
+
+    // Recovery: a fallback or a disturbance left the vehicle inside the safety margin (the
+    // NLP's plans never do); step out along the clearance gradient first.
+    const double clearanceNow =
+        world_->clearance(request.position, s.vehicleRadius, 0.0, environment::kScopeNet | environment::kScopeStatic)
+            .clearance;
+    if (clearanceNow < s.safetyMargin - 1e-6)
+    {
+        if (const auto escape = escapePath(*world_, request.position, s.vehicleRadius, s.safetyMargin, s.step))
+        {
+            const PlanCheckResult check = checkPlan(*world_, *escape, request, s);
+            if (check.ok())
+            {
+                result.reason = fmt::format("recovering clearance: {:.3f} m, less than the safety margin {:.3f} m",
+                                            clearanceNow, s.safetyMargin);
+                return finish(LocalPlanStatus::Evade, *escape);
+            }
+        }
     }
 
     const double period = s.cyclePeriod();

@@ -30,21 +30,37 @@ PlanCheckResult checkPlan(const environment::World &world, const Path &path, con
             return result;
         }
     }
-    // Static: exact, every segment (a single state: the point itself).
+    // Static: exact, every segment (a single state: the point itself). A plan keeps at least
+    // half the safety margin from obstacles and the net, or, when the vehicle is already
+    // closer than that, does not get closer than it is; the centre stays inside the bounds.
+    const unsigned obstacles = environment::kScopeNet | environment::kScopeStatic;
+    const double here = world.clearance(request.position, settings.vehicleRadius, 0.0, obstacles).clearance;
+    const double required = std::min(kStaticAcceptanceFraction * settings.safetyMargin, here) - 1e-9;
     result.staticClearance = std::numeric_limits<double>::infinity();
     std::ostringstream why;
+    bool insideBounds = true;
     const std::size_t segments = path.size() == 1 ? 1 : path.size() - 1;
     for (std::size_t i = 0; i < segments; ++i)
     {
         const Vec3 &a = path[i];
         const Vec3 &b = path.size() == 1 ? path[i] : path[i + 1];
-        const environment::ClearanceResult c = world.segmentClearance(a, b, settings.vehicleRadius);
-        if (c.clearance < result.staticClearance)
-            result.staticClearance = c.clearance;
-        if (c.clearance < 0.0 && why.tellp() == 0)
-            why << "segment " << i << " collides (" << c.describe() << ")";
+        const environment::ClearanceResult c = world.segmentClearance(a, b, settings.vehicleRadius, obstacles);
+        result.staticClearance = std::min(result.staticClearance, c.clearance);
+        if (c.clearance < required && why.tellp() == 0)
+        {
+            why << "segment " << i << (c.clearance < 0.0 ? " collides (" : " comes too close (") << c.describe();
+            if (c.clearance >= 0.0)
+                why << ", needs " << std::max(0.0, required);
+            why << ")";
+        }
+        if (environment::boundsMargin(world.bounds(), b) < 0.0)
+        {
+            insideBounds = false;
+            if (why.tellp() == 0)
+                why << "segment " << i << " leaves the workspace bounds";
+        }
     }
-    result.staticFree = result.staticClearance >= 0.0;
+    result.staticFree = insideBounds && result.staticClearance >= required;
     // Moving: predicted along the path as flown, over the commit time.
     result.movingClearance = predictedClearance(path, request.time, settings.speed, request.movingObstacles,
                                                 settings.vehicleRadius, kPredictionTimeStep, settings.commitTime);

@@ -26,12 +26,18 @@ struct PlanCheckResult
 
 /**
  * @brief Check @p path (starting at the vehicle) for @p request: exact static check of every
- *        segment with the vehicle radius, and the predicted clearance to every moving
+ *        segment with the vehicle radius (clearance to obstacles and the net >=
+ *        min(kStaticAcceptanceFraction * safetyMargin, the clearance the vehicle has now), the
+ *        centre inside the bounds), and the predicted clearance to every moving
  *        obstacle over settings.commitTime of flight (>= kMovingAcceptanceFraction *
  *        settings.movingObstacleMargin), sampled every 0.05 s.
  */
 PlanCheckResult checkPlan(const environment::World &world, const Path &path, const LocalPlanRequest &request,
                           const LocalPlannerSettings &settings);
+
+/** @brief A plan keeps at least this share of settings.safetyMargin from static obstacles and
+ *         the net (or does not get closer than the vehicle already is). */
+inline constexpr double kStaticAcceptanceFraction = 0.5;
 
 /** @brief A plan's predicted clearance to moving obstacles must be at least this share of
  *         settings.movingObstacleMargin (the NLP keeps the whole margin). */

@@ -24,6 +24,8 @@ using Clock = std::chrono::steady_clock;
 
 /// Identifiers of other vehicles among moving-obstacle estimates start here.
 constexpr int kVehicleIdBase = 100000;
+/// The global planner's time limit in deterministic runs (a safety net; convergence ends them).
+constexpr double kDeterministicGlobalLimitS = 10.0;
 /// Global replans per leg before the goal is given up.
 constexpr int kMaxGlobalReplans = 8;
 
@@ -55,6 +57,7 @@ struct VehicleRun
     std::vector<Viewpoint> legViewpoints;  ///< still to visit on this leg
     std::set<int> lastPredicted;           ///< obstacle ids predicted in the last cycle
     std::optional<int> lastPerception;     ///< point of interest the last plan was pulled to
+    std::set<int> skippedPois;             ///< points given up on this leg (the vehicle got stuck on them)
 };
 
 class MissionRunner
@@ -234,7 +237,10 @@ private:
         r.vehicleRadius = v.spec->radius;
         r.clearance = scenario_.planner.global.clearance;
         r.step = scenario_.planner.step;
-        r.timeLimitS = scenario_.planner.global.timeLimitS;
+        // Deterministic runs: no wall-clock limit may decide a plan; the planners stop on their
+        // own rule (first solution or cost convergence), with a generous safety net.
+        r.timeLimitS = options_.deterministic ? std::max(scenario_.planner.global.timeLimitS, kDeterministicGlobalLimitS)
+                                              : scenario_.planner.global.timeLimitS;
         r.seed = result_.seed + 7919u * v.index + 104729u * static_cast<std::uint64_t>(v.outcome.globalReplans);
         return r;
     }
@@ -248,7 +254,7 @@ private:
         request.start = from;
         request.goal = to;
         request.viaPoints = via;
-        request.timeLimitS = timeLimit;
+        request.timeLimitS = options_.deterministic ? std::max(timeLimit, kDeterministicGlobalLimitS) : timeLimit;
         global::PlanResult result = v.globalPlanner->plan(request);
         if (!result.usable() && request.clearance > 0.0 &&
             (result.status == global::PlanStatus::InvalidStart || result.status == global::PlanStatus::InvalidGoal ||
@@ -353,6 +359,7 @@ private:
         }
         v.replansThisLeg = 0;
         v.legStartTime = t;
+        v.skippedPois.clear();
         v.legViewpoints = inspection_.legs[v.index][v.leg].viewpoints;
         planLegRoute(v, t, "global_plan");
     }
@@ -411,7 +418,9 @@ private:
             const auto listed = [id](const std::vector<int> &list) {
                 return std::find(list.begin(), list.end(), id) != list.end();
             };
-            if (mine || listed(inspection_.unrouted) || listed(inspection_.unreachable))
+            // Points with no free viewpoint at all cannot be observed: they would only pull the
+            // path towards something it cannot reach. Points given up on this leg are left out.
+            if ((mine || listed(inspection_.unrouted)) && !listed(inspection_.unreachable) && !v.skippedPois.count(id))
                 request.pointsOfInterest.push_back({id, pois[k]});
         }
         return request;
@@ -473,6 +482,21 @@ private:
             p.planningMs = ms;
             p.status = local::toString(r.status);
             options_.onProgress(p);
+        }
+        if (r.stuck && r.perceptionTarget)
+        {
+            // Active perception holds the vehicle where it cannot observe the point: give the
+            // point up for this leg rather than the goal.
+            v.skippedPois.insert(*r.perceptionTarget);
+            v.legViewpoints.erase(std::remove_if(v.legViewpoints.begin(), v.legViewpoints.end(),
+                                                 [&](const Viewpoint &view) { return view.poi == *r.perceptionTarget; }),
+                                  v.legViewpoints.end());
+            event(t, v.outcome.name, "poi_skipped",
+                  fmt::format("point of interest {}: no progress while pulled towards it; given up on this leg",
+                              *r.perceptionTarget));
+            ++v.outcome.globalReplans;
+            planLegRoute(v, t, "replan");
+            return;
         }
         if (r.stuck)
         {

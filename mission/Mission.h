@@ -57,7 +57,10 @@ struct MissionOptions
     std::string localPlanner;            ///< overrides planner.local.algorithm when not empty
     double simulationStep{0.05};         ///< s, <= 0.05
     double safetySubStep{0.01};          ///< s, the independent check's sampling step
-    bool deterministic{false};           ///< no wall-clock deadlines in the local planner (see LocalPlannerSettings)
+    /** No wall-clock limit decides anything: the local planner has no deadline (see
+        LocalPlannerSettings::deterministic) and the global planner stops on its own rule
+        (first solution or cost convergence) with a 10 s safety net instead of its time limit. */
+    bool deterministic{false};
     /** When set, makes every vehicle's local planner instead of the registry (tests, fault
         injection, a planner that is not registered). */
     local::LocalPlannerFactory localPlannerFactory;
