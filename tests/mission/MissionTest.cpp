@@ -219,7 +219,9 @@ TEST(Mission, LegTimeLimitFailsTheLegAndGoesOn)
 // (random_95, random_530: the parked vehicle did not plan any more; it now keeps station and
 // gets out of the way), and by a faster fish school whose turns the constant-velocity
 // prediction misses (random_650: plans that only just cleared the prediction were accepted;
-// now half the moving-obstacle margin is required).
+// now half the moving-obstacle margin is required); and where a goal was missed because
+// active perception held the vehicle near a point it could not observe (random_61, random_645)
+// or fallbacks had left it inside the safety margin with no plan accepted (random_585).
 class CampaignRegression : public ::testing::TestWithParam<const char *>
 {
 };
@@ -235,6 +237,7 @@ TEST_P(CampaignRegression, NoCollision)
 }
 
 INSTANTIATE_TEST_SUITE_P(Seeds, CampaignRegression,
-                         ::testing::Values("random_95.yaml", "random_530.yaml", "random_650.yaml"));
+                         ::testing::Values("random_95.yaml", "random_530.yaml", "random_650.yaml", "random_61.yaml",
+                                           "random_585.yaml", "random_645.yaml"));
 
 }  // namespace auvplan::mission
