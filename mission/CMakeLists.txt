@@ -8,11 +8,14 @@ set_property(DIRECTORY APPEND PROPERTY CMAKE_CONFIGURE_DEPENDS ${_default_scenar
 
 add_library(auvplan_mission
   ${CMAKE_CURRENT_BINARY_DIR}/DefaultScenario.cpp
+  FailureReason.cpp
   Inspection.cpp
   Mission.cpp
   RrtReplanPlanner.cpp
   RunOutput.cpp
   SafetyCheck.cpp
+  ScenarioGenerator.cpp
+  ScenarioWriter.cpp
   ScenarioLoader.cpp)
 add_library(auvplan::mission ALIAS auvplan_mission)
 target_link_libraries(auvplan_mission

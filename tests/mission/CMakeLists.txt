@@ -3,5 +3,6 @@ auvplan_add_test_suite(test_mission
     MissionTest.cpp
     RunOutputTest.cpp
     SafetyCheckTest.cpp
+    ScenarioGeneratorTest.cpp
     ScenarioLoaderTest.cpp
   LIBS auvplan_mission)

@@ -1,0 +1,45 @@
+#pragma once
+/**
+ * @file FailureReason.h
+ * @brief Why a goal or a run failed, as a type: the classes campaign statistics count.
+ *
+ * The mission reports failures in words (GoalOutcome::reason, MissionResult::failure); these
+ * functions map every reason the mission writes to one class, and anything else to
+ * Unexplained, which a campaign reports as a defect (every miss must have a typed reason).
+ */
+
+#include <optional>
+#include <string>
+#include <string_view>
+
+namespace auvplan::mission
+{
+/** @brief The class of a failure. */
+enum class FailureReason
+{
+    None,                 ///< no failure
+    TimeLimit,            ///< the mission's simulated-time limit ran out before the goal was reached
+    LegTimeLimit,         ///< the leg's simulated-time limit (limits.leg_time_s) ran out
+    Stuck,                ///< the local planner made no progress, even after every global replan
+    GlobalPlanningFailed, ///< the global planner found no route for the leg
+    Collision,            ///< the independent safety check found a collision
+    InvalidInput,         ///< the scenario or the options were refused (exit status 2)
+    Crash,                ///< the run ended on a signal or without its files
+    RunTimeout,           ///< the run exceeded its wall-clock allowance and was stopped
+    Unexplained,          ///< a failure whose text no class recognises (a defect to report)
+};
+
+/** @brief "none", "time_limit", "leg_time_limit", "stuck", "global_planning_failed", "collision", "invalid",
+ *         "crash", "run_timeout", "unexplained". */
+const char *toString(FailureReason reason);
+
+/** @brief The reason named @p name (as toString() writes it); nothing when unknown. */
+std::optional<FailureReason> failureReasonFromString(std::string_view name);
+
+/** @brief The class of a goal's failure text (GoalOutcome::reason, summary.json goals[].reason). */
+FailureReason classifyGoalFailure(std::string_view reason);
+
+/** @brief The class of a run's one-line failure (MissionResult::failure, summary.json failure). */
+FailureReason classifyRunFailure(std::string_view failure);
+
+} // namespace auvplan::mission
