@@ -2,6 +2,7 @@
 add_executable(auvplan
   main.cpp
   BenchCommand.cpp
+  CampaignCommand.cpp
   CheckCommand.cpp
   PlotCommand.cpp
   RunCommand.cpp)

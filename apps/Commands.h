@@ -24,6 +24,7 @@ void addCheckCommand(CLI::App &app, int &exitCode);
 void addRunCommand(CLI::App &app, int &exitCode);
 void addBenchCommand(CLI::App &app, int &exitCode);
 void addPlotCommand(CLI::App &app, int &exitCode);
+void addCampaignCommand(CLI::App &app, int &exitCode);
 
 /**
  * @brief Writes the figures of a run directory into RUN_DIR/figures/ and, when @p replay,

@@ -20,6 +20,7 @@ int main(int argc, char **argv)
     auvplan::apps::addCheckCommand(app, exitCode);
     auvplan::apps::addBenchCommand(app, exitCode);
     auvplan::apps::addPlotCommand(app, exitCode);
+    auvplan::apps::addCampaignCommand(app, exitCode);
     try
     {
         app.parse(argc, argv);

@@ -1,8 +1,11 @@
 auvplan_add_test_suite(test_mission
   SOURCES
+    CampaignTest.cpp
     MissionTest.cpp
     RunOutputTest.cpp
     SafetyCheckTest.cpp
     ScenarioGeneratorTest.cpp
     ScenarioLoaderTest.cpp
   LIBS auvplan_mission)
+# CampaignTest and DeterminismTest run the auvplan binary.
+add_dependencies(test_mission auvplan)

@@ -1,0 +1,215 @@
+// `auvplan campaign` end to end (the binary, as users and batch schedulers call it): the
+// files it writes, shards and merge, failing scenarios saved for replay, stopped runs, and
+// usage errors.
+#include <gmock/gmock.h>
+#include <gtest/gtest.h>
+#include <nlohmann/json.hpp>
+
+#include <array>
+#include <cstdio>
+#include <filesystem>
+#include <fstream>
+#include <map>
+#include <sstream>
+#include <string>
+#include <sys/wait.h>
+#include <unistd.h>
+
+namespace
+{
+namespace fs = std::filesystem;
+using nlohmann::json;
+using ::testing::HasSubstr;
+
+struct Outcome
+{
+    int status{-1};
+    std::string output;
+};
+
+Outcome runAuvplan(const std::string &arguments)
+{
+    const std::string command = std::string(AUVPLAN_BINARY_DIR) + "/auvplan " + arguments + " 2>&1";
+    Outcome out;
+    FILE *pipe = popen(command.c_str(), "r");
+    if (!pipe)
+        return out;
+    std::array<char, 4096> buffer{};
+    while (std::fgets(buffer.data(), static_cast<int>(buffer.size()), pipe))
+        out.output += buffer.data();
+    const int raw = pclose(pipe);
+    out.status = WIFEXITED(raw) ? WEXITSTATUS(raw) : -1;
+    return out;
+}
+
+fs::path scratch(const std::string &name)
+{
+    const fs::path dir = fs::temp_directory_path() / ("auvplan-campaign-" + std::to_string(getpid()) + "-" + name);
+    fs::remove_all(dir);
+    return dir;
+}
+
+json readJson(const fs::path &path)
+{
+    std::ifstream in(path);
+    json j;
+    in >> j;
+    return j;
+}
+
+std::string readText(const fs::path &path)
+{
+    std::ifstream in(path);
+    std::ostringstream s;
+    s << in.rdbuf();
+    return s.str();
+}
+
+/// results.jsonl by seed.
+std::map<std::uint64_t, json> rowsOf(const fs::path &dir)
+{
+    std::map<std::uint64_t, json> rows;
+    std::ifstream in(dir / "results.jsonl");
+    std::string line;
+    while (std::getline(in, line))
+        if (!line.empty())
+        {
+            const json row = json::parse(line);
+            rows[row.at("seed").get<std::uint64_t>()] = row;
+        }
+    return rows;
+}
+
+std::size_t lines(const std::string &text)
+{
+    return static_cast<std::size_t>(std::count(text.begin(), text.end(), '\n'));
+}
+} // namespace
+
+TEST(Campaign, WritesRowsSummaryAndScenariosAndShardsMergeToTheSame)
+{
+    const fs::path whole = scratch("whole");
+    const Outcome o = runAuvplan("campaign --count 4 --seed 1000 --jobs 2 --out " + whole.string());
+    ASSERT_TRUE(o.status == 0 || o.status == 1) << o.output;
+    EXPECT_THAT(o.output, HasSubstr("campaign: 4 scenario(s)"));
+    const json summary = readJson(whole / "summary.json");
+    for (const char *key : {"count", "collisions", "goals_reached", "goals_total", "failures_by_reason", "targets",
+                            "wall_time_s", "date", "failures"})
+        EXPECT_TRUE(summary.contains(key)) << key;
+    EXPECT_EQ(summary["count"], 4);
+    EXPECT_EQ(o.status == 0, summary["targets"]["met"].get<bool>());
+    EXPECT_EQ(lines(readText(whole / "campaign.csv")), 5u); // header and a row per scenario
+    EXPECT_THAT(readText(whole / "campaign.csv"), HasSubstr("index,seed,file,vehicles,goals_reached,goals_total"));
+    const auto rows = rowsOf(whole);
+    ASSERT_EQ(rows.size(), 4u);
+    int missed = 0;
+    for (std::uint64_t seed = 1000; seed < 1004; ++seed)
+    {
+        ASSERT_EQ(rows.count(seed), 1u) << seed;
+        const json &row = rows.at(seed);
+        EXPECT_TRUE(fs::exists(whole / row["file"].get<std::string>())) << row["file"];
+        EXPECT_GE(row["goals_total"].get<int>(), row["vehicles"].get<int>());
+        missed += row["goals_total"].get<int>() - row["goals_reached"].get<int>();
+        if (row["reason"] != "none")
+        {
+            EXPECT_TRUE(fs::exists(whole / "failures" / ("random_" + std::to_string(seed) + ".yaml")));
+            EXPECT_TRUE(fs::exists(whole / "runs" / ("random_" + std::to_string(seed)) / "events.jsonl"));
+        }
+        else
+        {
+            EXPECT_FALSE(fs::exists(whole / "runs" / ("random_" + std::to_string(seed)))); // passing runs are not kept
+        }
+    }
+    // Missed goals add up by reason.
+    int byReason = 0;
+    for (const auto &[reason, n] : summary["failures_by_reason"].items())
+        if (reason != "collision")
+            byReason += n.get<int>();
+    EXPECT_EQ(byReason, missed);
+
+    // Two shards, round robin, then merged: the same scenarios, the same totals.
+    const fs::path first = scratch("shard1");
+    const fs::path second = scratch("shard2");
+    const fs::path merged = scratch("merged");
+    EXPECT_LE(runAuvplan("campaign --count 4 --seed 1000 --shard 1/2 --quiet --out " + first.string()).status, 1);
+    EXPECT_LE(runAuvplan("campaign --count 4 --seed 1000 --shard 2/2 --quiet --out " + second.string()).status, 1);
+    const auto firstRows = rowsOf(first);
+    ASSERT_EQ(firstRows.size(), 2u);
+    EXPECT_EQ(firstRows.count(1000), 1u); // index 0
+    EXPECT_EQ(firstRows.count(1002), 1u); // index 2
+    const Outcome m =
+        runAuvplan("campaign merge " + first.string() + " " + second.string() + " --out " + merged.string());
+    ASSERT_LE(m.status, 1) << m.output;
+    const json mergedSummary = readJson(merged / "summary.json");
+    EXPECT_EQ(mergedSummary["count"], 4);
+    EXPECT_EQ(mergedSummary["campaign_count"], 4);
+    EXPECT_EQ(mergedSummary["goals_total"], summary["goals_total"]);
+    EXPECT_EQ(mergedSummary["shards"], json::array({"1/2", "2/2"}));
+    const auto mergedRows = rowsOf(merged);
+    ASSERT_EQ(mergedRows.size(), 4u);
+    for (const auto &[seed, row] : mergedRows)
+    {
+        EXPECT_EQ(row["index"], rows.at(seed)["index"]);
+        EXPECT_EQ(row["vehicles"], rows.at(seed)["vehicles"]);
+        EXPECT_EQ(row["goals_total"], rows.at(seed)["goals_total"]);
+        // A shard generates exactly the scenario the whole campaign did.
+        EXPECT_EQ(readText(merged / row["file"].get<std::string>()), readText(whole / row["file"].get<std::string>()));
+    }
+    // Merging a part twice is an error (the same seed would count twice).
+    EXPECT_EQ(
+        runAuvplan("campaign merge " + first.string() + " " + first.string() + " --out " + scratch("twice").string())
+            .status,
+        2);
+    for (const fs::path &d : {whole, first, second, merged})
+        fs::remove_all(d);
+}
+
+TEST(Campaign, FailingScenariosAreSavedWithTheirReplay)
+{
+    // An unknown global planner makes every run refuse its input: every scenario fails with
+    // the typed reason "invalid", is saved under failures/ and listed in replay.sh.
+    const fs::path dir = scratch("failing");
+    const Outcome o = runAuvplan("campaign --count 2 --seed 7 --global-planner NoSuchPlanner --out " + dir.string());
+    EXPECT_EQ(o.status, 1) << o.output;
+    EXPECT_THAT(o.output, HasSubstr("random_7: invalid"));
+    const json summary = readJson(dir / "summary.json");
+    EXPECT_EQ(summary["scenarios_failed"], 2);
+    EXPECT_EQ(summary["goals_reached"], 0);
+    EXPECT_EQ(summary["failures_by_reason"]["invalid"], summary["goals_total"]);
+    EXPECT_FALSE(summary["targets"]["met"].get<bool>());
+    ASSERT_EQ(summary["failures"].size(), 2u);
+    const std::string replay = readText(dir / "failures" / "replay.sh");
+    for (const char *seed : {"7", "8"})
+    {
+        const std::string name = std::string("random_") + seed;
+        EXPECT_TRUE(fs::exists(dir / "failures" / (name + ".yaml"))) << name;
+        EXPECT_THAT(replay, HasSubstr("failures/" + name + ".yaml"));
+        EXPECT_TRUE(fs::exists(dir / "runs" / name / "log.txt")) << name;
+    }
+    EXPECT_THAT(replay, HasSubstr("--global-planner NoSuchPlanner"));
+    // The saved file is an ordinary scenario: `auvplan check` takes it.
+    EXPECT_EQ(runAuvplan("check " + (dir / "failures" / "random_7.yaml").string()).status, 0);
+    fs::remove_all(dir);
+}
+
+TEST(Campaign, RunsOverTheirWallTimeAreStoppedAndReported)
+{
+    const fs::path dir = scratch("timeout");
+    const Outcome o = runAuvplan("campaign --count 1 --seed 3 --run-timeout 0.001 --quiet --out " + dir.string());
+    EXPECT_EQ(o.status, 1) << o.output;
+    const json summary = readJson(dir / "summary.json");
+    EXPECT_EQ(summary["failures_by_reason"]["run_timeout"], summary["goals_total"]);
+    EXPECT_FALSE(summary["targets"]["no_crash_or_hang"].get<bool>());
+    fs::remove_all(dir);
+}
+
+TEST(Campaign, UsageErrorsExitTwo)
+{
+    EXPECT_EQ(runAuvplan("campaign --out " + scratch("usage").string()).status, 2); // no --count
+    EXPECT_EQ(runAuvplan("campaign --count 2").status, 2);                          // no --out
+    EXPECT_EQ(runAuvplan("campaign --count 2 --shard 3/2 --out " + scratch("usage").string()).status, 2);
+    EXPECT_EQ(runAuvplan("campaign --count 2 --shard x --out " + scratch("usage").string()).status, 2);
+    EXPECT_EQ(runAuvplan("campaign --count 2 --jobs 0 --out " + scratch("usage").string()).status, 2);
+    EXPECT_EQ(runAuvplan("campaign merge /nonexistent-campaign --out " + scratch("usage").string()).status, 2);
+    fs::remove_all(scratch("usage"));
+}
