@@ -1,6 +1,8 @@
 auvplan_add_test_suite(test_mission
   SOURCES
     CampaignTest.cpp
+    DeterminismTest.cpp
+    FaultInjectionTest.cpp
     MissionTest.cpp
     RunOutputTest.cpp
     SafetyCheckTest.cpp
