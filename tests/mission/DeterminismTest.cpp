@@ -5,7 +5,6 @@
 #include "mission/RunOutput.h"
 #include "mission/ScenarioGenerator.h"
 #include "mission/ScenarioLoader.h"
-#include "mission/ScenarioWriter.h"
 
 #include <gtest/gtest.h>
 
@@ -86,12 +85,11 @@ void expectSameFiles(const fs::path &a, const fs::path &b)
     }
 }
 
-/// Case study 6 and a busy generated scenario. The global planner gets 30 s instead of its
-/// 1 s: RRT* then stops on its (iteration-counted) convergence rule, never on the wall clock.
-/// `deterministic` removes the local planner's deadline only, and with the 1 s limit this test
-/// failed once under heavy load (case 6, seed 11, both runs on one core shared with 12 busy
-/// loops: leg 1's route differed, 20.2 m against 19.7 m); with 30 s the same load changed
-/// nothing. Reported as a defect of deterministic mode (issue 8 report).
+/// Case study 6 and a busy generated scenario. (With deterministic runs still stopping global
+/// planning on planner.global.time_limit_s of wall clock, the in-process test failed once under
+/// heavy load: case 6, seed 11, both runs on one core shared with 12 busy loops, leg 1's route
+/// 20.2 m against 19.7 m. Fixed in 1e3fb95: convergence, not the wall clock, ends global
+/// planning in deterministic runs.)
 std::vector<Scenario> scenarios()
 {
     std::vector<Scenario> list;
@@ -100,11 +98,6 @@ std::vector<Scenario> scenarios()
     if (case6.ok())
         list.push_back(*case6.scenario);
     list.push_back(busyScenario(1).scenario);
-    for (Scenario &s : list)
-    {
-        s.planner.global.timeLimitS = 30.0;
-        s.sourceText = writeScenarioText(s);
-    }
     return list;
 }
 } // namespace

@@ -391,14 +391,10 @@ TEST(FaultInjection, StartInsideTheSafetyMargin)
     }
 }
 
-// DISABLED: planner defect found by this test (reported to the local planner's owner, issue 8
-// report). Started 0.02 m from the sphere (inside the 0.05 m safety margin), the NMPC's
-// "optimal" plans slide along the sphere with the clearance shrinking to 0.0015 m over 2.6 s
-// (then a plan touching it, -0.000 m, is rejected and the previous plan flown): the margin is
-// not restored first, because the plan check only requires clearance >= 0. No collision. The
-// box, net and moving-obstacle cases pass (the last within 0.3 mm of its start). Enable once
-// the planner moves out of the margin before anything else.
-TEST(FaultInjection, DISABLED_StartInsideTheSafetyMarginNeverGetsCloser)
+// Found by this test and fixed in 1e3fb95 (recovery out of the safety margin): started 0.02 m
+// from the sphere, the NMPC's plans used to slide along it with the clearance shrinking to
+// 0.0015 m over 2.6 s, because the plan check only required clearance >= 0.
+TEST(FaultInjection, StartInsideTheSafetyMarginNeverGetsCloser)
 {
     for (const TightStart &c : tightStarts())
     {
