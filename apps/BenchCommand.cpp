@@ -32,6 +32,8 @@ struct SuiteArguments
     std::vector<std::string> scenarios;
     std::vector<std::string> planners{"nmpc", "apf", "rrt_replan"};
     int repetitions{3};
+    int random{10};
+    std::uint64_t seed{2026};
 };
 
 bool writeText(const std::string &path, const std::string &text)
@@ -111,7 +113,8 @@ int runLocalBench(const SuiteArguments &args)
     std::vector<std::string> files = args.scenarios.empty() ? caseStudyFiles() : args.scenarios;
     if (args.quick)
         files.resize(1);
-    const auto rows = bench::runLocalPlannerBenchmark(args.planners, files, [](const bench::LocalPlannerRow &r) {
+    const int random = args.quick ? 0 : args.random;
+    const auto rows = bench::runLocalPlannerBenchmark(args.planners, files, random, args.seed, [](const bench::LocalPlannerRow &r) {
         fmt::print(stderr, "  {:28} {:10} {} goals {}/{} path {:.1f} m min clearance {:.3f} m\n", r.scenario, r.planner,
                    r.success ? "ok    " : "FAILED", r.goalsReached, r.goalsTotal, r.pathLength, r.minClearance);
     });
@@ -164,6 +167,8 @@ void addBenchCommand(CLI::App &app, int &exitCode)
         auto [c, args] = suite("local", "Local planners (nmpc, apf, rrt_replan) on the same missions");
         c->add_option("--scenario", args->scenarios, "Scenario files (default: the six case studies and the default mission)");
         c->add_option("--planners", args->planners, "Local planners by name")->delimiter(',');
+        c->add_option("--random", args->random, "Random scenarios from the generator, besides the files (default 10)");
+        c->add_option("--seed", args->seed, "Seed of the random scenarios (default 2026)");
         c->callback([args = args, &exitCode] { exitCode = runLocalBench(*args); });
     }
     {

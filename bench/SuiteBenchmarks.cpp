@@ -3,6 +3,7 @@
 #include "local/NmpcPlanner.h"
 #include "mission/Mission.h"
 #include "mission/RunOutput.h"
+#include "mission/ScenarioGenerator.h"
 #include "mission/ScenarioLoader.h"
 
 #include <fmt/format.h>
@@ -14,6 +15,7 @@
 #include <filesystem>
 #include <fstream>
 #include <random>
+#include <set>
 #include <spawn.h>
 #include <sys/resource.h>
 #include <sys/wait.h>
@@ -183,28 +185,38 @@ std::string toMarkdown(const std::vector<ScalingRow> &rows)
 }
 
 std::vector<LocalPlannerRow> runLocalPlannerBenchmark(const std::vector<std::string> &planners,
-                                                      const std::vector<std::string> &scenarioFiles,
+                                                      const std::vector<std::string> &scenarioFiles, int randomCount,
+                                                      std::uint64_t randomSeed,
                                                       const std::function<void(const LocalPlannerRow &)> &progress)
 {
-    std::vector<LocalPlannerRow> rows;
+    std::vector<mission::Scenario> scenarios;
     for (const std::string &file : scenarioFiles)
     {
         const mission::LoadResult loaded = mission::loadScenarioFile(file);
-        if (!loaded.ok())
-            continue;
+        if (loaded.ok())
+            scenarios.push_back(*loaded.scenario);
+    }
+    for (int i = 0; i < randomCount; ++i)
+        scenarios.push_back(
+            mission::generateScenario(mission::campaignScenarioSeed(randomSeed, static_cast<std::size_t>(i))).scenario);
+    std::vector<LocalPlannerRow> rows;
+    for (const mission::Scenario &scenario : scenarios)
+    {
         for (const std::string &planner : planners)
         {
             mission::MissionOptions options;
             options.localPlanner = planner;
             options.deterministic = true;
-            const mission::MissionResult result = mission::runMission(*loaded.scenario, options);
+            const mission::MissionResult result = mission::runMission(scenario, options);
             LocalPlannerRow row;
             row.planner = planner;
-            row.scenario = loaded.scenario->name;
+            row.scenario = scenario.name;
             row.success = result.success;
             row.failure = result.failure;
             row.minClearance = std::numeric_limits<double>::infinity();
+            row.poisTotal = static_cast<int>(scenario.world->pointsOfInterest().size());
             std::vector<double> ms;
+            std::set<int> observed;
             for (const auto &v : result.vehicles)
             {
                 row.goalsReached += static_cast<int>(v.goalsReached);
@@ -213,7 +225,9 @@ std::vector<LocalPlannerRow> runLocalPlannerBenchmark(const std::vector<std::str
                 row.pathLength += v.pathLength;
                 row.minClearance = std::min(row.minClearance, v.minClearance);
                 ms.insert(ms.end(), v.planningMs.begin(), v.planningMs.end());
+                observed.insert(v.poisObserved.begin(), v.poisObserved.end());
             }
+            row.poisObserved = static_cast<int>(observed.size());
             const mission::Percentiles p = mission::percentiles(ms);
             row.p50Ms = p.p50;
             row.p95Ms = p.p95;
@@ -227,21 +241,23 @@ std::vector<LocalPlannerRow> runLocalPlannerBenchmark(const std::vector<std::str
 
 std::string toMarkdown(const std::vector<LocalPlannerRow> &rows)
 {
-    std::string out = "| scenario | local planner | success | goals | collided | path m | min clearance m | planning p50 / p95 ms | "
-                      "why it failed |\n|---|---|---|---|---|---|---|---|---|\n";
+    std::string out = "| scenario | local planner | success | goals | collided | path m | min clearance m | points of interest "
+                      "observed | planning p50 / p95 ms | why it failed |\n|---|---|---|---|---|---|---|---|---|---|\n";
     for (const LocalPlannerRow &r : rows)
-        out += fmt::format("| {} | {} | {} | {}/{} | {} | {:.1f} | {:.3f} | {:.2f} / {:.2f} | {} |\n", r.scenario,
+        out += fmt::format("| {} | {} | {} | {}/{} | {} | {:.1f} | {:.3f} | {}/{} | {:.2f} / {:.2f} | {} |\n", r.scenario,
                            r.planner, r.success ? "yes" : "no", r.goalsReached, r.goalsTotal, r.collided ? "YES" : "no",
-                           r.pathLength, r.minClearance, r.p50Ms, r.p95Ms, r.failure);
+                           r.pathLength, r.minClearance, r.poisObserved, r.poisTotal, r.p50Ms, r.p95Ms, r.failure);
     // Per planner: success rate over the scenarios.
     std::vector<std::string> planners;
     for (const auto &r : rows)
         if (std::find(planners.begin(), planners.end(), r.planner) == planners.end())
             planners.push_back(r.planner);
-    out += "\n| local planner | missions succeeded | goals reached | collisions |\n|---|---|---|---|\n";
+    out += "\n| local planner | missions succeeded | goals reached | collisions | points of interest observed | "
+           "path m (total) |\n|---|---|---|---|---|---|\n";
     for (const auto &p : planners)
     {
-        int runs = 0, ok = 0, goals = 0, total = 0, collisions = 0;
+        int runs = 0, ok = 0, goals = 0, total = 0, collisions = 0, pois = 0, poisTotal = 0;
+        double length = 0.0;
         for (const auto &r : rows)
             if (r.planner == p)
             {
@@ -250,8 +266,12 @@ std::string toMarkdown(const std::vector<LocalPlannerRow> &rows)
                 goals += r.goalsReached;
                 total += r.goalsTotal;
                 collisions += r.collided ? 1 : 0;
+                pois += r.poisObserved;
+                poisTotal += r.poisTotal;
+                length += r.pathLength;
             }
-        out += fmt::format("| {} | {}/{} | {}/{} | {} |\n", p, ok, runs, goals, total, collisions);
+        out += fmt::format("| {} | {}/{} | {}/{} | {} | {}/{} | {:.0f} |\n", p, ok, runs, goals, total, collisions, pois,
+                           poisTotal, length);
     }
     return out;
 }

@@ -5,6 +5,7 @@
  *        (NmpcBenchmark.h): world size, local planners on missions, whole missions.
  */
 
+#include <cstdint>
 #include <functional>
 #include <string>
 #include <vector>
@@ -50,12 +51,18 @@ struct LocalPlannerRow
     double minClearance{0.0};
     double p50Ms{0.0};
     double p95Ms{0.0};
+    int poisObserved{0};
+    int poisTotal{0};
     std::string failure;
 };
 
-/** @brief Every planner on every scenario file (runs in this process, deterministic mode). */
+/**
+ * @brief Every planner on every scenario file and on @p randomCount random scenarios from the
+ *        scenario generator (seeds derived from @p randomSeed); in this process, deterministic mode.
+ */
 std::vector<LocalPlannerRow> runLocalPlannerBenchmark(const std::vector<std::string> &planners,
-                                                      const std::vector<std::string> &scenarioFiles,
+                                                      const std::vector<std::string> &scenarioFiles, int randomCount,
+                                                      std::uint64_t randomSeed,
                                                       const std::function<void(const LocalPlannerRow &)> &progress = {});
 std::string toMarkdown(const std::vector<LocalPlannerRow> &rows);
 
