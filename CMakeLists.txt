@@ -20,9 +20,22 @@ option(AUVPLAN_BUILD_BENCH "Build the benchmarks" ON)
 option(AUVPLAN_BUILD_EXAMPLES "Build the examples" ON)
 option(AUVPLAN_SANITIZE "Build with AddressSanitizer and UndefinedBehaviorSanitizer" OFF)
 option(AUVPLAN_WERROR "Treat warnings as errors" OFF)
+option(AUVPLAN_FUZZ "Build the libFuzzer targets (clang only; instruments everything with ASan + UBSan)" OFF)
 
 include(cmake/AuvplanTooling.cmake)
 include(cmake/AuvplanDependencies.cmake)
+
+# libFuzzer (scripts/fuzz.sh): every target gets the fuzzer's coverage instrumentation and the
+# sanitizers, so that the loader and everything it calls are checked; only the fuzz targets
+# link libFuzzer's main.
+set(AUVPLAN_FUZZ_TARGETS OFF)
+if(AUVPLAN_FUZZ AND CMAKE_CXX_COMPILER_ID MATCHES "Clang")
+  set(AUVPLAN_FUZZ_TARGETS ON)
+  add_compile_options(-fsanitize=fuzzer-no-link,address,undefined -fno-omit-frame-pointer -fno-sanitize-recover=undefined)
+  add_link_options(-fsanitize=address,undefined)
+elseif(AUVPLAN_FUZZ)
+  message(WARNING "auvplan: AUVPLAN_FUZZ needs clang (CC=clang CXX=clang++); the fuzz targets are not built")
+endif()
 
 # Everything includes from the repository root: #include "environment/World.h".
 add_library(auvplan_options INTERFACE)
@@ -43,4 +56,7 @@ endif()
 if(AUVPLAN_BUILD_TESTS)
   enable_testing()
   add_subdirectory(tests)
+endif()
+if(AUVPLAN_FUZZ_TARGETS)
+  add_subdirectory(tests/fuzz)
 endif()

@@ -3,6 +3,7 @@ auvplan_add_test_suite(test_mission
     CampaignTest.cpp
     DeterminismTest.cpp
     FaultInjectionTest.cpp
+    FuzzRegressionTest.cpp
     MissionTest.cpp
     RunOutputTest.cpp
     SafetyCheckTest.cpp

@@ -1,0 +1,3 @@
+? [a, b]
+: c
+format: auvplan-scenario/1

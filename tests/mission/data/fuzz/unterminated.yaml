@@ -1,0 +1,2 @@
+format: "auvplan-scenario/1
+name: [a, {b: c
