@@ -5,10 +5,11 @@
 namespace auvplan::local
 {
 std::optional<PerceptionChoice> activePerception(const Path &guess, const std::vector<PointOfInterestTarget> &pois,
-                                                 const PerceptionSettings &settings)
+                                                 const PerceptionSettings &settings, const Path &reference)
 {
     if (guess.size() < 3 || pois.empty())
         return std::nullopt;
+    const Polyline window = reference.size() >= 2 ? Polyline(reference) : Polyline();
     // The point the vehicle passes first: its nearest state has the smallest index (ties: the
     // nearer point). Taking the globally nearest instead would let a point further along, whose
     // viewpoint the initial path already passes closely, steal the constraint before the first
@@ -29,7 +30,10 @@ std::optional<PerceptionChoice> activePerception(const Path &guess, const std::v
                 nearestState = i;
             }
         }
-        if (nearest > settings.reach || nearestState > bestState || (nearestState == bestState && nearest >= best))
+        double distance = nearest;
+        if (!window.empty())
+            distance = std::min(distance, (window.pointAt(window.project(poi.point, 0.0, window.length())) - poi.point).norm());
+        if (distance > settings.reach || nearestState > bestState || (nearestState == bestState && nearest >= best))
             continue;
         best = nearest;
         bestState = nearestState;

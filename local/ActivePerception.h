@@ -47,9 +47,14 @@ struct PerceptionSettings
  * @brief The point of interest in reach of @p guess (states 1 .. n-1) that the path passes
  *        first (smallest index of its nearest state), and the eq. (7) term on that state;
  *        nothing when none is in reach or n < 2.
+ *
+ * @p reference, when given, is the part of the global path the horizon covers (x_0 .. x_N):
+ * a point within reach of it is in reach too, even when the initial path cuts across the
+ * detour the global path makes to the point's viewpoint (a detour shorter than the horizon is
+ * a chord away from the straight initial path, and the point would otherwise never attract).
  */
 std::optional<PerceptionChoice> activePerception(const Path &guess, const std::vector<PointOfInterestTarget> &pois,
-                                                 const PerceptionSettings &settings);
+                                                 const PerceptionSettings &settings, const Path &reference = {});
 
 /** @brief A point is observed when the vehicle centre comes within r_robot + d_obsrv of it. */
 bool isObserved(const Vec3 &vehicle, const Vec3 &poi, double vehicleRadius, double observationDistance);

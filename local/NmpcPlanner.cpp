@@ -275,6 +275,7 @@ HorizonContext NmpcPlanner::prepareHorizon(const LocalPlanRequest &request, Loca
 
     const Path cold(initial.begin(), initial.begin() + extended + 1);
     ctx.route = cold;
+    ctx.reference = cold;
     if (options_.warmStart && warmStartValid_ && previous_ && previous_->size() >= 2)
     {
         // The previous solution from where the vehicle is now, then on along the new initial
@@ -433,7 +434,7 @@ NmpcProblemSpec NmpcPlanner::buildProblem(const HorizonContext &ctx, const NmpcO
     perception.observationDistance = s.observationDistance;
     perception.reach = options.perceptionReach;
     perception.weight = options.perceptionWeight;
-    if (const auto choice = activePerception(spec.initialGuess, ctx.pointsOfInterest, perception))
+    if (const auto choice = activePerception(spec.initialGuess, ctx.pointsOfInterest, perception, ctx.reference))
         spec.perception = choice->term;
     return spec;
 }

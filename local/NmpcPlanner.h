@@ -72,6 +72,7 @@ struct HorizonContext
     int baseIntervals{1};           ///< N (after extension), before path resolution
     int intervals{1};               ///< n, after path resolution
     Path route;                     ///< what the warm start follows (x_0 .. x_N)
+    Path reference;                 ///< the global path's part the horizon covers (x_0 .. x_N)
     bool warm{false};               ///< route comes from the previous solution
     std::vector<NlpObstacle> predicted;  ///< spheres from collision prediction
     std::optional<Vec3> heading;

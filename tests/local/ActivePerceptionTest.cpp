@@ -34,6 +34,23 @@ TEST(ActivePerception, ChoosesTheNearestStateOfThePointInReach)
     EXPECT_FALSE(activePerception(straight(1), pois, s).has_value());
 }
 
+TEST(ActivePerception, APointTheGlobalPathDetoursToAttractsAStraightInitialPath)
+{
+    // The global path within the horizon makes a detour to a viewpoint 2 m from the point;
+    // the straight initial path between its ends passes 8 m away, beyond reach.
+    PerceptionSettings s;
+    s.reach = 6.0;
+    const Vec3 poi(5, 8, 2);
+    const Path reference{Vec3(0, 0, 2), Vec3(5, 6, 2), Vec3(10, 0, 2)};
+    EXPECT_FALSE(activePerception(straight(10), {{3, poi}}, s).has_value());
+    const auto choice = activePerception(straight(10), {{3, poi}}, s, reference);
+    ASSERT_TRUE(choice.has_value());
+    EXPECT_EQ(choice->poi, 3);
+    EXPECT_EQ(choice->term.state, 5);  // the initial path's state nearest the point
+    // A point far from both is still out of reach.
+    EXPECT_FALSE(activePerception(straight(10), {{4, Vec3(5, 20, 2)}}, s, reference).has_value());
+}
+
 TEST(ActivePerception, TheSolvedPathComesWithinObservationDistance)
 {
     PerceptionSettings s;
