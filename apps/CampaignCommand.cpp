@@ -30,6 +30,7 @@
 #include <nlohmann/json.hpp>
 
 #include <algorithm>
+#include <array>
 #include <cerrno>
 #include <chrono>
 #include <csignal>
@@ -103,6 +104,10 @@ struct Row
     std::string detail;                  ///< the run's one-line failure
     int fallbacks{0};
     int globalReplans{0};
+    int poisObserved{0};    ///< points of interest observed by some vehicle
+    int poisTotal{0};       ///< points of interest in the world
+    int poisUnreachable{0}; ///< of those, points with no free viewpoint (cannot be observed)
+    std::string inspection; ///< planner.inspection of the scenario: route or opportunistic
 
     bool failed() const { return reason != "none"; }
 
@@ -125,7 +130,11 @@ struct Row
                 {"failures", failures},
                 {"detail", detail},
                 {"fallbacks", fallbacks},
-                {"global_replans", globalReplans}};
+                {"global_replans", globalReplans},
+                {"pois_observed", poisObserved},
+                {"pois_total", poisTotal},
+                {"pois_unreachable", poisUnreachable},
+                {"inspection", inspection}};
     }
 
     static Row fromJson(const json &j)
@@ -150,6 +159,10 @@ struct Row
         r.detail = j.at("detail").get<std::string>();
         r.fallbacks = j.value("fallbacks", 0);
         r.globalReplans = j.value("global_replans", 0);
+        r.poisObserved = j.value("pois_observed", 0);
+        r.poisTotal = j.value("pois_total", 0);
+        r.poisUnreachable = j.value("pois_unreachable", 0);
+        r.inspection = j.value("inspection", "");
         return r;
     }
 };
@@ -256,8 +269,14 @@ json summaryOf(const std::vector<Row> &rows, const CampaignInfo &info, const std
     std::map<std::string, int> scenariosByReason;
     std::vector<double> wall;
     json failureList = json::array();
+    // Points of interest, by inspection mode: observed / total / without a free viewpoint.
+    std::map<std::string, std::array<int, 3>> pois;
     for (const Row &r : rows)
     {
+        auto &tally = pois[r.inspection.empty() ? "unknown" : r.inspection];
+        tally[0] += r.poisObserved;
+        tally[1] += r.poisTotal;
+        tally[2] += r.poisUnreachable;
         goalsReached += r.goalsReached;
         goalsTotal += r.goalsTotal;
         collisions += r.collidedVehicles;
@@ -286,6 +305,15 @@ json summaryOf(const std::vector<Row> &rows, const CampaignInfo &info, const std
                                    {"replay", replayCommand(r, dir, info)}});
         }
     }
+    json poiSummary = json::object();
+    std::array<int, 3> allPois{0, 0, 0};
+    for (const auto &[mode, tally] : pois)
+    {
+        for (std::size_t k = 0; k < 3; ++k)
+            allPois[k] += tally[k];
+        poiSummary[mode] = {{"observed", tally[0]}, {"total", tally[1]}, {"unreachable", tally[2]}};
+    }
+    poiSummary["all"] = {{"observed", allPois[0]}, {"total", allPois[1]}, {"unreachable", allPois[2]}};
     const double percent = goalsTotal > 0 ? 100.0 * goalsReached / goalsTotal : 100.0;
     const mission::Percentiles p = mission::percentiles(wall);
     double wallTotal = 0.0;
@@ -310,6 +338,7 @@ json summaryOf(const std::vector<Row> &rows, const CampaignInfo &info, const std
         {"failures_by_reason", failures},
         {"scenarios_by_reason", scenariosByReason},
         {"min_clearance_m", std::isfinite(minClearance) ? json(minClearance) : json(nullptr)},
+        {"points_of_interest", poiSummary},
         {"targets",
          {{"zero_collisions", collisions == 0},
           {"goals_reached_percent_at_least", info.goalTarget},
@@ -333,7 +362,10 @@ json summaryOf(const std::vector<Row> &rows, const CampaignInfo &info, const std
         {"failures", failureList},
         {"notes",
          "failures_by_reason counts missed goals by class (they add up to goals_total - goals_reached) and collided "
-         "vehicles as \"collision\"; scenarios_by_reason counts failed scenarios by their first failure."}};
+         "vehicles as \"collision\"; scenarios_by_reason counts failed scenarios by their first failure; "
+         "points_of_interest counts points observed by some vehicle, by the scenarios' planner.inspection (route: "
+         "every point gets a viewpoint on a global path; opportunistic: the thesis's, only points in reach), and "
+         "those with no free viewpoint (unreachable: they cannot be observed)."}};
     return summary;
 }
 
@@ -341,19 +373,19 @@ std::string csvOf(const std::vector<Row> &rows)
 {
     std::string csv = "index,seed,file,vehicles,goals_reached,goals_total,collided,collided_vehicles,"
                       "collided_after_last_goal,min_clearance_m,duration_s,simulated_time_s,wall_time_s,exit_status,"
-                      "reason,failures,fallbacks,global_replans,"
+                      "reason,failures,fallbacks,global_replans,pois_observed,pois_total,pois_unreachable,inspection,"
                       "detail\n";
     for (const Row &r : rows)
     {
         std::string failures;
         for (const auto &[reason, n] : r.failures)
             failures += fmt::format("{}{}:{}", failures.empty() ? "" : ";", reason, n);
-        csv += fmt::format("{},{},{},{},{},{},{},{},{},{},{:.3f},{:.3f},{:.3f},{},{},{},{},{},{}\n", r.index, r.seed,
+        csv += fmt::format("{},{},{},{},{},{},{},{},{},{},{:.3f},{:.3f},{:.3f},{},{},{},{},{},{},{},{},{},{}\n", r.index, r.seed,
                            csvField(r.file), r.vehicles, r.goalsReached, r.goalsTotal, r.collidedVehicles > 0,
                            r.collidedVehicles, r.collidedAfterLastGoal,
                            std::isfinite(r.minClearance) ? fmt::format("{:.4f}", r.minClearance) : "", r.duration,
                            r.simulatedTime, r.wallTime, r.exitStatus, r.reason, failures, r.fallbacks, r.globalReplans,
-                           csvField(r.detail));
+                           r.poisObserved, r.poisTotal, r.poisUnreachable, r.inspection, csvField(r.detail));
     }
     return csv;
 }
@@ -427,6 +459,14 @@ void readRunSummary(const fs::path &runDir, Row &row)
     };
     const json vehicles = summary.value("vehicles", json::array());
     row.vehicles = static_cast<int>(vehicles.size());
+    row.poisTotal = summary.value("points_of_interest", 0);
+    row.poisUnreachable = static_cast<int>(summary.value("unreachable_pois", json::array()).size());
+    row.inspection = summary.value("inspection", "");
+    std::set<int> observed;
+    for (const json &v : vehicles)
+        for (const json &k : v.value("pois_observed", json::array()))
+            observed.insert(k.get<int>());
+    row.poisObserved = static_cast<int>(observed.size());
     for (const json &v : vehicles)
     {
         row.minClearance = std::min(row.minClearance, v.value("min_clearance_m", 0.0));
@@ -771,6 +811,9 @@ public:
                 summary["goals_reached_percent"].get<double>(), summary["collisions"].get<int>(),
                 reasons.empty() ? "none" : reasons, summary["wall_time_s"].get<double>(), met ? "met" : "NOT met",
                 (dir / "summary.json").string());
+            const json &all = summary["points_of_interest"]["all"];
+            fmt::print("points of interest: {}/{} observed, {} with no free viewpoint\n", all["observed"].get<int>(),
+                       all["total"].get<int>(), all["unreachable"].get<int>());
             if (summary["scenarios_failed"].get<int>() > 0)
                 fmt::print("failing scenarios: {}/failures/ (replay: sh {}/failures/replay.sh)\n", dir.string(),
                            dir.string());

@@ -126,6 +126,19 @@ TEST(Campaign, WritesRowsSummaryAndScenariosAndShardsMergeToTheSame)
         if (reason != "collision")
             byReason += n.get<int>();
     EXPECT_EQ(byReason, missed);
+    // Points of interest add up too, and none is counted both observed and unreachable.
+    int poisTotal = 0, poisObserved = 0;
+    for (const auto &[seed, row] : rows)
+    {
+        EXPECT_LE(row["pois_observed"].get<int>() + row["pois_unreachable"].get<int>(), row["pois_total"].get<int>())
+            << seed;
+        EXPECT_THAT(row["inspection"].get<std::string>(), ::testing::AnyOf("route", "opportunistic")) << seed;
+        poisTotal += row["pois_total"].get<int>();
+        poisObserved += row["pois_observed"].get<int>();
+    }
+    EXPECT_GT(poisTotal, 0);
+    EXPECT_EQ(summary["points_of_interest"]["all"]["total"].get<int>(), poisTotal);
+    EXPECT_EQ(summary["points_of_interest"]["all"]["observed"].get<int>(), poisObserved);
 
     // Two shards, round robin, then merged: the same scenarios, the same totals.
     const fs::path first = scratch("shard1");
@@ -144,6 +157,7 @@ TEST(Campaign, WritesRowsSummaryAndScenariosAndShardsMergeToTheSame)
     EXPECT_EQ(mergedSummary["count"], 4);
     EXPECT_EQ(mergedSummary["campaign_count"], 4);
     EXPECT_EQ(mergedSummary["goals_total"], summary["goals_total"]);
+    EXPECT_EQ(mergedSummary["points_of_interest"], summary["points_of_interest"]);
     EXPECT_EQ(mergedSummary["shards"], json::array({"1/2", "2/2"}));
     const auto mergedRows = rowsOf(merged);
     ASSERT_EQ(mergedRows.size(), 4u);

@@ -62,6 +62,8 @@ TEST(RunOutput, FilesFollowTheContract)
     EXPECT_EQ(summary["scenario"], "case2_multi_robot");
     EXPECT_EQ(summary["success"], false);
     ASSERT_EQ(summary["vehicles"].size(), 2u);
+    EXPECT_EQ(summary["points_of_interest"], 0);
+    EXPECT_EQ(summary["inspection"], "route");  // the default of planner.inspection
     for (const auto &v : summary["vehicles"])
     {
         for (const char *key : {"name", "goals_reached", "goals_total", "collided", "min_clearance_m", "path_length_m",
