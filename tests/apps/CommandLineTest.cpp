@@ -2,6 +2,8 @@
 #include <gmock/gmock.h>
 #include <gtest/gtest.h>
 
+#include "support/RunAuvplan.h"
+
 #include <array>
 #include <cstdio>
 #include <filesystem>
@@ -11,28 +13,9 @@
 
 namespace
 {
+using auvplan::test::Outcome;
+using auvplan::test::runAuvplan;
 using ::testing::HasSubstr;
-
-struct Outcome
-{
-    int status{-1};
-    std::string output;  ///< stdout and stderr
-};
-
-Outcome runAuvplan(const std::string &arguments)
-{
-    const std::string command = std::string(AUVPLAN_BINARY_DIR) + "/auvplan " + arguments + " 2>&1";
-    Outcome out;
-    FILE *pipe = popen(command.c_str(), "r");
-    if (!pipe)
-        return out;
-    std::array<char, 4096> buffer{};
-    while (std::fgets(buffer.data(), static_cast<int>(buffer.size()), pipe))
-        out.output += buffer.data();
-    const int raw = pclose(pipe);
-    out.status = WIFEXITED(raw) ? WEXITSTATUS(raw) : -1;
-    return out;
-}
 
 std::string scenario(const std::string &name)
 {

@@ -3,6 +3,8 @@
 // usage errors.
 #include <gmock/gmock.h>
 #include <gtest/gtest.h>
+
+#include "support/RunAuvplan.h"
 #include <nlohmann/json.hpp>
 
 #include <array>
@@ -17,30 +19,11 @@
 
 namespace
 {
+using auvplan::test::Outcome;
+using auvplan::test::runAuvplan;
 namespace fs = std::filesystem;
 using nlohmann::json;
 using ::testing::HasSubstr;
-
-struct Outcome
-{
-    int status{-1};
-    std::string output;
-};
-
-Outcome runAuvplan(const std::string &arguments)
-{
-    const std::string command = std::string(AUVPLAN_BINARY_DIR) + "/auvplan " + arguments + " 2>&1";
-    Outcome out;
-    FILE *pipe = popen(command.c_str(), "r");
-    if (!pipe)
-        return out;
-    std::array<char, 4096> buffer{};
-    while (std::fgets(buffer.data(), static_cast<int>(buffer.size()), pipe))
-        out.output += buffer.data();
-    const int raw = pclose(pipe);
-    out.status = WIFEXITED(raw) ? WEXITSTATUS(raw) : -1;
-    return out;
-}
 
 fs::path scratch(const std::string &name)
 {
