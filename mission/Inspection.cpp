@@ -31,17 +31,33 @@ std::optional<Vec3> findViewpoint(const environment::World &world, const Vec3 &p
             for (int z = -1; z <= 1; ++z)
                 if (x != 0 || y != 0 || z != 0)
                     addDirection(Vec3(x, y, z));
+    const auto freeAt = [&](const Vec3 &candidate) {
+        // The global planner's rule: inside the bounds, `clearance` from the net and obstacles.
+        const bool insideBounds = environment::boundsMargin(world.bounds(), candidate) >= 0.0;
+        const double obstacleClearance =
+            world.clearance(candidate, radius, 0.0, environment::kScopeNet | environment::kScopeStatic).clearance;
+        return insideBounds && obstacleClearance >= clearance;
+    };
     for (const Vec3 &d : directions)
     {
         // Try the full distance, then closer (never closer than touching).
         for (const double scale : {1.0, 0.8, 0.6})
         {
             const Vec3 candidate = poi + d * std::max(radius + 0.15, distance * scale);
-            // The global planner's rule: inside the bounds, `clearance` from the net and obstacles.
-            const bool insideBounds = environment::boundsMargin(world.bounds(), candidate) >= 0.0;
-            const double obstacleClearance =
-                world.clearance(candidate, radius, 0.0, environment::kScopeNet | environment::kScopeStatic).clearance;
-            if (insideBounds && obstacleClearance >= clearance)
+            if (freeAt(candidate))
+                return candidate;
+        }
+    }
+    // A point on the net (or next to an obstacle) can be nearer its surface than the vehicle
+    // may go: farther viewpoints, still within observation distance, in every direction.
+    for (const double far : {0.7, 0.8, 0.9})
+    {
+        if (far <= fraction)
+            continue;
+        for (const Vec3 &d : directions)
+        {
+            const Vec3 candidate = poi + d * (radius + far * observationDistance);
+            if (freeAt(candidate))
                 return candidate;
         }
     }

@@ -43,7 +43,9 @@ struct InspectionPlan
 /**
  * @brief A free viewpoint for @p poi for a vehicle of radius @p radius keeping @p clearance:
  *        at distance radius + @p fraction * observationDistance from the point, towards
- *        @p preferred first, then the cage axis, then 26 grid directions. Nothing when none
+ *        @p preferred first, then the cage axis, then 26 grid directions, each also closer;
+ *        then, for points nearer the net or an obstacle than the vehicle may go, farther
+ *        (0.7, 0.8, 0.9 of the observation distance) in the same directions. Nothing when none
  *        is free.
  */
 std::optional<Vec3> findViewpoint(const environment::World &world, const Vec3 &poi, double radius, double clearance,

@@ -4,6 +4,7 @@ auvplan_add_test_suite(test_mission
     DeterminismTest.cpp
     FaultInjectionTest.cpp
     FuzzRegressionTest.cpp
+    InspectionTest.cpp
     MissionTest.cpp
     RunOutputTest.cpp
     SafetyCheckTest.cpp

@@ -6,6 +6,7 @@
 #include <gtest/gtest.h>
 
 #include <cmath>
+#include <set>
 
 namespace auvplan::mission
 {
@@ -239,5 +240,30 @@ TEST_P(CampaignRegression, NoCollision)
 INSTANTIATE_TEST_SUITE_P(Seeds, CampaignRegression,
                          ::testing::Values("random_95.yaml", "random_530.yaml", "random_650.yaml", "random_61.yaml",
                                            "random_585.yaml", "random_645.yaml"));
+
+/// Route inspection in random scenarios: every point of interest that has a free viewpoint is
+/// observed (random_2035: viewpoint detours shorter than the horizon; random_16: points on the
+/// net bottom, nearer the net than the vehicle may go at the nominal viewpoint distance).
+class InspectionRegression : public ::testing::TestWithParam<const char *>
+{
+};
+
+TEST_P(InspectionRegression, EveryPointWithAViewpointIsObserved)
+{
+    const Scenario scenario = load(std::string("tests/mission/data/regression/") + GetParam());
+    ASSERT_EQ(scenario.planner.inspection, Inspection::Route);
+    const MissionResult result = runMission(scenario, deterministic());
+    EXPECT_TRUE(result.success) << result.failure;
+    EXPECT_TRUE(result.unreachablePois.empty());
+    std::set<int> observed;
+    for (const VehicleOutcome &v : result.vehicles)
+    {
+        EXPECT_FALSE(v.collided) << v.name << ": " << v.collisionDetail;
+        observed.insert(v.poisObserved.begin(), v.poisObserved.end());
+    }
+    EXPECT_EQ(observed.size(), scenario.world->pointsOfInterest().size());
+}
+
+INSTANTIATE_TEST_SUITE_P(Seeds, InspectionRegression, ::testing::Values("random_16.yaml", "random_2035.yaml"));
 
 }  // namespace auvplan::mission
