@@ -10,7 +10,6 @@
 #include <cstdlib>
 #include <fstream>
 #include <limits>
-#include <regex>
 #include <sstream>
 #include <unistd.h>
 
@@ -422,10 +421,9 @@ int IpoptSolver::derivativeCheckErrors(const NmpcProblem &problem)
     std::ifstream in(path);
     const std::string text((std::istreambuf_iterator<char>(in)), std::istreambuf_iterator<char>());
     std::remove(path);
-    std::smatch match;
-    static const std::regex pattern("Derivative checker detected (\\d+) error");
-    if (std::regex_search(text, match, pattern))
-        return std::stoi(match[1].str());
+    static const std::string detected = "Derivative checker detected ";
+    if (const auto at = text.find(detected); at != std::string::npos)
+        return std::atoi(text.c_str() + at + detected.size());
     if (text.find("No errors detected by derivative checker") != std::string::npos)
         return 0;
     return -1;

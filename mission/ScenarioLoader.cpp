@@ -16,7 +16,6 @@
 #include <fstream>
 #include <functional>
 #include <initializer_list>
-#include <regex>
 #include <set>
 #include <sstream>
 #include <string_view>
@@ -38,6 +37,15 @@ using YAML::Node;
 using YAML::NodeType;
 
 constexpr const char *kFormat = "auvplan-scenario/1";
+
+/// [a-z0-9_-]+, or [A-Za-z0-9_-]+ with @p upper (names of scenarios and vehicles).
+bool isName(const std::string &text, bool upper)
+{
+    return !text.empty() && std::all_of(text.begin(), text.end(), [upper](char c) {
+        return (c >= 'a' && c <= 'z') || (upper && c >= 'A' && c <= 'Z') || (c >= '0' && c <= '9') || c == '_' ||
+               c == '-';
+    });
+}
 
 /// What a number must satisfy.
 enum class Rule
@@ -383,8 +391,7 @@ public:
         {
             if (const auto name = check_.string(*node, "name", 1))
             {
-                static const std::regex pattern("[a-z0-9_-]+");
-                if (!std::regex_match(*name, pattern))
+                if (!isName(*name, false))
                     check_.error(Checker::lineOf(*node, 1), "name",
                                  fmt::format("must match [a-z0-9_-]+, got \"{}\"", *name));
                 scenario.name = *name;
@@ -835,8 +842,7 @@ private:
             {
                 if (const auto name = check_.string(*n, key + ".name", vLine))
                 {
-                    static const std::regex pattern("[A-Za-z0-9_-]+");
-                    if (!std::regex_match(*name, pattern))
+                    if (!isName(*name, true))
                         check_.error(Checker::lineOf(*n, vLine), key + ".name",
                                      fmt::format("must match [A-Za-z0-9_-]+, got \"{}\"", *name));
                     else if (!names.insert(*name).second)

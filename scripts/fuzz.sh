@@ -26,8 +26,10 @@ if ! [[ "$SECONDS_TO_RUN" =~ ^[0-9]+$ ]]; then
   echo "fuzz.sh: SECONDS must be a whole number, got '$SECONDS_TO_RUN'" >&2
   exit 2
 fi
+# clang and its runtime (libFuzzer, the sanitizers: libclang-rt-dev), installed when missing.
+"$ROOT/scripts/install-deps.sh" clang libclang-rt-dev || exit 2
 if ! command -v clang++ >/dev/null 2>&1; then
-  echo "fuzz.sh: clang++ is needed (apt-get install clang)" >&2
+  echo "fuzz.sh: clang++ is needed (apt-get install clang libclang-rt-dev)" >&2
   exit 2
 fi
 

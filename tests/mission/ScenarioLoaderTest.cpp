@@ -141,6 +141,18 @@ TEST(ScenarioLoader, BadName)
     expectSingleError(text, 2, "name", "must match [a-z0-9_-]+");
 }
 
+TEST(ScenarioLoader, BadVehicleName)
+{
+    // Vehicle names may have capitals (AUV-2), not spaces or other characters.
+    EXPECT_TRUE(loadScenarioText(with("  - name: auv1", "  - name: AUV-1_b"), "x.yaml").ok());
+    for (const char *bad : {"auv 1", "auv.1", "\"\""})
+    {
+        const std::string text = with("  - name: auv1", std::string("  - name: ") + bad);
+        expectSingleError(text, lineOf(text, std::string("  - name: ") + bad), "vehicles[0].name",
+                          "must match [A-Za-z0-9_-]+");
+    }
+}
+
 TEST(ScenarioLoader, UnknownKeyIsATypo)
 {
     const std::string text = with("  step: 1.0", "  stepp: 1.0");
