@@ -182,6 +182,7 @@ NmpcOptions NmpcOptions::thesis()
     o.solve.adaptiveBarrier = false;
     o.solve.lightweightLinearAlgebra = false;
     o.lazyConstraints = false;
+    o.viewpointStop = 0.0;
     return o;
 }
 
@@ -224,8 +225,25 @@ HorizonContext NmpcPlanner::prepareHorizon(const LocalPlanRequest &request, Loca
         return ctx;
     }
     const int last = static_cast<int>(initial.size()) - 1;
-    const int horizon = std::min(s.horizon, last);
+    int horizon = std::min(s.horizon, last);
     const int maxIndex = std::min(last, std::max(horizon, options_.maxExtensionFactor * s.horizon));
+    // Stop at a viewpoint before the goal: the straight initial path would cut across the
+    // detour the global path makes to it, and the goal reached first would end the leg with the
+    // point unobserved. (Everywhere else active perception does it, with shorter paths.)
+    if (options_.viewpointStop > 0.0 && !request.pointsOfInterest.empty() && horizon == last)
+    {
+        const double range = s.vehicleRadius + options_.viewpointStop * s.observationDistance;
+        const auto near = [&](const Vec3 &p) {
+            return std::any_of(request.pointsOfInterest.begin(), request.pointsOfInterest.end(),
+                               [&](const PointOfInterestTarget &poi) { return (p - poi.point).norm() <= range; });
+        };
+        for (int i = 1; i < horizon; ++i)
+            if (near(initial[static_cast<std::size_t>(i)]))
+            {
+                horizon = i;
+                break;
+            }
+    }
     const Path lookahead(initial.begin(), initial.begin() + maxIndex + 1);
 
     // Algorithm 3 on the initial path: every predicted meeting becomes a static sphere.

@@ -56,6 +56,12 @@ struct NmpcOptions
     int maxLazyRounds{3};              ///< re-solves that add violated constraints
     double perceptionReach{6.0};       ///< m, points of interest this close to the path attract it
     double perceptionWeight{100.0};
+    /// When the leg's goal is within the horizon, the horizon ends at the first state of the
+    /// global path within this fraction of the observation distance of a point of interest not
+    /// yet observed (0: never): the vehicle reaches the viewpoint before the goal, which would
+    /// otherwise end the leg with the point unobserved (the straight initial path cuts across
+    /// the viewpoint's detour, and the goal is reached first).
+    double viewpointStop{0.9};
     SolveOptions solve;                ///< wallTimeLimitS is set per cycle from the settings
 
     /** @brief The thesis's formulation as written: every obstacle at every state and

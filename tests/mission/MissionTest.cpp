@@ -243,7 +243,8 @@ INSTANTIATE_TEST_SUITE_P(Seeds, CampaignRegression,
 
 /// Route inspection in random scenarios: every point of interest that has a free viewpoint is
 /// observed (random_2035: viewpoint detours shorter than the horizon; random_16: points on the
-/// net bottom, nearer the net than the vehicle may go at the nominal viewpoint distance).
+/// net bottom, nearer the net than the vehicle may go at the nominal viewpoint distance;
+/// random_181 and random_63: a viewpoint just before the goal, which was reached first).
 class InspectionRegression : public ::testing::TestWithParam<const char *>
 {
 };
@@ -264,6 +265,7 @@ TEST_P(InspectionRegression, EveryPointWithAViewpointIsObserved)
     EXPECT_EQ(observed.size(), scenario.world->pointsOfInterest().size());
 }
 
-INSTANTIATE_TEST_SUITE_P(Seeds, InspectionRegression, ::testing::Values("random_16.yaml", "random_2035.yaml"));
+INSTANTIATE_TEST_SUITE_P(Seeds, InspectionRegression, ::testing::Values("random_16.yaml", "random_2035.yaml",
+                                                                                "random_181.yaml", "random_63.yaml"));
 
 }  // namespace auvplan::mission
