@@ -9,6 +9,15 @@ namespace auvplan::local
 {
 namespace
 {
+/// No deadline to speak of: these tests are about the solution, not the time (the machines
+/// are shared, and under the sanitizers a solve takes several times longer).
+SolveOptions untimed()
+{
+    SolveOptions options;
+    options.wallTimeLimitS = 30.0;
+    return options;
+}
+
 Path straight(int n)
 {
     Path p;
@@ -65,7 +74,7 @@ TEST(ActivePerception, TheSolvedPathComesWithinObservationDistance)
     spec.perception = choice->term;
     const NmpcProblem problem(spec);
     IpoptSolver solver;
-    const SolveReport report = solver.solve(problem, SolveOptions{});
+    const SolveReport report = solver.solve(problem, untimed());
     ASSERT_TRUE(isConverged(report.status)) << report.message;
     const Path solved = problem.states(report.x.data());
     const double d = (solved[static_cast<std::size_t>(choice->term.state)] - poi).norm();
@@ -93,7 +102,7 @@ TEST(ActivePerception, AnUnreachablePointDoesNotMakeTheProblemInfeasible)
     spec.perception = choice->term;
     const NmpcProblem problem(spec);
     IpoptSolver solver;
-    const SolveReport report = solver.solve(problem, SolveOptions{});
+    const SolveReport report = solver.solve(problem, untimed());
     ASSERT_TRUE(isConverged(report.status)) << report.message;
     EXPECT_GT(report.x.back(), 0.0);  // the slack takes what cannot be reached
     const Path solved = problem.states(report.x.data());

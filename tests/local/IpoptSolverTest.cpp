@@ -9,6 +9,15 @@ namespace auvplan::local
 {
 namespace
 {
+/// No deadline to speak of: these tests are about the solution, not the time (the machines
+/// are shared, and under the sanitizers a solve takes several times longer).
+SolveOptions untimed()
+{
+    SolveOptions options;
+    options.wallTimeLimitS = 30.0;
+    return options;
+}
+
 NmpcProblemSpec straightProblem(int intervals)
 {
     NmpcProblemSpec spec;
@@ -43,7 +52,7 @@ TEST(IpoptSolver, UnconstrainedOptimumIsTheEvenlySpacedLine)
 {
     const NmpcProblem problem(straightProblem(5));
     IpoptSolver solver;
-    const SolveReport report = solver.solve(problem, SolveOptions{});
+    const SolveReport report = solver.solve(problem, untimed());
     ASSERT_EQ(report.status, SolverStatus::Solved) << report.message;
     const auto states = problem.states(report.x.data());
     for (int i = 0; i <= 5; ++i)
@@ -56,7 +65,7 @@ TEST(IpoptSolver, AvoidsAnObstacleOnTheStraightPath)
     const NmpcProblemSpec spec = obstacleOnTheLine();
     const NmpcProblem problem(spec);
     IpoptSolver solver;
-    const SolveReport report = solver.solve(problem, SolveOptions{});
+    const SolveReport report = solver.solve(problem, untimed());
     ASSERT_TRUE(isConverged(report.status)) << report.message;
     const auto states = problem.states(report.x.data());
     for (std::size_t i = 0; i + 1 < states.size(); ++i)
@@ -74,7 +83,7 @@ TEST(IpoptSolver, EveryFailureHasItsOwnStatus)
     IpoptSolver solver;
     const NmpcProblem hard(obstacleOnTheLine());
 
-    SolveOptions oneIteration;
+    SolveOptions oneIteration = untimed();
     oneIteration.maxIterations = 1;
     EXPECT_EQ(solver.solve(hard, oneIteration).status, SolverStatus::MaximumIterationsExceeded);
 
@@ -83,7 +92,7 @@ TEST(IpoptSolver, EveryFailureHasItsOwnStatus)
     const SolveReport timeout = solver.solve(hard, noTime);
     EXPECT_EQ(timeout.status, SolverStatus::WallTimeExceeded) << timeout.message;
 
-    SolveOptions badOption;
+    SolveOptions badOption = untimed();
     badOption.solverOptions = {{"no_such_option", "1"}};
     EXPECT_EQ(solver.solve(hard, badOption).status, SolverStatus::InvalidOption);
 
@@ -93,20 +102,20 @@ TEST(IpoptSolver, EveryFailureHasItsOwnStatus)
 
     NmpcProblemSpec broken = obstacleOnTheLine();
     broken.initialGuess.resize(3);
-    EXPECT_EQ(solver.solve(NmpcProblem(broken), SolveOptions{}).status, SolverStatus::InvalidInput);
+    EXPECT_EQ(solver.solve(NmpcProblem(broken), untimed()).status, SolverStatus::InvalidInput);
 
     solver.injectFault(EvaluationFault::NanInObjective);
-    const SolveReport nan = solver.solve(hard, SolveOptions{});
+    const SolveReport nan = solver.solve(hard, untimed());
     EXPECT_FALSE(isConverged(nan.status)) << toString(nan.status);
     solver.injectFault(EvaluationFault::NanInConstraints);
-    const SolveReport nanG = solver.solve(hard, SolveOptions{});
+    const SolveReport nanG = solver.solve(hard, untimed());
     EXPECT_FALSE(isConverged(nanG.status)) << toString(nanG.status);
     solver.injectFault(EvaluationFault::EvaluationFails);
-    const SolveReport fails = solver.solve(hard, SolveOptions{});
+    const SolveReport fails = solver.solve(hard, untimed());
     EXPECT_FALSE(isConverged(fails.status)) << toString(fails.status);
     EXPECT_FALSE(fails.hasFeasiblePoint());
     solver.injectFault(EvaluationFault::None);
-    EXPECT_TRUE(isConverged(solver.solve(hard, SolveOptions{}).status));
+    EXPECT_TRUE(isConverged(solver.solve(hard, untimed()).status));
 }
 
 TEST(IpoptSolver, InfeasibleProblemIsReportedNotSolved)
