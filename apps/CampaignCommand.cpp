@@ -30,7 +30,6 @@
 #include <nlohmann/json.hpp>
 
 #include <algorithm>
-#include <array>
 #include <cerrno>
 #include <chrono>
 #include <csignal>
@@ -269,14 +268,25 @@ json summaryOf(const std::vector<Row> &rows, const CampaignInfo &info, const std
     std::map<std::string, int> scenariosByReason;
     std::vector<double> wall;
     json failureList = json::array();
-    // Points of interest, by inspection mode: observed / total / without a free viewpoint.
-    std::map<std::string, std::array<int, 3>> pois;
+    // Points of interest, by inspection mode.
+    struct PoiTally
+    {
+        int observed{0};
+        int total{0};
+        int unreachable{0}; ///< without a free viewpoint
+
+        void add(int o, int t, int u)
+        {
+            observed += o;
+            total += t;
+            unreachable += u;
+        }
+        json toJson() const { return {{"observed", observed}, {"total", total}, {"unreachable", unreachable}}; }
+    };
+    std::map<std::string, PoiTally> pois;
     for (const Row &r : rows)
     {
-        auto &tally = pois[r.inspection.empty() ? "unknown" : r.inspection];
-        tally[0] += r.poisObserved;
-        tally[1] += r.poisTotal;
-        tally[2] += r.poisUnreachable;
+        pois[r.inspection.empty() ? "unknown" : r.inspection].add(r.poisObserved, r.poisTotal, r.poisUnreachable);
         goalsReached += r.goalsReached;
         goalsTotal += r.goalsTotal;
         collisions += r.collidedVehicles;
@@ -306,14 +316,13 @@ json summaryOf(const std::vector<Row> &rows, const CampaignInfo &info, const std
         }
     }
     json poiSummary = json::object();
-    std::array<int, 3> allPois{0, 0, 0};
+    PoiTally allPois;
     for (const auto &[mode, tally] : pois)
     {
-        for (std::size_t k = 0; k < 3; ++k)
-            allPois[k] += tally[k];
-        poiSummary[mode] = {{"observed", tally[0]}, {"total", tally[1]}, {"unreachable", tally[2]}};
+        allPois.add(tally.observed, tally.total, tally.unreachable);
+        poiSummary[mode] = tally.toJson();
     }
-    poiSummary["all"] = {{"observed", allPois[0]}, {"total", allPois[1]}, {"unreachable", allPois[2]}};
+    poiSummary["all"] = allPois.toJson();
     const double percent = goalsTotal > 0 ? 100.0 * goalsReached / goalsTotal : 100.0;
     const mission::Percentiles p = mission::percentiles(wall);
     double wallTotal = 0.0;

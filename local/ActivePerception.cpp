@@ -31,7 +31,7 @@ std::optional<PerceptionChoice> activePerception(const Path &guess, const std::v
             }
         }
         double distance = nearest;
-        if (!window.empty())
+        if (distance > settings.reach && !window.empty())  // only needed when the guess is out of reach
             distance = std::min(distance, (window.pointAt(window.project(poi.point, 0.0, window.length())) - poi.point).norm());
         if (distance > settings.reach || nearestState > bestState || (nearestState == bestState && nearest >= best))
             continue;
