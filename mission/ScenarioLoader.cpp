@@ -13,6 +13,7 @@
 #include <cmath>
 #include <cstdlib>
 #include <cstring>
+#include <filesystem>
 #include <fstream>
 #include <functional>
 #include <initializer_list>
@@ -1076,6 +1077,12 @@ LoadResult loadScenarioText(const std::string &text, const std::string &displayN
 LoadResult loadScenarioFile(const std::string &path, const LoaderLimits &limits)
 {
     LoadResult result;
+    std::error_code ec;
+    if (std::filesystem::is_directory(path, ec))
+    {
+        result.errors.push_back({path, 0, "", "is a directory, not a scenario file"});
+        return result;
+    }
     std::ifstream in(path, std::ios::binary);
     if (!in)
     {

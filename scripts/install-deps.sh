@@ -13,7 +13,13 @@ PACKAGES=(
   python3 python3-matplotlib python3-numpy python3-yaml
   chromium
 )
-# Extra packages can be asked for by the caller (e.g. chromium for the replay test).
+# npm builds the replay bundle (three.js + esbuild, tools/replay) and its test. Debian's npm
+# (which brings Node.js) is asked for only when no npm is on PATH: a machine with another
+# Node.js distribution's npm keeps it (Debian's npm package would conflict with it).
+if ! command -v npm >/dev/null 2>&1; then
+  PACKAGES+=(npm)
+fi
+# Extra packages can be asked for by the caller.
 PACKAGES+=("$@")
 
 missing=()

@@ -55,6 +55,17 @@ TEST(CommandLine, InvalidScenarioExitsTwoNamingLineAndKey)
     std::filesystem::remove_all(dir);
 }
 
+TEST(CommandLine, ADirectoryGivenAsScenarioExitsTwoSayingSo)
+{
+    const std::string dir = std::string(AUVPLAN_SOURCE_DIR) + "/scenarios";
+    Outcome o = runAuvplan("run " + dir + " --quiet");
+    EXPECT_EQ(o.status, 2);
+    EXPECT_THAT(o.output, HasSubstr(dir + ": is a directory, not a scenario file"));
+    o = runAuvplan("check " + dir);
+    EXPECT_EQ(o.status, 2);
+    EXPECT_THAT(o.output, HasSubstr("is a directory"));
+}
+
 TEST(CommandLine, UsageErrorsExitTwo)
 {
     EXPECT_EQ(runAuvplan("").status, 2);

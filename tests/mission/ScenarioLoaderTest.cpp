@@ -381,6 +381,15 @@ TEST(ScenarioLoader, MissingFile)
     EXPECT_THAT(r.errors[0].str(), HasSubstr("/nonexistent/dir/x.yaml: cannot be opened"));
 }
 
+TEST(ScenarioLoader, ADirectoryIsNamedAsOne)
+{
+    // Not "the file is 9223372036854775807 bytes" (tellg on a directory stream).
+    const std::string dir = std::string(AUVPLAN_SOURCE_DIR) + "/scenarios";
+    const LoadResult r = loadScenarioFile(dir);
+    ASSERT_EQ(r.errors.size(), 1u);
+    EXPECT_EQ(r.errors[0].str(), dir + ": is a directory, not a scenario file");
+}
+
 TEST(ScenarioLoader, EveryShippedScenarioLoads)
 {
     int count = 0;
