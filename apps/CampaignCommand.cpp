@@ -26,6 +26,7 @@
 #include "mission/ScenarioGenerator.h"
 
 #include <CLI/CLI.hpp>
+#include <boost/math/special_functions/beta.hpp>
 #include <fmt/format.h>
 #include <nlohmann/json.hpp>
 
@@ -253,6 +254,17 @@ std::string replayCommand(const Row &row, const std::string &dir, const Campaign
     return command;
 }
 
+/// One-sided 95 % upper confidence bound on a rate seen @p k times in @p n trials (exact,
+/// Clopper-Pearson: about 3 / n when k = 0, the "rule of three").
+double upperBound95(int k, int n)
+{
+    if (n <= 0)
+        return 1.0;
+    if (k >= n)
+        return 1.0;
+    return boost::math::ibeta_inv(static_cast<double>(k + 1), static_cast<double>(n - k), 0.95);
+}
+
 json summaryOf(const std::vector<Row> &rows, const CampaignInfo &info, const std::string &dir)
 {
     int goalsReached = 0;
@@ -341,6 +353,12 @@ json summaryOf(const std::vector<Row> &rows, const CampaignInfo &info, const std
         {"collisions", collisions},
         {"collisions_after_last_goal", collisionsAfterLastGoal},
         {"scenarios_with_collisions", scenariosWithCollisions},
+        {"scenario_collision_rate",
+         {{"observed", rows.empty() ? 0.0 : static_cast<double>(scenariosWithCollisions) / static_cast<double>(rows.size())},
+          {"upper_95", upperBound95(scenariosWithCollisions, static_cast<int>(rows.size()))},
+          {"method", "one-sided 95 % Clopper-Pearson upper bound on the share of scenarios with a collision "
+                     "(about 3 / count when none is seen)"}}},
+        {"motion_check_failures", failures.count("motion_check") ? failures.at("motion_check") : 0},
         {"goals_reached", goalsReached},
         {"goals_total", goalsTotal},
         {"goals_reached_percent", rounded(percent, 0.01)},
@@ -354,7 +372,9 @@ json summaryOf(const std::vector<Row> &rows, const CampaignInfo &info, const std
           {"goals_reached", percent >= info.goalTarget},
           {"every_miss_typed", typed},
           {"no_crash_or_hang", noCrash},
-          {"met", collisions == 0 && percent >= info.goalTarget && typed && noCrash}}},
+          {"motion_checks_passed", failures.count("motion_check") == 0},
+          {"met", collisions == 0 && percent >= info.goalTarget && typed && noCrash &&
+                      failures.count("motion_check") == 0}}},
         {"simulated_time_s", rounded(simulated, 0.001)},
         {"run_wall_time_s",
          {{"p50", rounded(p.p50, 0.001)},
@@ -370,8 +390,9 @@ json summaryOf(const std::vector<Row> &rows, const CampaignInfo &info, const std
         {"command", info.command},
         {"failures", failureList},
         {"notes",
-         "failures_by_reason counts missed goals by class (they add up to goals_total - goals_reached) and collided "
-         "vehicles as \"collision\"; scenarios_by_reason counts failed scenarios by their first failure; "
+         "failures_by_reason counts missed goals by class (they add up to goals_total - goals_reached), collided "
+         "vehicles as \"collision\" and vehicles that failed the motion check (a jump, or a turn or climb above the "
+         "scenario's limits) as \"motion_check\"; scenarios_by_reason counts failed scenarios by their first failure; "
          "points_of_interest counts points observed by some vehicle, by the scenarios' planner.inspection (route: "
          "every point gets a viewpoint on a global path; opportunistic: the thesis's, only points in reach), and "
          "those with no free viewpoint (unreachable: they cannot be observed)."}};
@@ -497,6 +518,8 @@ void readRunSummary(const fs::path &runDir, Row &row)
             const std::string reason = g.value("reason", "");
             fail(reason.empty() ? mission::classifyRunFailure(failure) : mission::classifyGoalFailure(reason));
         }
+        if (v.contains("motion_violation"))
+            fail(FailureReason::MotionCheck);
         if (v.value("collided", false))
         {
             ++row.collidedVehicles;
@@ -813,11 +836,12 @@ public:
             for (const auto &[reason, n] : summary["failures_by_reason"].items())
                 reasons += fmt::format("{}{} {}", reasons.empty() ? "" : ", ", reason, n.get<int>());
             fmt::print(
-                "campaign: {} scenario(s), {} failed; goals {}/{} ({:.2f} %); collisions {}; failures by reason: "
-                "{}; wall time {:.1f} s; targets {}; {}\n",
+                "campaign: {} scenario(s), {} failed; goals {}/{} ({:.2f} %); collisions {} (scenario collision rate "
+                "<= {:.4f} at 95 %); failures by reason: {}; wall time {:.1f} s; targets {}; {}\n",
                 summary["count"].get<std::size_t>(), summary["scenarios_failed"].get<int>(),
                 summary["goals_reached"].get<int>(), summary["goals_total"].get<int>(),
                 summary["goals_reached_percent"].get<double>(), summary["collisions"].get<int>(),
+                summary["scenario_collision_rate"]["upper_95"].get<double>(),
                 reasons.empty() ? "none" : reasons, summary["wall_time_s"].get<double>(), met ? "met" : "NOT met",
                 (dir / "summary.json").string());
             const json &all = summary["points_of_interest"]["all"];

@@ -76,8 +76,58 @@ PlanCheckResult checkPlan(const environment::World &world, const Path &path, con
             << result.movingClearance << " m, less than "
             << kMovingAcceptanceFraction * settings.movingObstacleMargin << " m";
     }
+    if (const std::string limits = limitViolation(path, request.heading, settings); !limits.empty())
+    {
+        result.withinLimits = false;
+        if (why.tellp() > 0)
+            why << "; ";
+        why << limits;
+    }
     result.reason = why.str();
     return result;
+}
+
+std::string limitViolation(const Path &path, const std::optional<Vec3> &heading, const LocalPlannerSettings &settings)
+{
+    if (!settings.maxTurnAngle && !settings.maxClimbAngle)
+        return "";
+    constexpr double kMinSegment = 1e-3;
+    constexpr double kDeg = 180.0 / M_PI;
+    std::ostringstream why;
+    why << std::fixed;
+    why.precision(1);
+    std::optional<Vec3> previous;
+    if (heading && heading->norm() > 0.5)
+        previous = heading->normalized();
+    for (std::size_t i = 1; i < path.size(); ++i)
+    {
+        const Vec3 d = path[i] - path[i - 1];
+        if (d.norm() < kMinSegment)
+            continue;
+        if (settings.maxClimbAngle)
+        {
+            const double climb = std::atan2(std::abs(d.z()), std::hypot(d.x(), d.y()));
+            if (climb > *settings.maxClimbAngle + kLimitTolerance)
+            {
+                why << "segment " << i - 1 << " climbs " << climb * kDeg << " deg, above the "
+                    << *settings.maxClimbAngle * kDeg << " deg limit";
+                return why.str();
+            }
+        }
+        if (settings.maxTurnAngle && previous)
+        {
+            const double turn = std::atan2(previous->cross(d).norm(), previous->dot(d));
+            if (turn > *settings.maxTurnAngle + kLimitTolerance)
+            {
+                why << "segment " << i - 1 << " turns " << turn * kDeg << " deg"
+                    << (i == 1 ? " from the heading" : "") << ", above the " << *settings.maxTurnAngle * kDeg
+                    << " deg limit";
+                return why.str();
+            }
+        }
+        previous = d;
+    }
+    return "";
 }
 
 std::optional<Path> evadePath(const environment::World &world, const LocalPlanRequest &request,
@@ -141,8 +191,24 @@ std::optional<Path> evadePath(const environment::World &world, const LocalPlanRe
     const double distance = settings.speed * lookahead;
     std::optional<Path> best;
     std::pair<double, double> bestScore{-std::numeric_limits<double>::infinity(), -std::numeric_limits<double>::infinity()};
-    for (const Vec3 &u : directions)
+    // Within the limits first; only when no such direction is free, any.
+    const bool limited = settings.maxTurnAngle || settings.maxClimbAngle;
+    std::vector<Vec3> ordered;
+    if (limited)
     {
+        for (const Vec3 &u : directions)
+            if (limitViolation({request.position, request.position + u}, request.heading, settings).empty())
+                ordered.push_back(u);
+    }
+    const std::size_t withinLimits = ordered.size();
+    if (limited)
+        ordered.insert(ordered.end(), directions.begin(), directions.end());
+    const std::vector<Vec3> &candidates = limited ? ordered : directions;
+    for (std::size_t k = 0; k < candidates.size(); ++k)
+    {
+        if (limited && k == withinLimits && best && bestScore.first >= 0.0)
+            break;  // a direction within the limits is predicted safe: no need to break a limit
+        const Vec3 &u = candidates[k];
         const Path candidate{request.position, request.position + distance * u};
         if (!world.segmentIsFree(candidate[0], candidate[1], settings.vehicleRadius, 0.0))
             continue;

@@ -17,11 +17,12 @@ struct PlanCheckResult
 {
     bool staticFree{false};      ///< every segment free by the world's exact check
     bool movingFree{false};      ///< predicted clear of moving obstacles over the commit time
+    bool withinLimits{true};     ///< turns and climbs within settings.maxTurnAngle / maxClimbAngle
     double staticClearance{0.0}; ///< smallest exact static clearance along the path (m)
     double movingClearance{0.0}; ///< smallest predicted clearance to moving obstacles (m)
     std::string reason;          ///< what fails, in words
 
-    bool ok() const { return staticFree && movingFree; }
+    bool ok() const { return staticFree && movingFree && withinLimits; }
 };
 
 /**
@@ -30,10 +31,22 @@ struct PlanCheckResult
  *        min(kStaticAcceptanceFraction * safetyMargin, the clearance the vehicle has now), the
  *        centre inside the bounds), and the predicted clearance to every moving
  *        obstacle over settings.commitTime of flight (>= kMovingAcceptanceFraction *
- *        settings.movingObstacleMargin), sampled every 0.05 s.
+ *        settings.movingObstacleMargin), sampled every 0.05 s; and the vehicle's limits when set
+ *        (limitViolation).
  */
 PlanCheckResult checkPlan(const environment::World &world, const Path &path, const LocalPlanRequest &request,
                           const LocalPlannerSettings &settings);
+
+/**
+ * @brief Why @p path breaks the vehicle's limits, empty when it does not: a segment climbing
+ *        or diving more than settings.maxClimbAngle from the horizontal, or turning more than
+ *        settings.maxTurnAngle from the previous segment (the first one from @p heading, when
+ *        the vehicle is moving). Segments shorter than 1 mm are left out; kLimitTolerance of slack.
+ */
+std::string limitViolation(const Path &path, const std::optional<Vec3> &heading, const LocalPlannerSettings &settings);
+
+/** @brief Slack of limitViolation (rad): the NLP holds its limits to its own tolerance. */
+inline constexpr double kLimitTolerance = 1e-3;
 
 /** @brief A plan keeps at least this share of settings.safetyMargin from static obstacles and
  *         the net (or does not get closer than the vehicle already is). */
@@ -49,8 +62,9 @@ inline constexpr double kPredictionTimeStep = 0.05;
 /**
  * @brief A short straight motion away from predicted danger: the statically free
  *        direction (26 grid directions and the one straight away from the nearest threat)
- *        with the largest predicted clearance over the commit time. Nothing when no
- *        direction is statically free.
+ *        with the largest predicted clearance over the commit time, among those within the
+ *        vehicle's turn and climb limits when any is (else among all: an emergency). Nothing
+ *        when no direction is statically free.
  */
 std::optional<Path> evadePath(const environment::World &world, const LocalPlanRequest &request,
                               const LocalPlannerSettings &settings);

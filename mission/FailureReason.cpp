@@ -7,13 +7,14 @@ namespace auvplan::mission
 {
 namespace
 {
-constexpr std::array<std::pair<FailureReason, const char *>, 10> kNames{{
+constexpr std::array<std::pair<FailureReason, const char *>, 11> kNames{{
     {FailureReason::None, "none"},
     {FailureReason::TimeLimit, "time_limit"},
     {FailureReason::LegTimeLimit, "leg_time_limit"},
     {FailureReason::Stuck, "stuck"},
     {FailureReason::GlobalPlanningFailed, "global_planning_failed"},
     {FailureReason::Collision, "collision"},
+    {FailureReason::MotionCheck, "motion_check"},
     {FailureReason::InvalidInput, "invalid"},
     {FailureReason::Crash, "crash"},
     {FailureReason::RunTimeout, "run_timeout"},
@@ -78,6 +79,8 @@ FailureReason classifyRunFailure(std::string_view failure)
     }
     if (contains(failure, " collided: "))
         return FailureReason::Collision;
+    if (contains(failure, " failed the motion check: "))
+        return FailureReason::MotionCheck;
     if (startsWith(failure, "invalid ") || startsWith(failure, "unknown ") || contains(failure, "known planners"))
         return FailureReason::InvalidInput;
     return FailureReason::Unexplained;

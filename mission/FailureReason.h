@@ -23,13 +23,14 @@ enum class FailureReason
     Stuck,                ///< the local planner made no progress, even after every global replan
     GlobalPlanningFailed, ///< the global planner found no route for the leg
     Collision,            ///< the independent safety check found a collision
+    MotionCheck,          ///< the independent check found a jump, or a turn or climb above the limits
     InvalidInput,         ///< the scenario or the options were refused (exit status 2)
     Crash,                ///< the run ended on a signal or without its files
     RunTimeout,           ///< the run exceeded its wall-clock allowance and was stopped
     Unexplained,          ///< a failure whose text no class recognises (a defect to report)
 };
 
-/** @brief "none", "time_limit", "leg_time_limit", "stuck", "global_planning_failed", "collision", "invalid",
+/** @brief "none", "time_limit", "leg_time_limit", "stuck", "global_planning_failed", "collision", "motion_check", "invalid",
  *         "crash", "run_timeout", "unexplained". */
 const char *toString(FailureReason reason);
 

@@ -2,6 +2,7 @@
 
 #include "global/PlannerRegistry.h"
 #include "local/ActivePerception.h"
+#include "local/PlanCheck.h"
 #include "mission/Inspection.h"
 #include "mission/RrtReplanPlanner.h"
 #include "mission/SafetyCheck.h"
@@ -29,9 +30,26 @@ constexpr double kDeterministicGlobalLimitS = 10.0;
 /// Global replans per leg before the goal is given up.
 constexpr int kMaxGlobalReplans = 8;
 
+/// A local plan must start this close to the vehicle (m): any planner, a user's own included.
+constexpr double kPlanStartTolerance = 1e-6;
+
 std::string formatPoint(const Vec3 &p)
 {
     return fmt::format("[{:.2f}, {:.2f}, {:.2f}]", p.x(), p.y(), p.z());
+}
+
+/// Why the mission refuses a local plan as flown from @p position; empty when it may be flown.
+std::string refusePlan(const local::Path &path, const Vec3 &position)
+{
+    if (path.empty())
+        return "the plan is empty";
+    for (std::size_t i = 0; i < path.size(); ++i)
+        if (!path[i].allFinite())
+            return fmt::format("state {} of the plan is not finite", i);
+    const double offset = (path.front() - position).norm();
+    if (offset > kPlanStartTolerance)
+        return fmt::format("the plan starts {:.3g} m from the vehicle at {}", offset, formatPoint(position));
+    return "";
 }
 
 /// One vehicle during the run.
@@ -140,7 +158,13 @@ public:
         // The independent check, against the true world and the other vehicles.
         std::vector<VehicleTrack> tracks;
         for (const VehicleRun &v : vehicles_)
-            tracks.push_back({v.outcome.name, v.spec->radius, &v.outcome.trajectory});
+        {
+            MotionLimits limits;
+            limits.speed = v.spec->speed;
+            limits.maxTurnAngle = scenario_.planner.local.maxTurnAngle;
+            limits.maxClimbAngle = scenario_.planner.local.maxClimbAngle;
+            tracks.push_back({v.outcome.name, v.spec->radius, &v.outcome.trajectory, limits});
+        }
         const std::vector<SafetyReport> safety = checkTrajectories(world_, tracks, options_.safetySubStep);
         result_.success = true;
         for (std::size_t i = 0; i < vehicles_.size(); ++i)
@@ -150,17 +174,22 @@ public:
             o.minClearance = safety[i].minClearance;
             o.minClearanceWhat = safety[i].minClearanceWhat;
             o.collisionDetail = safety[i].firstCollision;
+            o.motion = {safety[i].maxStep,      safety[i].maxTurnAngle,    safety[i].maxClimbAngle,
+                        safety[i].jumps,        safety[i].turnViolations,  safety[i].climbViolations,
+                        safety[i].firstMotionViolation};
             o.goalsReached = static_cast<std::size_t>(
                 std::count_if(o.goals.begin(), o.goals.end(), [](const GoalOutcome &g) { return g.reached; }));
             o.pathLength = 0.0;
             for (std::size_t k = 1; k < o.trajectory.size(); ++k)
                 o.pathLength += (o.trajectory[k].position - o.trajectory[k - 1].position).norm();
             std::sort(o.poisObserved.begin(), o.poisObserved.end());
-            const bool ok = !o.collided && o.goalsReached == o.goals.size();
+            const bool ok = !o.collided && o.motion.ok() && o.goalsReached == o.goals.size();
             if (!ok && result_.failure.empty())
             {
                 if (o.collided)
                     result_.failure = fmt::format("{} collided: {}", o.name, o.collisionDetail);
+                else if (!o.motion.ok())
+                    result_.failure = fmt::format("{} failed the motion check: {}", o.name, o.motion.firstViolation);
                 else
                 {
                     for (const GoalOutcome &g : o.goals)
@@ -429,7 +458,9 @@ private:
     void planCycle(VehicleRun &v, double t)
     {
         const local::LocalPlanRequest request = requestAt(v, t);
-        const local::LocalPlanResult r = v.localPlanner->plan(request);
+        local::LocalPlanResult r = v.localPlanner->plan(request);
+        if (const std::string why = refusePlan(r.path, v.position); !why.empty())
+            fallBackFromRefusedPlan(v, request, why, r);
         const double ms = 1000.0 * r.planningTimeS;
         v.outcome.planningMs.push_back(ms);
         ++v.outcome.cycleStatuses[local::toString(r.status)];
@@ -509,6 +540,44 @@ private:
             ++v.outcome.globalReplans;
             planLegRoute(v, t, "replan");
         }
+    }
+
+    /**
+     * The mission's own fallback chain for a plan it refuses (see refusePlan): the rest of the
+     * previous plan when it still checks, else hold when predicted safe, else evade, else hold.
+     */
+    void fallBackFromRefusedPlan(const VehicleRun &v, const local::LocalPlanRequest &request, const std::string &why,
+                                 local::LocalPlanResult &r)
+    {
+        r.reason = fmt::format("refused {} plan of {}: {}", local::toString(r.status), v.localPlanner->name(), why);
+        const local::LocalPlannerSettings &s = v.settings;
+        if (v.plan.points().size() >= 2 && v.planProgress < v.plan.length())
+        {
+            local::Path rest = v.plan.between(v.planProgress, v.plan.length());
+            if (!rest.empty())
+                rest.front() = v.position;
+            if (rest.size() >= 2 && local::checkPlan(world_, rest, request, s).ok())
+            {
+                r.status = local::LocalPlanStatus::PreviousPlan;
+                r.path = std::move(rest);
+                return;
+            }
+        }
+        const local::Path hold{v.position};
+        if (local::checkPlan(world_, hold, request, s).movingFree)
+        {
+            r.status = local::LocalPlanStatus::Hold;
+            r.path = hold;
+            return;
+        }
+        if (auto evade = local::evadePath(world_, request, s))
+        {
+            r.status = local::LocalPlanStatus::Evade;
+            r.path = std::move(*evade);
+            return;
+        }
+        r.status = local::LocalPlanStatus::Failed;
+        r.path = hold;
     }
 
     void move(VehicleRun &v, double dt)

@@ -107,6 +107,20 @@ struct GoalOutcome
     std::string reason;   ///< why it failed (empty when reached)
 };
 
+/** @brief The independent check of the executed motion (SafetyCheck's MotionLimits). */
+struct MotionOutcome
+{
+    double maxStep{0.0};        ///< m, longest executed simulation step
+    double maxTurnAngle{0.0};   ///< rad, largest turn between consecutive moving steps
+    double maxClimbAngle{0.0};  ///< rad, steepest moving step
+    int jumps{0};               ///< steps longer than the vehicle's speed allows
+    int turnViolations{0};      ///< steps above planner.local.max_turn_angle (when set)
+    int climbViolations{0};     ///< steps above planner.local.max_climb_angle (when set)
+    std::string firstViolation; ///< what and when, when any
+
+    bool ok() const { return jumps == 0 && turnViolations == 0 && climbViolations == 0; }
+};
+
 /** @brief Everything about one vehicle's run. */
 struct VehicleOutcome
 {
@@ -118,6 +132,7 @@ struct VehicleOutcome
     double minClearance{0.0};        ///< independent check: smallest clearance to obstacles, net, vehicles (m)
     std::string minClearanceWhat;    ///< what it was measured against, and when
     std::string collisionDetail;     ///< the first collision found, when collided
+    MotionOutcome motion;            ///< independent check of the motion: jumps, turn and climb limits
     double pathLength{0.0};
     double duration{0.0};            ///< until the last goal was reached, or the end of the run
     std::vector<int> poisObserved;   ///< indices, sorted

@@ -101,6 +101,14 @@ json summaryJson(const MissionResult &result, const Scenario &scenario, const st
                       {"planning_ms", percentileJson(percentiles(v.planningMs))}};
         if (v.collided)
             entry["collision"] = v.collisionDetail;
+        entry["motion"] = {{"max_step_m", rounded(v.motion.maxStep)},
+                           {"max_turn_deg", rounded(v.motion.maxTurnAngle * 180.0 / M_PI, 1e-2)},
+                           {"max_climb_deg", rounded(v.motion.maxClimbAngle * 180.0 / M_PI, 1e-2)},
+                           {"jumps", v.motion.jumps},
+                           {"turn_violations", v.motion.turnViolations},
+                           {"climb_violations", v.motion.climbViolations}};
+        if (!v.motion.ok())
+            entry["motion_violation"] = v.motion.firstViolation;
         vehicles.push_back(entry);
     }
     json summary = {{"scenario", result.scenario},

@@ -2,6 +2,7 @@
 
 #include "mission/Mission.h"
 
+#include <Eigen/Geometry>
 #include <fmt/format.h>
 
 #include <algorithm>
@@ -41,6 +42,71 @@ void consider(SafetyReport &report, double clearance, const std::string &what, d
         report.firstCollision = fmt::format("{:.3f} m into {} at t = {:.2f} s", -clearance, what, t);
     }
 }
+
+double angleBetween(const Vec3 &a, const Vec3 &b)
+{
+    return std::atan2(a.cross(b).norm(), a.dot(b));
+}
+
+void violation(SafetyReport &report, int &count, const std::string &what)
+{
+    if (report.motionOk())
+        report.firstMotionViolation = what;
+    ++count;
+}
+
+/// Jumps, turns and climbs of one executed trajectory.
+void checkMotion(const std::vector<TrajectorySample> &samples, const MotionLimits &limits, SafetyReport &report)
+{
+    constexpr double kDeg = 180.0 / M_PI;
+    Vec3 previous = Vec3::Zero();  // the last moving step (zero: at rest, nothing to turn from)
+    for (std::size_t k = 1; k < samples.size(); ++k)
+    {
+        const TrajectorySample &a = samples[k - 1];
+        const TrajectorySample &b = samples[k];
+        const Vec3 step = b.position - a.position;
+        const double length = step.norm();
+        const double dt = b.time - a.time;
+        report.maxStep = std::max(report.maxStep, length);
+        if (limits.speed)
+        {
+            const double allowed = *limits.speed * dt;
+            if (length > allowed * (1.0 + kStepTolerance) + 1e-9)
+                violation(report, report.jumps,
+                          fmt::format("a jump of {:.3f} m in {:.3f} s (speed {:g} m/s allows {:.3f} m) at t = {:.2f} s",
+                                      length, dt, *limits.speed, allowed, a.time));
+        }
+        const double moving = kMovingStepFraction * (limits.speed ? *limits.speed * dt : 0.0);
+        if (!(length > std::max(moving, 1e-9)))
+        {
+            previous = Vec3::Zero();
+            continue;
+        }
+        // A step that cuts a corner of the path flown (its neighbours point different ways) is
+        // a chord of two segments: steeper than either when the path turns while it climbs.
+        // Its neighbours are judged; the chord is not the vehicle's motion.
+        const bool corner = k >= 2 && k + 1 < samples.size() &&
+                            angleBetween(samples[k - 1].position - samples[k - 2].position,
+                                         samples[k + 1].position - samples[k].position) > kAngleTolerance;
+        const double climb = std::atan2(std::abs(step.z()), std::hypot(step.x(), step.y()));
+        if (!corner)
+            report.maxClimbAngle = std::max(report.maxClimbAngle, climb);
+        if (!corner && limits.maxClimbAngle && climb > *limits.maxClimbAngle + kAngleTolerance)
+            violation(report, report.climbViolations,
+                      fmt::format("a climb of {:.1f} deg above the {:.1f} deg limit at t = {:.2f} s", climb * kDeg,
+                                  *limits.maxClimbAngle * kDeg, a.time));
+        if (previous.squaredNorm() > 0.0)
+        {
+            const double turn = angleBetween(previous, step);
+            report.maxTurnAngle = std::max(report.maxTurnAngle, turn);
+            if (limits.maxTurnAngle && turn > *limits.maxTurnAngle + kAngleTolerance)
+                violation(report, report.turnViolations,
+                          fmt::format("a turn of {:.1f} deg above the {:.1f} deg limit at t = {:.2f} s", turn * kDeg,
+                                      *limits.maxTurnAngle * kDeg, a.time));
+        }
+        previous = step;
+    }
+}
 }  // namespace
 
 std::vector<SafetyReport> checkTrajectories(const environment::World &world, const std::vector<VehicleTrack> &tracks,
@@ -57,6 +123,7 @@ std::vector<SafetyReport> checkTrajectories(const environment::World &world, con
         const auto &samples = *track.trajectory;
         if (samples.empty())
             continue;
+        checkMotion(samples, track.limits, report);
         for (std::size_t k = 0; k < samples.size(); ++k)
         {
             const TrajectorySample &a = samples[k];

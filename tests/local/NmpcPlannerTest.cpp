@@ -50,10 +50,10 @@ struct RunResult
 
 /// Receding horizon: plan, fly 1/fz along the plan, repeat (the mission issue's loop, minimal).
 RunResult fly(LocalPlanner &planner, const environment::World &world, Vec3 x, const Vec3 &goal, double timeLimit,
-              bool knownMotion = true)
+              bool knownMotion = true, const Path &reference = {})
 {
     const LocalPlannerSettings &s = planner.settings();
-    planner.setReference({x, goal});
+    planner.setReference(reference.empty() ? Path{x, goal} : reference);
     RunResult out;
     double t = 0.0;
     const double dt = s.cyclePeriod();
@@ -86,6 +86,7 @@ RunResult fly(LocalPlanner &planner, const environment::World &world, Vec3 x, co
         out.iterations += r.iterations;
         out.fallbacks += r.isFallback() ? 1 : 0;
         out.maxTurn = std::max(out.maxTurn, maxTurnAngle(r.path, 0.2));
+        out.maxClimb = std::max(out.maxClimb, maxClimbAngle(r.path, 1e-3));
         const Polyline line(r.path);
         // Fly in small steps and measure with the true world.
         for (int k = 1; k <= 10; ++k)
@@ -370,6 +371,29 @@ TEST(NmpcPlanner, VehicleLimitsAreRespected)
     NmpcPlanner free(world, testSettings());
     const RunResult freeRun = fly(free, *world, Vec3(0, 0, 3), Vec3(20, 0, 3), 60.0);
     EXPECT_GT(freeRun.maxTurn, run.maxTurn);
+}
+
+TEST(NmpcPlanner, TheClimbLimitShapesTheWayOver)
+{
+    // A wall across the whole corridor, higher than the path clears: the vehicle must climb
+    // over it, along a global path that does (1 m up over 1 m before the wall, as a global
+    // planner that knows no climb limit would draw it). Unconstrained, the NMPC climbs steeper
+    // than 15 degrees; limited, it never does.
+    const auto world = worldWith({Box{Vec3(8, -10, 0), Vec3(10, 10, 3.4)}});
+    const Path over{Vec3(0, 0, 3), Vec3(6.5, 0, 3), Vec3(7.5, 0, 4.2), Vec3(10.5, 0, 4.2), Vec3(11.5, 0, 3),
+                    Vec3(20, 0, 3)};
+    LocalPlannerSettings s = testSettings();
+    s.maxClimbAngle = 0.26;  // 15 degrees
+    NmpcPlanner limited(world, s);
+    const RunResult run = fly(limited, *world, Vec3(0, 0, 3), Vec3(20, 0, 3), 60.0, true, over);
+    EXPECT_TRUE(run.reached);
+    EXPECT_GT(run.minStaticClearance, 0.0);
+    EXPECT_GT(run.maxClimb, 0.05);  // it did climb
+    EXPECT_LT(run.maxClimb, 0.26 + 1e-3);
+    NmpcPlanner free(world, testSettings());
+    const RunResult freeRun = fly(free, *world, Vec3(0, 0, 3), Vec3(20, 0, 3), 60.0, true, over);
+    EXPECT_TRUE(freeRun.reached);
+    EXPECT_GT(freeRun.maxClimb, 0.26 + 0.05);
 }
 
 TEST(NmpcPlanner, ReportsStuckWhenThereIsNoProgress)

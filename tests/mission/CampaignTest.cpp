@@ -9,6 +9,7 @@
 
 #include <array>
 #include <cstdio>
+#include <cmath>
 #include <filesystem>
 #include <fstream>
 #include <map>
@@ -81,6 +82,14 @@ TEST(Campaign, WritesRowsSummaryAndScenariosAndShardsMergeToTheSame)
         EXPECT_TRUE(summary.contains(key)) << key;
     EXPECT_EQ(summary["count"], 4);
     EXPECT_EQ(o.status == 0, summary["targets"]["met"].get<bool>());
+    // The 95 % upper bound on the share of scenarios with a collision: exact, 1 - 0.05^(1/n)
+    // when none is seen (the rule of three, 3 / n, for large n).
+    const int withCollisions = summary["scenarios_with_collisions"].get<int>();
+    const double upper = summary["scenario_collision_rate"]["upper_95"].get<double>();
+    if (withCollisions == 0)
+        EXPECT_NEAR(upper, 1.0 - std::pow(0.05, 1.0 / 4.0), 1e-9);
+    else
+        EXPECT_GT(upper, withCollisions / 4.0);
     EXPECT_EQ(lines(readText(whole / "campaign.csv")), 5u); // header and a row per scenario
     EXPECT_THAT(readText(whole / "campaign.csv"), HasSubstr("index,seed,file,vehicles,goals_reached,goals_total"));
     const auto rows = rowsOf(whole);
@@ -106,7 +115,7 @@ TEST(Campaign, WritesRowsSummaryAndScenariosAndShardsMergeToTheSame)
     // Missed goals add up by reason.
     int byReason = 0;
     for (const auto &[reason, n] : summary["failures_by_reason"].items())
-        if (reason != "collision")
+        if (reason != "collision" && reason != "motion_check")
             byReason += n.get<int>();
     EXPECT_EQ(byReason, missed);
     // Points of interest add up too, and none is counted both observed and unreachable.

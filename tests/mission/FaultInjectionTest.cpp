@@ -11,6 +11,7 @@
 #include <fmt/format.h>
 #include <gtest/gtest.h>
 
+#include <algorithm>
 #include <array>
 #include <chrono>
 #include <cmath>
@@ -211,6 +212,7 @@ void expectSafeAndExplained(const MissionResult &r)
         EXPECT_GE(v.minClearance, 0.0) << v.name << ": " << v.minClearanceWhat;
         for (const TrajectorySample &s : v.trajectory)
             ASSERT_TRUE(s.position.allFinite()) << v.name << " at t = " << s.time;
+        EXPECT_TRUE(v.motion.ok()) << v.name << ": " << v.motion.firstViolation;
         for (const GoalOutcome &g : v.goals)
         {
             if (!g.reached)
@@ -467,6 +469,107 @@ limits: {time_s: 120}
     for (const TrajectorySample &s : v.trajectory)
         ASSERT_TRUE(s.position.allFinite());
     EXPECT_EQ(v.goalsReached, 1u); // once the obstacle is gone, the mission goes on
+}
+
+namespace
+{
+/// What a misbehaving local planner does to every third plan of the NMPC it wraps.
+enum class Misplan
+{
+    Offset, ///< the whole plan shifted 2 m sideways: it starts where the vehicle is not
+    NaN,    ///< one state not a number
+    Empty,  ///< no state at all
+};
+
+/// A user's local planner that is wrong every third cycle (the NMPC otherwise).
+class MisbehavingPlanner final : public local::LocalPlanner
+{
+public:
+    MisbehavingPlanner(const environment::WorldPtr &world, const local::LocalPlannerSettings &settings, Misplan how)
+      : LocalPlanner(world, settings)
+      , inner_(world, settings)
+      , how_(how)
+    {
+    }
+    std::string name() const override { return "misbehaving"; }
+    void setReference(const local::Path &reference) override { inner_.setReference(reference); }
+    local::LocalPlanResult plan(const local::LocalPlanRequest &request) override
+    {
+        local::LocalPlanResult r = inner_.plan(request);
+        if (++calls_ % 3 != 0)
+            return r;
+        switch (how_)
+        {
+            case Misplan::Offset:
+                for (Vec3 &p : r.path)
+                    p += Vec3(0.0, 2.0, 0.0);
+                break;
+            case Misplan::NaN:
+                r.path.back().x() = std::nan("");
+                break;
+            case Misplan::Empty:
+                r.path.clear();
+                break;
+        }
+        ++misplans;
+        return r;
+    }
+    int misplans{0};
+
+private:
+    NmpcPlanner inner_;
+    Misplan how_;
+    int calls_{0};
+};
+} // namespace
+
+// The mission never lets a planner (a user's own included) move the vehicle from somewhere it
+// is not: such a plan is refused, the mission's fallback flies instead, and the independent
+// motion check finds no jump.
+TEST(FaultInjection, APlanThatDoesNotStartAtTheVehicleIsRefused)
+{
+    for (const Misplan how : {Misplan::Offset, Misplan::NaN, Misplan::Empty})
+    {
+        SCOPED_TRACE(static_cast<int>(how));
+        MissionOptions options;
+        options.deterministic = true;
+        int *misplans = nullptr;
+        options.localPlannerFactory = [how, &misplans](const environment::WorldPtr &world,
+                                                       const local::LocalPlannerSettings &settings) {
+            auto planner = std::make_unique<MisbehavingPlanner>(world, settings, how);
+            misplans = &planner->misplans;
+            return planner;
+        };
+        const MissionResult r = runMission(corridor(), options);
+        expectSafeAndExplained(r);
+        EXPECT_TRUE(r.success) << r.failure;
+        ASSERT_NE(misplans, nullptr);
+        EXPECT_GT(*misplans, 10);
+        const VehicleOutcome &v = r.vehicles[0];
+        EXPECT_EQ(v.motion.jumps, 0) << v.motion.firstViolation;
+        EXPECT_LE(v.motion.maxStep, 1.0 * 0.05 * (1 + 1e-6));
+        EXPECT_GE(v.fallbacks, *misplans);
+        const int refused = static_cast<int>(std::count_if(r.events.begin(), r.events.end(), [](const MissionEvent &e) {
+            return e.type == "fallback" && e.detail.find("refused") != std::string::npos;
+        }));
+        EXPECT_EQ(refused, *misplans);
+        // Every plan flown starts where the vehicle is at that time.
+        int matched = 0;
+        for (const PlanRecord &plan : v.plans)
+        {
+            ASSERT_FALSE(plan.path.empty());
+            for (const Vec3 &p : plan.path)
+                ASSERT_TRUE(p.allFinite());
+            const auto at = std::find_if(v.trajectory.begin(), v.trajectory.end(), [&](const TrajectorySample &s) {
+                return std::abs(s.time - plan.time) < 1e-9;
+            });
+            if (at == v.trajectory.end())
+                continue;
+            ++matched;
+            EXPECT_LE((plan.path.front() - at->position).norm(), 1e-6) << "cycle " << plan.cycle;
+        }
+        EXPECT_GT(matched, static_cast<int>(v.plans.size()) / 2);
+    }
 }
 
 } // namespace auvplan::mission
