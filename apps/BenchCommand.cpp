@@ -83,13 +83,19 @@ int runNmpcBench(const NmpcArguments &args)
         options.horizons = {10, 20};
         options.obstacleCounts = {0, 9};
         options.maxCycles = 20;
+        options.startDistance = 18.0;  // just before the first spheres (x = 22 and 27 m)
     }
     options.withSlsqp = !args.noSlsqp;
-    fmt::print(stderr, "auvplan bench nmpc: {} (N x obstacles), receding horizon on case study A.1's straight path\n",
-               machineLine());
+    fmt::print(stderr,
+               "auvplan bench nmpc: {} (N x obstacles), receding horizon along a {:g} m route among case study A.1's "
+               "spheres\n",
+               machineLine(), bench::kNmpcBenchRouteLength);
     const auto rows = bench::runNmpcBenchmark(options, [](const bench::NmpcBenchmarkRow &r) {
-        fmt::print(stderr, "  {:7} N={:3} obstacles={} cycles={:3} p50 {:8.3f} ms p95 {:8.3f} ms iterations {:6.1f}\n",
-                   r.formulation, r.horizon, r.obstacles, r.cycles, r.p50Ms, r.p95Ms, r.iterations);
+        fmt::print(stderr,
+                   "  {:7} {:7} N={:3} obstacles={} states={:5.1f} cycles={:3} p50 {:8.3f} ms p95 {:8.3f} ms mean "
+                   "{:8.3f} ms iterations {:6.1f} success {:3.0f} %\n",
+                   r.formulation, r.options, r.horizon, r.obstacles, r.states, r.cycles, r.p50Ms, r.p95Ms, r.meanMs,
+                   r.iterations, 100.0 * r.successRate);
     });
     const std::string table = bench::toMarkdown(rows);
     fmt::print("{}", table);
@@ -148,7 +154,7 @@ void addBenchCommand(CLI::App &app, int &exitCode)
     CLI::App *n = bench->add_subcommand("nmpc", "NMPC solve time against horizon length and obstacles, auvplan vs the thesis's formulation");
     n->add_option("--json", nmpc->json, "Write the rows as JSON");
     n->add_option("--markdown", nmpc->markdown, "Write the table as Markdown");
-    n->add_flag("--quick", nmpc->quick, "A few cycles of N = 10, 20 and 0, 9 obstacles (a smoke test)");
+    n->add_flag("--quick", nmpc->quick, "20 cycles of N = 10, 20 and 0, 9 obstacles from 18 m along the route, among the first spheres (a smoke test)");
     n->add_flag("--no-slsqp", nmpc->noSlsqp, "Leave out NLopt's SLSQP (the slowest column)");
     n->callback([nmpc, &exitCode] { exitCode = runNmpcBench(*nmpc); });
 

@@ -12,6 +12,7 @@
 #include <chrono>
 #include <cmath>
 #include <map>
+#include <tuple>
 
 namespace auvplan::bench
 {
@@ -22,27 +23,91 @@ using environment::Sphere;
 using environment::Vec3;
 
 const Vec3 kStart(0.0, 0.0, 1.0);
-const Vec3 kGoal(29.0, 0.0, 6.0);
+const Vec3 kGoal(kNmpcBenchRouteLength, 0.0, 6.0);
+/// A.1 is 29 m from start to goal; its spheres are stretched along the longer route.
+constexpr double kStretch = kNmpcBenchRouteLength / 29.0;
 
-/// Case study A.1's nine spheres, nearest to the straight start-goal path first.
+/// Case study A.1's nine spheres along the route, nearest to the straight path first.
 std::vector<Sphere> caseStudyOneObstacles()
 {
     std::vector<Sphere> spheres{{Vec3(18, -1, 4.5), 2.0}, {Vec3(10, 0, 1.8), 1.5}, {Vec3(6, 1, 3), 1.0},
                                 {Vec3(5, 4, 4), 2.0},     {Vec3(5, -4, 4), 2.0},   {Vec3(25, 4, 4), 2.0},
                                 {Vec3(25, -4, 4), 2.0},   {Vec3(15, 4, 2), 1.0},   {Vec3(15, -4, 2), 1.0}};
+    for (Sphere &s : spheres)
+        s.center.x() *= kStretch;
     std::stable_sort(spheres.begin(), spheres.end(), [](const Sphere &a, const Sphere &b) {
         return environment::segmentDistance(a, kStart, kGoal) < environment::segmentDistance(b, kStart, kGoal);
     });
     return spheres;
 }
 
-NmpcBenchmarkRow summarise(const std::string &formulation, int horizon, int obstacles, const std::vector<double> &ms,
-                           double iterations, int successes, int solverCycles)
+/// Ipopt's own defaults, also when a solve is a warm start (auvplan's warm start changes
+/// mu_init, bound_push and bound_frac; the solver options put them back).
+local::SolveOptions ipoptDefaults()
+{
+    local::SolveOptions o;
+    o.tolerance = 1e-8;
+    o.acceptableTolerance = 1e-6;
+    o.maxIterations = 3000;
+    o.adaptiveBarrier = false;
+    o.lightweightLinearAlgebra = false;
+    o.solverOptions = {{"mu_init", "0.1"}, {"bound_push", "0.01"}, {"bound_frac", "0.01"}};
+    return o;
+}
+
+std::string describe(const local::SolveOptions &o)
+{
+    std::string text = fmt::format("Ipopt tol {:g}, acceptable_tol {:g}, acceptable_iter {}, acceptable_constr_viol_tol "
+                                   "{:g}, max_soc {}, constr_mult_init_max {:g}, mumps_pivot_order {}, "
+                                   "min_refinement_steps {}, mu_strategy {}, max_iter {}",
+                                   o.tolerance, o.acceptableTolerance, o.lightweightLinearAlgebra ? 1 : 15,
+                                   o.lightweightLinearAlgebra ? 1e-6 : 1e-2, o.lightweightLinearAlgebra ? 0 : 4,
+                                   o.lightweightLinearAlgebra ? 0.0 : 1000.0, o.lightweightLinearAlgebra ? "0 (AMD)" : "7 (auto)",
+                                   o.lightweightLinearAlgebra ? 0 : 1, o.adaptiveBarrier ? "adaptive" : "monotone",
+                                   o.maxIterations);
+    if (o.solverOptions.empty())
+        text += ", mu_init 0.1 (cold) / 1e-3 (warm start), bound_push and bound_frac 1e-2 (cold) / 1e-6 (warm)";
+    for (const auto &[key, value] : o.solverOptions)
+        text += fmt::format(", {} {}", key, value);
+    return text;
+}
+
+std::string describeSlsqp(const local::SolveOptions &o)
+{
+    return fmt::format("NLopt SLSQP ftol_rel {:g}, xtol_rel {:g}, constraint tolerance 1e-8, maxeval {}", o.tolerance * 1e-4,
+                       o.tolerance * 1e-2, o.maxIterations);
+}
+
+/// What one row collects over a run.
+struct Tally
+{
+    std::vector<double> ms;
+    double iterations{0.0};
+    double states{0.0};
+    int successes{0};
+    int solverCycles{0};
+
+    void add(double milliseconds, int iters, int n, bool ok, bool solver)
+    {
+        ms.push_back(milliseconds);
+        iterations += iters;
+        states += n;
+        successes += ok ? 1 : 0;
+        solverCycles += solver ? 1 : 0;
+    }
+};
+
+NmpcBenchmarkRow summarise(const std::string &formulation, const std::string &options, const std::string &detail,
+                           int horizon, int obstacles, int every, const Tally &tally)
 {
     NmpcBenchmarkRow row;
     row.formulation = formulation;
+    row.options = options;
+    row.optionsDetail = detail;
     row.horizon = horizon;
     row.obstacles = obstacles;
+    row.sampleEvery = every;
+    const auto &ms = tally.ms;
     row.cycles = static_cast<int>(ms.size());
     const mission::Percentiles p = mission::percentiles(ms);
     row.p50Ms = p.p50;
@@ -50,11 +115,18 @@ NmpcBenchmarkRow summarise(const std::string &formulation, int horizon, int obst
     double sum = 0.0;
     for (const double v : ms)
         sum += v;
-    row.meanMs = ms.empty() ? 0.0 : sum / static_cast<double>(ms.size());
-    row.iterations = ms.empty() ? 0.0 : iterations / static_cast<double>(ms.size());
-    row.successRate = ms.empty() ? 0.0 : static_cast<double>(successes) / static_cast<double>(ms.size());
-    row.solverShare = ms.empty() ? 0.0 : static_cast<double>(solverCycles) / static_cast<double>(ms.size());
+    const double count = static_cast<double>(ms.size());
+    row.meanMs = ms.empty() ? 0.0 : sum / count;
+    row.iterations = ms.empty() ? 0.0 : tally.iterations / count;
+    row.states = ms.empty() ? 0.0 : tally.states / count;
+    row.successRate = ms.empty() ? 0.0 : tally.successes / count;
+    row.solverShare = ms.empty() ? 0.0 : tally.solverCycles / count;
     return row;
+}
+
+double millisecondsSince(Clock::time_point started)
+{
+    return std::chrono::duration<double, std::milli>(Clock::now() - started).count();
 }
 }  // namespace
 
@@ -62,11 +134,18 @@ std::vector<NmpcBenchmarkRow> runNmpcBenchmark(const NmpcBenchmarkOptions &optio
                                                const std::function<void(const NmpcBenchmarkRow &)> &progress)
 {
     const std::vector<Sphere> all = caseStudyOneObstacles();
+    const local::SolveOptions auvplanOptions = local::NmpcOptions{}.solve;
+    const local::SolveOptions defaultOptions = ipoptDefaults();
     std::vector<NmpcBenchmarkRow> rows;
+    const auto emit = [&rows, &progress](NmpcBenchmarkRow row) {
+        rows.push_back(std::move(row));
+        if (progress)
+            progress(rows.back());
+    };
     for (const int count : options.obstacleCounts)
     {
         environment::WorldDescription d;
-        d.bounds = {Vec3(-1, -8, 0), Vec3(30, 8, 8)};  // the box of case study A.1
+        d.bounds = {Vec3(-1, -8, 0), Vec3(kNmpcBenchRouteLength + 1.0, 8, 8)};  // A.1's box, stretched
         for (int j = 0; j < std::min<int>(count, static_cast<int>(all.size())); ++j)
             d.obstacles.emplace_back(all[static_cast<std::size_t>(j)]);
         const environment::WorldPtr world = environment::World::create(std::move(d));
@@ -74,86 +153,103 @@ std::vector<NmpcBenchmarkRow> runNmpcBenchmark(const NmpcBenchmarkOptions &optio
         {
             local::LocalPlannerSettings settings;
             settings.horizon = horizon;
-            settings.deterministic = true;  // both formulations run to their own end
+            settings.deterministic = true;  // every solver runs to its own end, no deadline
             local::NmpcPlanner planner(world, settings);
             planner.setReference({kStart, kGoal});
-            local::IpoptSolver seedSolver;
+            local::NmpcOptions onDefaults;
+            onDefaults.solve = defaultOptions;
+            local::NmpcPlanner shadow(world, settings, onDefaults);
+            shadow.setReference({kStart, kGoal});
 
             const local::NmpcOptions thesis = local::NmpcOptions::thesis();
-            local::SolveOptions seedOptions = thesis.solve;
-            seedOptions.wallTimeLimitS = 60.0;
+            local::SolveOptions seedDefault = defaultOptions;
+            seedDefault.solverOptions.clear();  // the seed always starts cold: Ipopt's defaults as they are
+            seedDefault.wallTimeLimitS = 60.0;
+            local::SolveOptions seedTuned = auvplanOptions;
+            seedTuned.wallTimeLimitS = 60.0;
+            local::IpoptSolver seedSolver;
             local::NloptSolver slsqp;
-            // SLSQP is dense: at N = 100 a cycle takes seconds, so long horizons sample cycles.
+            // The thesis's formulation is slow at long horizons (SLSQP, being dense, very):
+            // those rows time a sample of the cycles, the same cycles for both option sets.
+            const int seedEvery = horizon <= 20 ? 1 : (horizon <= 50 ? 2 : 4);
             const int slsqpEvery = horizon <= 20 ? 1 : (horizon <= 50 ? 5 : 10);
-            local::SolveOptions slsqpOptions = seedOptions;
+            local::SolveOptions slsqpOptions = thesis.solve;
             slsqpOptions.wallTimeLimitS = 5.0;
             slsqpOptions.maxIterations = 1000;
-            std::vector<double> slsqpMs;
-            double slsqpIterations = 0.0;
-            int slsqpOk = 0;
 
-            std::vector<double> oursMs, seedMs;
-            double oursIterations = 0.0, seedIterations = 0.0;
-            int oursOk = 0, seedOk = 0, oursSolver = 0, seedSolverCycles = 0;
-            Vec3 x = kStart;
+            Tally ours, oursDefault, seedOnDefault, seedOnOurs, sq;
+            Vec3 x = kStart + std::clamp(options.startDistance / (kGoal - kStart).norm(), 0.0, 1.0) * (kGoal - kStart);
             double t = 0.0;
+            const auto pathOk = [&world, &settings](const local::Path &path) {
+                return world->pathIsFree(path, settings.vehicleRadius, 0.0);
+            };
             for (int cycle = 0; (options.maxCycles == 0 || cycle < options.maxCycles) && (x - kGoal).norm() > 0.3 &&
-                                cycle < 2000;
+                                cycle < 5000;
                  ++cycle)
             {
                 local::LocalPlanRequest request;
                 request.time = t;
                 request.position = x;
-                const auto started = Clock::now();
+                auto started = Clock::now();
                 const local::LocalPlanResult result = planner.plan(request);
-                oursMs.push_back(std::chrono::duration<double, std::milli>(Clock::now() - started).count());
-                oursIterations += result.iterations;
-                oursSolver += result.solves > 0 ? 1 : 0;
-                oursOk += result.isFallback() ? 0 : 1;
+                ours.add(millisecondsSince(started), result.iterations, result.intervals, !result.isFallback(),
+                         result.solves > 0);
 
-                // The same cycle's problem, the thesis's way.
+                started = Clock::now();
+                const local::LocalPlanResult other = shadow.plan(request);
+                oursDefault.add(millisecondsSince(started), other.iterations, other.intervals, !other.isFallback(),
+                                other.solves > 0);
+
+                // The same cycle's problem, the thesis's way, on both option sets.
                 const auto &context = planner.lastContext();
-                if (context && context->time == t && context->intervals >= 2)
+                if (context && context->time == t && context->intervals >= 2 && cycle % seedEvery == 0)
                 {
-                    const auto seedStarted = Clock::now();
-                    const local::NmpcProblem problem(planner.buildProblem(*context, thesis));
-                    const local::SolveReport report = seedSolver.solve(problem, seedOptions);
-                    seedMs.push_back(std::chrono::duration<double, std::milli>(Clock::now() - seedStarted).count());
-                    seedIterations += report.iterations;
-                    ++seedSolverCycles;
-                    if (local::isConverged(report.status) && !report.x.empty() &&
-                        world->pathIsFree(problem.states(report.x.data()), settings.vehicleRadius, 0.0))
-                        ++seedOk;
-                    if (options.withSlsqp && cycle % slsqpEvery == 0)
+                    started = Clock::now();
                     {
-                        const auto slsqpStarted = Clock::now();
-                        const local::NmpcProblem same(planner.buildProblem(*context, thesis));
-                        const local::SolveReport sq = slsqp.solve(same, slsqpOptions);
-                        slsqpMs.push_back(std::chrono::duration<double, std::milli>(Clock::now() - slsqpStarted).count());
-                        slsqpIterations += sq.iterations;
-                        if (local::isConverged(sq.status) && !sq.x.empty() &&
-                            world->pathIsFree(same.states(sq.x.data()), settings.vehicleRadius, 0.0))
-                            ++slsqpOk;
+                        const local::NmpcProblem problem(planner.buildProblem(*context, thesis));
+                        const local::SolveReport report = seedSolver.solve(problem, seedDefault);
+                        const bool ok = report.hasFeasiblePoint() && pathOk(problem.states(report.x.data()));
+                        seedOnDefault.add(millisecondsSince(started), report.iterations, problem.intervals(), ok, true);
                     }
+                    started = Clock::now();
+                    {
+                        // auvplan's options, and auvplan's closed-form skip: a feasible straight
+                        // line is the optimum, no solve needed.
+                        const local::NmpcProblem problem(planner.buildProblem(*context, thesis));
+                        const local::Path straight =
+                            local::resampleEqually({context->start, context->end}, problem.intervals());
+                        const std::vector<double> line = problem.variablesFor(straight);
+                        if (problem.maxViolation(line.data()) <= 1e-9)
+                            seedOnOurs.add(millisecondsSince(started), 0, problem.intervals(), pathOk(straight), false);
+                        else
+                        {
+                            const local::SolveReport report = seedSolver.solve(problem, seedTuned);
+                            const bool ok = report.hasFeasiblePoint() && pathOk(problem.states(report.x.data()));
+                            seedOnOurs.add(millisecondsSince(started), report.iterations, problem.intervals(), ok, true);
+                        }
+                    }
+                }
+                if (options.withSlsqp && context && context->time == t && context->intervals >= 2 &&
+                    cycle % slsqpEvery == 0)
+                {
+                    started = Clock::now();
+                    const local::NmpcProblem same(planner.buildProblem(*context, thesis));
+                    const local::SolveReport report = slsqp.solve(same, slsqpOptions);
+                    const bool ok =
+                        local::isConverged(report.status) && !report.x.empty() && pathOk(same.states(report.x.data()));
+                    sq.add(millisecondsSince(started), report.iterations, same.intervals(), ok, true);
                 }
                 const local::Polyline line(result.path);
                 x = line.pointAt(settings.speed * settings.cyclePeriod());
                 t += settings.cyclePeriod();
             }
-            rows.push_back(summarise("auvplan", horizon, count, oursMs, oursIterations, oursOk, oursSolver));
-            rows.push_back(summarise("seed", horizon, count, seedMs, seedIterations, seedOk, seedSolverCycles));
-            if (progress)
-            {
-                progress(rows[rows.size() - 2]);
-                progress(rows.back());
-            }
+            emit(summarise("auvplan", "auvplan", describe(auvplanOptions), horizon, count, 1, ours));
+            emit(summarise("auvplan", "default", describe(defaultOptions), horizon, count, 1, oursDefault));
+            emit(summarise("seed", "auvplan", describe(seedTuned) + "; closed-form skip", horizon, count, seedEvery,
+                           seedOnOurs));
+            emit(summarise("seed", "default", describe(seedDefault), horizon, count, seedEvery, seedOnDefault));
             if (options.withSlsqp)
-            {
-                rows.push_back(summarise("slsqp", horizon, count, slsqpMs, slsqpIterations, slsqpOk,
-                                         static_cast<int>(slsqpMs.size())));
-                if (progress)
-                    progress(rows.back());
-            }
+                emit(summarise("slsqp", "default", describeSlsqp(slsqpOptions), horizon, count, slsqpEvery, sq));
         }
     }
     return rows;
@@ -161,52 +257,94 @@ std::vector<NmpcBenchmarkRow> runNmpcBenchmark(const NmpcBenchmarkOptions &optio
 
 std::string toJson(const std::vector<NmpcBenchmarkRow> &rows)
 {
+    const auto r3 = [](double v) { return std::round(v * 1000.0) / 1000.0; };
     nlohmann::json out = nlohmann::json::array();
     for (const NmpcBenchmarkRow &r : rows)
         out.push_back({{"formulation", r.formulation},
+                       {"options", r.options},
+                       {"options_detail", r.optionsDetail},
                        {"N", r.horizon},
                        {"obstacles", r.obstacles},
+                       {"states", std::round(r.states * 100.0) / 100.0},
                        {"cycles", r.cycles},
-                       {"p50_ms", std::round(r.p50Ms * 1000.0) / 1000.0},
-                       {"p95_ms", std::round(r.p95Ms * 1000.0) / 1000.0},
-                       {"mean_ms", std::round(r.meanMs * 1000.0) / 1000.0},
+                       {"sample_every", r.sampleEvery},
+                       {"p50_ms", r3(r.p50Ms)},
+                       {"p95_ms", r3(r.p95Ms)},
+                       {"mean_ms", r3(r.meanMs)},
                        {"iterations", std::round(r.iterations * 100.0) / 100.0},
-                       {"success_rate", std::round(r.successRate * 1000.0) / 1000.0},
-                       {"solver_share", std::round(r.solverShare * 1000.0) / 1000.0}});
+                       {"success_rate", r3(r.successRate)},
+                       {"solver_share", r3(r.solverShare)}});
     return out.dump(2) + "\n";
+}
+
+std::vector<NmpcRatios> ratios(const std::vector<NmpcBenchmarkRow> &rows)
+{
+    std::map<std::tuple<int, int, std::string, std::string>, const NmpcBenchmarkRow *> at;
+    for (const NmpcBenchmarkRow &r : rows)
+        at[{r.horizon, r.obstacles, r.formulation, r.options}] = &r;
+    const auto ratio = [](const NmpcBenchmarkRow *num, const NmpcBenchmarkRow *den, bool median) {
+        if (!num || !den || num->cycles == 0 || den->cycles == 0)
+            return 0.0;
+        const double a = median ? num->p50Ms : num->meanMs;
+        const double b = median ? den->p50Ms : den->meanMs;
+        return b > 0.0 ? a / b : 0.0;
+    };
+    std::vector<NmpcRatios> out;
+    for (const NmpcBenchmarkRow &r : rows)
+    {
+        if (r.formulation != "auvplan" || r.options != "auvplan")
+            continue;
+        const auto find = [&](const char *formulation, const char *options) -> const NmpcBenchmarkRow * {
+            const auto it = at.find({r.horizon, r.obstacles, formulation, options});
+            return it == at.end() ? nullptr : it->second;
+        };
+        NmpcRatios q;
+        q.horizon = r.horizon;
+        q.obstacles = r.obstacles;
+        q.likeForLikeMedian = ratio(find("seed", "auvplan"), &r, true);
+        q.likeForLikeMean = ratio(find("seed", "auvplan"), &r, false);
+        q.defaultsMedian = ratio(find("seed", "default"), find("auvplan", "default"), true);
+        q.defaultsMean = ratio(find("seed", "default"), find("auvplan", "default"), false);
+        q.mixedMean = ratio(find("seed", "default"), &r, false);
+        q.slsqpMedian = ratio(find("slsqp", "default"), &r, true);
+        q.slsqpMean = ratio(find("slsqp", "default"), &r, false);
+        out.push_back(q);
+    }
+    return out;
 }
 
 std::string toMarkdown(const std::vector<NmpcBenchmarkRow> &rows)
 {
-    std::map<std::pair<int, int>, const NmpcBenchmarkRow *> seed, slsqp;
+    const auto x = [](double v) { return v > 0.0 ? fmt::format("{:.1f}x", v) : std::string("-"); };
+    std::string out =
+        "Like-for-like first: the thesis's formulation (\"seed\") over auvplan's, both on auvplan's solver options; "
+        "then both on Ipopt's default options; then the mixed ratio (seed on Ipopt's defaults over auvplan on its own "
+        "options, the figure this project used to quote, which mixes tuning into the formulation's gain); and NLopt's "
+        "SLSQP on the seed formulation over auvplan. Ratios of p50 (median) and of the mean per cycle.\n\n"
+        "| N | obstacles | like-for-like, median / mean | both on Ipopt defaults, median / mean | mixed (old headline), "
+        "mean | SLSQP (seed) / auvplan, median / mean |\n|---|---|---|---|---|---|\n";
+    for (const NmpcRatios &q : ratios(rows))
+        out += fmt::format("| {} | {} | {} / {} | {} / {} | {} | {} / {} |\n", q.horizon, q.obstacles,
+                           x(q.likeForLikeMedian), x(q.likeForLikeMean), x(q.defaultsMedian), x(q.defaultsMean),
+                           x(q.mixedMean), x(q.slsqpMedian), x(q.slsqpMean));
+    out += "\nEvery row: formulation, solver option set (below), the mean number of states optimised (n, after path "
+           "resolution; N is a real horizon when it is about N or more), cycles timed (every k-th where the row "
+           "samples), time per cycle, mean solver iterations, success (converged and the path passes the exact "
+           "check), the share of cycles that called a solver.\n\n"
+           "| N | obstacles | formulation | options | states | cycles | p50 / p95 / mean ms | iterations | success | "
+           "solver share |\n|---|---|---|---|---|---|---|---|---|---|\n";
+    std::map<std::string, std::string> legend;
     for (const NmpcBenchmarkRow &r : rows)
     {
-        if (r.formulation == "seed")
-            seed[{r.horizon, r.obstacles}] = &r;
-        if (r.formulation == "slsqp")
-            slsqp[{r.horizon, r.obstacles}] = &r;
+        out += fmt::format("| {} | {} | {} | {} | {:.1f} | {}{} | {:.2f} / {:.2f} / {:.2f} | {:.1f} | {:.0f} % | {:.0f} % |\n",
+                           r.horizon, r.obstacles, r.formulation, r.options, r.states, r.cycles,
+                           r.sampleEvery > 1 ? fmt::format(" (1 in {})", r.sampleEvery) : "", r.p50Ms, r.p95Ms,
+                           r.meanMs, r.iterations, 100.0 * r.successRate, 100.0 * r.solverShare);
+        legend[r.formulation + " / " + r.options] = r.optionsDetail;
     }
-    std::string out = "| N | obstacles | cycles | auvplan p50 / p95 ms | auvplan iterations | auvplan solver share | "
-                      "seed p50 / p95 ms | seed iterations | seed success | speed-up (mean) | "
-                      "SLSQP (seed) p50 / p95 ms | SLSQP success |\n"
-                      "|---|---|---|---|---|---|---|---|---|---|---|---|\n";
-    for (const NmpcBenchmarkRow &r : rows)
-    {
-        if (r.formulation != "auvplan")
-            continue;
-        const auto it = seed.find({r.horizon, r.obstacles});
-        const NmpcBenchmarkRow *s = it == seed.end() ? nullptr : it->second;
-        const auto q = slsqp.find({r.horizon, r.obstacles});
-        const NmpcBenchmarkRow *sq = q == slsqp.end() ? nullptr : q->second;
-        out += fmt::format("| {} | {} | {} | {:.2f} / {:.2f} | {:.1f} | {:.0f} % | {} | {} | {} | {} | {} | {} |\n", r.horizon,
-                           r.obstacles, r.cycles, r.p50Ms, r.p95Ms, r.iterations, 100.0 * r.solverShare,
-                           s ? fmt::format("{:.2f} / {:.2f}", s->p50Ms, s->p95Ms) : "-",
-                           s ? fmt::format("{:.1f}", s->iterations) : "-",
-                           s ? fmt::format("{:.0f} %", 100.0 * s->successRate) : "-",
-                           s && r.meanMs > 0 ? fmt::format("{:.1f}x", s->meanMs / r.meanMs) : "-",
-                           sq && sq->cycles > 0 ? fmt::format("{:.2f} / {:.2f} ({} cycles)", sq->p50Ms, sq->p95Ms, sq->cycles) : "-",
-                           sq && sq->cycles > 0 ? fmt::format("{:.0f} %", 100.0 * sq->successRate) : "-");
-    }
+    out += "\nOption sets:\n\n";
+    for (const auto &[key, detail] : legend)
+        out += fmt::format("- **{}**: {}\n", key, detail);
     return out;
 }
 

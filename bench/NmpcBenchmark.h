@@ -2,15 +2,22 @@
 /**
  * @file NmpcBenchmark.h
  * @brief NMPC solve time against horizon length and obstacle count (the axes of the
- *        thesis's Figure 19), auvplan's formulation against the thesis's as written.
+ *        thesis's Figure 19), auvplan's formulation against the thesis's as written, each on
+ *        two solver option sets, so that formulation and tuning can be told apart.
  *
- * For every (N, obstacles) a receding-horizon run flies the straight reference of case
- * study A.1 (start [0, 0, 1], goal [29, 0, 6], |k| = 1 m) among the first `obstacles` of
- * A.1's nine spheres (those nearest the straight path first). Every cycle is planned by
- * auvplan's NMPC, and the same cycle's problem (same x_0, x_N, obstacles and predicted
- * spheres) is also built and solved the thesis's way: every obstacle at every state and
- * midpoint, no culling, a cold start from the straight line (Algorithm 2), Ipopt's default
- * options, with the same Ipopt. Both are timed on the wall clock around everything they do.
+ * For every (N, obstacles) a receding-horizon run flies a straight route of 130 m at
+ * |k| = 1 m (start [0, 0, 1], goal [130, 0, 6]: longer than the largest horizon, so that every
+ * N is a real horizon for most of the run) among the first `obstacles` of case study A.1's
+ * nine spheres, stretched along the route (x scaled by 130 / 29; y, z and radii as in A.1, so
+ * each sphere sits where it sits relative to A.1's path), those nearest the path first.
+ * Every cycle is planned by auvplan's NMPC (it moves the vehicle), and:
+ *   - the same requests go to a second auvplan NMPC on Ipopt's default options;
+ *   - the same cycle's problem (same x_0, x_N, obstacles and predicted spheres) is built and
+ *     solved the thesis's way: every obstacle at every state and midpoint, no culling, a cold
+ *     start from the straight line (Algorithm 2), on Ipopt's default options ("seed",
+ *     "default") and on auvplan's options with auvplan's closed-form skip ("seed", "auvplan");
+ *   - and by NLopt's SLSQP on the thesis's formulation.
+ * Each is timed on the wall clock around everything it does for the cycle.
  */
 
 #include <functional>
@@ -23,15 +30,19 @@ namespace auvplan::bench
 struct NmpcBenchmarkRow
 {
     std::string formulation;  ///< "auvplan", "seed" (thesis formulation on Ipopt) or "slsqp" (on SLSQP)
+    std::string options;      ///< the solver option set: "auvplan" or "default" (Ipopt's own)
+    std::string optionsDetail;  ///< the options, spelled out
     int horizon{0};           ///< N
     int obstacles{0};
-    int cycles{0};
+    int cycles{0};            ///< cycles measured (every cycle, or a sample; see sampleEvery)
+    int sampleEvery{1};       ///< 1: every cycle; k: every k-th cycle (the slow rows at long horizons)
+    double states{0.0};       ///< mean number of states optimised (n, after path resolution)
     double p50Ms{0.0};
     double p95Ms{0.0};
     double meanMs{0.0};
     double iterations{0.0};   ///< mean solver iterations per cycle
     double successRate{0.0};  ///< cycles whose path passed the exact check
-    double solverShare{0.0};  ///< auvplan: cycles that needed the solver (the rest were closed form)
+    double solverShare{0.0};  ///< cycles that needed the solver (the rest were closed form)
 };
 
 /** @brief What to measure. */
@@ -39,18 +50,39 @@ struct NmpcBenchmarkOptions
 {
     std::vector<int> horizons{10, 20, 50, 100};
     std::vector<int> obstacleCounts{0, 1, 4, 9};
-    int maxCycles{0};  ///< 0: the whole run to the goal
+    int maxCycles{0};      ///< 0: the whole run to the goal
+    double startDistance{0.0};  ///< m along the route where the run starts (a smoke run starts among the spheres)
     bool withSlsqp{true};  ///< also solve the thesis's formulation with NLopt's SLSQP
 };
+
+/** @brief Length of the benchmark route (m). */
+inline constexpr double kNmpcBenchRouteLength = 130.0;
 
 /** @brief Runs the benchmark; @p progress (may be empty) gets a line per finished row. */
 std::vector<NmpcBenchmarkRow> runNmpcBenchmark(const NmpcBenchmarkOptions &options,
                                                const std::function<void(const NmpcBenchmarkRow &)> &progress = {});
 
-/** @brief The rows as a JSON array (formulation, N, obstacles, p50_ms, p95_ms, iterations, ...). */
+/** @brief The rows as a JSON array (formulation, options, N, obstacles, states, p50_ms, p95_ms, mean_ms, ...). */
 std::string toJson(const std::vector<NmpcBenchmarkRow> &rows);
 
-/** @brief A Markdown table with the auvplan / seed ratios. */
+/** @brief Markdown: the like-for-like ratios first, then every row with its option set, and the option sets. */
 std::string toMarkdown(const std::vector<NmpcBenchmarkRow> &rows);
+
+/** @brief The headline ratios of one (N, obstacles): seed over auvplan, by median and by mean. */
+struct NmpcRatios
+{
+    int horizon{0};
+    int obstacles{0};
+    double likeForLikeMedian{0.0};  ///< seed / auvplan, both on auvplan's options
+    double likeForLikeMean{0.0};
+    double defaultsMedian{0.0};     ///< seed / auvplan, both on Ipopt's default options
+    double defaultsMean{0.0};
+    double mixedMean{0.0};          ///< seed on Ipopt's defaults / auvplan on its own (the old headline)
+    double slsqpMedian{0.0};        ///< SLSQP (seed formulation) / auvplan on its options; 0 when not run
+    double slsqpMean{0.0};
+};
+
+/** @brief The ratios of every (N, obstacles) that has both formulations. */
+std::vector<NmpcRatios> ratios(const std::vector<NmpcBenchmarkRow> &rows);
 
 }  // namespace auvplan::bench

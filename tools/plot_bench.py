@@ -7,7 +7,10 @@ formulation side by side; and the solver iterations.
 
 BENCH.json is a list of rows (or {"rows": [...]}) with at least
 {"formulation": "auvplan" | "seed", "N": int, "obstacles": int, "p50_ms": float,
- "p95_ms": float, "iterations": float}; other keys are ignored. Writes
+ "p95_ms": float, "iterations": float}, and "options" ("auvplan" | "default": the solver
+option set of the row); other keys are ignored. Only the rows of one option set are drawn
+(--options, default auvplan: both formulations on the same solver options, like-for-like);
+rows without "options" are drawn whatever --options says. Writes
 DIR/planning_time_vs_horizon.{png,svg} (DIR: the JSON file's folder by default). The time
 axis is linear as in the thesis unless the p50 times span more than two decades (auto).
 
@@ -59,7 +62,9 @@ def load_rows(path):
         if missing:
             raise BenchFileError(f"{path}: row {k}: missing {', '.join(missing)}")
         try:
-            out.append({key: kind(row[key]) for key, kind in REQUIRED.items()})
+            checked = {key: kind(row[key]) for key, kind in REQUIRED.items()}
+            checked["options"] = str(row["options"]) if "options" in row else None
+            out.append(checked)
         except (TypeError, ValueError) as error:
             raise BenchFileError(f"{path}: row {k}: {error}") from error
     return out
@@ -73,7 +78,14 @@ def use_log_scale(rows, scale="auto"):
     return bool(positive) and max(positive) > 100 * min(positive)
 
 
-def figure(rows, log=False):
+def select_options(rows, options):
+    """The rows of one solver option set ("all": every row); rows that name none are kept."""
+    if options == "all":
+        return rows
+    return [r for r in rows if r["options"] in (None, options)]
+
+
+def figure(rows, log=False, options="auvplan"):
     """Planning time (p50 line, p50..p95 band) and iterations against N."""
     fig, (ax_time, ax_iter) = plt.subplots(1, 2, figsize=(12, 4.6), layout="constrained")
     counts = sorted({r["obstacles"] for r in rows})
@@ -86,16 +98,21 @@ def figure(rows, log=False):
                          key=lambda r: r["N"])
             if not sel:
                 continue
-            horizon = [r["N"] for r in sel]
-            p50 = [r["p50_ms"] for r in sel]
-            p95 = [r["p95_ms"] for r in sel]
             label = f"{formulation}, {n} obstacle{'s' if n != 1 else ''}"
-            ax_time.plot(horizon, p50, color=colours[n], label=label, **style)
-            ax_time.fill_between(horizon, p50, p95, color=colours[n], alpha=0.12, lw=0)
-            ax_iter.plot(horizon, [r["iterations"] for r in sel], color=colours[n], label=label, **style)
+            for opts in sorted({str(r["options"]) for r in sel}):
+                line = [r for r in sel if str(r["options"]) == opts]
+                horizon = [r["N"] for r in line]
+                p50 = [r["p50_ms"] for r in line]
+                p95 = [r["p95_ms"] for r in line]
+                named = label if options != "all" or opts == "None" else f"{label} ({opts} options)"
+                ax_time.plot(horizon, p50, color=colours[n], label=named, **style)
+                ax_time.fill_between(horizon, p50, p95, color=colours[n], alpha=0.12, lw=0)
+                ax_iter.plot(horizon, [r["iterations"] for r in line], color=colours[n], label=named, **style)
     ax_time.set_xlabel("horizon length N (states)")
     ax_time.set_ylabel("planning time per cycle [ms] (line: p50, band: to p95)")
-    ax_time.set_title("Planning time against horizon length (thesis Figure 19)", fontsize=10)
+    which = {"auvplan": "both on auvplan's solver options", "default": "both on Ipopt's default options",
+             "all": "every option set"}.get(options, f"{options} options")
+    ax_time.set_title(f"Planning time against horizon length (thesis Figure 19), {which}", fontsize=10)
     ax_iter.set_xlabel("horizon length N (states)")
     ax_iter.set_ylabel("solver iterations per cycle (mean)")
     ax_iter.set_title("Solver iterations", fontsize=10)
@@ -117,6 +134,8 @@ def main(argv=None):
     parser.add_argument("--formats", default="png,svg")
     parser.add_argument("--dpi", type=float, default=100.0)
     parser.add_argument("--scale", choices=("auto", "linear", "log"), default="auto", help="time axis (default: auto)")
+    parser.add_argument("--options", choices=("auvplan", "default", "all"), default="auvplan",
+                        help="the solver option set drawn (default: auvplan, like-for-like)")
     args = parser.parse_args(argv)
     try:
         rows = load_rows(args.bench_json)
@@ -125,7 +144,11 @@ def main(argv=None):
         return 2
     out_dir = args.out or os.path.dirname(os.path.abspath(args.bench_json))
     os.makedirs(out_dir, exist_ok=True)
-    fig = figure(rows, use_log_scale(rows, args.scale))
+    rows = select_options(rows, args.options)
+    if not rows:
+        sys.stderr.write(f"plot_bench.py: {args.bench_json}: no row ran on the {args.options} options\n")
+        return 2
+    fig = figure(rows, use_log_scale(rows, args.scale), args.options)
     written = []
     for fmt in [f.strip() for f in args.formats.split(",") if f.strip()]:
         path = os.path.join(out_dir, f"{STEM}.{fmt}")

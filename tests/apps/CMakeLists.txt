@@ -20,14 +20,13 @@ if(TARGET mission_from_code)
            COMMAND mission_from_code ${PROJECT_BINARY_DIR}/examples-out/mission_from_code)
 endif()
 
-# Smoke runs of the benchmarks: they still run (their figures come from scripts/benchmarks.sh).
-foreach(_bench nmpc scaling missions local)
-  set(_args bench ${_bench} --quick)
-  if(_bench STREQUAL "nmpc")
-    list(APPEND _args --no-slsqp)
-  endif()
-  add_test(NAME Bench.${_bench}.Smoke COMMAND auvplan ${_args})
-endforeach()
+# Smoke runs of the benchmarks: small runs whose output is checked (the figures come from
+# scripts/benchmarks.sh, never from a timed test).
+auvplan_add_test_suite(test_bench_smoke
+  SOURCES
+    BenchSmokeTest.cpp
+  LIBS)
+add_dependencies(test_bench_smoke auvplan)
 if(TARGET bench_global)
   add_test(NAME Bench.global.Smoke COMMAND bench_global --quick --planners RRTstar --scenarios case1_cluttered)
 endif()

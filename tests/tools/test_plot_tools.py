@@ -257,6 +257,29 @@ class PlotBench(unittest.TestCase):
         self.assertEqual(result.returncode, 0, result.stderr)
         self.assertTrue(os.path.isfile(os.path.join(self.dir, "sub", "planning_time_vs_horizon.png")))
 
+    def test_one_option_set_is_drawn(self):
+        rows = []
+        for formulation in ("auvplan", "seed"):
+            for options in ("auvplan", "default"):
+                for n in (10, 20):
+                    rows.append({"formulation": formulation, "options": options, "N": n, "obstacles": 9,
+                                 "p50_ms": 1.0 + n, "p95_ms": 2.0 + n, "iterations": 5})
+        path = os.path.join(self.dir, "bench.json")
+        with open(path, "w") as f:
+            json.dump(rows, f)
+        plot_bench = importlib.import_module("plot_bench")
+        loaded = plot_bench.load_rows(path)
+        self.assertEqual({r["options"] for r in plot_bench.select_options(loaded, "auvplan")}, {"auvplan"})
+        self.assertEqual(len(plot_bench.select_options(loaded, "all")), 8)
+        with open(path, "w") as f:
+            json.dump([r for r in rows if r["options"] == "default"], f)
+        # The file holds only Ipopt-default rows: the like-for-like default finds nothing to draw.
+        result = tools_main("plot_bench.py", path, "--formats", "png")
+        self.assertEqual(result.returncode, 2)
+        self.assertIn("no row ran on the auvplan options", result.stderr)
+        result = tools_main("plot_bench.py", path, "--formats", "png", "--options", "default")
+        self.assertEqual(result.returncode, 0, result.stderr)
+
     def test_bad_rows_exit_two(self):
         path = os.path.join(self.dir, "bench.json")
         for text, message in (("[", "not valid JSON"), ("[]", "non-empty list"),

@@ -1,0 +1,178 @@
+// Smoke runs of `auvplan bench ...`: small, but they check what the full benchmarks report
+// (their figures come from scripts/benchmarks.sh, never from a timed test).
+#include <gmock/gmock.h>
+#include <gtest/gtest.h>
+
+#include "support/RunAuvplan.h"
+
+#include <nlohmann/json.hpp>
+
+#include <cstdlib>
+#include <filesystem>
+#include <fstream>
+#include <map>
+#include <sstream>
+#include <string>
+#include <tuple>
+#include <vector>
+
+namespace
+{
+using auvplan::test::Outcome;
+using auvplan::test::runAuvplan;
+using ::testing::HasSubstr;
+
+std::filesystem::path scratch(const std::string &name)
+{
+    const auto dir = std::filesystem::temp_directory_path() / ("auvplan-bench-smoke-" + name);
+    std::filesystem::remove_all(dir);
+    std::filesystem::create_directories(dir);
+    return dir;
+}
+
+std::string readFile(const std::filesystem::path &path)
+{
+    std::ifstream in(path);
+    std::stringstream s;
+    s << in.rdbuf();
+    return s.str();
+}
+
+/// The cells of the Markdown table rows of @p text whose first cell is @p first.
+std::vector<std::vector<std::string>> tableRows(const std::string &text, const std::string &first)
+{
+    std::vector<std::vector<std::string>> rows;
+    std::istringstream in(text);
+    std::string line;
+    while (std::getline(in, line))
+    {
+        if (line.rfind("| ", 0) != 0)
+            continue;
+        std::vector<std::string> cells;
+        std::size_t at = 1;
+        while (at < line.size())
+        {
+            const std::size_t next = line.find('|', at);
+            if (next == std::string::npos)
+                break;
+            std::string cell = line.substr(at, next - at);
+            cell.erase(0, cell.find_first_not_of(' '));
+            cell.erase(cell.find_last_not_of(' ') + 1);
+            cells.push_back(cell);
+            at = next + 1;
+        }
+        if (!cells.empty() && cells[0] == first)
+            rows.push_back(cells);
+    }
+    return rows;
+}
+}  // namespace
+
+TEST(BenchSmoke, NmpcRowsAreLikeForLikeAndRecordTheirOptions)
+{
+    const auto dir = scratch("nmpc");
+    const Outcome o = runAuvplan("bench nmpc --quick --no-slsqp --json " + (dir / "nmpc.json").string());
+    ASSERT_EQ(o.status, 0) << o.output;
+    EXPECT_THAT(o.output, HasSubstr("like-for-like"));
+    const nlohmann::json rows = nlohmann::json::parse(readFile(dir / "nmpc.json"));
+    ASSERT_TRUE(rows.is_array());
+    std::map<std::tuple<int, int, std::string, std::string>, nlohmann::json> at;
+    for (const auto &r : rows)
+    {
+        for (const char *key : {"formulation", "options", "options_detail", "N", "obstacles", "states", "p50_ms",
+                                "p95_ms", "mean_ms", "cycles", "success_rate"})
+            ASSERT_TRUE(r.contains(key)) << key << " missing in " << r.dump();
+        at[{r["N"].get<int>(), r["obstacles"].get<int>(), r["formulation"].get<std::string>(),
+            r["options"].get<std::string>()}] = r;
+    }
+    // --quick: N = 10 and 20, 0 and 9 obstacles, four rows each.
+    ASSERT_EQ(rows.size(), 16u);
+    for (const int n : {10, 20})
+        for (const int obstacles : {0, 9})
+        {
+            SCOPED_TRACE("N = " + std::to_string(n) + ", obstacles = " + std::to_string(obstacles));
+            const auto ours = at.at({n, obstacles, "auvplan", "auvplan"});
+            for (const auto &[formulation, options] : std::vector<std::pair<std::string, std::string>>{
+                     {"auvplan", "auvplan"}, {"auvplan", "default"}, {"seed", "auvplan"}, {"seed", "default"}})
+            {
+                SCOPED_TRACE(formulation + " on " + options + " options");
+                const auto it = at.find({n, obstacles, formulation, options});
+                ASSERT_NE(it, at.end());
+                const auto &r = it->second;
+                EXPECT_GT(r["cycles"].get<int>(), 0);
+                EXPECT_GT(r["success_rate"].get<double>(), 0.0);
+                EXPECT_GT(r["p50_ms"].get<double>(), 0.0);
+                // The option set is named and spelled out: Ipopt's defaults are tol 1e-8.
+                EXPECT_THAT(r["options_detail"].get<std::string>(),
+                            HasSubstr(options == "default" ? "tol 1e-08" : "tol 0.0001"));
+                // The route is longer than the horizon: N is a real horizon, and both
+                // formulations solve problems of the same size in the same cycles.
+                EXPECT_GE(r["states"].get<double>(), n);
+                if (formulation == "seed")
+                {
+                    EXPECT_DOUBLE_EQ(r["states"].get<double>(), ours["states"].get<double>());
+                }
+            }
+        }
+    std::filesystem::remove_all(dir);
+}
+
+TEST(BenchSmoke, ScalingKeepsFarObstaclesOutOfTheNlp)
+{
+    const Outcome o = runAuvplan("bench scaling --quick");
+    ASSERT_EQ(o.status, 0) << o.output;
+    const auto small = tableRows(o.output, "10");
+    const auto large = tableRows(o.output, "1000");
+    ASSERT_EQ(small.size(), 1u) << o.output;
+    ASSERT_EQ(large.size(), 1u) << o.output;
+    for (const auto &row : {small[0], large[0]})
+    {
+        ASSERT_EQ(row.size(), 8u);
+        EXPECT_GT(std::stoi(row[1]), 0);       // cycles
+        EXPECT_GT(std::stod(row[2]), 0.0);     // p50 ms
+        EXPECT_TRUE(row[6] == "yes" || row[6] == "no");  // goal reached (20 cycles only: not yet)
+        EXPECT_GT(std::stod(row[7]), 0.0);     // min clearance
+    }
+    // A world of 1,000 obstacles puts no more into the NLP than one of 10 (sound culling).
+    EXPECT_LE(std::stod(large[0][4]), std::stod(small[0][4]) + 1.0);
+}
+
+TEST(BenchSmoke, LocalPlannersAreComparedOnTheSameMissions)
+{
+    const Outcome o = runAuvplan("bench local --quick");
+    ASSERT_EQ(o.status, 0) << o.output;
+    for (const std::string planner : {"nmpc", "apf", "rrt_replan"})
+    {
+        SCOPED_TRACE(planner);
+        const auto summary = tableRows(o.output, planner);
+        ASSERT_EQ(summary.size(), 1u) << o.output;
+        ASSERT_EQ(summary[0].size(), 6u);
+        const std::string &missions = summary[0][1];  // "k/n"
+        EXPECT_NE(missions.find('/'), std::string::npos);
+        EXPECT_NE(missions.substr(missions.find('/') + 1), "0");
+        if (planner == "nmpc")
+        {
+            EXPECT_EQ(missions.substr(0, missions.find('/')), missions.substr(missions.find('/') + 1));
+            EXPECT_EQ(summary[0][3], "0");  // collisions
+        }
+    }
+}
+
+TEST(BenchSmoke, MissionsRunFasterThanRealTime)
+{
+    const Outcome o = runAuvplan("bench missions --quick");
+    ASSERT_EQ(o.status, 0) << o.output;
+    int rows = 0;
+    std::istringstream in(o.output);
+    std::string line;
+    while (std::getline(in, line))
+    {
+        if (line.rfind("| ", 0) != 0 || line.find("x |") == std::string::npos)
+            continue;
+        ++rows;
+        EXPECT_NE(line.find("| yes |"), std::string::npos) << line;
+        const auto factor = line.substr(0, line.find("x |"));
+        EXPECT_GT(std::stod(factor.substr(factor.rfind('|') + 1)), 1.0) << line;
+    }
+    EXPECT_GE(rows, 1) << o.output;
+}
