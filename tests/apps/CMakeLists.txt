@@ -28,5 +28,7 @@ auvplan_add_test_suite(test_bench_smoke
   LIBS)
 add_dependencies(test_bench_smoke auvplan)
 if(TARGET bench_global)
+  # It passes only when RRT* solved the leg of case 1 (1/1) and reported a first-solution time.
   add_test(NAME Bench.global.Smoke COMMAND bench_global --quick --planners RRTstar --scenarios case1_cluttered)
+  set_tests_properties(Bench.global.Smoke PROPERTIES PASS_REGULAR_EXPRESSION "RRTstar +1/1 +[0-9.]+ \\([0-9.]+\\) +[0-9.]+")
 endif()
