@@ -54,6 +54,8 @@ std::string PlanRequest::validate() const
     if (costThreshold && !(*costThreshold > 0.0))
         complain("costThreshold must be > 0 (or +infinity to stop at the first solution), got " +
                  formatNumber(*costThreshold));
+    if (maxClimbAngle && !(*maxClimbAngle > 0.0 && *maxClimbAngle <= M_PI / 2))
+        complain("maxClimbAngle must be in (0, pi/2], got " + formatNumber(*maxClimbAngle));
     for (std::size_t i = 0; i < viaPoints.size(); ++i)
     {
         if (!viaPoints[i].allFinite())

@@ -57,6 +57,9 @@ struct PlanRequest
     std::uint64_t seed{1};
     /** Intermediate points, used by planners that follow a given route ("waypoints"). */
     std::vector<Vec3> viaPoints;
+    /** The vehicle's climb limit (rad from the horizontal): the sampling planners keep every
+        segment within it; a given route ("waypoints") is flown as given. */
+    std::optional<double> maxClimbAngle;
 
     /** @brief Empty when the request is well formed, else what is wrong. */
     std::string validate() const;

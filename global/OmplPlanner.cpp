@@ -261,7 +261,8 @@ PlanResult OmplPlanner::plan(const PlanRequest &request, const StopCondition &st
 
     if (const std::string problem = request.validate(); !problem.empty())
         return finish(PlanStatus::InvalidRequest, problem);
-    const PlanningClearance rule(world(), request.vehicleRadius, request.clearance);
+    PlanningClearance rule(world(), request.vehicleRadius, request.clearance);
+    rule.setMaxClimbAngle(request.maxClimbAngle);
     if (const std::string problem = rule.pointProblem(request.start, "start"); !problem.empty())
         return finish(PlanStatus::InvalidStart, problem);
     if (const std::string problem = rule.pointProblem(request.goal, "goal"); !problem.empty())

@@ -38,7 +38,16 @@ bool PlanningClearance::segmentIsFree(const Vec3 &a, const Vec3 &b) const
 {
     if (!a.allFinite() || !b.allFinite())
         return false;
-    return world_->segmentIsFree(a, b, radius_ + clearance_, 0.0);
+    return climbIsAllowed(a, b) && world_->segmentIsFree(a, b, radius_ + clearance_, 0.0);
+}
+
+bool PlanningClearance::climbIsAllowed(const Vec3 &a, const Vec3 &b) const
+{
+    if (!maxClimbTangent_)
+        return true;
+    const Vec3 d = b - a;
+    // |dz| <= tan(limit) * horizontal length, with a little slack (1e-9 m) for a point-like segment.
+    return std::abs(d.z()) <= *maxClimbTangent_ * std::hypot(d.x(), d.y()) + 1e-9;
 }
 
 std::string PlanningClearance::pointProblem(const Vec3 &p, const std::string &what) const

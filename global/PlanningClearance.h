@@ -20,6 +20,8 @@
 
 #include "environment/World.h"
 
+#include <cmath>
+#include <optional>
 #include <string>
 
 namespace auvplan::global
@@ -39,8 +41,14 @@ public:
     /** @brief Signed planning clearance at @p p (>= 0 when free): min(bounds margin, obstacle clearance - clearance). */
     double stateClearance(const Vec3 &p) const;
 
-    /** @brief True when every point of [a, b] is free (exact swept-sphere check). */
+    /** @brief True when every point of [a, b] is free (exact swept-sphere check) and the
+     *         segment climbs or dives no steeper than the climb limit, when there is one. */
     bool segmentIsFree(const Vec3 &a, const Vec3 &b) const;
+
+    /** @brief Segments steeper than @p angle (rad from the horizontal) are not free; empty: no limit. */
+    void setMaxClimbAngle(std::optional<double> angle) { maxClimbTangent_ = angle ? std::optional<double>(std::tan(*angle)) : std::nullopt; }
+    /** @brief True when [a, b] is within the climb limit (always, without one). */
+    bool climbIsAllowed(const Vec3 &a, const Vec3 &b) const;
 
     /**
      * @brief Empty when @p p is free, else why not, naming what it hits, e.g.
@@ -57,6 +65,7 @@ private:
     environment::WorldPtr world_;
     double radius_;
     double clearance_;
+    std::optional<double> maxClimbTangent_;
 };
 
 }  // namespace auvplan::global

@@ -266,6 +266,7 @@ private:
         r.vehicleRadius = v.spec->radius;
         r.clearance = scenario_.planner.global.clearance;
         r.step = scenario_.planner.step;
+        r.maxClimbAngle = scenario_.planner.local.maxClimbAngle;
         // Deterministic runs: no wall-clock limit may decide a plan; the planners stop on their
         // own rule (first solution or cost convergence), with a generous safety net.
         r.timeLimitS = options_.deterministic ? std::max(scenario_.planner.global.timeLimitS, kDeterministicGlobalLimitS)

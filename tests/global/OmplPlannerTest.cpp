@@ -5,6 +5,7 @@
 
 #include "global/OmplPlanners.h"
 #include "global/PlannerRegistry.h"
+#include "local/Path.h"
 #include "tests/global/GlobalTestSupport.h"
 
 #include <gmock/gmock.h>
@@ -482,6 +483,36 @@ std::vector<std::string> builtinOmplPlannerNames()
 
 INSTANTIATE_TEST_SUITE_P(Planners, BuiltinOmplPlannerTest, ::testing::ValuesIn(builtinOmplPlannerNames()),
                          [](const auto &param) { return param.param; });
+
+TEST(OmplPlannerClimb, AGoalStraightAboveIsReachedWithinTheClimbLimit)
+{
+    // 8 m straight up in open water: the straight line climbs 90 degrees. With a 30 degree
+    // limit every segment of the path (and so every motion the planner accepted) stays within it.
+    const auto planner = makeOmplPlanner("RRTstar", test::emptyWorld());
+    PlanRequest request;
+    request.start = Vec3(10, 10, 1);
+    request.goal = Vec3(10, 10, 9);
+    request.timeLimitS = 2.0;
+    request.costThreshold = kInfinity;  // the first solution
+    request.maxClimbAngle = 30.0 * M_PI / 180.0;
+    for (std::uint64_t seed = 1; seed <= 5; ++seed)
+    {
+        request.seed = seed;
+        const PlanResult result = planner->plan(request);
+        ASSERT_TRUE(result.usable()) << result.message;
+        EXPECT_EQ(result.status, PlanStatus::ExactSolution) << result.message;
+        EXPECT_LE(local::maxClimbAngle(result.waypoints), *request.maxClimbAngle + 1e-6) << "seed " << seed;
+        EXPECT_GE(result.length, 8.0 / std::sin(*request.maxClimbAngle) - 1e-6);  // no shorter way up
+        EXPECT_LT((result.waypoints.back() - request.goal).norm(), 1e-9);
+    }
+    // Without the limit the straight line is the path.
+    request.maxClimbAngle.reset();
+    const PlanResult straight = makeOmplPlanner("RRTstar", test::emptyWorld())->plan(request);
+    ASSERT_TRUE(straight.usable());
+    EXPECT_NEAR(straight.length, 8.0, 1e-9);
+    request.maxClimbAngle = 0.0;
+    EXPECT_NE(request.validate().find("maxClimbAngle"), std::string::npos);
+}
 
 }  // namespace
 }  // namespace auvplan::global
