@@ -64,7 +64,7 @@ struct SolveOptions
         refinement, no second-order corrections, and stop at the first acceptable iterate
         (feasible to 1e-6): for these small banded systems MUMPS's fixed cost per call
         dominates (about 180k instructions each in MUMPS 5.5), so fewer calls is faster
-        (measured with callgrind; see docs/benchmarks.md). */
+        (measured with callgrind: docs/profile.md, scripts/profile-nmpc.sh). */
     bool lightweightLinearAlgebra{true};
     bool warmStart{false};           ///< the initial point is a previous solution: start with a small barrier
     /** Further solver options by name, applied last (Ipopt: integer, numeric or string options). */
