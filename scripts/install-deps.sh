@@ -4,7 +4,7 @@
 # Uses sudo when not run as root. Debian 12 (bookworm).
 set -euo pipefail
 
-# Build tools, libraries, and what the figures and replay need.
+# Build tools, libraries, what the figures and replay need, and the style check (clang-format).
 PACKAGES=(
   g++ make cmake ninja-build pkg-config ccache git
   libompl-dev libfcl-dev coinor-libipopt-dev libeigen3-dev libboost-dev
@@ -12,6 +12,7 @@ PACKAGES=(
   libnlopt-cxx-dev
   python3 python3-matplotlib python3-numpy python3-yaml
   chromium
+  clang-format
 )
 # npm builds the replay bundle (three.js + esbuild, tools/replay) and its test. Debian's npm
 # (which brings Node.js) is asked for only when no npm is on PATH: a machine with another

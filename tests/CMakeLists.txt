@@ -22,3 +22,24 @@ add_subdirectory(local)
 add_subdirectory(mission)
 add_subdirectory(apps)
 add_subdirectory(tools)
+
+# The sources are clang-format clean (.clang-format; Debian 12's clang-format 14, which
+# scripts/install-deps.sh installs): `clang-format -i FILE` fixes what this test finds.
+find_program(AUVPLAN_CLANG_FORMAT NAMES clang-format clang-format-14)
+if(AUVPLAN_CLANG_FORMAT)
+  file(GLOB_RECURSE _auvplan_formatted CONFIGURE_DEPENDS
+       ${PROJECT_SOURCE_DIR}/environment/*.cpp ${PROJECT_SOURCE_DIR}/environment/*.h
+       ${PROJECT_SOURCE_DIR}/global/*.cpp ${PROJECT_SOURCE_DIR}/global/*.h
+       ${PROJECT_SOURCE_DIR}/local/*.cpp ${PROJECT_SOURCE_DIR}/local/*.h
+       ${PROJECT_SOURCE_DIR}/mission/*.cpp ${PROJECT_SOURCE_DIR}/mission/*.h
+       ${PROJECT_SOURCE_DIR}/apps/*.cpp ${PROJECT_SOURCE_DIR}/apps/*.h
+       ${PROJECT_SOURCE_DIR}/bench/*.cpp ${PROJECT_SOURCE_DIR}/bench/*.h
+       ${PROJECT_SOURCE_DIR}/examples/*.cpp ${PROJECT_SOURCE_DIR}/examples/*.h
+       ${PROJECT_SOURCE_DIR}/tests/*.cpp ${PROJECT_SOURCE_DIR}/tests/*.h)
+  add_test(NAME Style.ClangFormat
+           COMMAND ${AUVPLAN_CLANG_FORMAT} --dry-run --Werror ${_auvplan_formatted}
+           WORKING_DIRECTORY ${PROJECT_SOURCE_DIR})
+else()
+  message(WARNING "auvplan: clang-format not found: the Style.ClangFormat test is not added "
+                  "(scripts/install-deps.sh installs it)")
+endif()
