@@ -83,20 +83,23 @@ int runNmpcBench(const NmpcArguments &args)
         options.horizons = {10, 20};
         options.obstacleCounts = {0, 9};
         options.maxCycles = 20;
-        options.startDistance = 18.0;  // just before the first spheres (x = 22 and 27 m)
+        options.startDistance = 18.0; // just before the first spheres (x = 22 and 27 m)
     }
     options.withSlsqp = !args.noSlsqp;
     fmt::print(stderr,
                "auvplan bench nmpc: {} (N x obstacles), receding horizon along a {:g} m route among case study A.1's "
                "spheres\n",
                machineLine(), bench::kNmpcBenchRouteLength);
-    const auto rows = bench::runNmpcBenchmark(options, [](const bench::NmpcBenchmarkRow &r) {
-        fmt::print(stderr,
-                   "  {:7} {:7} N={:3} obstacles={} states={:5.1f} cycles={:3} p50 {:8.3f} ms p95 {:8.3f} ms mean "
-                   "{:8.3f} ms iterations {:6.1f} success {:3.0f} %\n",
-                   r.formulation, r.options, r.horizon, r.obstacles, r.states, r.cycles, r.p50Ms, r.p95Ms, r.meanMs,
-                   r.iterations, 100.0 * r.successRate);
-    });
+    const auto rows = bench::runNmpcBenchmark(
+        options,
+        [](const bench::NmpcBenchmarkRow &r)
+        {
+            fmt::print(stderr,
+                       "  {:7} {:7} N={:3} obstacles={} states={:5.1f} cycles={:3} p50 {:8.3f} ms p95 {:8.3f} ms mean "
+                       "{:8.3f} ms iterations {:6.1f} success {:3.0f} %\n",
+                       r.formulation, r.options, r.horizon, r.obstacles, r.states, r.cycles, r.p50Ms, r.p95Ms, r.meanMs,
+                       r.iterations, 100.0 * r.successRate);
+        });
     const std::string table = bench::toMarkdown(rows);
     fmt::print("{}", table);
     if (!writeText(args.json, bench::toJson(rows)) || !writeText(args.markdown, table))
@@ -120,10 +123,14 @@ int runLocalBench(const SuiteArguments &args)
     if (args.quick)
         files.resize(1);
     const int random = args.quick ? 0 : args.random;
-    const auto rows = bench::runLocalPlannerBenchmark(args.planners, files, random, args.seed, [](const bench::LocalPlannerRow &r) {
-        fmt::print(stderr, "  {:28} {:10} {} goals {}/{} path {:.1f} m min clearance {:.3f} m\n", r.scenario, r.planner,
-                   r.success ? "ok    " : "FAILED", r.goalsReached, r.goalsTotal, r.pathLength, r.minClearance);
-    });
+    const auto rows = bench::runLocalPlannerBenchmark(
+        args.planners, files, random, args.seed,
+        [](const bench::LocalPlannerRow &r)
+        {
+            fmt::print(stderr, "  {:28} {:10} {} goals {}/{} path {:.1f} m min clearance {:.3f} m\n", r.scenario,
+                       r.planner, r.success ? "ok    " : "FAILED", r.goalsReached, r.goalsTotal, r.pathLength,
+                       r.minClearance);
+        });
     const std::string table = bench::toMarkdown(rows);
     fmt::print("{}", table);
     return writeText(args.markdown, table) ? kExitSuccess : kExitInvalidInput;
@@ -135,30 +142,33 @@ int runMissionsBench(const SuiteArguments &args)
     std::vector<std::string> files = args.scenarios.empty() ? caseStudyFiles() : args.scenarios;
     if (args.quick)
         files.resize(1);
-    const auto rows = bench::runMissionBenchmark("/proc/self/exe", files, args.quick ? 1 : args.repetitions,
-                                                 [](const bench::MissionRow &r) {
-                                                     fmt::print(stderr, "  {:28} {:.0f}x real time, {:.1f} MB\n",
-                                                                r.scenario, r.realTimeFactor, r.peakRssMb);
-                                                 });
+    const auto rows = bench::runMissionBenchmark(
+        "/proc/self/exe", files, args.quick ? 1 : args.repetitions,
+        [](const bench::MissionRow &r)
+        { fmt::print(stderr, "  {:28} {:.0f}x real time, {:.1f} MB\n", r.scenario, r.realTimeFactor, r.peakRssMb); });
     const std::string table = bench::toMarkdown(rows);
     fmt::print("{}", table);
     return writeText(args.markdown, table) ? kExitSuccess : kExitInvalidInput;
 }
-}  // namespace
+} // namespace
 
 void addBenchCommand(CLI::App &app, int &exitCode)
 {
     CLI::App *bench = app.add_subcommand("bench", "Benchmarks (timing on this machine; not tests)");
     bench->require_subcommand(1);
     auto nmpc = std::make_shared<NmpcArguments>();
-    CLI::App *n = bench->add_subcommand("nmpc", "NMPC solve time against horizon length and obstacles, auvplan vs the thesis's formulation");
+    CLI::App *n = bench->add_subcommand(
+        "nmpc", "NMPC solve time against horizon length and obstacles, auvplan vs the thesis's formulation");
     n->add_option("--json", nmpc->json, "Write the rows as JSON");
     n->add_option("--markdown", nmpc->markdown, "Write the table as Markdown");
-    n->add_flag("--quick", nmpc->quick, "20 cycles of N = 10, 20 and 0, 9 obstacles from 18 m along the route, among the first spheres (a smoke test)");
+    n->add_flag(
+        "--quick", nmpc->quick,
+        "20 cycles of N = 10, 20 and 0, 9 obstacles from 18 m along the route, among the first spheres (a smoke test)");
     n->add_flag("--no-slsqp", nmpc->noSlsqp, "Leave out NLopt's SLSQP (the slowest column)");
     n->callback([nmpc, &exitCode] { exitCode = runNmpcBench(*nmpc); });
 
-    const auto suite = [bench](const char *name, const char *help) {
+    const auto suite = [bench](const char *name, const char *help)
+    {
         auto args = std::make_shared<SuiteArguments>();
         CLI::App *c = bench->add_subcommand(name, help);
         c->add_option("--markdown", args->markdown, "Write the table as Markdown");
@@ -171,7 +181,8 @@ void addBenchCommand(CLI::App &app, int &exitCode)
     }
     {
         auto [c, args] = suite("local", "Local planners (nmpc, apf, rrt_replan) on the same missions");
-        c->add_option("--scenario", args->scenarios, "Scenario files (default: the six case studies and the default mission)");
+        c->add_option("--scenario", args->scenarios,
+                      "Scenario files (default: the six case studies and the default mission)");
         c->add_option("--planners", args->planners, "Local planners by name")->delimiter(',');
         c->add_option("--random", args->random, "Random scenarios from the generator, besides the files (default 10)");
         c->add_option("--seed", args->seed, "Seed of the random scenarios (default 2026)");
@@ -179,10 +190,11 @@ void addBenchCommand(CLI::App &app, int &exitCode)
     }
     {
         auto [c, args] = suite("missions", "Whole missions: real-time factor and peak memory, each in its own process");
-        c->add_option("--scenario", args->scenarios, "Scenario files (default: the six case studies and the default mission)");
+        c->add_option("--scenario", args->scenarios,
+                      "Scenario files (default: the six case studies and the default mission)");
         c->add_option("--repetitions", args->repetitions, "Runs per scenario (the median wall time is reported)");
         c->callback([args = args, &exitCode] { exitCode = runMissionsBench(*args); });
     }
 }
 
-}  // namespace auvplan::apps
+} // namespace auvplan::apps

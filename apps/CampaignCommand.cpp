@@ -354,7 +354,8 @@ json summaryOf(const std::vector<Row> &rows, const CampaignInfo &info, const std
         {"collisions_after_last_goal", collisionsAfterLastGoal},
         {"scenarios_with_collisions", scenariosWithCollisions},
         {"scenario_collision_rate",
-         {{"observed", rows.empty() ? 0.0 : static_cast<double>(scenariosWithCollisions) / static_cast<double>(rows.size())},
+         {{"observed",
+           rows.empty() ? 0.0 : static_cast<double>(scenariosWithCollisions) / static_cast<double>(rows.size())},
           {"upper_95", upperBound95(scenariosWithCollisions, static_cast<int>(rows.size()))},
           {"method", "one-sided 95 % Clopper-Pearson upper bound on the share of scenarios with a collision "
                      "(about 3 / count when none is seen)"}}},
@@ -373,8 +374,8 @@ json summaryOf(const std::vector<Row> &rows, const CampaignInfo &info, const std
           {"every_miss_typed", typed},
           {"no_crash_or_hang", noCrash},
           {"motion_checks_passed", failures.count("motion_check") == 0},
-          {"met", collisions == 0 && percent >= info.goalTarget && typed && noCrash &&
-                      failures.count("motion_check") == 0}}},
+          {"met",
+           collisions == 0 && percent >= info.goalTarget && typed && noCrash && failures.count("motion_check") == 0}}},
         {"simulated_time_s", rounded(simulated, 0.001)},
         {"run_wall_time_s",
          {{"p50", rounded(p.p50, 0.001)},
@@ -410,9 +411,9 @@ std::string csvOf(const std::vector<Row> &rows)
         std::string failures;
         for (const auto &[reason, n] : r.failures)
             failures += fmt::format("{}{}:{}", failures.empty() ? "" : ";", reason, n);
-        csv += fmt::format("{},{},{},{},{},{},{},{},{},{},{:.3f},{:.3f},{:.3f},{},{},{},{},{},{},{},{},{},{}\n", r.index, r.seed,
-                           csvField(r.file), r.vehicles, r.goalsReached, r.goalsTotal, r.collidedVehicles > 0,
-                           r.collidedVehicles, r.collidedAfterLastGoal,
+        csv += fmt::format("{},{},{},{},{},{},{},{},{},{},{:.3f},{:.3f},{:.3f},{},{},{},{},{},{},{},{},{},{}\n",
+                           r.index, r.seed, csvField(r.file), r.vehicles, r.goalsReached, r.goalsTotal,
+                           r.collidedVehicles > 0, r.collidedVehicles, r.collidedAfterLastGoal,
                            std::isfinite(r.minClearance) ? fmt::format("{:.4f}", r.minClearance) : "", r.duration,
                            r.simulatedTime, r.wallTime, r.exitStatus, r.reason, failures, r.fallbacks, r.globalReplans,
                            r.poisObserved, r.poisTotal, r.poisUnreachable, r.inspection, csvField(r.detail));
@@ -841,9 +842,8 @@ public:
                 summary["count"].get<std::size_t>(), summary["scenarios_failed"].get<int>(),
                 summary["goals_reached"].get<int>(), summary["goals_total"].get<int>(),
                 summary["goals_reached_percent"].get<double>(), summary["collisions"].get<int>(),
-                summary["scenario_collision_rate"]["upper_95"].get<double>(),
-                reasons.empty() ? "none" : reasons, summary["wall_time_s"].get<double>(), met ? "met" : "NOT met",
-                (dir / "summary.json").string());
+                summary["scenario_collision_rate"]["upper_95"].get<double>(), reasons.empty() ? "none" : reasons,
+                summary["wall_time_s"].get<double>(), met ? "met" : "NOT met", (dir / "summary.json").string());
             const json &all = summary["points_of_interest"]["all"];
             fmt::print("points of interest: {}/{} observed, {} with no free viewpoint\n", all["observed"].get<int>(),
                        all["total"].get<int>(), all["unreachable"].get<int>());

@@ -16,31 +16,34 @@ void addCheckCommand(CLI::App &app, int &exitCode)
     auto files = std::make_shared<std::vector<std::string>>();
     CLI::App *check = app.add_subcommand("check", "Validate scenario files; prints one line per file");
     check->add_option("SCENARIO", *files, "Scenario files (auvplan-scenario/1)")->required();
-    check->callback([files, &exitCode] {
-        exitCode = kExitSuccess;
-        for (const auto &file : *files)
+    check->callback(
+        [files, &exitCode]
         {
-            const mission::LoadResult result = mission::loadScenarioFile(file);
-            if (result.ok())
+            exitCode = kExitSuccess;
+            for (const auto &file : *files)
             {
-                const auto &s = *result.scenario;
-                std::size_t goals = 0;
-                for (const auto &v : s.vehicles)
-                    goals += v.goals.size();
-                fmt::print("{}: ok ({}: {} vehicle(s), {} goal(s), {} obstacle(s), {} moving, {} point(s) of interest)\n",
-                           file, s.name, s.vehicles.size(), goals, s.world->obstacles().size(),
-                           s.world->movingObstacles().size(), s.world->pointsOfInterest().size());
+                const mission::LoadResult result = mission::loadScenarioFile(file);
+                if (result.ok())
+                {
+                    const auto &s = *result.scenario;
+                    std::size_t goals = 0;
+                    for (const auto &v : s.vehicles)
+                        goals += v.goals.size();
+                    fmt::print(
+                        "{}: ok ({}: {} vehicle(s), {} goal(s), {} obstacle(s), {} moving, {} point(s) of interest)\n",
+                        file, s.name, s.vehicles.size(), goals, s.world->obstacles().size(),
+                        s.world->movingObstacles().size(), s.world->pointsOfInterest().size());
+                }
+                else
+                {
+                    // One line per file on stdout; every error in detail on stderr.
+                    fmt::print("{}: invalid ({} error(s))\n", file, result.errors.size());
+                    std::fflush(stdout);
+                    fmt::print(stderr, "{}", result.errorText());
+                    exitCode = kExitInvalidInput;
+                }
             }
-            else
-            {
-                // One line per file on stdout; every error in detail on stderr.
-                fmt::print("{}: invalid ({} error(s))\n", file, result.errors.size());
-                std::fflush(stdout);
-                fmt::print(stderr, "{}", result.errorText());
-                exitCode = kExitInvalidInput;
-            }
-        }
-    });
+        });
 }
 
-}  // namespace auvplan::apps
+} // namespace auvplan::apps

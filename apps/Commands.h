@@ -36,4 +36,4 @@ void addCampaignCommand(CLI::App &app, int &exitCode);
  */
 int plotRunDirectory(const std::string &runDir, const std::string &scenarioFile, bool replay, bool quiet = false);
 
-}  // namespace auvplan::apps
+} // namespace auvplan::apps

@@ -97,7 +97,9 @@ std::string findPython(std::string &why)
         if (status == 0)
             return python;
         why += fmt::format("\n  {}: {}", python,
-                           status == 127 ? "not found" : lastLine(output).empty() ? "failed" : lastLine(output));
+                           status == 127              ? "not found"
+                           : lastLine(output).empty() ? "failed"
+                                                      : lastLine(output));
     }
     return {};
 }
@@ -113,7 +115,7 @@ int plotCommand(const PlotArguments &args)
 {
     return plotRunDirectory(args.runDir, args.scenario, !args.noReplay);
 }
-}  // namespace
+} // namespace
 
 int plotRunDirectory(const std::string &runDir, const std::string &scenarioFile, bool replay, bool quiet)
 {
@@ -142,7 +144,8 @@ int plotRunDirectory(const std::string &runDir, const std::string &scenarioFile,
     const std::string script = (fs::path(toolsDir()) / "plot_run.py").string();
     if (!fs::is_regular_file(script, error))
     {
-        fmt::print(stderr, "auvplan plot: the plotting script {} is missing (set AUVPLAN_TOOLS_DIR to the tools/ folder)\n",
+        fmt::print(stderr,
+                   "auvplan plot: the plotting script {} is missing (set AUVPLAN_TOOLS_DIR to the tools/ folder)\n",
                    script);
         return kExitInvalidInput;
     }
@@ -188,4 +191,4 @@ void addPlotCommand(CLI::App &app, int &exitCode)
     plot->callback([args, &exitCode] { exitCode = plotCommand(*args); });
 }
 
-}  // namespace auvplan::apps
+} // namespace auvplan::apps

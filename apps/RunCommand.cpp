@@ -38,7 +38,10 @@ struct RunArguments
 class ProgressDisplay
 {
 public:
-    explicit ProgressDisplay(bool enabled) : enabled_(enabled && isatty(fileno(stderr))) {}
+    explicit ProgressDisplay(bool enabled)
+      : enabled_(enabled && isatty(fileno(stderr)))
+    {
+    }
 
     bool live() const { return enabled_; }
 
@@ -84,10 +87,9 @@ private:
 int runCommand(const RunArguments &args)
 {
     // The scenario: a file, or the built-in default mission.
-    mission::LoadResult loaded = args.scenario.empty()
-                                     ? mission::loadScenarioText(mission::defaultScenarioText(),
-                                                                 mission::kDefaultScenarioSource)
-                                     : mission::loadScenarioFile(args.scenario);
+    mission::LoadResult loaded = args.scenario.empty() ? mission::loadScenarioText(mission::defaultScenarioText(),
+                                                                                   mission::kDefaultScenarioSource)
+                                                       : mission::loadScenarioFile(args.scenario);
     if (!loaded.ok())
     {
         fmt::print(stderr, "{}", loaded.errorText());
@@ -118,7 +120,8 @@ int runCommand(const RunArguments &args)
     options.localPlanner = args.localPlanner;
     options.deterministic = args.deterministic;
     options.onProgress = [&display](const mission::MissionProgress &p) { display.update(p); };
-    options.onEvent = [&display, quiet = args.quiet](const mission::MissionEvent &e) {
+    options.onEvent = [&display, quiet = args.quiet](const mission::MissionEvent &e)
+    {
         if (quiet)
             return;
         if (e.type == "goal_reached" || e.type == "goal_failed" || e.type == "replan" || e.type == "poi_observed" ||
@@ -155,9 +158,11 @@ int runCommand(const RunArguments &args)
             fmt::print("{}: goals {}/{}, {}, min clearance {:.3f} m ({}), path {:.1f} m in {:.1f} s, "
                        "points of interest {}, {} cycles, {} fallbacks, {} global replans, global planning {:.2f} s, "
                        "local planning p50 {:.2f} / p95 {:.2f} / max {:.2f} ms\n",
-                       v.name, v.goalsReached, v.goals.size(), v.collided ? "COLLIDED" : "no collision",
-                       v.minClearance, v.minClearanceWhat, v.pathLength, v.duration,
-                       fmt::format("{}", fmt::join(v.poisObserved, ",")).empty() ? "none" : fmt::format("{}", fmt::join(v.poisObserved, ",")),
+                       v.name, v.goalsReached, v.goals.size(), v.collided ? "COLLIDED" : "no collision", v.minClearance,
+                       v.minClearanceWhat, v.pathLength, v.duration,
+                       fmt::format("{}", fmt::join(v.poisObserved, ",")).empty()
+                           ? "none"
+                           : fmt::format("{}", fmt::join(v.poisObserved, ",")),
                        v.cycles, v.fallbacks, v.globalReplans, v.globalPlanningS, p.p50, p.p95, p.max);
         }
         fmt::print("{}: {} in {:.1f} s simulated, {:.2f} s wall ({:.0f}x real time); files in {}/\n", scenario.name,
@@ -173,22 +178,25 @@ int runCommand(const RunArguments &args)
         return kExitInvalidInput;
     return result.success ? kExitSuccess : kExitMissionFailed;
 }
-}  // namespace
+} // namespace
 
 void addRunCommand(CLI::App &app, int &exitCode)
 {
     auto args = std::make_shared<RunArguments>();
-    CLI::App *run = app.add_subcommand("run", "Run a mission in simulation (the built-in fish-cage inspection by default)");
+    CLI::App *run =
+        app.add_subcommand("run", "Run a mission in simulation (the built-in fish-cage inspection by default)");
     run->add_option("SCENARIO", args->scenario, "Scenario file (auvplan-scenario/1); default: the built-in mission");
     run->add_option("--out", args->out, "Output directory (default: out/<scenario name>/)");
     run->add_option("--seed", args->seed, "Seed of the global planners (default: planner.global.seed)");
-    run->add_option("--global-planner", args->globalPlanner, "Global planner by name (default: planner.global.algorithm)");
+    run->add_option("--global-planner", args->globalPlanner,
+                    "Global planner by name (default: planner.global.algorithm)");
     run->add_option("--local-planner", args->localPlanner, "Local planner by name (default: planner.local.algorithm)");
     run->add_flag("--quiet", args->quiet, "No progress and no report");
     run->add_flag("--plot", args->plot, "Then write the figures and the replay (as `auvplan plot OUT`)");
-    run->add_flag("--deterministic", args->deterministic,
-                  "No wall-clock deadlines in the local planner: byte-identical files for a scenario and seed on any machine");
+    run->add_flag(
+        "--deterministic", args->deterministic,
+        "No wall-clock deadlines in the local planner: byte-identical files for a scenario and seed on any machine");
     run->callback([args, &exitCode] { exitCode = runCommand(*args); });
 }
 
-}  // namespace auvplan::apps
+} // namespace auvplan::apps

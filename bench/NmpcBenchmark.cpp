@@ -35,9 +35,10 @@ std::vector<Sphere> caseStudyOneObstacles()
                                 {Vec3(25, -4, 4), 2.0},   {Vec3(15, 4, 2), 1.0},   {Vec3(15, -4, 2), 1.0}};
     for (Sphere &s : spheres)
         s.center.x() *= kStretch;
-    std::stable_sort(spheres.begin(), spheres.end(), [](const Sphere &a, const Sphere &b) {
-        return environment::segmentDistance(a, kStart, kGoal) < environment::segmentDistance(b, kStart, kGoal);
-    });
+    std::stable_sort(
+        spheres.begin(), spheres.end(),
+        [](const Sphere &a, const Sphere &b)
+        { return environment::segmentDistance(a, kStart, kGoal) < environment::segmentDistance(b, kStart, kGoal); });
     return spheres;
 }
 
@@ -57,14 +58,14 @@ local::SolveOptions ipoptDefaults()
 
 std::string describe(const local::SolveOptions &o)
 {
-    std::string text = fmt::format("Ipopt tol {:g}, acceptable_tol {:g}, acceptable_iter {}, acceptable_constr_viol_tol "
-                                   "{:g}, max_soc {}, constr_mult_init_max {:g}, mumps_pivot_order {}, "
-                                   "min_refinement_steps {}, mu_strategy {}, max_iter {}",
-                                   o.tolerance, o.acceptableTolerance, o.lightweightLinearAlgebra ? 1 : 15,
-                                   o.lightweightLinearAlgebra ? 1e-6 : 1e-2, o.lightweightLinearAlgebra ? 0 : 4,
-                                   o.lightweightLinearAlgebra ? 0.0 : 1000.0, o.lightweightLinearAlgebra ? "0 (AMD)" : "7 (auto)",
-                                   o.lightweightLinearAlgebra ? 0 : 1, o.adaptiveBarrier ? "adaptive" : "monotone",
-                                   o.maxIterations);
+    std::string text =
+        fmt::format("Ipopt tol {:g}, acceptable_tol {:g}, acceptable_iter {}, acceptable_constr_viol_tol "
+                    "{:g}, max_soc {}, constr_mult_init_max {:g}, mumps_pivot_order {}, "
+                    "min_refinement_steps {}, mu_strategy {}, max_iter {}",
+                    o.tolerance, o.acceptableTolerance, o.lightweightLinearAlgebra ? 1 : 15,
+                    o.lightweightLinearAlgebra ? 1e-6 : 1e-2, o.lightweightLinearAlgebra ? 0 : 4,
+                    o.lightweightLinearAlgebra ? 0.0 : 1000.0, o.lightweightLinearAlgebra ? "0 (AMD)" : "7 (auto)",
+                    o.lightweightLinearAlgebra ? 0 : 1, o.adaptiveBarrier ? "adaptive" : "monotone", o.maxIterations);
     if (o.solverOptions.empty())
         text += ", mu_init 0.1 (cold) / 1e-3 (warm start), bound_push and bound_frac 1e-2 (cold) / 1e-6 (warm)";
     for (const auto &[key, value] : o.solverOptions)
@@ -74,8 +75,8 @@ std::string describe(const local::SolveOptions &o)
 
 std::string describeSlsqp(const local::SolveOptions &o)
 {
-    return fmt::format("NLopt SLSQP ftol_rel {:g}, xtol_rel {:g}, constraint tolerance 1e-8, maxeval {}", o.tolerance * 1e-4,
-                       o.tolerance * 1e-2, o.maxIterations);
+    return fmt::format("NLopt SLSQP ftol_rel {:g}, xtol_rel {:g}, constraint tolerance 1e-8, maxeval {}",
+                       o.tolerance * 1e-4, o.tolerance * 1e-2, o.maxIterations);
 }
 
 /// What one row collects over a run.
@@ -128,7 +129,7 @@ double millisecondsSince(Clock::time_point started)
 {
     return std::chrono::duration<double, std::milli>(Clock::now() - started).count();
 }
-}  // namespace
+} // namespace
 
 std::vector<NmpcBenchmarkRow> runNmpcBenchmark(const NmpcBenchmarkOptions &options,
                                                const std::function<void(const NmpcBenchmarkRow &)> &progress)
@@ -137,7 +138,8 @@ std::vector<NmpcBenchmarkRow> runNmpcBenchmark(const NmpcBenchmarkOptions &optio
     const local::SolveOptions auvplanOptions = local::NmpcOptions{}.solve;
     const local::SolveOptions defaultOptions = ipoptDefaults();
     std::vector<NmpcBenchmarkRow> rows;
-    const auto emit = [&rows, &progress](NmpcBenchmarkRow row) {
+    const auto emit = [&rows, &progress](NmpcBenchmarkRow row)
+    {
         rows.push_back(std::move(row));
         if (progress)
             progress(rows.back());
@@ -145,7 +147,7 @@ std::vector<NmpcBenchmarkRow> runNmpcBenchmark(const NmpcBenchmarkOptions &optio
     for (const int count : options.obstacleCounts)
     {
         environment::WorldDescription d;
-        d.bounds = {Vec3(-1, -8, 0), Vec3(kNmpcBenchRouteLength + 1.0, 8, 8)};  // A.1's box, stretched
+        d.bounds = {Vec3(-1, -8, 0), Vec3(kNmpcBenchRouteLength + 1.0, 8, 8)}; // A.1's box, stretched
         for (int j = 0; j < std::min<int>(count, static_cast<int>(all.size())); ++j)
             d.obstacles.emplace_back(all[static_cast<std::size_t>(j)]);
         const environment::WorldPtr world = environment::World::create(std::move(d));
@@ -153,7 +155,7 @@ std::vector<NmpcBenchmarkRow> runNmpcBenchmark(const NmpcBenchmarkOptions &optio
         {
             local::LocalPlannerSettings settings;
             settings.horizon = horizon;
-            settings.deterministic = true;  // every solver runs to its own end, no deadline
+            settings.deterministic = true; // every solver runs to its own end, no deadline
             local::NmpcPlanner planner(world, settings);
             planner.setReference({kStart, kGoal});
             local::NmpcOptions onDefaults;
@@ -163,7 +165,7 @@ std::vector<NmpcBenchmarkRow> runNmpcBenchmark(const NmpcBenchmarkOptions &optio
 
             const local::NmpcOptions thesis = local::NmpcOptions::thesis();
             local::SolveOptions seedDefault = defaultOptions;
-            seedDefault.solverOptions.clear();  // the seed always starts cold: Ipopt's defaults as they are
+            seedDefault.solverOptions.clear(); // the seed always starts cold: Ipopt's defaults as they are
             seedDefault.wallTimeLimitS = 60.0;
             local::SolveOptions seedTuned = auvplanOptions;
             seedTuned.wallTimeLimitS = 60.0;
@@ -180,11 +182,10 @@ std::vector<NmpcBenchmarkRow> runNmpcBenchmark(const NmpcBenchmarkOptions &optio
             Tally ours, oursDefault, seedOnDefault, seedOnOurs, sq;
             Vec3 x = kStart + std::clamp(options.startDistance / (kGoal - kStart).norm(), 0.0, 1.0) * (kGoal - kStart);
             double t = 0.0;
-            const auto pathOk = [&world, &settings](const local::Path &path) {
-                return world->pathIsFree(path, settings.vehicleRadius, 0.0);
-            };
-            for (int cycle = 0; (options.maxCycles == 0 || cycle < options.maxCycles) && (x - kGoal).norm() > 0.3 &&
-                                cycle < 5000;
+            const auto pathOk = [&world, &settings](const local::Path &path)
+            { return world->pathIsFree(path, settings.vehicleRadius, 0.0); };
+            for (int cycle = 0;
+                 (options.maxCycles == 0 || cycle < options.maxCycles) && (x - kGoal).norm() > 0.3 && cycle < 5000;
                  ++cycle)
             {
                 local::LocalPlanRequest request;
@@ -225,7 +226,8 @@ std::vector<NmpcBenchmarkRow> runNmpcBenchmark(const NmpcBenchmarkOptions &optio
                         {
                             const local::SolveReport report = seedSolver.solve(problem, seedTuned);
                             const bool ok = report.hasFeasiblePoint() && pathOk(problem.states(report.x.data()));
-                            seedOnOurs.add(millisecondsSince(started), report.iterations, problem.intervals(), ok, true);
+                            seedOnOurs.add(millisecondsSince(started), report.iterations, problem.intervals(), ok,
+                                           true);
                         }
                     }
                 }
@@ -282,7 +284,8 @@ std::vector<NmpcRatios> ratios(const std::vector<NmpcBenchmarkRow> &rows)
     std::map<std::tuple<int, int, std::string, std::string>, const NmpcBenchmarkRow *> at;
     for (const NmpcBenchmarkRow &r : rows)
         at[{r.horizon, r.obstacles, r.formulation, r.options}] = &r;
-    const auto ratio = [](const NmpcBenchmarkRow *num, const NmpcBenchmarkRow *den, bool median) {
+    const auto ratio = [](const NmpcBenchmarkRow *num, const NmpcBenchmarkRow *den, bool median)
+    {
         if (!num || !den || num->cycles == 0 || den->cycles == 0)
             return 0.0;
         const double a = median ? num->p50Ms : num->meanMs;
@@ -294,7 +297,8 @@ std::vector<NmpcRatios> ratios(const std::vector<NmpcBenchmarkRow> &rows)
     {
         if (r.formulation != "auvplan" || r.options != "auvplan")
             continue;
-        const auto find = [&](const char *formulation, const char *options) -> const NmpcBenchmarkRow * {
+        const auto find = [&](const char *formulation, const char *options) -> const NmpcBenchmarkRow *
+        {
             const auto it = at.find({r.horizon, r.obstacles, formulation, options});
             return it == at.end() ? nullptr : it->second;
         };
@@ -321,7 +325,8 @@ std::string toMarkdown(const std::vector<NmpcBenchmarkRow> &rows)
         "then both on Ipopt's default options; then the mixed ratio (seed on Ipopt's defaults over auvplan on its own "
         "options, the figure this project used to quote, which mixes tuning into the formulation's gain); and NLopt's "
         "SLSQP on the seed formulation over auvplan. Ratios of p50 (median) and of the mean per cycle.\n\n"
-        "| N | obstacles | like-for-like, median / mean | both on Ipopt defaults, median / mean | mixed (old headline), "
+        "| N | obstacles | like-for-like, median / mean | both on Ipopt defaults, median / mean | mixed (old "
+        "headline), "
         "mean | SLSQP (seed) / auvplan, median / mean |\n|---|---|---|---|---|---|\n";
     for (const NmpcRatios &q : ratios(rows))
         out += fmt::format("| {} | {} | {} / {} | {} / {} | {} | {} / {} |\n", q.horizon, q.obstacles,
@@ -336,10 +341,11 @@ std::string toMarkdown(const std::vector<NmpcBenchmarkRow> &rows)
     std::map<std::string, std::string> legend;
     for (const NmpcBenchmarkRow &r : rows)
     {
-        out += fmt::format("| {} | {} | {} | {} | {:.1f} | {}{} | {:.2f} / {:.2f} / {:.2f} | {:.1f} | {:.0f} % | {:.0f} % |\n",
-                           r.horizon, r.obstacles, r.formulation, r.options, r.states, r.cycles,
-                           r.sampleEvery > 1 ? fmt::format(" (1 in {})", r.sampleEvery) : "", r.p50Ms, r.p95Ms,
-                           r.meanMs, r.iterations, 100.0 * r.successRate, 100.0 * r.solverShare);
+        out += fmt::format(
+            "| {} | {} | {} | {} | {:.1f} | {}{} | {:.2f} / {:.2f} / {:.2f} | {:.1f} | {:.0f} % | {:.0f} % |\n",
+            r.horizon, r.obstacles, r.formulation, r.options, r.states, r.cycles,
+            r.sampleEvery > 1 ? fmt::format(" (1 in {})", r.sampleEvery) : "", r.p50Ms, r.p95Ms, r.meanMs, r.iterations,
+            100.0 * r.successRate, 100.0 * r.solverShare);
         legend[r.formulation + " / " + r.options] = r.optionsDetail;
     }
     out += "\nOption sets:\n\n";
@@ -348,4 +354,4 @@ std::string toMarkdown(const std::vector<NmpcBenchmarkRow> &rows)
     return out;
 }
 
-}  // namespace auvplan::bench
+} // namespace auvplan::bench

@@ -29,20 +29,20 @@ namespace auvplan::bench
 /** @brief One row of the benchmark (the JSON row format of `auvplan bench nmpc --json`). */
 struct NmpcBenchmarkRow
 {
-    std::string formulation;  ///< "auvplan", "seed" (thesis formulation on Ipopt) or "slsqp" (on SLSQP)
-    std::string options;      ///< the solver option set: "auvplan" or "default" (Ipopt's own)
-    std::string optionsDetail;  ///< the options, spelled out
-    int horizon{0};           ///< N
+    std::string formulation;   ///< "auvplan", "seed" (thesis formulation on Ipopt) or "slsqp" (on SLSQP)
+    std::string options;       ///< the solver option set: "auvplan" or "default" (Ipopt's own)
+    std::string optionsDetail; ///< the options, spelled out
+    int horizon{0};            ///< N
     int obstacles{0};
-    int cycles{0};            ///< cycles measured (every cycle, or a sample; see sampleEvery)
-    int sampleEvery{1};       ///< 1: every cycle; k: every k-th cycle (the slow rows at long horizons)
-    double states{0.0};       ///< mean number of states optimised (n, after path resolution)
+    int cycles{0};      ///< cycles measured (every cycle, or a sample; see sampleEvery)
+    int sampleEvery{1}; ///< 1: every cycle; k: every k-th cycle (the slow rows at long horizons)
+    double states{0.0}; ///< mean number of states optimised (n, after path resolution)
     double p50Ms{0.0};
     double p95Ms{0.0};
     double meanMs{0.0};
-    double iterations{0.0};   ///< mean solver iterations per cycle
-    double successRate{0.0};  ///< cycles whose path passed the exact check
-    double solverShare{0.0};  ///< cycles that needed the solver (the rest were closed form)
+    double iterations{0.0};  ///< mean solver iterations per cycle
+    double successRate{0.0}; ///< cycles whose path passed the exact check
+    double solverShare{0.0}; ///< cycles that needed the solver (the rest were closed form)
 };
 
 /** @brief What to measure. */
@@ -50,9 +50,9 @@ struct NmpcBenchmarkOptions
 {
     std::vector<int> horizons{10, 20, 50, 100};
     std::vector<int> obstacleCounts{0, 1, 4, 9};
-    int maxCycles{0};      ///< 0: the whole run to the goal
-    double startDistance{0.0};  ///< m along the route where the run starts (a smoke run starts among the spheres)
-    bool withSlsqp{true};  ///< also solve the thesis's formulation with NLopt's SLSQP
+    int maxCycles{0};          ///< 0: the whole run to the goal
+    double startDistance{0.0}; ///< m along the route where the run starts (a smoke run starts among the spheres)
+    bool withSlsqp{true};      ///< also solve the thesis's formulation with NLopt's SLSQP
 };
 
 /** @brief Length of the benchmark route (m). */
@@ -73,16 +73,16 @@ struct NmpcRatios
 {
     int horizon{0};
     int obstacles{0};
-    double likeForLikeMedian{0.0};  ///< seed / auvplan, both on auvplan's options
+    double likeForLikeMedian{0.0}; ///< seed / auvplan, both on auvplan's options
     double likeForLikeMean{0.0};
-    double defaultsMedian{0.0};     ///< seed / auvplan, both on Ipopt's default options
+    double defaultsMedian{0.0}; ///< seed / auvplan, both on Ipopt's default options
     double defaultsMean{0.0};
-    double mixedMean{0.0};          ///< seed on Ipopt's defaults / auvplan on its own (the old headline)
-    double slsqpMedian{0.0};        ///< SLSQP (seed formulation) / auvplan on its options; 0 when not run
+    double mixedMean{0.0};   ///< seed on Ipopt's defaults / auvplan on its own (the old headline)
+    double slsqpMedian{0.0}; ///< SLSQP (seed formulation) / auvplan on its options; 0 when not run
     double slsqpMean{0.0};
 };
 
 /** @brief The ratios of every (N, obstacles) that has both formulations. */
 std::vector<NmpcRatios> ratios(const std::vector<NmpcBenchmarkRow> &rows);
 
-}  // namespace auvplan::bench
+} // namespace auvplan::bench

@@ -40,9 +40,10 @@ environment::WorldDescription scalingWorld(int total, std::uint64_t seed)
     d.cage = environment::Cage{Eigen::Vector2d(0, 0), 150.0, 50.0, 1.0};
     // The core: case study A.1's spheres moved onto the route, two movers crossing it.
     const Vec3 shift = kRouteStart - Vec3(0, 0, 1);
-    const std::vector<environment::Sphere> core{{Vec3(18, -1, 4.5), 2.0}, {Vec3(10, 0, 1.8), 1.5}, {Vec3(6, 1, 3), 1.0},
-                                                {Vec3(5, 4, 4), 2.0},     {Vec3(5, -4, 4), 2.0},   {Vec3(25, 4, 4), 2.0},
-                                                {Vec3(25, -4, 4), 2.0},   {Vec3(15, 4, 2), 1.0},   {Vec3(15, -4, 2), 1.0}};
+    const std::vector<environment::Sphere> core{
+        {Vec3(18, -1, 4.5), 2.0}, {Vec3(10, 0, 1.8), 1.5}, {Vec3(6, 1, 3), 1.0},
+        {Vec3(5, 4, 4), 2.0},     {Vec3(5, -4, 4), 2.0},   {Vec3(25, 4, 4), 2.0},
+        {Vec3(25, -4, 4), 2.0},   {Vec3(15, 4, 2), 1.0},   {Vec3(15, -4, 2), 1.0}};
     int remaining = total;
     for (std::size_t i = 0; i < core.size() && remaining > 1; ++i, --remaining)
         d.obstacles.emplace_back(environment::Sphere{core[i].center + shift, core[i].radius});
@@ -59,7 +60,8 @@ environment::WorldDescription scalingWorld(int total, std::uint64_t seed)
     std::mt19937_64 rng(seed);
     std::uniform_real_distribution<double> angle(0.0, 2.0 * M_PI);
     std::uniform_real_distribution<double> unit(0.0, 1.0);
-    const auto farPoint = [&]() {
+    const auto farPoint = [&]()
+    {
         for (;;)
         {
             const double r = 140.0 * std::sqrt(unit(rng));
@@ -96,7 +98,7 @@ environment::WorldDescription scalingWorld(int total, std::uint64_t seed)
     }
     return d;
 }
-}  // namespace
+} // namespace
 
 std::vector<ScalingRow> runScalingBenchmark(const std::vector<int> &sizes, int maxCycles)
 {
@@ -150,13 +152,14 @@ std::vector<ScalingRow> runScalingBenchmark(const std::vector<int> &sizes, int m
                 const double tau = t + settings.cyclePeriod() * k / 4.0;
                 row.minClearance = std::min(
                     row.minClearance,
-                    world->clearance(p, settings.vehicleRadius, tau, environment::kScopeNet | environment::kScopeStatic).clearance);
+                    world->clearance(p, settings.vehicleRadius, tau, environment::kScopeNet | environment::kScopeStatic)
+                        .clearance);
                 world->movingObstaclesNear(environment::Aabb{p, p}.inflated(5.0), tau, tau, near);
                 for (const int j : near)
                 {
                     const auto &o = world->movingObstacles()[static_cast<std::size_t>(j)];
-                    row.minClearance =
-                        std::min(row.minClearance, (p - o.motion.position(tau)).norm() - o.radius - settings.vehicleRadius);
+                    row.minClearance = std::min(row.minClearance, (p - o.motion.position(tau)).norm() - o.radius -
+                                                                      settings.vehicleRadius);
                 }
             }
             x = line.pointAt(settings.speed * settings.cyclePeriod());
@@ -175,8 +178,9 @@ std::vector<ScalingRow> runScalingBenchmark(const std::vector<int> &sizes, int m
 
 std::string toMarkdown(const std::vector<ScalingRow> &rows)
 {
-    std::string out = "| obstacles in the world | cycles | p50 ms | p95 ms | obstacles in the NLP (mean) | constraint rows (mean) | "
-                      "goal reached | min clearance m |\n|---|---|---|---|---|---|---|---|\n";
+    std::string out =
+        "| obstacles in the world | cycles | p50 ms | p95 ms | obstacles in the NLP (mean) | constraint rows (mean) | "
+        "goal reached | min clearance m |\n|---|---|---|---|---|---|---|---|\n";
     for (const ScalingRow &r : rows)
         out += fmt::format("| {} | {} | {:.2f} | {:.2f} | {:.1f} | {:.0f} | {} | {:.3f} |\n", r.obstacles, r.cycles,
                            r.p50Ms, r.p95Ms, r.meanObstaclesInNlp, r.meanConstraints, r.reached ? "yes" : "no",
@@ -241,12 +245,14 @@ std::vector<LocalPlannerRow> runLocalPlannerBenchmark(const std::vector<std::str
 
 std::string toMarkdown(const std::vector<LocalPlannerRow> &rows)
 {
-    std::string out = "| scenario | local planner | success | goals | collided | path m | min clearance m | points of interest "
-                      "observed | planning p50 / p95 ms | why it failed |\n|---|---|---|---|---|---|---|---|---|---|\n";
+    std::string out =
+        "| scenario | local planner | success | goals | collided | path m | min clearance m | points of interest "
+        "observed | planning p50 / p95 ms | why it failed |\n|---|---|---|---|---|---|---|---|---|---|\n";
     for (const LocalPlannerRow &r : rows)
-        out += fmt::format("| {} | {} | {} | {}/{} | {} | {:.1f} | {:.3f} | {}/{} | {:.2f} / {:.2f} | {} |\n", r.scenario,
-                           r.planner, r.success ? "yes" : "no", r.goalsReached, r.goalsTotal, r.collided ? "YES" : "no",
-                           r.pathLength, r.minClearance, r.poisObserved, r.poisTotal, r.p50Ms, r.p95Ms, r.failure);
+        out +=
+            fmt::format("| {} | {} | {} | {}/{} | {} | {:.1f} | {:.3f} | {}/{} | {:.2f} / {:.2f} | {} |\n", r.scenario,
+                        r.planner, r.success ? "yes" : "no", r.goalsReached, r.goalsTotal, r.collided ? "YES" : "no",
+                        r.pathLength, r.minClearance, r.poisObserved, r.poisTotal, r.p50Ms, r.p95Ms, r.failure);
     // Per planner: success rate over the scenarios.
     std::vector<std::string> planners;
     for (const auto &r : rows)
@@ -270,8 +276,8 @@ std::string toMarkdown(const std::vector<LocalPlannerRow> &rows)
                 poisTotal += r.poisTotal;
                 length += r.pathLength;
             }
-        out += fmt::format("| {} | {}/{} | {}/{} | {} | {}/{} | {:.0f} |\n", p, ok, runs, goals, total, collisions, pois,
-                           poisTotal, length);
+        out += fmt::format("| {} | {}/{} | {}/{} | {} | {}/{} | {:.0f} |\n", p, ok, runs, goals, total, collisions,
+                           pois, poisTotal, length);
     }
     return out;
 }
@@ -281,7 +287,8 @@ std::vector<MissionRow> runMissionBenchmark(const std::string &auvplanBinary,
                                             const std::function<void(const MissionRow &)> &progress)
 {
     std::vector<MissionRow> rows;
-    const auto outRoot = std::filesystem::temp_directory_path() / ("auvplan-bench-missions-" + std::to_string(getpid()));
+    const auto outRoot =
+        std::filesystem::temp_directory_path() / ("auvplan-bench-missions-" + std::to_string(getpid()));
     for (const std::string &file : scenarioFiles)
     {
         MissionRow row;
@@ -302,7 +309,7 @@ std::vector<MissionRow> runMissionBenchmark(const std::string &auvplanBinary,
             rusage usage{};
             wait4(pid, &status, 0, &usage);
             walls.push_back(std::chrono::duration<double>(std::chrono::steady_clock::now() - started).count());
-            row.peakRssMb = std::max(row.peakRssMb, static_cast<double>(usage.ru_maxrss) / 1024.0);  // KiB on Linux
+            row.peakRssMb = std::max(row.peakRssMb, static_cast<double>(usage.ru_maxrss) / 1024.0); // KiB on Linux
             std::ifstream in(std::filesystem::path(out) / "summary.json");
             if (!in)
                 continue;
@@ -332,8 +339,9 @@ std::vector<MissionRow> runMissionBenchmark(const std::string &auvplanBinary,
 
 std::string toMarkdown(const std::vector<MissionRow> &rows)
 {
-    std::string out = "| scenario | success | simulated s | wall s (median) | real-time factor | peak RSS MB | global planning s | "
-                      "local planning p50 / p95 ms |\n|---|---|---|---|---|---|---|---|\n";
+    std::string out =
+        "| scenario | success | simulated s | wall s (median) | real-time factor | peak RSS MB | global planning s | "
+        "local planning p50 / p95 ms |\n|---|---|---|---|---|---|---|---|\n";
     for (const MissionRow &r : rows)
         out += fmt::format("| {} | {} | {:.1f} | {:.2f} | {:.0f}x | {:.1f} | {:.2f} | {:.2f} / {:.2f} |\n", r.scenario,
                            r.success ? "yes" : "no", r.simulatedS, r.wallS, r.realTimeFactor, r.peakRssMb,
@@ -341,4 +349,4 @@ std::string toMarkdown(const std::vector<MissionRow> &rows)
     return out;
 }
 
-}  // namespace auvplan::bench
+} // namespace auvplan::bench

@@ -17,11 +17,11 @@ namespace auvplan::bench
 /** @brief One world size. */
 struct ScalingRow
 {
-    int obstacles{0};        ///< total in the world: half static (spheres and boxes), half moving
+    int obstacles{0}; ///< total in the world: half static (spheres and boxes), half moving
     int cycles{0};
     double p50Ms{0.0};
     double p95Ms{0.0};
-    double meanObstaclesInNlp{0.0};  ///< after culling (static and predicted)
+    double meanObstaclesInNlp{0.0}; ///< after culling (static and predicted)
     double meanConstraints{0.0};
     bool reached{false};
     double minClearance{0.0};
@@ -60,10 +60,10 @@ struct LocalPlannerRow
  * @brief Every planner on every scenario file and on @p randomCount random scenarios from the
  *        scenario generator (seeds derived from @p randomSeed); in this process, deterministic mode.
  */
-std::vector<LocalPlannerRow> runLocalPlannerBenchmark(const std::vector<std::string> &planners,
-                                                      const std::vector<std::string> &scenarioFiles, int randomCount,
-                                                      std::uint64_t randomSeed,
-                                                      const std::function<void(const LocalPlannerRow &)> &progress = {});
+std::vector<LocalPlannerRow>
+runLocalPlannerBenchmark(const std::vector<std::string> &planners, const std::vector<std::string> &scenarioFiles,
+                         int randomCount, std::uint64_t randomSeed,
+                         const std::function<void(const LocalPlannerRow &)> &progress = {});
 std::string toMarkdown(const std::vector<LocalPlannerRow> &rows);
 
 // --- Whole missions ---------------------------------------------------------------------
@@ -74,9 +74,9 @@ struct MissionRow
     std::string scenario;
     bool success{false};
     double simulatedS{0.0};
-    double wallS{0.0};           ///< median over the repetitions
-    double realTimeFactor{0.0};  ///< simulated / median wall
-    double peakRssMb{0.0};       ///< maximum resident set size of the process
+    double wallS{0.0};          ///< median over the repetitions
+    double realTimeFactor{0.0}; ///< simulated / median wall
+    double peakRssMb{0.0};      ///< maximum resident set size of the process
     double globalPlanningS{0.0};
     double localP50Ms{0.0};
     double localP95Ms{0.0};
@@ -92,4 +92,4 @@ std::vector<MissionRow> runMissionBenchmark(const std::string &auvplanBinary,
                                             const std::function<void(const MissionRow &)> &progress = {});
 std::string toMarkdown(const std::vector<MissionRow> &rows);
 
-}  // namespace auvplan::bench
+} // namespace auvplan::bench

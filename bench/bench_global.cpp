@@ -131,13 +131,12 @@ struct Measurements
     int runs{0};
     std::vector<double> firstSolutionS;
     std::vector<double> firstCost;
-    std::vector<std::vector<double>> rawCostAt;    // [budget][seed]
+    std::vector<std::vector<double>> rawCostAt; // [budget][seed]
     std::vector<std::vector<double>> finalLengthAt;
     std::vector<int> solvedAt;
 };
 
-Measurements measure(const Leg &leg, const global::OmplPlannerInfo &info, int seeds,
-                     const std::vector<double> &budgets)
+Measurements measure(const Leg &leg, const global::OmplPlannerInfo &info, int seeds, const std::vector<double> &budgets)
 {
     Measurements m;
     m.rawCostAt.resize(budgets.size());
@@ -188,11 +187,11 @@ Measurements measure(const Leg &leg, const global::OmplPlannerInfo &info, int se
  * planner changes it, which crashes OMPL 1.5.2 (segfault in NearestNeighborsGNATNoThreadSafety
  * ::list). Only the scalar properties are kept.
  */
-template <typename Planner>
-class BenchmarkSafe : public Planner
+template <typename Planner> class BenchmarkSafe : public Planner
 {
 public:
-    BenchmarkSafe(const ompl::base::SpaceInformationPtr &si, const std::string &name) : Planner(si, name)
+    BenchmarkSafe(const ompl::base::SpaceInformationPtr &si, const std::string &name)
+      : Planner(si, name)
     {
         for (const char *unsafe : {"current free states INTEGER", "current graph vertices INTEGER",
                                    "number of segments in solution path INTEGER"})
@@ -215,7 +214,7 @@ void writeOmplLog(const Leg &leg, std::size_t legIndex, const std::vector<const 
 {
     namespace ob = ompl::base;
     const global::PlanningClearance rule(leg.world, leg.request.vehicleRadius, leg.request.clearance);
-    global::OmplRandomSession session(1);  // the runs draw their seeds from here on
+    global::OmplRandomSession session(1); // the runs draw their seeds from here on
     ompl::geometric::SimpleSetup setup(global::makeSpaceInformation(rule));
     ob::ScopedState<> start(setup.getStateSpace());
     ob::ScopedState<> goal(setup.getStateSpace());
@@ -226,7 +225,7 @@ void writeOmplLog(const Leg &leg, std::size_t legIndex, const std::vector<const 
     ompl::tools::Benchmark benchmark(setup, fmt::format("auvplan {} leg {}", leg.scenario, legIndex));
     for (const auto *info : planners)
     {
-        benchmark.addPlanner(benchmarkPlanner(*info, setup.getSpaceInformation()));  // logged under OMPL's name
+        benchmark.addPlanner(benchmarkPlanner(*info, setup.getSpaceInformation())); // logged under OMPL's name
     }
     ompl::tools::Benchmark::Request request(maxTime, 4096.0, static_cast<unsigned>(seeds), 0.05, false, false, true);
     benchmark.benchmark(request);
@@ -253,9 +252,8 @@ void printTable(const std::vector<Leg> &legs, const std::vector<const global::Om
         for (const auto *info : planners)
         {
             const Measurements m = measure(leg, *info, seeds, budgets);
-            const double maxFirst = m.firstSolutionS.empty()
-                                        ? kNan
-                                        : *std::max_element(m.firstSolutionS.begin(), m.firstSolutionS.end());
+            const double maxFirst =
+                m.firstSolutionS.empty() ? kNan : *std::max_element(m.firstSolutionS.begin(), m.firstSolutionS.end());
             fmt::print("{:<42} {:<16} {:>6} {:>18} {:>8} {:>8} {:>8} {:>8} {:>8} {:>7}\n", leg.label, info->name,
                        fmt::format("{}/{}", m.solvedFirst, m.runs),
                        fmt::format("{} ({})", cell(1e3 * median(m.firstSolutionS), 1), cell(1e3 * maxFirst, 1)),
@@ -268,7 +266,7 @@ void printTable(const std::vector<Leg> &legs, const std::vector<const global::Om
     fmt::print("\n{} at the end\n", machineLoad());
     std::fflush(stdout);
 }
-}  // namespace
+} // namespace
 
 int main(int argc, char **argv)
 {

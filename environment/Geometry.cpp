@@ -53,8 +53,8 @@ double signedDistance(const Sphere &sphere, const Vec3 &p)
 
 double signedDistance(const Box &box, const Vec3 &p, Vec3 *gradient)
 {
-    const Vec3 below = box.min - p;  // > 0 where p is below the min face
-    const Vec3 above = p - box.max;  // > 0 where p is above the max face
+    const Vec3 below = box.min - p; // > 0 where p is below the min face
+    const Vec3 above = p - box.max; // > 0 where p is above the max face
     const Vec3 outside = below.cwiseMax(above).cwiseMax(0.0);
     const double outsideSquared = outside.squaredNorm();
     if (outsideSquared > 0.0)
@@ -138,7 +138,7 @@ double boxDistanceSquaredAt(const Box &box, const Vec3 &a, const Vec3 &d, double
     const Vec3 p = a + t * d;
     return (box.min - p).cwiseMax(p - box.max).cwiseMax(0.0).squaredNorm();
 }
-}  // namespace
+} // namespace
 
 double segmentDistance(const Box &box, const Vec3 &a, const Vec3 &b)
 {
@@ -193,7 +193,7 @@ double segmentDistance(const Box &box, const Vec3 &a, const Vec3 &b)
                 breaks[count++] = t;
         }
     }
-    for (std::size_t i = 1; i < count; ++i)  // insertion sort of at most 8 values
+    for (std::size_t i = 1; i < count; ++i) // insertion sort of at most 8 values
         for (std::size_t j = i; j > 0 && breaks[j - 1] > breaks[j]; --j)
             std::swap(breaks[j - 1], breaks[j]);
 
@@ -207,11 +207,11 @@ double segmentDistance(const Box &box, const Vec3 &a, const Vec3 &b)
         // On (t0, t1) every axis is in a fixed regime: below, inside or above its slab.
         const double tm = 0.5 * (t0 + t1);
         const Vec3 pm = a + tm * d;
-        double quadratic = 0.0;  // coefficient of t^2
-        double linear = 0.0;     // coefficient of t
+        double quadratic = 0.0; // coefficient of t^2
+        double linear = 0.0;    // coefficient of t
         for (int k = 0; k < 3; ++k)
         {
-            double offset = 0.0;  // residual r_k(t) = offset + d_k t
+            double offset = 0.0; // residual r_k(t) = offset + d_k t
             if (pm[k] < box.min[k])
                 offset = a[k] - box.min[k];
             else if (pm[k] > box.max[k])
@@ -239,10 +239,7 @@ Aabb boundingBox(const StaticShape &shape)
 {
     struct Visitor
     {
-        Aabb operator()(const Sphere &s) const
-        {
-            return {s.center.array() - s.radius, s.center.array() + s.radius};
-        }
+        Aabb operator()(const Sphere &s) const { return {s.center.array() - s.radius, s.center.array() + s.radius}; }
         Aabb operator()(const Box &b) const { return {b.min, b.max}; }
     };
     return std::visit(Visitor{}, shape);
@@ -264,4 +261,4 @@ double boundsMargin(const Aabb &bounds, const Vec3 &p)
     return std::min((p - bounds.min).minCoeff(), (bounds.max - p).minCoeff());
 }
 
-}  // namespace auvplan::environment
+} // namespace auvplan::environment

@@ -123,4 +123,4 @@ double cageBottomMargin(const Cage &cage, const Vec3 &p, double vehicleRadius);
 /** @brief Signed distance from @p p to the faces of @p bounds (negative outside). */
 double boundsMargin(const Aabb &bounds, const Vec3 &p);
 
-}  // namespace auvplan::environment
+} // namespace auvplan::environment

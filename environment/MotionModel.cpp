@@ -7,13 +7,11 @@ namespace auvplan::environment
 {
 namespace
 {
-template <class... Ts>
-struct Overloaded : Ts...
+template <class... Ts> struct Overloaded : Ts...
 {
     using Ts::operator()...;
 };
-template <class... Ts>
-Overloaded(Ts...) -> Overloaded<Ts...>;
+template <class... Ts> Overloaded(Ts...) -> Overloaded<Ts...>;
 
 constexpr double kPi = 3.14159265358979323846;
 
@@ -43,18 +41,18 @@ Vec3 waypointVelocity(const WaypointMotion &m, double t)
     const std::size_t i = segmentIndex(m, t);
     return (m.points[i + 1] - m.points[i]) / (m.times[i + 1] - m.times[i]);
 }
-}  // namespace
+} // namespace
 
-MotionModel::MotionModel(Variant model) : model_(std::move(model))
+MotionModel::MotionModel(Variant model)
+  : model_(std::move(model))
 {
 }
 
 Vec3 MotionModel::position(double t) const
 {
     return std::visit(Overloaded{[t](const ConstantVelocityMotion &m) -> Vec3 { return m.start + m.velocity * t; },
-                                 [t](const SinusoidMotion &m) -> Vec3 {
-                                     return m.center + m.amplitude * std::sin(m.omega * t + m.phase);
-                                 },
+                                 [t](const SinusoidMotion &m) -> Vec3
+                                 { return m.center + m.amplitude * std::sin(m.omega * t + m.phase); },
                                  [t](const WaypointMotion &m) -> Vec3 { return waypointPosition(m, t); }},
                       model_);
 }
@@ -62,9 +60,8 @@ Vec3 MotionModel::position(double t) const
 Vec3 MotionModel::velocity(double t) const
 {
     return std::visit(Overloaded{[](const ConstantVelocityMotion &m) -> Vec3 { return m.velocity; },
-                                 [t](const SinusoidMotion &m) -> Vec3 {
-                                     return m.amplitude * (m.omega * std::cos(m.omega * t + m.phase));
-                                 },
+                                 [t](const SinusoidMotion &m) -> Vec3
+                                 { return m.amplitude * (m.omega * std::cos(m.omega * t + m.phase)); },
                                  [t](const WaypointMotion &m) -> Vec3 { return waypointVelocity(m, t); }},
                       model_);
 }
@@ -75,7 +72,8 @@ Aabb MotionModel::sweptBounds(double t0, double t1) const
         std::swap(t0, t1);
     Aabb box = Aabb::fromPoints(position(t0), position(t1));
     std::visit(Overloaded{[](const ConstantVelocityMotion &) {},
-                          [&](const SinusoidMotion &m) {
+                          [&](const SinusoidMotion &m)
+                          {
                               // sin reaches +-1 where omega t + phase = pi/2 + k pi.
                               if (m.omega <= 0.0)
                                   return;
@@ -90,7 +88,8 @@ Aabb MotionModel::sweptBounds(double t0, double t1) const
                               for (double k = std::ceil((a0 - kPi / 2) / kPi); kPi / 2 + k * kPi <= a1; k += 1.0)
                                   box = box.extended(m.center + m.amplitude * std::sin(kPi / 2 + k * kPi));
                           },
-                          [&](const WaypointMotion &m) {
+                          [&](const WaypointMotion &m)
+                          {
                               for (std::size_t i = 0; i < m.times.size(); ++i)
                                   if (m.times[i] > t0 && m.times[i] < t1)
                                       box = box.extended(m.points[i]);
@@ -103,7 +102,8 @@ double MotionModel::maxSpeed() const
 {
     return std::visit(Overloaded{[](const ConstantVelocityMotion &m) { return m.velocity.norm(); },
                                  [](const SinusoidMotion &m) { return m.amplitude.norm() * std::abs(m.omega); },
-                                 [](const WaypointMotion &m) {
+                                 [](const WaypointMotion &m)
+                                 {
                                      double speed = 0.0;
                                      for (std::size_t i = 0; i + 1 < m.times.size(); ++i)
                                          speed = std::max(speed, (m.points[i + 1] - m.points[i]).norm() /
@@ -121,4 +121,4 @@ const char *MotionModel::name() const
                       model_);
 }
 
-}  // namespace auvplan::environment
+} // namespace auvplan::environment

@@ -34,8 +34,8 @@ struct SinusoidMotion
 /** @brief Piecewise linear in time through [t, x, y, z] rows, held at the ends. */
 struct WaypointMotion
 {
-    std::vector<double> times;  ///< strictly increasing
-    std::vector<Vec3> points;   ///< same length as times, at least one
+    std::vector<double> times; ///< strictly increasing
+    std::vector<Vec3> points;  ///< same length as times, at least one
 };
 
 /** @brief One of the three motion models. */
@@ -74,4 +74,4 @@ struct MovingObstacle
     Sphere at(double t) const { return {motion.position(t), radius}; }
 };
 
-}  // namespace auvplan::environment
+} // namespace auvplan::environment

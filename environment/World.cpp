@@ -108,24 +108,24 @@ bool segmentDistanceCallback(fcl::CollisionObjectd *treeObject, fcl::CollisionOb
     distance = std::max(d->result->clearance + d->radius, kPruneFloor);
     return false;
 }
-}  // namespace
+} // namespace
 
 const char *toString(ContactKind kind)
 {
     switch (kind)
     {
-        case ContactKind::None:
-            return "nothing";
-        case ContactKind::Bounds:
-            return "workspace bounds";
-        case ContactKind::NetWall:
-            return "net wall";
-        case ContactKind::NetBottom:
-            return "net bottom";
-        case ContactKind::StaticObstacle:
-            return "static obstacle";
-        case ContactKind::MovingObstacle:
-            return "moving obstacle";
+    case ContactKind::None:
+        return "nothing";
+    case ContactKind::Bounds:
+        return "workspace bounds";
+    case ContactKind::NetWall:
+        return "net wall";
+    case ContactKind::NetBottom:
+        return "net bottom";
+    case ContactKind::StaticObstacle:
+        return "static obstacle";
+    case ContactKind::MovingObstacle:
+        return "moving obstacle";
     }
     return "unknown";
 }
@@ -318,4 +318,4 @@ void World::movingObstaclesNear(const Aabb &region, double t0, double t1, std::v
     std::sort(indices.begin(), indices.end());
 }
 
-}  // namespace auvplan::environment
+} // namespace auvplan::environment

@@ -32,12 +32,12 @@ namespace auvplan::environment
 /** @brief What a clearance value was measured against. */
 enum class ContactKind : std::uint8_t
 {
-    None,            ///< nothing in scope (clearance is +infinity)
-    Bounds,          ///< a face of the workspace bounds
-    NetWall,         ///< the cage net wall
-    NetBottom,       ///< the cage net bottom
-    StaticObstacle,  ///< world.obstacles[index]
-    MovingObstacle,  ///< world.moving_obstacles[index]
+    None,           ///< nothing in scope (clearance is +infinity)
+    Bounds,         ///< a face of the workspace bounds
+    NetWall,        ///< the cage net wall
+    NetBottom,      ///< the cage net bottom
+    StaticObstacle, ///< world.obstacles[index]
+    MovingObstacle, ///< world.moving_obstacles[index]
 };
 
 /** @brief Human-readable name of a contact kind ("static obstacle", "net wall", ...). */
@@ -50,8 +50,8 @@ enum QueryScope : unsigned
     kScopeNet = 1u << 1,
     kScopeStatic = 1u << 2,
     kScopeMoving = 1u << 3,
-    kScopeStaticWorld = kScopeBounds | kScopeNet | kScopeStatic,  ///< everything that does not move
-    kScopeObstacles = kScopeNet | kScopeStatic | kScopeMoving,    ///< what a vehicle can hit
+    kScopeStaticWorld = kScopeBounds | kScopeNet | kScopeStatic, ///< everything that does not move
+    kScopeObstacles = kScopeNet | kScopeStatic | kScopeMoving,   ///< what a vehicle can hit
     kScopeAll = kScopeStaticWorld | kScopeMoving,
 };
 
@@ -60,7 +60,7 @@ struct ClearanceResult
 {
     double clearance{std::numeric_limits<double>::infinity()};
     ContactKind kind{ContactKind::None};
-    int index{-1};  ///< obstacle index for StaticObstacle / MovingObstacle, else -1
+    int index{-1}; ///< obstacle index for StaticObstacle / MovingObstacle, else -1
 
     /** @brief Keep the smaller of this and (value, kind, index). */
     void consider(double value, ContactKind contactKind, int contactIndex = -1)
@@ -116,8 +116,7 @@ public:
      * The static part goes through the broad phase (nearest-obstacle search). Moving
      * obstacles (kScopeMoving) are taken at time @p t.
      */
-    ClearanceResult clearance(const Vec3 &p, double radius, double t = 0.0,
-                              unsigned scope = kScopeStaticWorld) const;
+    ClearanceResult clearance(const Vec3 &p, double radius, double t = 0.0, unsigned scope = kScopeStaticWorld) const;
 
     /**
      * @brief Exact smallest clearance along the segment [a, b] for static geometry
@@ -161,4 +160,4 @@ private:
     double maxMovingRadius_{0.0};
 };
 
-}  // namespace auvplan::environment
+} // namespace auvplan::environment

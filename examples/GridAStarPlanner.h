@@ -48,7 +48,10 @@ public:
     /** @brief The grid never has more points than this (the cell size grows instead). */
     static constexpr double kMaxCells = 2.0e6;
 
-    explicit GridAStarPlanner(environment::WorldPtr world) : GlobalPlanner(std::move(world)) {}
+    explicit GridAStarPlanner(environment::WorldPtr world)
+      : GlobalPlanner(std::move(world))
+    {
+    }
 
     /** @brief What PlannerRegistry::add() takes. */
     static global::PlannerFactory factory()
@@ -144,7 +147,7 @@ public:
             open.pop();
             const double g = costTo[node];
             if (f > g + heuristic(node) + 1e-9)
-                continue;  // a stale entry
+                continue; // a stale entry
             if (node == kGoal)
             {
                 found = true;
@@ -229,4 +232,4 @@ private:
     static constexpr long kGoal = -2;
 };
 
-}  // namespace auvplan::examples
+} // namespace auvplan::examples

@@ -27,9 +27,8 @@ int main(int argc, char **argv)
     world.cage = environment::Cage{Eigen::Vector2d(0, 0), 15.0, 12.0, 1.0};
     world.obstacles.emplace_back(environment::Sphere{environment::Vec3(3, 2, 3), 1.5});
     world.obstacles.emplace_back(environment::Box{environment::Vec3(-0.5, -6.5, 0), environment::Vec3(0.5, -5.5, 8)});
-    world.movingObstacles.push_back(
-        {1.0, environment::MotionModel(environment::ConstantVelocityMotion{environment::Vec3(-8, 8, 4),
-                                                                         environment::Vec3(0.3, -0.3, 0)})});
+    world.movingObstacles.push_back({1.0, environment::MotionModel(environment::ConstantVelocityMotion{
+                                              environment::Vec3(-8, 8, 4), environment::Vec3(0.3, -0.3, 0)})});
     world.pointsOfInterest = {environment::Vec3(12.5, 3, 4), environment::Vec3(-4, -12.5, 6)};
 
     mission::Scenario scenario;
@@ -50,7 +49,8 @@ int main(int argc, char **argv)
     scenario.planner.global.algorithm = "gridAstar";
 
     mission::MissionOptions options;
-    options.onEvent = [](const mission::MissionEvent &e) {
+    options.onEvent = [](const mission::MissionEvent &e)
+    {
         if (e.type == "goal_reached" || e.type == "poi_observed" || e.type == "goal_failed")
             std::printf("[%6.2f s] %s %s: %s\n", e.time, e.vehicle.c_str(), e.type.c_str(), e.detail.c_str());
     };

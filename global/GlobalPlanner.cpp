@@ -11,20 +11,20 @@ const char *toString(PlanStatus status)
 {
     switch (status)
     {
-        case PlanStatus::ExactSolution:
-            return "exact solution";
-        case PlanStatus::ApproximateSolution:
-            return "approximate solution";
-        case PlanStatus::Timeout:
-            return "timeout";
-        case PlanStatus::NoSolution:
-            return "no solution";
-        case PlanStatus::InvalidStart:
-            return "invalid start";
-        case PlanStatus::InvalidGoal:
-            return "invalid goal";
-        case PlanStatus::InvalidRequest:
-            return "invalid request";
+    case PlanStatus::ExactSolution:
+        return "exact solution";
+    case PlanStatus::ApproximateSolution:
+        return "approximate solution";
+    case PlanStatus::Timeout:
+        return "timeout";
+    case PlanStatus::NoSolution:
+        return "no solution";
+    case PlanStatus::InvalidStart:
+        return "invalid start";
+    case PlanStatus::InvalidGoal:
+        return "invalid goal";
+    case PlanStatus::InvalidRequest:
+        return "invalid request";
     }
     return "unknown status";
 }
@@ -68,7 +68,7 @@ StopCondition StopCondition::after(double seconds)
 {
     using Clock = std::chrono::steady_clock;
     if (!(seconds < std::chrono::duration<double>(Clock::duration::max()).count() / 2.0))
-        return StopCondition{};  // effectively never (also for +infinity)
+        return StopCondition{}; // effectively never (also for +infinity)
     const Clock::time_point deadline =
         Clock::now() + std::chrono::duration_cast<Clock::duration>(std::chrono::duration<double>(seconds));
     return StopCondition([deadline] { return Clock::now() >= deadline; });
@@ -106,11 +106,11 @@ std::string GlobalPlanner::checkPath(const std::vector<Vec3> &path, const PlanRe
         if (!world_->segmentIsFree(path[i], path[i + 1], radius, 0.0))
         {
             return "segment " + std::to_string(i) + " of " + std::to_string(segments) + " (" + formatPoint(path[i]) +
-                   " -> " + formatPoint(path[i + 1]) + ") is not free for a vehicle of radius " +
-                   formatNumber(radius) + " m: " + world_->segmentClearance(path[i], path[i + 1], radius).describe();
+                   " -> " + formatPoint(path[i + 1]) + ") is not free for a vehicle of radius " + formatNumber(radius) +
+                   " m: " + world_->segmentClearance(path[i], path[i + 1], radius).describe();
         }
     }
     return {};
 }
 
-}  // namespace auvplan::global
+} // namespace auvplan::global

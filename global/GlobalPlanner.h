@@ -26,13 +26,13 @@ using environment::Vec3;
 /** @brief Outcome of a global planning request (one to one with what happened). */
 enum class PlanStatus
 {
-    ExactSolution,        ///< a valid path from start to goal
-    ApproximateSolution,  ///< a valid path that ends short of the goal (waypoints end where it stopped)
-    Timeout,              ///< the stop condition fired before any path was found
-    NoSolution,           ///< the planner gave up (or proved) there is no path
-    InvalidStart,         ///< the start is in collision, outside the bounds or the net clearance
-    InvalidGoal,          ///< the goal is in collision, outside the bounds or the net clearance
-    InvalidRequest,       ///< the request breaks its contract (non-finite numbers, radius <= 0, ...)
+    ExactSolution,       ///< a valid path from start to goal
+    ApproximateSolution, ///< a valid path that ends short of the goal (waypoints end where it stopped)
+    Timeout,             ///< the stop condition fired before any path was found
+    NoSolution,          ///< the planner gave up (or proved) there is no path
+    InvalidStart,        ///< the start is in collision, outside the bounds or the net clearance
+    InvalidGoal,         ///< the goal is in collision, outside the bounds or the net clearance
+    InvalidRequest,      ///< the request breaks its contract (non-finite numbers, radius <= 0, ...)
 };
 
 /** @brief "exact solution", "timeout", ... */
@@ -69,12 +69,12 @@ struct PlanRequest
 struct PlanResult
 {
     PlanStatus status{PlanStatus::NoSolution};
-    std::string message;             ///< why, in words (always set)
-    std::vector<Vec3> waypoints;     ///< start .. goal, resampled at request.step; empty unless usable
-    double length{0.0};              ///< path length (m)
-    double planningTimeS{0.0};       ///< wall time spent
-    std::string planner;             ///< name of the planner that produced it
-    std::uint64_t seed{0};           ///< the seed used, for replay
+    std::string message;         ///< why, in words (always set)
+    std::vector<Vec3> waypoints; ///< start .. goal, resampled at request.step; empty unless usable
+    double length{0.0};          ///< path length (m)
+    double planningTimeS{0.0};   ///< wall time spent
+    std::string planner;         ///< name of the planner that produced it
+    std::uint64_t seed{0};       ///< the seed used, for replay
 
     /** @brief True when the waypoints may be flown: ExactSolution (checked). */
     bool usable() const { return status == PlanStatus::ExactSolution && !waypoints.empty(); }
@@ -90,7 +90,10 @@ public:
     /** @brief Never stops by itself (the request's time limit still applies). */
     StopCondition() = default;
     /** @brief Stops when @p shouldStop returns true. */
-    explicit StopCondition(std::function<bool()> shouldStop) : shouldStop_(std::move(shouldStop)) {}
+    explicit StopCondition(std::function<bool()> shouldStop)
+      : shouldStop_(std::move(shouldStop))
+    {
+    }
 
     /** @brief Stops @p seconds after construction. */
     static StopCondition after(double seconds);
@@ -106,7 +109,10 @@ private:
 class GlobalPlanner
 {
 public:
-    explicit GlobalPlanner(environment::WorldPtr world) : world_(std::move(world)) {}
+    explicit GlobalPlanner(environment::WorldPtr world)
+      : world_(std::move(world))
+    {
+    }
     virtual ~GlobalPlanner() = default;
     GlobalPlanner(const GlobalPlanner &) = delete;
     GlobalPlanner &operator=(const GlobalPlanner &) = delete;
@@ -142,4 +148,4 @@ private:
 /** @brief Makes a planner for a world. */
 using PlannerFactory = std::function<std::unique_ptr<GlobalPlanner>(const environment::WorldPtr &)>;
 
-}  // namespace auvplan::global
+} // namespace auvplan::global

@@ -43,4 +43,4 @@ void writeGlobalPathRows(std::ostream &out, const std::vector<LegPlan> &plans)
     }
 }
 
-}  // namespace auvplan::global
+} // namespace auvplan::global

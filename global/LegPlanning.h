@@ -45,4 +45,4 @@ inline constexpr const char *kGlobalPathCsvHeader = "vehicle,leg,index,x,y,z";
 /** @brief Writes the rows of @p plans (no header): one per waypoint of every usable leg. */
 void writeGlobalPathRows(std::ostream &out, const std::vector<LegPlan> &plans);
 
-}  // namespace auvplan::global
+} // namespace auvplan::global

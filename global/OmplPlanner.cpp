@@ -16,11 +16,11 @@
 #include <chrono>
 #include <cmath>
 #include <cstdlib>
-#include <functional>
-#include <optional>
 #include <exception>
+#include <functional>
 #include <limits>
 #include <mutex>
+#include <optional>
 #include <stdexcept>
 
 namespace auvplan::global
@@ -66,14 +66,14 @@ const char *describe(StopReason reason)
 {
     switch (reason)
     {
-        case StopReason::None:
-            return "planner returned";
-        case StopReason::TimeLimit:
-            return "time limit";
-        case StopReason::StopCondition:
-            return "stop condition";
-        case StopReason::Converged:
-            return "converged";
+    case StopReason::None:
+        return "planner returned";
+    case StopReason::TimeLimit:
+        return "time limit";
+    case StopReason::StopCondition:
+        return "stop condition";
+    case StopReason::Converged:
+        return "converged";
     }
     return "unknown";
 }
@@ -205,7 +205,7 @@ og::PathGeometric simplifyPath(const ob::SpaceInformationPtr &si, const og::Path
         simplifier.smoothBSpline(work, kSmoothingSteps, work.length() / 100.0);
     return work;
 }
-}  // namespace
+} // namespace
 
 std::string OmplPlannerOptions::validate() const
 {
@@ -268,8 +268,8 @@ PlanResult OmplPlanner::plan(const PlanRequest &request, const StopCondition &st
     if (const std::string problem = rule.pointProblem(request.goal, "goal"); !problem.empty())
         return finish(PlanStatus::InvalidGoal, problem);
 
-    const auto accept = [&](std::vector<Vec3> waypoints, PlanStatus status, const PlanRequest &checkedAs,
-                            std::string message)
+    const auto accept =
+        [&](std::vector<Vec3> waypoints, PlanStatus status, const PlanRequest &checkedAs, std::string message)
     {
         waypoints.front() = checkedAs.start;
         waypoints.back() = checkedAs.goal;
@@ -287,9 +287,8 @@ PlanResult OmplPlanner::plan(const PlanRequest &request, const StopCondition &st
         statistics_.stopReason = "straight line";
         statistics_.rawCost = (request.goal - request.start).norm();
         std::vector<Vec3> waypoints = subdivide({request.start, request.goal}, request.step);
-        return accept(std::move(waypoints), PlanStatus::ExactSolution,
-                      request, "exact solution: the straight line is free, " +
-                                   formatNumber(*statistics_.rawCost) + " m");
+        return accept(std::move(waypoints), PlanStatus::ExactSolution, request,
+                      "exact solution: the straight line is free, " + formatNumber(*statistics_.rawCost) + " m");
     }
 
     try
@@ -330,9 +329,8 @@ PlanResult OmplPlanner::plan(const PlanRequest &request, const StopCondition &st
         stopRule.tolerance = options_.convergenceTolerance;
         stopRule.stallIterations = options_.stallIterations;
         SolutionMonitor monitor(stopRule, iterations);
-        pdef->setIntermediateSolutionCallback(
-            [&monitor](const ob::Planner *, const std::vector<const ob::State *> &, const ob::Cost cost)
-            { monitor.report(cost.value()); });
+        pdef->setIntermediateSolutionCallback([&monitor](const ob::Planner *, const std::vector<const ob::State *> &,
+                                                         const ob::Cost cost) { monitor.report(cost.value()); });
         // Reading the property races with a planner's second thread: single-threaded planners only.
         const std::function<std::string()> bestCost =
             statistics_.multithreaded ? std::function<std::string()>{} : bestCostProperty(*planner);
@@ -342,7 +340,7 @@ PlanResult OmplPlanner::plan(const PlanRequest &request, const StopCondition &st
 
         const Clock::time_point deadline = deadlineAfter(started, request.timeLimitS);
         std::atomic<int> stopReason{static_cast<int>(StopReason::None)};
-        std::mutex stopMutex;  // the caller's condition may not be thread-safe; some planners run threads
+        std::mutex stopMutex; // the caller's condition may not be thread-safe; some planners run threads
         const auto fire = [&stopReason](StopReason reason)
         {
             int none = static_cast<int>(StopReason::None);
@@ -393,25 +391,26 @@ PlanResult OmplPlanner::plan(const PlanRequest &request, const StopCondition &st
         const bool stoppedFromOutside = reason == StopReason::TimeLimit || reason == StopReason::StopCondition;
         const auto limitText = [&]
         {
-            return reason == StopReason::TimeLimit ? "within the time limit of " + formatNumber(request.timeLimitS) + " s"
-                                                   : std::string("before the stop condition fired");
+            return reason == StopReason::TimeLimit
+                       ? "within the time limit of " + formatNumber(request.timeLimitS) + " s"
+                       : std::string("before the stop condition fired");
         };
 
         switch (static_cast<ob::PlannerStatus::StatusType>(status))
         {
-            case ob::PlannerStatus::EXACT_SOLUTION:
-            case ob::PlannerStatus::APPROXIMATE_SOLUTION:
-                break;
-            case ob::PlannerStatus::TIMEOUT:
-                if (stoppedFromOutside)
-                    return finish(PlanStatus::Timeout, "no path found " + limitText() + omplSays);
-                return finish(PlanStatus::NoSolution, "the planner ended without a path" + omplSays);
-            case ob::PlannerStatus::INVALID_START:
-                return finish(PlanStatus::InvalidStart, "OMPL rejects the start " + formatPoint(request.start) + omplSays);
-            case ob::PlannerStatus::INVALID_GOAL:
-                return finish(PlanStatus::InvalidGoal, "OMPL rejects the goal " + formatPoint(request.goal) + omplSays);
-            default:  // UNKNOWN, UNRECOGNIZED_GOAL_TYPE, CRASH, ABORT
-                return finish(PlanStatus::NoSolution, "no path" + omplSays);
+        case ob::PlannerStatus::EXACT_SOLUTION:
+        case ob::PlannerStatus::APPROXIMATE_SOLUTION:
+            break;
+        case ob::PlannerStatus::TIMEOUT:
+            if (stoppedFromOutside)
+                return finish(PlanStatus::Timeout, "no path found " + limitText() + omplSays);
+            return finish(PlanStatus::NoSolution, "the planner ended without a path" + omplSays);
+        case ob::PlannerStatus::INVALID_START:
+            return finish(PlanStatus::InvalidStart, "OMPL rejects the start " + formatPoint(request.start) + omplSays);
+        case ob::PlannerStatus::INVALID_GOAL:
+            return finish(PlanStatus::InvalidGoal, "OMPL rejects the goal " + formatPoint(request.goal) + omplSays);
+        default: // UNKNOWN, UNRECOGNIZED_GOAL_TYPE, CRASH, ABORT
+            return finish(PlanStatus::NoSolution, "no path" + omplSays);
         }
 
         const bool exact = status == ob::PlannerStatus::EXACT_SOLUTION;
@@ -433,8 +432,8 @@ PlanResult OmplPlanner::plan(const PlanRequest &request, const StopCondition &st
                     return finish(PlanStatus::Timeout, "no path to the goal found " + limitText() +
                                                            "; the best partial path ends " + shortBy +
                                                            " m from the goal" + omplSays);
-                return finish(PlanStatus::NoSolution, "the planner ended with a partial path " + shortBy +
-                                                          " m short of the goal" + omplSays);
+                return finish(PlanStatus::NoSolution,
+                              "the planner ended with a partial path " + shortBy + " m short of the goal" + omplSays);
             }
         }
 
@@ -452,11 +451,11 @@ PlanResult OmplPlanner::plan(const PlanRequest &request, const StopCondition &st
         }
         PlanRequest checkedAs = request;
         if (exact)
-            points.back() = request.goal;  // within kGoalThreshold of it
+            points.back() = request.goal; // within kGoalThreshold of it
         else
             checkedAs.goal = points.back();
-        std::vector<Vec3> waypoints = resample(points, request.step,
-                                               [&rule](const Vec3 &a, const Vec3 &b) { return rule.segmentIsFree(a, b); });
+        std::vector<Vec3> waypoints =
+            resample(points, request.step, [&rule](const Vec3 &a, const Vec3 &b) { return rule.segmentIsFree(a, b); });
         statistics_.simplifyTimeS = secondsSince(simplifyStarted);
 
         std::string message = std::string(exact ? "exact solution" : "approximate solution") + ", " +
@@ -476,4 +475,4 @@ PlanResult OmplPlanner::plan(const PlanRequest &request, const StopCondition &st
     }
 }
 
-}  // namespace auvplan::global
+} // namespace auvplan::global

@@ -41,7 +41,7 @@ namespace ompl::base
 {
 class Planner;
 class SpaceInformation;
-}  // namespace ompl::base
+} // namespace ompl::base
 
 namespace auvplan::global
 {
@@ -76,17 +76,17 @@ struct OmplPlannerOptions
 /** @brief One solution the planner reported while planning (raw, before simplification). */
 struct SolutionProgress
 {
-    double timeS{0.0};  ///< since solve() started
-    double cost{0.0};   ///< path length
+    double timeS{0.0}; ///< since solve() started
+    double cost{0.0};  ///< path length
 };
 
 /** @brief What happened in the last plan() of an OmplPlanner, for diagnostics and benchmarks. */
 struct OmplPlanStatistics
 {
-    std::string omplStatus;                 ///< OMPL's PlannerStatus as text ("" when OMPL was not run)
-    std::string stopReason;                 ///< "time limit", "stop condition", "converged", "planner returned", "straight line"
-    double solveTimeS{0.0};                 ///< time in ompl::base::Planner::solve()
-    double simplifyTimeS{0.0};              ///< time spent simplifying and resampling
+    std::string omplStatus;    ///< OMPL's PlannerStatus as text ("" when OMPL was not run)
+    std::string stopReason;    ///< "time limit", "stop condition", "converged", "planner returned", "straight line"
+    double solveTimeS{0.0};    ///< time in ompl::base::Planner::solve()
+    double simplifyTimeS{0.0}; ///< time spent simplifying and resampling
     std::optional<double> firstSolutionS;   ///< time to the first solution (from the progress, else solve end)
     std::optional<double> rawCost;          ///< length of OMPL's solution before simplification
     std::optional<double> firstCost;        ///< length of the first solution reported
@@ -125,4 +125,4 @@ private:
     OmplPlanStatistics statistics_;
 };
 
-}  // namespace auvplan::global
+} // namespace auvplan::global

@@ -18,4 +18,4 @@ void addOmpl(const std::string &name, ompl::base::PlannerAllocator allocator, co
         description.empty() ? "OMPL planner (user allocator)" : description);
 }
 
-}  // namespace auvplan::global
+} // namespace auvplan::global

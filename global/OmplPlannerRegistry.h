@@ -29,4 +29,4 @@ namespace auvplan::global
 void addOmpl(const std::string &name, ompl::base::PlannerAllocator allocator, const std::string &description = {},
              const OmplPlannerOptions &options = {}, PlannerRegistry &registry = PlannerRegistry::instance());
 
-}  // namespace auvplan::global
+} // namespace auvplan::global

@@ -41,26 +41,25 @@ namespace
 namespace ob = ompl::base;
 namespace og = ompl::geometric;
 
-template <typename Planner>
-OmplPlannerAllocator allocate()
+template <typename Planner> OmplPlannerAllocator allocate()
 {
     return [](const ob::SpaceInformationPtr &si) -> ob::PlannerPtr { return std::make_shared<Planner>(si); };
 }
 
 /// BIT* and ABIT* default to their k-nearest variants but to the r-disc name, and warn
 /// about it on every setup; name them as the variant they are.
-template <typename Planner>
-OmplPlannerAllocator allocateNamed(const char *omplName)
+template <typename Planner> OmplPlannerAllocator allocateNamed(const char *omplName)
 {
     return [omplName](const ob::SpaceInformationPtr &si) -> ob::PlannerPtr
     { return std::make_shared<Planner>(si, omplName); };
 }
-}  // namespace
+} // namespace
 
 const std::vector<OmplPlannerInfo> &builtinOmplPlanners()
 {
     static const std::vector<OmplPlannerInfo> planners{
-        {"RRTstar", "OMPL RRT*: asymptotically optimal rapidly-exploring random tree (default)", allocate<og::RRTstar>()},
+        {"RRTstar", "OMPL RRT*: asymptotically optimal rapidly-exploring random tree (default)",
+         allocate<og::RRTstar>()},
         {"InformedRRTstar", "OMPL Informed RRT*: RRT* sampling the ellipsoid that can improve the solution",
          allocate<og::InformedRRTstar>()},
         {"SORRTstar", "OMPL Sorted RRT*: Informed RRT* with samples ordered by heuristic cost",
@@ -88,8 +87,7 @@ const std::vector<OmplPlannerInfo> &builtinOmplPlanners()
         {"BKPIECE1", "OMPL BKPIECE: bidirectional KPIECE", allocate<og::BKPIECE1>()},
         {"LBKPIECE1", "OMPL LBKPIECE: lazy bidirectional KPIECE", allocate<og::LBKPIECE1>()},
         {"SBL", "OMPL SBL: single-query bidirectional lazy planner", allocate<og::SBL>()},
-        {"STRIDE", "OMPL STRIDE: search tree with resolution-independent density estimation",
-         allocate<og::STRIDE>()},
+        {"STRIDE", "OMPL STRIDE: search tree with resolution-independent density estimation", allocate<og::STRIDE>()},
         {"PDST", "OMPL PDST: path-directed subdivision tree", allocate<og::PDST>()},
         {"SST", "OMPL SST: stable sparse RRT, near-optimal", allocate<og::SST>()},
         {"RLRT", "OMPL RLRT: range-limited random tree", allocate<og::RLRT>()},
@@ -110,4 +108,4 @@ void registerOmplPlanners(PlannerRegistry &registry)
     }
 }
 
-}  // namespace auvplan::global
+} // namespace auvplan::global

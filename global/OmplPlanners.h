@@ -46,4 +46,4 @@ const std::vector<OmplPlannerInfo> &builtinOmplPlanners();
 /** @brief Adds every builtinOmplPlanners() entry to @p registry as an OmplPlanner. */
 void registerOmplPlanners(PlannerRegistry &registry);
 
-}  // namespace auvplan::global
+} // namespace auvplan::global

@@ -119,9 +119,8 @@ ob::SpaceInformationPtr makeSpaceInformation(const PlanningClearance &rule, Samp
     space->setBounds(bounds);
     if (samplerSeeds)
     {
-        space->setStateSamplerAllocator(
-            [samplerSeeds](const ob::StateSpace *s) -> ob::StateSamplerPtr
-            { return std::make_shared<SeededRealVectorStateSampler>(s, samplerSeeds()); });
+        space->setStateSamplerAllocator([samplerSeeds](const ob::StateSpace *s) -> ob::StateSamplerPtr
+                                        { return std::make_shared<SeededRealVectorStateSampler>(s, samplerSeeds()); });
     }
     auto si = std::make_shared<ob::SpaceInformation>(space);
     si->setStateValidityChecker(std::make_shared<WorldValidityChecker>(si, rule));
@@ -130,4 +129,4 @@ ob::SpaceInformationPtr makeSpaceInformation(const PlanningClearance &rule, Samp
     return si;
 }
 
-}  // namespace auvplan::global
+} // namespace auvplan::global

@@ -91,4 +91,4 @@ using SamplerSeedSource = std::function<std::uint32_t()>;
 ompl::base::SpaceInformationPtr makeSpaceInformation(const PlanningClearance &rule,
                                                      SamplerSeedSource samplerSeeds = {});
 
-}  // namespace auvplan::global
+} // namespace auvplan::global

@@ -34,7 +34,10 @@ std::uint32_t toOmplSeed(std::uint64_t value)
 class ReseedTolerantOutputHandler : public ompl::msg::OutputHandler
 {
 public:
-    explicit ReseedTolerantOutputHandler(ompl::msg::OutputHandler *next) : next_(next) {}
+    explicit ReseedTolerantOutputHandler(ompl::msg::OutputHandler *next)
+      : next_(next)
+    {
+    }
 
     void log(const std::string &text, ompl::msg::LogLevel level, const char *filename, int line) override
     {
@@ -47,7 +50,7 @@ public:
 private:
     ompl::msg::OutputHandler *next_;
 };
-}  // namespace
+} // namespace
 
 OmplRandomSession::OmplRandomSession(std::uint64_t seed)
   : lock_(omplRandomnessMutex())
@@ -81,4 +84,4 @@ void quietOmplConsole()
                    });
 }
 
-}  // namespace auvplan::global
+} // namespace auvplan::global

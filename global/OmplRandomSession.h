@@ -57,4 +57,4 @@ private:
  */
 void quietOmplConsole();
 
-}  // namespace auvplan::global
+} // namespace auvplan::global

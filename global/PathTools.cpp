@@ -41,7 +41,7 @@ void appendSubdivided(std::vector<Vec3> &out, const Vec3 &a, const Vec3 &b, doub
     }
     out.push_back(b);
 }
-}  // namespace
+} // namespace
 
 std::string formatPoint(const Vec3 &p)
 {
@@ -77,9 +77,9 @@ std::vector<Vec3> removeDuplicatePoints(const std::vector<Vec3> &path, double to
         if (out.empty() || (path[i] - out.back()).norm() >= tolerance)
             out.push_back(path[i]);
         else if (last && out.size() > 1)
-            out.back() = path[i];  // keep the exact end point
+            out.back() = path[i]; // keep the exact end point
         else if (last && path[i] != out.back())
-            out.push_back(path[i]);  // a tiny but real last segment: keep both end points exactly
+            out.push_back(path[i]); // a tiny but real last segment: keep both end points exactly
     }
     return out;
 }
@@ -167,4 +167,4 @@ std::vector<Vec3> resample(const std::vector<Vec3> &path, double step, const Seg
     return out;
 }
 
-}  // namespace auvplan::global
+} // namespace auvplan::global

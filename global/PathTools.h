@@ -40,7 +40,7 @@ std::vector<Vec3> subdivide(const std::vector<Vec3> &path, double step);
 double turnAngle(const std::vector<Vec3> &path, std::size_t i);
 
 /** @brief Turns sharper than this are corners: resample() keeps them as waypoints. */
-inline constexpr double kCornerAngle = 0.17453292519943295;  // 10 degrees
+inline constexpr double kCornerAngle = 0.17453292519943295; // 10 degrees
 
 /**
  * @brief Resamples a free polyline at @p step, keeping its corners.
@@ -55,4 +55,4 @@ inline constexpr double kCornerAngle = 0.17453292519943295;  // 10 degrees
  */
 std::vector<Vec3> resample(const std::vector<Vec3> &path, double step, const SegmentCheck &isFree);
 
-}  // namespace auvplan::global
+} // namespace auvplan::global

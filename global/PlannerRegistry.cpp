@@ -17,7 +17,7 @@ std::string lowerCase(std::string text)
                    [](unsigned char c) { return static_cast<char>(std::tolower(c)); });
     return text;
 }
-}  // namespace
+} // namespace
 
 PlannerRegistry &PlannerRegistry::instance()
 {
@@ -25,7 +25,7 @@ PlannerRegistry &PlannerRegistry::instance()
     // is dropped by the linker when nothing else references the object file.
     static PlannerRegistry *registry = []
     {
-        auto *created = new PlannerRegistry;  // never destroyed: usable during static destruction
+        auto *created = new PlannerRegistry; // never destroyed: usable during static destruction
         registerBuiltinPlanners(*created);
         return created;
     }();
@@ -69,7 +69,7 @@ std::unique_ptr<GlobalPlanner> PlannerRegistry::create(const std::string &name, 
             *error = unknownNameMessage(name);
         return nullptr;
     }
-    return factory(world);  // outside the lock: a factory may use the registry
+    return factory(world); // outside the lock: a factory may use the registry
 }
 
 std::vector<std::string> PlannerRegistry::names() const
@@ -124,9 +124,9 @@ void registerBuiltinPlanners(PlannerRegistry &registry)
 {
     registerOmplPlanners(registry);
     registry.add(
-        WaypointPlanner::kName, [](const environment::WorldPtr &world)
-        { return std::make_unique<WaypointPlanner>(world); },
+        WaypointPlanner::kName,
+        [](const environment::WorldPtr &world) { return std::make_unique<WaypointPlanner>(world); },
         "the given route start -> request.viaPoints -> goal, checked segment by segment, resampled at the step");
 }
 
-}  // namespace auvplan::global
+} // namespace auvplan::global

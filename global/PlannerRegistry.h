@@ -83,4 +83,4 @@ private:
 /** @brief Adds the built-in planners (OMPL ones and "waypoints") to @p registry. */
 void registerBuiltinPlanners(PlannerRegistry &registry);
 
-}  // namespace auvplan::global
+} // namespace auvplan::global

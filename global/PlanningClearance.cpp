@@ -68,4 +68,4 @@ std::string PlanningClearance::pointProblem(const Vec3 &p, const std::string &wh
     return {};
 }
 
-}  // namespace auvplan::global
+} // namespace auvplan::global

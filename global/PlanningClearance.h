@@ -38,7 +38,8 @@ public:
     /** @brief True when a vehicle centred at @p p is free for planning. */
     bool stateIsFree(const Vec3 &p) const;
 
-    /** @brief Signed planning clearance at @p p (>= 0 when free): min(bounds margin, obstacle clearance - clearance). */
+    /** @brief Signed planning clearance at @p p (>= 0 when free): min(bounds margin, obstacle clearance - clearance).
+     */
     double stateClearance(const Vec3 &p) const;
 
     /** @brief True when every point of [a, b] is free (exact swept-sphere check) and the
@@ -46,7 +47,10 @@ public:
     bool segmentIsFree(const Vec3 &a, const Vec3 &b) const;
 
     /** @brief Segments steeper than @p angle (rad from the horizontal) are not free; empty: no limit. */
-    void setMaxClimbAngle(std::optional<double> angle) { maxClimbTangent_ = angle ? std::optional<double>(std::tan(*angle)) : std::nullopt; }
+    void setMaxClimbAngle(std::optional<double> angle)
+    {
+        maxClimbTangent_ = angle ? std::optional<double>(std::tan(*angle)) : std::nullopt;
+    }
     /** @brief True when [a, b] is within the climb limit (always, without one). */
     bool climbIsAllowed(const Vec3 &a, const Vec3 &b) const;
 
@@ -68,4 +72,4 @@ private:
     std::optional<double> maxClimbTangent_;
 };
 
-}  // namespace auvplan::global
+} // namespace auvplan::global

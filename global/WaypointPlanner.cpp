@@ -51,9 +51,9 @@ PlanResult WaypointPlanner::plan(const PlanRequest &request, const StopCondition
         const auto clearance = world()->segmentClearance(route[i], route[i + 1], request.vehicleRadius);
         if (!world()->segmentIsFree(route[i], route[i + 1], request.vehicleRadius, 0.0))
         {
-            return finish(PlanStatus::NoSolution,
-                          "route segment " + std::to_string(i) + " (" + formatPoint(route[i]) + " -> " +
-                              formatPoint(route[i + 1]) + ") is not free: " + clearance.describe());
+            return finish(PlanStatus::NoSolution, "route segment " + std::to_string(i) + " (" + formatPoint(route[i]) +
+                                                      " -> " + formatPoint(route[i + 1]) +
+                                                      ") is not free: " + clearance.describe());
         }
         if (clearance.clearance < smallestClearance)
         {
@@ -64,7 +64,7 @@ PlanResult WaypointPlanner::plan(const PlanRequest &request, const StopCondition
 
     std::vector<Vec3> waypoints = subdivide(removeDuplicatePoints(route), request.step);
     if (waypoints.size() == 1)
-        waypoints.push_back(request.goal);  // start == goal: a zero-length leg
+        waypoints.push_back(request.goal); // start == goal: a zero-length leg
     waypoints.front() = request.start;
     waypoints.back() = request.goal;
     if (const std::string problem = checkPath(waypoints, request); !problem.empty())
@@ -79,4 +79,4 @@ PlanResult WaypointPlanner::plan(const PlanRequest &request, const StopCondition
     return finish(PlanStatus::ExactSolution, message);
 }
 
-}  // namespace auvplan::global
+} // namespace auvplan::global

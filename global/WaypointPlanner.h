@@ -22,7 +22,10 @@ public:
     /** @brief The registered name. */
     static constexpr const char *kName = "waypoints";
 
-    explicit WaypointPlanner(environment::WorldPtr world) : GlobalPlanner(std::move(world)) {}
+    explicit WaypointPlanner(environment::WorldPtr world)
+      : GlobalPlanner(std::move(world))
+    {
+    }
 
     std::string name() const override { return kName; }
 
@@ -30,4 +33,4 @@ public:
     using GlobalPlanner::plan;
 };
 
-}  // namespace auvplan::global
+} // namespace auvplan::global

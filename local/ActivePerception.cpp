@@ -31,8 +31,9 @@ std::optional<PerceptionChoice> activePerception(const Path &guess, const std::v
             }
         }
         double distance = nearest;
-        if (distance > settings.reach && !window.empty())  // only needed when the guess is out of reach
-            distance = std::min(distance, (window.pointAt(window.project(poi.point, 0.0, window.length())) - poi.point).norm());
+        if (distance > settings.reach && !window.empty()) // only needed when the guess is out of reach
+            distance = std::min(distance,
+                                (window.pointAt(window.project(poi.point, 0.0, window.length())) - poi.point).norm());
         if (distance > settings.reach || nearestState > bestState || (nearestState == bestState && nearest >= best))
             continue;
         best = nearest;
@@ -41,8 +42,8 @@ std::optional<PerceptionChoice> activePerception(const Path &guess, const std::v
         term.point = poi.point;
         term.state = static_cast<int>(nearestState);
         term.minDistance = settings.vehicleRadius + settings.touchMargin;
-        term.maxDistance = std::max(term.minDistance + 1e-3,
-                                    settings.vehicleRadius + settings.target * settings.observationDistance);
+        term.maxDistance =
+            std::max(term.minDistance + 1e-3, settings.vehicleRadius + settings.target * settings.observationDistance);
         term.weight = settings.weight;
         choice = PerceptionChoice{poi.index, term};
     }
@@ -54,4 +55,4 @@ bool isObserved(const Vec3 &vehicle, const Vec3 &poi, double vehicleRadius, doub
     return (vehicle - poi).norm() <= vehicleRadius + observationDistance;
 }
 
-}  // namespace auvplan::local
+} // namespace auvplan::local

@@ -21,7 +21,7 @@ namespace auvplan::local
 /** @brief A point of interest not yet observed. */
 struct PointOfInterestTarget
 {
-    int index{0};  ///< index in world.points_of_interest
+    int index{0}; ///< index in world.points_of_interest
     Vec3 point{Vec3::Zero()};
 };
 
@@ -36,11 +36,11 @@ struct PerceptionChoice
 struct PerceptionSettings
 {
     double vehicleRadius{0.5};
-    double observationDistance{2.0};  ///< d_obsrv
-    double reach{6.0};                ///< only points this close to the initial path attract it (m)
-    double touchMargin{0.1};          ///< the state keeps r_robot + this from the point
-    double target{0.8};               ///< aim for this fraction of d_obsrv (observed with margin)
-    double weight{100.0};             ///< exact-penalty weight of the slack
+    double observationDistance{2.0}; ///< d_obsrv
+    double reach{6.0};               ///< only points this close to the initial path attract it (m)
+    double touchMargin{0.1};         ///< the state keeps r_robot + this from the point
+    double target{0.8};              ///< aim for this fraction of d_obsrv (observed with margin)
+    double weight{100.0};            ///< exact-penalty weight of the slack
 };
 
 /**
@@ -59,4 +59,4 @@ std::optional<PerceptionChoice> activePerception(const Path &guess, const std::v
 /** @brief A point is observed when the vehicle centre comes within r_robot + d_obsrv of it. */
 bool isObserved(const Vec3 &vehicle, const Vec3 &poi, double vehicleRadius, double observationDistance);
 
-}  // namespace auvplan::local
+} // namespace auvplan::local

@@ -19,10 +19,11 @@ double repulsion(double eta, double d, double d0)
         return 0.0;
     return eta * (1.0 / clamped - 1.0 / d0) / (clamped * clamped);
 }
-}  // namespace
+} // namespace
 
 ApfPlanner::ApfPlanner(environment::WorldPtr world, LocalPlannerSettings settings, ApfOptions options)
-  : LocalPlanner(std::move(world), std::move(settings)), options_(options)
+  : LocalPlanner(std::move(world), std::move(settings))
+  , options_(options)
 {
 }
 
@@ -72,7 +73,8 @@ Vec3 ApfPlanner::force(const Vec3 &p, double progress, double t, const LocalPlan
         const Vec3 inward(cage->center.x() - p.x(), cage->center.y() - p.y(), 0.0);
         if (inward.norm() > 1e-9)
             f += repulsion(options_.repulsion, wall, options_.influence) * inward.normalized();
-        f += repulsion(options_.repulsion, environment::cageBottomMargin(*cage, p, s.vehicleRadius), options_.influence) *
+        f += repulsion(options_.repulsion, environment::cageBottomMargin(*cage, p, s.vehicleRadius),
+                       options_.influence) *
              Vec3(0, 0, -1);
     }
     // Moving obstacles where they are predicted to be.
@@ -91,7 +93,7 @@ LocalPlanResult ApfPlanner::plan(const LocalPlanRequest &request)
     const auto started = std::chrono::steady_clock::now();
     const LocalPlannerSettings &s = settings_;
     LocalPlanResult result;
-    result.solverStatus = SolverStatus::ClosedForm;  // no NLP
+    result.solverStatus = SolverStatus::ClosedForm; // no NLP
     if (reference_.empty())
         setReference({request.position});
     progress_ = advanceProgress(request.position, reference_, progress_, s.step);
@@ -115,7 +117,7 @@ LocalPlanResult ApfPlanner::plan(const LocalPlanRequest &request)
         const double progressAtP = reference_.project(p, progress_ - s.step, progress_ + (i + 10) * s.step);
         const Vec3 f = force(p, progressAtP, t, request);
         if (f.norm() < options_.minimumForce)
-            break;  // a local minimum of the field
+            break; // a local minimum of the field
         const double step = std::min(s.step, (goal - p).norm() > s.step ? s.step : (goal - p).norm());
         Vec3 next = p + step * f.normalized();
         if ((goal - p).norm() <= s.step && f.normalized().dot((goal - p).normalized()) > 0.9)
@@ -126,7 +128,8 @@ LocalPlanResult ApfPlanner::plan(const LocalPlanRequest &request)
         p = next;
     }
     result.intervals = static_cast<int>(path.size()) - 1;
-    const auto finish = [&](LocalPlanStatus status, Path chosen, std::string reason = {}) {
+    const auto finish = [&](LocalPlanStatus status, Path chosen, std::string reason = {})
+    {
         result.status = status;
         result.path = std::move(chosen);
         result.reason = std::move(reason);
@@ -152,4 +155,4 @@ LocalPlanResult ApfPlanner::plan(const LocalPlanRequest &request)
     return finish(LocalPlanStatus::Failed, hold, result.reason + "; no statically free motion");
 }
 
-}  // namespace auvplan::local
+} // namespace auvplan::local

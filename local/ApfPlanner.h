@@ -23,11 +23,11 @@ namespace auvplan::local
 /** @brief Parameters of the potential field. */
 struct ApfOptions
 {
-    double attraction{1.0};       ///< k_att
-    double repulsion{2.0};        ///< eta
-    double influence{2.5};        ///< d_0, m of clearance beyond which obstacles do not repel
-    double lookahead{3.0};        ///< m along the global path to the carrot point
-    double minimumForce{1e-3};    ///< below this the field is at a local minimum
+    double attraction{1.0};    ///< k_att
+    double repulsion{2.0};     ///< eta
+    double influence{2.5};     ///< d_0, m of clearance beyond which obstacles do not repel
+    double lookahead{3.0};     ///< m along the global path to the carrot point
+    double minimumForce{1e-3}; ///< below this the field is at a local minimum
 };
 
 class ApfPlanner final : public LocalPlanner
@@ -49,4 +49,4 @@ private:
     ProgressMonitor progressMonitor_;
 };
 
-}  // namespace auvplan::local
+} // namespace auvplan::local

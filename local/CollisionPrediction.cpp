@@ -16,7 +16,7 @@ std::vector<PredictedCollision> collisionPrediction(const Path &states, const st
     {
         for (std::size_t i = 0; i < states.size() && i < times.size(); ++i)
         {
-            const Vec3 predicted = o.predict(times[i]);  // eq. (15)
+            const Vec3 predicted = o.predict(times[i]); // eq. (15)
             const double distance = (states[i] - predicted).norm();
             if (distance <= vehicleRadius + o.radius + margin)
                 collisions.push_back({o.id, static_cast<int>(i), times[i], predicted, o.radius, distance});
@@ -48,7 +48,7 @@ void flyAlong(const Path &path, double startTime, double speed, double timeStep,
         f(t, p, nearest);
     }
 }
-}  // namespace
+} // namespace
 
 std::vector<PredictedCollision> predictCollisionsAlongPath(const Path &path, double startTime, double speed,
                                                            const std::vector<MovingObstacleEstimate> &obstacles,
@@ -59,30 +59,34 @@ std::vector<PredictedCollision> predictCollisionsAlongPath(const Path &path, dou
     if (path.empty() || obstacles.empty())
         return collisions;
     std::set<std::pair<int, int>> seen;
-    flyAlong(path, startTime, speed, timeStep, timeHorizon, [&](double t, const Vec3 &p, int state) {
-        for (const MovingObstacleEstimate &o : obstacles)
-        {
-            const Vec3 predicted = o.predict(t);
-            const double distance = (p - predicted).norm();
-            if (distance <= vehicleRadius + o.radius + margin && seen.insert({o.id, state}).second)
-                collisions.push_back({o.id, state, t, predicted, o.radius, distance});
-        }
-    });
+    flyAlong(path, startTime, speed, timeStep, timeHorizon,
+             [&](double t, const Vec3 &p, int state)
+             {
+                 for (const MovingObstacleEstimate &o : obstacles)
+                 {
+                     const Vec3 predicted = o.predict(t);
+                     const double distance = (p - predicted).norm();
+                     if (distance <= vehicleRadius + o.radius + margin && seen.insert({o.id, state}).second)
+                         collisions.push_back({o.id, state, t, predicted, o.radius, distance});
+                 }
+             });
     return collisions;
 }
 
 double predictedClearance(const Path &path, double startTime, double speed,
-                          const std::vector<MovingObstacleEstimate> &obstacles, double vehicleRadius,
-                          double timeStep, double timeHorizon)
+                          const std::vector<MovingObstacleEstimate> &obstacles, double vehicleRadius, double timeStep,
+                          double timeHorizon)
 {
     double best = std::numeric_limits<double>::infinity();
     if (path.empty() || obstacles.empty())
         return best;
-    flyAlong(path, startTime, speed, timeStep, timeHorizon, [&](double t, const Vec3 &p, int) {
-        for (const MovingObstacleEstimate &o : obstacles)
-            best = std::min(best, (p - o.predict(t)).norm() - o.radius - vehicleRadius);
-    });
+    flyAlong(path, startTime, speed, timeStep, timeHorizon,
+             [&](double t, const Vec3 &p, int)
+             {
+                 for (const MovingObstacleEstimate &o : obstacles)
+                     best = std::min(best, (p - o.predict(t)).norm() - o.radius - vehicleRadius);
+             });
     return best;
 }
 
-}  // namespace auvplan::local
+} // namespace auvplan::local

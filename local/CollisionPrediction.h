@@ -19,10 +19,10 @@ namespace auvplan::local
 /** @brief What a vehicle knows of a moving obstacle (another vehicle, fish, an ROV ...). */
 struct MovingObstacleEstimate
 {
-    int id{0};                ///< stable identifier (moving obstacle index, or vehicle number)
+    int id{0}; ///< stable identifier (moving obstacle index, or vehicle number)
     double radius{0.0};
-    Vec3 position{Vec3::Zero()};  ///< observed at observedAt
-    Vec3 velocity{Vec3::Zero()};  ///< observed (e.g. finite differences)
+    Vec3 position{Vec3::Zero()}; ///< observed at observedAt
+    Vec3 velocity{Vec3::Zero()}; ///< observed (e.g. finite differences)
     double observedAt{0.0};
     /** When set, the true motion model predicts (planner.prediction: known_motion). */
     const environment::MotionModel *knownMotion{nullptr};
@@ -38,11 +38,11 @@ struct MovingObstacleEstimate
 struct PredictedCollision
 {
     int obstacleId{0};
-    int state{0};                       ///< the path state it happens at (nearest)
-    double time{0.0};                   ///< when
-    Vec3 obstaclePosition{Vec3::Zero()};  ///< where the obstacle will be then
+    int state{0};                        ///< the path state it happens at (nearest)
+    double time{0.0};                    ///< when
+    Vec3 obstaclePosition{Vec3::Zero()}; ///< where the obstacle will be then
     double obstacleRadius{0.0};
-    double distance{0.0};               ///< centre distance vehicle - obstacle then
+    double distance{0.0}; ///< centre distance vehicle - obstacle then
 };
 
 /**
@@ -68,7 +68,7 @@ std::vector<PredictedCollision> predictCollisionsAlongPath(const Path &path, dou
  *        while flying @p path from @p startTime for @p timeHorizon seconds (holding at the end).
  */
 double predictedClearance(const Path &path, double startTime, double speed,
-                          const std::vector<MovingObstacleEstimate> &obstacles, double vehicleRadius,
-                          double timeStep, double timeHorizon);
+                          const std::vector<MovingObstacleEstimate> &obstacles, double vehicleRadius, double timeStep,
+                          double timeHorizon);
 
-}  // namespace auvplan::local
+} // namespace auvplan::local

@@ -10,8 +10,8 @@ int extendHorizon(const Path &path, int horizon, const std::function<bool(int in
     int index = std::min(horizon, last);
     int extension = 0;
     while (index + extension < last && collides(index + extension))
-        ++extension;  // Algorithm 4, lines 5-14
-    return index + extension;  // line 15: N = N + Index
+        ++extension;          // Algorithm 4, lines 5-14
+    return index + extension; // line 15: N = N + Index
 }
 
-}  // namespace auvplan::local
+} // namespace auvplan::local

@@ -21,4 +21,4 @@ namespace auvplan::local
  */
 int extendHorizon(const Path &path, int horizon, const std::function<bool(int index)> &collides, int maxIndex);
 
-}  // namespace auvplan::local
+} // namespace auvplan::local

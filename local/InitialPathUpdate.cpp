@@ -7,13 +7,13 @@ namespace auvplan::local
 {
 Path initialPathUpdate(const Vec3 &state, const Vec3 &goal, double step)
 {
-    const Vec3 delta = goal - state;  // eq. (8)
+    const Vec3 delta = goal - state; // eq. (8)
     const double distance = delta.norm();
     if (distance <= 0.0 || !(step > 0.0))
         return {state};
     // eq. (9): n states from x_0 to the goal, rounded up so that no step exceeds |k|.
     const int n = static_cast<int>(std::ceil(distance / step - 1e-9)) + 1;
-    const Vec3 k = delta / (n - 1);  // eq. (10)
+    const Vec3 k = delta / (n - 1); // eq. (10)
     Path path;
     path.reserve(static_cast<std::size_t>(n));
     for (int i = 0; i < n; ++i)
@@ -47,4 +47,4 @@ Path referencePathUpdate(const Vec3 &state, const Polyline &reference, double &p
     return resampleAtStep(route, step);
 }
 
-}  // namespace auvplan::local
+} // namespace auvplan::local

@@ -35,4 +35,4 @@ double advanceProgress(const Vec3 &state, const Polyline &reference, double prog
  */
 Path referencePathUpdate(const Vec3 &state, const Polyline &reference, double &progress, double step);
 
-}  // namespace auvplan::local
+} // namespace auvplan::local

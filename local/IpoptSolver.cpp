@@ -3,7 +3,6 @@
 #include <IpIpoptApplication.hpp>
 #include <IpSolveStatistics.hpp>
 #include <IpTNLP.hpp>
-
 #include <chrono>
 #include <cmath>
 #include <cstdio>
@@ -24,7 +23,9 @@ class NmpcTnlp final : public Ipopt::TNLP
 {
 public:
     NmpcTnlp(const NmpcProblem &problem, Clock::time_point deadline, EvaluationFault fault)
-      : problem_(problem), deadline_(deadline), fault_(fault)
+      : problem_(problem)
+      , deadline_(deadline)
+      , fault_(fault)
     {
     }
 
@@ -51,7 +52,7 @@ public:
                             Ipopt::Index, bool initLambda, Ipopt::Number *) override
     {
         if (initZ || initLambda)
-            return false;  // no multipliers are kept between cycles
+            return false; // no multipliers are kept between cycles
         if (initX)
             problem_.initialPoint(x);
         return true;
@@ -116,8 +117,8 @@ public:
     }
 
     bool intermediate_callback(Ipopt::AlgorithmMode, Ipopt::Index, Ipopt::Number, Ipopt::Number, Ipopt::Number,
-                               Ipopt::Number, Ipopt::Number, Ipopt::Number, Ipopt::Number, Ipopt::Number,
-                               Ipopt::Index, const Ipopt::IpoptData *, Ipopt::IpoptCalculatedQuantities *) override
+                               Ipopt::Number, Ipopt::Number, Ipopt::Number, Ipopt::Number, Ipopt::Number, Ipopt::Index,
+                               const Ipopt::IpoptData *, Ipopt::IpoptCalculatedQuantities *) override
     {
         if (Clock::now() > deadline_)
         {
@@ -155,97 +156,97 @@ SolverStatus fromIpopt(Ipopt::ApplicationReturnStatus status)
 {
     switch (status)
     {
-        case Ipopt::Solve_Succeeded:
-            return SolverStatus::Solved;
-        case Ipopt::Solved_To_Acceptable_Level:
-            return SolverStatus::SolvedToAcceptableLevel;
-        case Ipopt::Infeasible_Problem_Detected:
-            return SolverStatus::InfeasibleProblemDetected;
-        case Ipopt::Search_Direction_Becomes_Too_Small:
-            return SolverStatus::SearchDirectionTooSmall;
-        case Ipopt::Diverging_Iterates:
-            return SolverStatus::DivergingIterates;
-        case Ipopt::User_Requested_Stop:
-            return SolverStatus::UserRequestedStop;
-        case Ipopt::Feasible_Point_Found:
-            return SolverStatus::FeasiblePointFound;
-        case Ipopt::Maximum_Iterations_Exceeded:
-            return SolverStatus::MaximumIterationsExceeded;
-        case Ipopt::Restoration_Failed:
-            return SolverStatus::RestorationFailed;
-        case Ipopt::Error_In_Step_Computation:
-            return SolverStatus::ErrorInStepComputation;
-        case Ipopt::Maximum_CpuTime_Exceeded:
-            return SolverStatus::MaximumCpuTimeExceeded;
-        case Ipopt::Not_Enough_Degrees_Of_Freedom:
-            return SolverStatus::NotEnoughDegreesOfFreedom;
-        case Ipopt::Invalid_Problem_Definition:
-            return SolverStatus::InvalidProblemDefinition;
-        case Ipopt::Invalid_Option:
-            return SolverStatus::InvalidOption;
-        case Ipopt::Invalid_Number_Detected:
-            return SolverStatus::InvalidNumberDetected;
-        case Ipopt::Unrecoverable_Exception:
-            return SolverStatus::UnrecoverableException;
-        case Ipopt::NonIpopt_Exception_Thrown:
-            return SolverStatus::NonIpoptExceptionThrown;
-        case Ipopt::Insufficient_Memory:
-            return SolverStatus::InsufficientMemory;
-        case Ipopt::Internal_Error:
-            return SolverStatus::InternalError;
+    case Ipopt::Solve_Succeeded:
+        return SolverStatus::Solved;
+    case Ipopt::Solved_To_Acceptable_Level:
+        return SolverStatus::SolvedToAcceptableLevel;
+    case Ipopt::Infeasible_Problem_Detected:
+        return SolverStatus::InfeasibleProblemDetected;
+    case Ipopt::Search_Direction_Becomes_Too_Small:
+        return SolverStatus::SearchDirectionTooSmall;
+    case Ipopt::Diverging_Iterates:
+        return SolverStatus::DivergingIterates;
+    case Ipopt::User_Requested_Stop:
+        return SolverStatus::UserRequestedStop;
+    case Ipopt::Feasible_Point_Found:
+        return SolverStatus::FeasiblePointFound;
+    case Ipopt::Maximum_Iterations_Exceeded:
+        return SolverStatus::MaximumIterationsExceeded;
+    case Ipopt::Restoration_Failed:
+        return SolverStatus::RestorationFailed;
+    case Ipopt::Error_In_Step_Computation:
+        return SolverStatus::ErrorInStepComputation;
+    case Ipopt::Maximum_CpuTime_Exceeded:
+        return SolverStatus::MaximumCpuTimeExceeded;
+    case Ipopt::Not_Enough_Degrees_Of_Freedom:
+        return SolverStatus::NotEnoughDegreesOfFreedom;
+    case Ipopt::Invalid_Problem_Definition:
+        return SolverStatus::InvalidProblemDefinition;
+    case Ipopt::Invalid_Option:
+        return SolverStatus::InvalidOption;
+    case Ipopt::Invalid_Number_Detected:
+        return SolverStatus::InvalidNumberDetected;
+    case Ipopt::Unrecoverable_Exception:
+        return SolverStatus::UnrecoverableException;
+    case Ipopt::NonIpopt_Exception_Thrown:
+        return SolverStatus::NonIpoptExceptionThrown;
+    case Ipopt::Insufficient_Memory:
+        return SolverStatus::InsufficientMemory;
+    case Ipopt::Internal_Error:
+        return SolverStatus::InternalError;
     }
     return SolverStatus::InternalError;
 }
-}  // namespace
+} // namespace
 
 const char *toString(SolverStatus status)
 {
     switch (status)
     {
-        case SolverStatus::Solved:
-            return "solved";
-        case SolverStatus::SolvedToAcceptableLevel:
-            return "solved to acceptable level";
-        case SolverStatus::InfeasibleProblemDetected:
-            return "infeasible problem detected";
-        case SolverStatus::SearchDirectionTooSmall:
-            return "search direction becomes too small";
-        case SolverStatus::DivergingIterates:
-            return "diverging iterates";
-        case SolverStatus::UserRequestedStop:
-            return "user requested stop";
-        case SolverStatus::FeasiblePointFound:
-            return "feasible point found";
-        case SolverStatus::MaximumIterationsExceeded:
-            return "maximum iterations exceeded";
-        case SolverStatus::RestorationFailed:
-            return "restoration failed";
-        case SolverStatus::ErrorInStepComputation:
-            return "error in step computation";
-        case SolverStatus::MaximumCpuTimeExceeded:
-            return "maximum CPU time exceeded";
-        case SolverStatus::NotEnoughDegreesOfFreedom:
-            return "not enough degrees of freedom";
-        case SolverStatus::InvalidProblemDefinition:
-            return "invalid problem definition";
-        case SolverStatus::InvalidOption:
-            return "invalid option";
-        case SolverStatus::InvalidNumberDetected:
-            return "invalid number detected";
-        case SolverStatus::UnrecoverableException:
-            return "unrecoverable exception";
-        case SolverStatus::NonIpoptExceptionThrown:
-            return "non-Ipopt exception thrown";
-        case SolverStatus::InsufficientMemory:
-            return "insufficient memory";
-        case SolverStatus::InternalError:
-            return "internal error";
-        case SolverStatus::WallTimeExceeded:
-            return "wall time exceeded";
-        case SolverStatus::ClosedForm:
-            return "closed form";
-        case SolverStatus::InvalidInput:
-            return "invalid input";
+    case SolverStatus::Solved:
+        return "solved";
+    case SolverStatus::SolvedToAcceptableLevel:
+        return "solved to acceptable level";
+    case SolverStatus::InfeasibleProblemDetected:
+        return "infeasible problem detected";
+    case SolverStatus::SearchDirectionTooSmall:
+        return "search direction becomes too small";
+    case SolverStatus::DivergingIterates:
+        return "diverging iterates";
+    case SolverStatus::UserRequestedStop:
+        return "user requested stop";
+    case SolverStatus::FeasiblePointFound:
+        return "feasible point found";
+    case SolverStatus::MaximumIterationsExceeded:
+        return "maximum iterations exceeded";
+    case SolverStatus::RestorationFailed:
+        return "restoration failed";
+    case SolverStatus::ErrorInStepComputation:
+        return "error in step computation";
+    case SolverStatus::MaximumCpuTimeExceeded:
+        return "maximum CPU time exceeded";
+    case SolverStatus::NotEnoughDegreesOfFreedom:
+        return "not enough degrees of freedom";
+    case SolverStatus::InvalidProblemDefinition:
+        return "invalid problem definition";
+    case SolverStatus::InvalidOption:
+        return "invalid option";
+    case SolverStatus::InvalidNumberDetected:
+        return "invalid number detected";
+    case SolverStatus::UnrecoverableException:
+        return "unrecoverable exception";
+    case SolverStatus::NonIpoptExceptionThrown:
+        return "non-Ipopt exception thrown";
+    case SolverStatus::InsufficientMemory:
+        return "insufficient memory";
+    case SolverStatus::InternalError:
+        return "internal error";
+    case SolverStatus::WallTimeExceeded:
+        return "wall time exceeded";
+    case SolverStatus::ClosedForm:
+        return "closed form";
+    case SolverStatus::InvalidInput:
+        return "invalid input";
     }
     return "unknown";
 }
@@ -276,16 +277,17 @@ struct IpoptSolver::Application
     Ipopt::SmartPtr<Ipopt::IpoptApplication> app;
 };
 
-IpoptSolver::IpoptSolver() : app_(std::make_unique<Application>())
+IpoptSolver::IpoptSolver()
+  : app_(std::make_unique<Application>())
 {
     app_->app = IpoptApplicationFactory();
     Ipopt::OptionsList &options = *app_->app->Options();
-    options.SetStringValue("sb", "yes");  // no banner
+    options.SetStringValue("sb", "yes"); // no banner
     options.SetIntegerValue("print_level", 0);
     options.SetStringValue("print_user_options", "no");
     options.SetStringValue("hessian_approximation", "exact");
     options.SetStringValue("linear_solver", "mumps");
-    app_->app->Initialize("");  // no ipopt.opt from the working directory
+    app_->app->Initialize(""); // no ipopt.opt from the working directory
 }
 
 IpoptSolver::~IpoptSolver() = default;
@@ -345,7 +347,8 @@ SolveReport IpoptSolver::solve(const NmpcProblem &problem, const SolveOptions &o
     {
         char *end = nullptr;
         const long integer = std::strtol(value.c_str(), &end, 10);
-        if (end != value.c_str() && *end == '\0' && o.SetIntegerValue(key, static_cast<Ipopt::Index>(integer), true, true))
+        if (end != value.c_str() && *end == '\0' &&
+            o.SetIntegerValue(key, static_cast<Ipopt::Index>(integer), true, true))
             continue;
         const double number = std::strtod(value.c_str(), &end);
         if (end != value.c_str() && *end == '\0' && o.SetNumericValue(key, number, true, true))
@@ -359,8 +362,8 @@ SolveReport IpoptSolver::solve(const NmpcProblem &problem, const SolveOptions &o
     }
 
     const auto started = Clock::now();
-    const auto deadline = started + std::chrono::duration_cast<Clock::duration>(
-                                        std::chrono::duration<double>(options.wallTimeLimitS));
+    const auto deadline =
+        started + std::chrono::duration_cast<Clock::duration>(std::chrono::duration<double>(options.wallTimeLimitS));
     Ipopt::SmartPtr<NmpcTnlp> tnlp = new NmpcTnlp(problem, deadline, fault_);
     Ipopt::ApplicationReturnStatus status = Ipopt::Internal_Error;
     try
@@ -412,7 +415,7 @@ int IpoptSolver::derivativeCheckErrors(const NmpcProblem &problem)
     o.SetNumericValue("point_perturbation_radius", 0.0);
     o.SetStringValue("output_file", path);
     o.SetIntegerValue("file_print_level", 5);
-    checker.app_->app->Initialize("");  // opens output_file
+    checker.app_->app->Initialize(""); // opens output_file
     SolveOptions options;
     options.maxIterations = 0;
     options.wallTimeLimitS = 10.0;
@@ -429,4 +432,4 @@ int IpoptSolver::derivativeCheckErrors(const NmpcProblem &problem)
     return -1;
 }
 
-}  // namespace auvplan::local
+} // namespace auvplan::local

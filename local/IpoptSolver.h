@@ -19,9 +19,9 @@ namespace auvplan::local
 enum class EvaluationFault
 {
     None,
-    NanInObjective,     ///< eval_f returns NaN (from the second evaluation on)
-    NanInConstraints,   ///< eval_g returns NaN (from the second evaluation on)
-    EvaluationFails,    ///< every evaluation of values returns false (structure queries still answer)
+    NanInObjective,   ///< eval_f returns NaN (from the second evaluation on)
+    NanInConstraints, ///< eval_g returns NaN (from the second evaluation on)
+    EvaluationFails,  ///< every evaluation of values returns false (structure queries still answer)
 };
 
 class IpoptSolver final : public NlpSolver
@@ -49,4 +49,4 @@ private:
     EvaluationFault fault_{EvaluationFault::None};
 };
 
-}  // namespace auvplan::local
+} // namespace auvplan::local

@@ -14,7 +14,8 @@ std::string LocalPlannerSettings::validate() const
     std::ostringstream why;
     if (horizon < 2)
         why << "horizon must be >= 2, got " << horizon << "; ";
-    const auto positive = [&why](const char *name, double value) {
+    const auto positive = [&why](const char *name, double value)
+    {
         if (!(value > 0.0) || !std::isfinite(value))
             why << name << " must be > 0, got " << value << "; ";
     };
@@ -43,24 +44,24 @@ const char *toString(LocalPlanStatus status)
 {
     switch (status)
     {
-        case LocalPlanStatus::Optimal:
-            return "optimal";
-        case LocalPlanStatus::ClosedForm:
-            return "closed form";
-        case LocalPlanStatus::Feasible:
-            return "feasible";
-        case LocalPlanStatus::PreviousPlan:
-            return "previous plan";
-        case LocalPlanStatus::ColdResolve:
-            return "cold re-solve";
-        case LocalPlanStatus::GlobalSegment:
-            return "global segment";
-        case LocalPlanStatus::Hold:
-            return "hold";
-        case LocalPlanStatus::Evade:
-            return "evade";
-        case LocalPlanStatus::Failed:
-            return "failed";
+    case LocalPlanStatus::Optimal:
+        return "optimal";
+    case LocalPlanStatus::ClosedForm:
+        return "closed form";
+    case LocalPlanStatus::Feasible:
+        return "feasible";
+    case LocalPlanStatus::PreviousPlan:
+        return "previous plan";
+    case LocalPlanStatus::ColdResolve:
+        return "cold re-solve";
+    case LocalPlanStatus::GlobalSegment:
+        return "global segment";
+    case LocalPlanStatus::Hold:
+        return "hold";
+    case LocalPlanStatus::Evade:
+        return "evade";
+    case LocalPlanStatus::Failed:
+        return "failed";
     }
     return "unknown";
 }
@@ -69,15 +70,13 @@ LocalPlannerRegistry::LocalPlannerRegistry()
 {
     add(
         "nmpc",
-        [](const environment::WorldPtr &world, const LocalPlannerSettings &settings) {
-            return std::make_unique<NmpcPlanner>(world, settings);
-        },
+        [](const environment::WorldPtr &world, const LocalPlannerSettings &settings)
+        { return std::make_unique<NmpcPlanner>(world, settings); },
         "NMPC of the thesis on Ipopt (default)");
     add(
         "apf",
-        [](const environment::WorldPtr &world, const LocalPlannerSettings &settings) {
-            return std::make_unique<ApfPlanner>(world, settings);
-        },
+        [](const environment::WorldPtr &world, const LocalPlannerSettings &settings)
+        { return std::make_unique<ApfPlanner>(world, settings); },
         "artificial potential field (baseline)");
 }
 
@@ -109,8 +108,7 @@ std::vector<std::string> LocalPlannerRegistry::names() const
     return out;
 }
 
-std::unique_ptr<LocalPlanner> LocalPlannerRegistry::create(const std::string &name,
-                                                           const environment::WorldPtr &world,
+std::unique_ptr<LocalPlanner> LocalPlannerRegistry::create(const std::string &name, const environment::WorldPtr &world,
                                                            const LocalPlannerSettings &settings) const
 {
     for (const auto &e : entries_)
@@ -119,4 +117,4 @@ std::unique_ptr<LocalPlanner> LocalPlannerRegistry::create(const std::string &na
     return nullptr;
 }
 
-}  // namespace auvplan::local
+} // namespace auvplan::local

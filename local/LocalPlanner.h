@@ -29,19 +29,19 @@ namespace auvplan::local
 /** @brief Settings every local planner shares. Aggregate with defaults; validate() explains. */
 struct LocalPlannerSettings
 {
-    int horizon{10};                  ///< N, states in the prediction horizon
-    double step{1.0};                 ///< |k|, desired distance between path states (m)
-    double rateHz{5.0};               ///< fz, replanning rate
-    double observationDistance{2.0};  ///< d_obsrv
-    double vehicleRadius{0.5};        ///< r_robot
-    double speed{1.0};                ///< cruise speed along the plan (m/s)
-    double safetyMargin{0.05};        ///< clearance kept beyond the vehicle radius (m)
-    double movingObstacleMargin{0.3}; ///< extra clearance to predicted moving obstacles (m)
-    double commitTime{2.0};           ///< a plan must be predicted free of moving obstacles this long (s)
-    std::optional<double> maxTurnAngle;   ///< rad, between consecutive segments
-    std::optional<double> maxClimbAngle;  ///< rad, from the horizontal
-    double solverTimeFraction{0.5};   ///< share of the cycle period the solver may use
-    double stuckTime{8.0};            ///< no progress along the reference this long: report stuck (s)
+    int horizon{10};                     ///< N, states in the prediction horizon
+    double step{1.0};                    ///< |k|, desired distance between path states (m)
+    double rateHz{5.0};                  ///< fz, replanning rate
+    double observationDistance{2.0};     ///< d_obsrv
+    double vehicleRadius{0.5};           ///< r_robot
+    double speed{1.0};                   ///< cruise speed along the plan (m/s)
+    double safetyMargin{0.05};           ///< clearance kept beyond the vehicle radius (m)
+    double movingObstacleMargin{0.3};    ///< extra clearance to predicted moving obstacles (m)
+    double commitTime{2.0};              ///< a plan must be predicted free of moving obstacles this long (s)
+    std::optional<double> maxTurnAngle;  ///< rad, between consecutive segments
+    std::optional<double> maxClimbAngle; ///< rad, from the horizontal
+    double solverTimeFraction{0.5};      ///< share of the cycle period the solver may use
+    double stuckTime{8.0};               ///< no progress along the reference this long: report stuck (s)
     /** No wall-clock deadlines (solver iterations bound the work instead): the same inputs give
         the same plans on any machine under any load. For replay, tests and profiling; a real
         vehicle wants the deadline. */
@@ -55,25 +55,25 @@ struct LocalPlannerSettings
 /** @brief What a cycle gets. */
 struct LocalPlanRequest
 {
-    double time{0.0};                      ///< simulated time now (s)
-    Vec3 position{Vec3::Zero()};           ///< x_0: the vehicle now
-    std::optional<Vec3> heading;           ///< unit direction of travel, when moving
-    std::vector<MovingObstacleEstimate> movingObstacles;  ///< what the vehicle perceives
-    std::vector<PointOfInterestTarget> pointsOfInterest;  ///< not yet observed
+    double time{0.0};                                    ///< simulated time now (s)
+    Vec3 position{Vec3::Zero()};                         ///< x_0: the vehicle now
+    std::optional<Vec3> heading;                         ///< unit direction of travel, when moving
+    std::vector<MovingObstacleEstimate> movingObstacles; ///< what the vehicle perceives
+    std::vector<PointOfInterestTarget> pointsOfInterest; ///< not yet observed
 };
 
 /** @brief How a cycle's path came about (the fallback chain, in order). */
 enum class LocalPlanStatus
 {
-    Optimal,        ///< the solver's locally optimal path
-    ClosedForm,     ///< the straight path is feasible, hence optimal; no solver call
-    Feasible,       ///< the solver stopped early (iterations, time) at a feasible, checked point
-    PreviousPlan,   ///< fallback: the previous plan, shifted, still valid
-    ColdResolve,    ///< fallback: solved again from a straight initial path, no warm start
-    GlobalSegment,  ///< fallback: the global path's next segment, valid as it is
-    Hold,           ///< fallback: stay in place (predicted safe)
-    Evade,          ///< fallback: move away from a predicted collision
-    Failed,         ///< nothing predicted safe: the least bad statically valid motion
+    Optimal,       ///< the solver's locally optimal path
+    ClosedForm,    ///< the straight path is feasible, hence optimal; no solver call
+    Feasible,      ///< the solver stopped early (iterations, time) at a feasible, checked point
+    PreviousPlan,  ///< fallback: the previous plan, shifted, still valid
+    ColdResolve,   ///< fallback: solved again from a straight initial path, no warm start
+    GlobalSegment, ///< fallback: the global path's next segment, valid as it is
+    Hold,          ///< fallback: stay in place (predicted safe)
+    Evade,         ///< fallback: move away from a predicted collision
+    Failed,        ///< nothing predicted safe: the least bad statically valid motion
 };
 
 /** @brief "optimal", "closed form", "hold", ... */
@@ -83,19 +83,19 @@ const char *toString(LocalPlanStatus status);
 struct LocalPlanResult
 {
     LocalPlanStatus status{LocalPlanStatus::Failed};
-    SolverStatus solverStatus{SolverStatus::InvalidInput};  ///< of the first (main) solve
-    std::string reason;            ///< why a fallback was taken; empty for Optimal/ClosedForm
-    Path path;                     ///< x_0 .. x_N; a single state means hold
+    SolverStatus solverStatus{SolverStatus::InvalidInput}; ///< of the first (main) solve
+    std::string reason;                                    ///< why a fallback was taken; empty for Optimal/ClosedForm
+    Path path;                                             ///< x_0 .. x_N; a single state means hold
     double planningTimeS{0.0};
-    int iterations{0};             ///< solver iterations, all solves of the cycle
-    int solves{0};                 ///< solver calls this cycle
-    int intervals{0};              ///< n, after path resolution
-    int horizonExtension{0};       ///< states added by horizon extension
-    int obstaclesConsidered{0};    ///< obstacles in the NLP after culling
-    int constraints{0};            ///< NLP constraint rows
-    std::vector<PredictedCollision> predictedCollisions;  ///< what collision prediction found
-    std::optional<int> perceptionTarget;  ///< point of interest the path was pulled to
-    bool stuck{false};             ///< no progress for stuckTime: the global path should be replanned
+    int iterations{0};                                   ///< solver iterations, all solves of the cycle
+    int solves{0};                                       ///< solver calls this cycle
+    int intervals{0};                                    ///< n, after path resolution
+    int horizonExtension{0};                             ///< states added by horizon extension
+    int obstaclesConsidered{0};                          ///< obstacles in the NLP after culling
+    int constraints{0};                                  ///< NLP constraint rows
+    std::vector<PredictedCollision> predictedCollisions; ///< what collision prediction found
+    std::optional<int> perceptionTarget;                 ///< point of interest the path was pulled to
+    bool stuck{false}; ///< no progress for stuckTime: the global path should be replanned
 
     bool isFallback() const
     {
@@ -125,7 +125,7 @@ public:
     }
 
 private:
-    static constexpr double kProgressEpsilon = 0.05;  ///< m
+    static constexpr double kProgressEpsilon = 0.05; ///< m
     bool started_{false};
     double best_{0.0};
     double since_{0.0};
@@ -136,7 +136,8 @@ class LocalPlanner
 {
 public:
     LocalPlanner(environment::WorldPtr world, LocalPlannerSettings settings)
-      : world_(std::move(world)), settings_(std::move(settings))
+      : world_(std::move(world))
+      , settings_(std::move(settings))
     {
     }
     virtual ~LocalPlanner() = default;
@@ -187,4 +188,4 @@ private:
     std::vector<Entry> entries_;
 };
 
-}  // namespace auvplan::local
+} // namespace auvplan::local

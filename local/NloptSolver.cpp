@@ -1,10 +1,9 @@
 #include "local/NloptSolver.h"
 
-#include <nlopt.h>
-
 #include <chrono>
 #include <cmath>
 #include <limits>
+#include <nlopt.h>
 #include <vector>
 
 namespace auvplan::local
@@ -15,9 +14,9 @@ namespace
 struct Context
 {
     const NmpcProblem *problem{nullptr};
-    std::vector<int> row;       ///< constraint row behind each inequality
-    std::vector<double> sign;   ///< +1: g - upper <= 0; -1: lower - g <= 0
-    std::vector<double> bound;  ///< upper or lower
+    std::vector<int> row;      ///< constraint row behind each inequality
+    std::vector<double> sign;  ///< +1: g - upper <= 0; -1: lower - g <= 0
+    std::vector<double> bound; ///< upper or lower
     std::vector<int> jacobianRows, jacobianCols;
     std::vector<double> g, jacobian;
     int evaluations{0};
@@ -59,26 +58,26 @@ SolverStatus fromNlopt(nlopt_result result)
 {
     switch (result)
     {
-        case NLOPT_SUCCESS:
-        case NLOPT_STOPVAL_REACHED:
-        case NLOPT_FTOL_REACHED:
-        case NLOPT_XTOL_REACHED:
-            return SolverStatus::Solved;
-        case NLOPT_MAXEVAL_REACHED:
-            return SolverStatus::MaximumIterationsExceeded;
-        case NLOPT_MAXTIME_REACHED:
-            return SolverStatus::WallTimeExceeded;
-        case NLOPT_ROUNDOFF_LIMITED:
-            return SolverStatus::SearchDirectionTooSmall;
-        case NLOPT_INVALID_ARGS:
-            return SolverStatus::InvalidProblemDefinition;
-        case NLOPT_OUT_OF_MEMORY:
-            return SolverStatus::InsufficientMemory;
-        default:
-            return SolverStatus::InternalError;
+    case NLOPT_SUCCESS:
+    case NLOPT_STOPVAL_REACHED:
+    case NLOPT_FTOL_REACHED:
+    case NLOPT_XTOL_REACHED:
+        return SolverStatus::Solved;
+    case NLOPT_MAXEVAL_REACHED:
+        return SolverStatus::MaximumIterationsExceeded;
+    case NLOPT_MAXTIME_REACHED:
+        return SolverStatus::WallTimeExceeded;
+    case NLOPT_ROUNDOFF_LIMITED:
+        return SolverStatus::SearchDirectionTooSmall;
+    case NLOPT_INVALID_ARGS:
+        return SolverStatus::InvalidProblemDefinition;
+    case NLOPT_OUT_OF_MEMORY:
+        return SolverStatus::InsufficientMemory;
+    default:
+        return SolverStatus::InternalError;
     }
 }
-}  // namespace
+} // namespace
 
 SolveReport NloptSolver::solve(const NmpcProblem &problem, const SolveOptions &options)
 {
@@ -136,7 +135,7 @@ SolveReport NloptSolver::solve(const NmpcProblem &problem, const SolveOptions &o
 
     std::vector<double> x(n);
     problem.initialPoint(x.data());
-    for (unsigned j = 0; j < n; ++j)  // SLSQP wants a start inside the bounds
+    for (unsigned j = 0; j < n; ++j) // SLSQP wants a start inside the bounds
         x[j] = std::min(std::max(x[j], xl[j]), xu[j]);
     double value = 0.0;
     const nlopt_result result = nlopt_optimize(opt, x.data(), &value);
@@ -165,4 +164,4 @@ SolveReport NloptSolver::solve(const NmpcProblem &problem, const SolveOptions &o
     return report;
 }
 
-}  // namespace auvplan::local
+} // namespace auvplan::local

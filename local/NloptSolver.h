@@ -24,4 +24,4 @@ public:
     SolveReport solve(const NmpcProblem &problem, const SolveOptions &options) override;
 };
 
-}  // namespace auvplan::local
+} // namespace auvplan::local

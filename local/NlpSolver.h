@@ -21,29 +21,29 @@ namespace auvplan::local
 enum class SolverStatus
 {
     // Ipopt's ApplicationReturnStatus, one to one:
-    Solved,                     ///< Solve_Succeeded
-    SolvedToAcceptableLevel,    ///< Solved_To_Acceptable_Level
-    InfeasibleProblemDetected,  ///< Infeasible_Problem_Detected
-    SearchDirectionTooSmall,    ///< Search_Direction_Becomes_Too_Small
-    DivergingIterates,          ///< Diverging_Iterates
-    UserRequestedStop,          ///< User_Requested_Stop (not from auvplan's deadline)
-    FeasiblePointFound,         ///< Feasible_Point_Found
-    MaximumIterationsExceeded,  ///< Maximum_Iterations_Exceeded
-    RestorationFailed,          ///< Restoration_Failed
-    ErrorInStepComputation,     ///< Error_In_Step_Computation
-    MaximumCpuTimeExceeded,     ///< Maximum_CpuTime_Exceeded
-    NotEnoughDegreesOfFreedom,  ///< Not_Enough_Degrees_Of_Freedom
-    InvalidProblemDefinition,   ///< Invalid_Problem_Definition
-    InvalidOption,              ///< Invalid_Option
-    InvalidNumberDetected,      ///< Invalid_Number_Detected
-    UnrecoverableException,     ///< Unrecoverable_Exception
-    NonIpoptExceptionThrown,    ///< NonIpopt_Exception_Thrown
-    InsufficientMemory,         ///< Insufficient_Memory
-    InternalError,              ///< Internal_Error
-    // auvplan's own:
-    WallTimeExceeded,  ///< the wall-clock deadline (below the cycle period) passed
-    ClosedForm,        ///< the unconstrained optimum is feasible: it is the solution, no solver needed
-    InvalidInput,      ///< the problem failed NmpcProblemSpec::validate()
+    Solved,                    ///< Solve_Succeeded
+    SolvedToAcceptableLevel,   ///< Solved_To_Acceptable_Level
+    InfeasibleProblemDetected, ///< Infeasible_Problem_Detected
+    SearchDirectionTooSmall,   ///< Search_Direction_Becomes_Too_Small
+    DivergingIterates,         ///< Diverging_Iterates
+    UserRequestedStop,         ///< User_Requested_Stop (not from auvplan's deadline)
+    FeasiblePointFound,        ///< Feasible_Point_Found
+    MaximumIterationsExceeded, ///< Maximum_Iterations_Exceeded
+    RestorationFailed,         ///< Restoration_Failed
+    ErrorInStepComputation,    ///< Error_In_Step_Computation
+    MaximumCpuTimeExceeded,    ///< Maximum_CpuTime_Exceeded
+    NotEnoughDegreesOfFreedom, ///< Not_Enough_Degrees_Of_Freedom
+    InvalidProblemDefinition,  ///< Invalid_Problem_Definition
+    InvalidOption,             ///< Invalid_Option
+    InvalidNumberDetected,     ///< Invalid_Number_Detected
+    UnrecoverableException,    ///< Unrecoverable_Exception
+    NonIpoptExceptionThrown,   ///< NonIpopt_Exception_Thrown
+    InsufficientMemory,        ///< Insufficient_Memory
+    InternalError,             ///< Internal_Error
+                               // auvplan's own:
+    WallTimeExceeded,          ///< the wall-clock deadline (below the cycle period) passed
+    ClosedForm,                ///< the unconstrained optimum is feasible: it is the solution, no solver needed
+    InvalidInput,              ///< the problem failed NmpcProblemSpec::validate()
 };
 
 /** @brief "solved", "infeasible problem detected", ... */
@@ -55,18 +55,18 @@ bool isConverged(SolverStatus status);
 /** @brief Options of one solve. Aggregate with defaults; validate() explains problems. */
 struct SolveOptions
 {
-    double wallTimeLimitS{0.1};  ///< deadline; Ipopt is stopped when it passes
+    double wallTimeLimitS{0.1}; ///< deadline; Ipopt is stopped when it passes
     int maxIterations{100};
-    double tolerance{1e-4};          ///< Ipopt tol (a path accurate to 0.1 mm is plenty)
+    double tolerance{1e-4}; ///< Ipopt tol (a path accurate to 0.1 mm is plenty)
     double acceptableTolerance{1e-2};
-    bool adaptiveBarrier{false};     ///< mu_strategy adaptive (else monotone, Ipopt's default)
+    bool adaptiveBarrier{false}; ///< mu_strategy adaptive (else monotone, Ipopt's default)
     /** Skip the least-squares multiplier estimate, AMD ordering, no forced iterative
         refinement, no second-order corrections, and stop at the first acceptable iterate
         (feasible to 1e-6): for these small banded systems MUMPS's fixed cost per call
         dominates (about 180k instructions each in MUMPS 5.5), so fewer calls is faster
         (measured with callgrind: docs/profile.md, scripts/profile-nmpc.sh). */
     bool lightweightLinearAlgebra{true};
-    bool warmStart{false};           ///< the initial point is a previous solution: start with a small barrier
+    bool warmStart{false}; ///< the initial point is a previous solution: start with a small barrier
     /** Further solver options by name, applied last (Ipopt: integer, numeric or string options). */
     std::vector<std::pair<std::string, std::string>> solverOptions;
     /** @brief Empty when valid. */
@@ -77,11 +77,11 @@ struct SolveOptions
 struct SolveReport
 {
     SolverStatus status{SolverStatus::InvalidInput};
-    std::vector<double> x;       ///< the final point (the last iterate when not converged)
+    std::vector<double> x; ///< the final point (the last iterate when not converged)
     int iterations{0};
     double wallTimeS{0.0};
     double objective{0.0};
-    double maxViolation{0.0};    ///< constraint violation of x (problem units)
+    double maxViolation{0.0}; ///< constraint violation of x (problem units)
     std::string message;
 
     /** @brief Converged, or stopped early at a feasible point (still to be checked by the caller). */
@@ -110,4 +110,4 @@ public:
     virtual SolveReport solve(const NmpcProblem &problem, const SolveOptions &options) = 0;
 };
 
-}  // namespace auvplan::local
+} // namespace auvplan::local

@@ -117,8 +117,9 @@ std::optional<Path> escapePath(const environment::World &world, const Vec3 &x, d
         Vec3 a = x, b = x;
         a[k] += h;
         b[k] -= h;
-        gradient[k] = (world.clearance(a, radius, 0.0, scope).clearance - world.clearance(b, radius, 0.0, scope).clearance) /
-                      (2.0 * h);
+        gradient[k] =
+            (world.clearance(a, radius, 0.0, scope).clearance - world.clearance(b, radius, 0.0, scope).clearance) /
+            (2.0 * h);
     }
     if (gradient.norm() < 1e-6)
         return std::nullopt;
@@ -163,12 +164,12 @@ std::vector<MovingObstacleEstimate> relevantMovingObstacles(const std::vector<Mo
     }
     return out;
 }
-}  // namespace
+} // namespace
 
 NmpcOptions NmpcOptions::thesis()
 {
     NmpcOptions o;
-    o.samplesPerSegment = 2;  // the state (eq. 5) and the midpoint (eq. 6)
+    o.samplesPerSegment = 2; // the state (eq. 5) and the midpoint (eq. 6)
     o.segmentLengthFactor = 0.0;
     o.cullObstacles = false;
     o.perSampleCulling = false;
@@ -176,7 +177,7 @@ NmpcOptions NmpcOptions::thesis()
     o.warmStart = false;
     o.closedForm = false;
     o.maxPredictionRounds = 0;
-    o.solve.tolerance = 1e-8;  // Ipopt's defaults
+    o.solve.tolerance = 1e-8; // Ipopt's defaults
     o.solve.acceptableTolerance = 1e-6;
     o.solve.maxIterations = 3000;
     o.solve.adaptiveBarrier = false;
@@ -233,7 +234,8 @@ HorizonContext NmpcPlanner::prepareHorizon(const LocalPlanRequest &request, Loca
     if (options_.viewpointStop > 0.0 && !request.pointsOfInterest.empty() && horizon == last)
     {
         const double range = s.vehicleRadius + options_.viewpointStop * s.observationDistance;
-        const auto near = [&](const Vec3 &p) {
+        const auto near = [&](const Vec3 &p)
+        {
             return std::any_of(request.pointsOfInterest.begin(), request.pointsOfInterest.end(),
                                [&](const PointOfInterestTarget &poi) { return (p - poi.point).norm() <= range; });
         };
@@ -252,23 +254,24 @@ HorizonContext NmpcPlanner::prepareHorizon(const LocalPlanRequest &request, Loca
     const double reach = 0.5 * pathLength(lookahead) + s.vehicleRadius + s.movingObstacleMargin + 2.0 * s.step;
     const std::vector<MovingObstacleEstimate> moving =
         relevantMovingObstacles(request.movingObstacles, middle, reach, request.time, request.time + duration);
-    std::vector<PredictedCollision> collisions =
-        collisionPrediction(lookahead, timeStamps(lookahead, s.speed, request.time), moving, s.vehicleRadius,
-                            s.movingObstacleMargin);
+    std::vector<PredictedCollision> collisions = collisionPrediction(
+        lookahead, timeStamps(lookahead, s.speed, request.time), moving, s.vehicleRadius, s.movingObstacleMargin);
     const auto dense = predictCollisionsAlongPath(lookahead, request.time, s.speed, moving, s.vehicleRadius,
                                                   s.movingObstacleMargin, kPredictionTimeStep, duration);
     collisions.insert(collisions.end(), dense.begin(), dense.end());
     for (const PredictedCollision &c : collisions)
     {
-        const bool known = std::any_of(ctx.predicted.begin(), ctx.predicted.end(), [&](const NlpObstacle &o) {
-            return o.source == -(1 + c.obstacleId) && (o.center - c.obstaclePosition).norm() < kSameConflictDistance;
-        });
+        const bool known = std::any_of(ctx.predicted.begin(), ctx.predicted.end(),
+                                       [&](const NlpObstacle &o) {
+                                           return o.source == -(1 + c.obstacleId) &&
+                                                  (o.center - c.obstaclePosition).norm() < kSameConflictDistance;
+                                       });
         if (known)
             continue;
         NlpObstacle sphere;
         sphere.shape = NlpObstacle::Shape::Sphere;
         sphere.center = c.obstaclePosition;
-        sphere.keepOut = c.obstacleRadius + s.movingObstacleMargin;  // + vehicle radius and margins later
+        sphere.keepOut = c.obstacleRadius + s.movingObstacleMargin; // + vehicle radius and margins later
         sphere.source = -(1 + c.obstacleId);
         ctx.predicted.push_back(sphere);
     }
@@ -279,7 +282,8 @@ HorizonContext NmpcPlanner::prepareHorizon(const LocalPlanRequest &request, Loca
     // x_N must lie outside the NLP's keep-out (safety margin plus the chord allowance), or its
     // segment could not satisfy the clearance samples next to it.
     const double keepClearance = s.safetyMargin + chordAllowance(options_, s);
-    const auto collides = [&](int index) {
+    const auto collides = [&](int index)
+    {
         const Vec3 &p = initial[static_cast<std::size_t>(index)];
         if (world_->clearance(p, s.vehicleRadius).clearance < keepClearance)
             return true;
@@ -325,7 +329,8 @@ NmpcProblemSpec NmpcPlanner::buildProblem(const HorizonContext &ctx, const NmpcO
     spec.end = ctx.end;
     spec.intervals = std::max(1, ctx.intervals);
     const int n = spec.intervals;
-    spec.initialGuess = options.warmStart && ctx.warm ? resolveAlong(ctx.route, n) : straightLine(ctx.start, ctx.end, n);
+    spec.initialGuess =
+        options.warmStart && ctx.warm ? resolveAlong(ctx.route, n) : straightLine(ctx.start, ctx.end, n);
 
     const bool bounded = options.segmentLengthFactor > 0.0;
     const double L = options.segmentLengthFactor * s.step;
@@ -339,14 +344,15 @@ NmpcProblemSpec NmpcPlanner::buildProblem(const HorizonContext &ctx, const NmpcO
         spec.maxSegmentLength = L;
 
     // Adds obstacle o (surface distance function dist) with its clearance samples.
-    const auto addObstacle = [&](NlpObstacle o, double surfaceKeep, const auto &dist) {
+    const auto addObstacle = [&](NlpObstacle o, double surfaceKeep, const auto &dist)
+    {
         const double d0 = dist(ctx.start);
         const double dN = dist(ctx.end);
         if (cull && d0 + dN >= total + 2.0 * surfaceKeep)
-            return;  // no path of n segments <= L can come within surfaceKeep
+            return; // no path of n segments <= L can come within surfaceKeep
         // Already closer than the keep-out at a fixed end: keep what there is (never below it).
         const double effective = std::min({surfaceKeep, d0 - kRelaxation, dN - kRelaxation});
-        const double extra = effective - surfaceKeep;  // <= 0
+        const double extra = effective - surfaceKeep; // <= 0
         o.keepOut += extra;
         const int index = static_cast<int>(spec.obstacles.size());
         bool any = false;
@@ -355,7 +361,7 @@ NmpcProblemSpec NmpcPlanner::buildProblem(const HorizonContext &ctx, const NmpcO
             for (int a = 0; a < m; ++a)
             {
                 if (i == 0 && a == 0)
-                    continue;  // x_0 is fixed
+                    continue; // x_0 is fixed
                 const double alpha = static_cast<double>(a) / m;
                 const double position = i + alpha;
                 if (perSample && (d0 >= position * L + effective || dN >= (n - position) * L + effective))
@@ -405,7 +411,7 @@ NmpcProblemSpec NmpcPlanner::buildProblem(const HorizonContext &ctx, const NmpcO
     for (const NlpObstacle &predicted : ctx.predicted)
     {
         NlpObstacle o = predicted;
-        const double obstacleRadius = predicted.keepOut;  // its radius plus the moving margin
+        const double obstacleRadius = predicted.keepOut; // its radius plus the moving margin
         o.keepOut = obstacleRadius + keep;
         addObstacle(o, keep, [&](const Vec3 &p) { return (p - predicted.center).norm() - obstacleRadius; });
     }
@@ -416,8 +422,10 @@ NmpcProblemSpec NmpcPlanner::buildProblem(const HorizonContext &ctx, const NmpcO
     if (const auto &cage = world.cage())
     {
         const double bottom = cage->depth - s.vehicleRadius - cage->netClearance - s.safetyMargin;
-        spec.stateBounds.max.z() = std::min(spec.stateBounds.max.z(), std::max(bottom, std::max(ctx.start.z(), ctx.end.z())));
-        const auto radial = [&](const Vec3 &p) { return std::hypot(p.x() - cage->center.x(), p.y() - cage->center.y()); };
+        spec.stateBounds.max.z() =
+            std::min(spec.stateBounds.max.z(), std::max(bottom, std::max(ctx.start.z(), ctx.end.z())));
+        const auto radial = [&](const Vec3 &p)
+        { return std::hypot(p.x() - cage->center.x(), p.y() - cage->center.y()); };
         const double wall = cage->radius - s.vehicleRadius - cage->netClearance - s.safetyMargin;
         const double rc = std::max({wall, radial(ctx.start) + kRelaxation, radial(ctx.end) + kRelaxation});
         const Vec3 middle = 0.5 * (ctx.start + ctx.end);
@@ -546,10 +554,11 @@ std::optional<Path> NmpcPlanner::solveHorizon(HorizonContext &ctx, const LocalPl
         bool added = false;
         for (const PredictedCollision &c : collisions)
         {
-            const bool known = std::any_of(ctx.predicted.begin(), ctx.predicted.end(), [&](const NlpObstacle &o) {
-                return o.source == -(1 + c.obstacleId) &&
-                       (o.center - c.obstaclePosition).norm() < kSameConflictDistance;
-            });
+            const bool known = std::any_of(ctx.predicted.begin(), ctx.predicted.end(),
+                                           [&](const NlpObstacle &o) {
+                                               return o.source == -(1 + c.obstacleId) &&
+                                                      (o.center - c.obstaclePosition).norm() < kSameConflictDistance;
+                                           });
             if (known)
                 continue;
             NlpObstacle sphere;
@@ -581,7 +590,8 @@ LocalPlanResult NmpcPlanner::plan(const LocalPlanRequest &request)
     const auto started = Clock::now();
     const LocalPlannerSettings &s = settings_;
     LocalPlanResult result;
-    const auto finish = [&](LocalPlanStatus status, Path path) {
+    const auto finish = [&](LocalPlanStatus status, Path path)
+    {
         result.status = status;
         result.path = std::move(path);
         result.planningTimeS = secondsSince(started);
@@ -606,8 +616,8 @@ LocalPlanResult NmpcPlanner::plan(const LocalPlanRequest &request)
             return finish(LocalPlanStatus::ClosedForm, hold);
         result.reason = "holding at the goal is not safe: " + check.reason;
         if (const auto evade = evadePath(*world_, request, s))
-            return finish(checkPlan(*world_, *evade, request, s).ok() ? LocalPlanStatus::Evade : LocalPlanStatus::Failed,
-                          *evade);
+            return finish(
+                checkPlan(*world_, *evade, request, s).ok() ? LocalPlanStatus::Evade : LocalPlanStatus::Failed, *evade);
         return finish(LocalPlanStatus::Failed, hold);
     }
 
@@ -705,4 +715,4 @@ LocalPlanResult NmpcPlanner::plan(const LocalPlanRequest &request)
     return finish(LocalPlanStatus::Failed, hold);
 }
 
-}  // namespace auvplan::local
+} // namespace auvplan::local

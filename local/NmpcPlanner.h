@@ -40,21 +40,21 @@ namespace auvplan::local
 /** @brief Options of the NMPC formulation and solve. */
 struct NmpcOptions
 {
-    int samplesPerSegment{4};          ///< clearance samples per segment (2: the thesis's eq. 5 + 6)
-    double segmentLengthFactor{1.25};  ///< L = factor * |k| bounds every segment (0: no bound)
-    int maxResolutionFactor{2};        ///< path resolution keeps n <= factor * N
-    int maxExtensionFactor{3};         ///< horizon extension looks up to factor * N states ahead
-    int maxPredictionRounds{2};        ///< re-solves after collision prediction on the optimised path
-    bool cullObstacles{true};          ///< only obstacles that can reach the horizon enter the NLP
-    bool perSampleCulling{true};       ///< ... and only at the samples they can reach
-    bool chordMargin{true};            ///< add L/(2m) to the keep-out (whole segments stay clear)
-    bool warmStart{true};              ///< start from the previous solution, shifted
-    bool closedForm{true};             ///< skip the solver when the straight path is feasible
-    bool fallbacks{true};              ///< the fallback chain (off: report the failure as it is)
-    bool lazyConstraints{true};        ///< solve with the constraints near the initial path, add the rest when violated
-    double activationDistance{0.5};    ///< m: clearance terms this close to their bound at the start enter at once
-    int maxLazyRounds{3};              ///< re-solves that add violated constraints
-    double perceptionReach{6.0};       ///< m, points of interest this close to the path attract it
+    int samplesPerSegment{4};         ///< clearance samples per segment (2: the thesis's eq. 5 + 6)
+    double segmentLengthFactor{1.25}; ///< L = factor * |k| bounds every segment (0: no bound)
+    int maxResolutionFactor{2};       ///< path resolution keeps n <= factor * N
+    int maxExtensionFactor{3};        ///< horizon extension looks up to factor * N states ahead
+    int maxPredictionRounds{2};       ///< re-solves after collision prediction on the optimised path
+    bool cullObstacles{true};         ///< only obstacles that can reach the horizon enter the NLP
+    bool perSampleCulling{true};      ///< ... and only at the samples they can reach
+    bool chordMargin{true};           ///< add L/(2m) to the keep-out (whole segments stay clear)
+    bool warmStart{true};             ///< start from the previous solution, shifted
+    bool closedForm{true};            ///< skip the solver when the straight path is feasible
+    bool fallbacks{true};             ///< the fallback chain (off: report the failure as it is)
+    bool lazyConstraints{true};       ///< solve with the constraints near the initial path, add the rest when violated
+    double activationDistance{0.5};   ///< m: clearance terms this close to their bound at the start enter at once
+    int maxLazyRounds{3};             ///< re-solves that add violated constraints
+    double perceptionReach{6.0};      ///< m, points of interest this close to the path attract it
     double perceptionWeight{100.0};
     /// When the leg's goal is within the horizon, the horizon ends at the first state of the
     /// global path within this fraction of the observation distance of a point of interest not
@@ -62,7 +62,7 @@ struct NmpcOptions
     /// otherwise end the leg with the point unobserved (the straight initial path cuts across
     /// the viewpoint's detour, and the goal is reached first).
     double viewpointStop{0.9};
-    SolveOptions solve;                ///< wallTimeLimitS is set per cycle from the settings
+    SolveOptions solve; ///< wallTimeLimitS is set per cycle from the settings
 
     /** @brief The thesis's formulation as written: every obstacle at every state and
      *         midpoint, no segment bound, cold start, Ipopt's default options. */
@@ -73,14 +73,14 @@ struct NmpcOptions
 struct HorizonContext
 {
     double time{0.0};
-    Vec3 start{Vec3::Zero()};       ///< x_0
-    Vec3 end{Vec3::Zero()};         ///< x_N
-    int baseIntervals{1};           ///< N (after extension), before path resolution
-    int intervals{1};               ///< n, after path resolution
-    Path route;                     ///< what the warm start follows (x_0 .. x_N)
-    Path reference;                 ///< the global path's part the horizon covers (x_0 .. x_N)
-    bool warm{false};               ///< route comes from the previous solution
-    std::vector<NlpObstacle> predicted;  ///< spheres from collision prediction
+    Vec3 start{Vec3::Zero()};           ///< x_0
+    Vec3 end{Vec3::Zero()};             ///< x_N
+    int baseIntervals{1};               ///< N (after extension), before path resolution
+    int intervals{1};                   ///< n, after path resolution
+    Path route;                         ///< what the warm start follows (x_0 .. x_N)
+    Path reference;                     ///< the global path's part the horizon covers (x_0 .. x_N)
+    bool warm{false};                   ///< route comes from the previous solution
+    std::vector<NlpObstacle> predicted; ///< spheres from collision prediction
     std::optional<Vec3> heading;
     std::vector<PointOfInterestTarget> pointsOfInterest;
 };
@@ -124,4 +124,4 @@ private:
     std::optional<HorizonContext> lastContext_;
 };
 
-}  // namespace auvplan::local
+} // namespace auvplan::local

@@ -13,7 +13,7 @@ constexpr double kInfinity = 2e19;
 
 /// Entries of a 3 x 3 diagonal block kept (lower triangle), row-major.
 constexpr std::array<std::pair<int, int>, 6> kLowerTriangle{{{0, 0}, {1, 0}, {1, 1}, {2, 0}, {2, 1}, {2, 2}}};
-}  // namespace
+} // namespace
 
 std::string NmpcProblemSpec::validate() const
 {
@@ -51,7 +51,8 @@ std::string NmpcProblemSpec::validate() const
     return text;
 }
 
-NmpcProblem::NmpcProblem(NmpcProblemSpec spec) : spec_(std::move(spec))
+NmpcProblem::NmpcProblem(NmpcProblemSpec spec)
+  : spec_(std::move(spec))
 {
     numFree_ = std::max(0, spec_.intervals - 1);
     numVariables_ = 3 * numFree_ + (spec_.perception ? 1 : 0);
@@ -330,7 +331,7 @@ double NmpcProblem::objective(const double *x) const
     for (int i = 1; i <= spec_.intervals; ++i)
     {
         const Vec3 current = state(x, i);
-        f += (current - previous).squaredNorm();  // eq. (3)
+        f += (current - previous).squaredNorm(); // eq. (3)
         previous = current;
     }
     if (hasSlack())
@@ -362,76 +363,76 @@ double NmpcProblem::phi(const Row &row, const Vec3 &p, Vec3 *gradient, Eigen::Ma
 {
     switch (row.kind)
     {
-        case RowKind::SphereClearance:
+    case RowKind::SphereClearance:
+    {
+        const Vec3 d = p - spec_.obstacles[static_cast<std::size_t>(row.parameter)].center;
+        if (gradient)
+            *gradient = 2.0 * d;
+        if (hessian)
+            *hessian = 2.0 * Eigen::Matrix3d::Identity();
+        return d.squaredNorm();
+    }
+    case RowKind::BoxClearance:
+    {
+        const NlpObstacle &o = spec_.obstacles[static_cast<std::size_t>(row.parameter)];
+        const environment::Box box{o.min, o.max};
+        Vec3 g;
+        const double sd = environment::signedDistance(box, p, &g);
+        if (gradient)
+            *gradient = g;
+        if (hessian)
         {
-            const Vec3 d = p - spec_.obstacles[static_cast<std::size_t>(row.parameter)].center;
-            if (gradient)
-                *gradient = 2.0 * d;
-            if (hessian)
-                *hessian = 2.0 * Eigen::Matrix3d::Identity();
-            return d.squaredNorm();
-        }
-        case RowKind::BoxClearance:
-        {
-            const NlpObstacle &o = spec_.obstacles[static_cast<std::size_t>(row.parameter)];
-            const environment::Box box{o.min, o.max};
-            Vec3 g;
-            const double sd = environment::signedDistance(box, p, &g);
-            if (gradient)
-                *gradient = g;
-            if (hessian)
+            hessian->setZero();
+            if (sd > 0.0)
             {
-                hessian->setZero();
-                if (sd > 0.0)
-                {
-                    // Outside: sd = |o| over the axes where p is outside the slab; its Hessian is
-                    // (P - u u^T) / sd with P the projection onto those axes and u the gradient.
-                    for (int k = 0; k < 3; ++k)
-                        if (g[k] != 0.0)
-                            (*hessian)(k, k) = 1.0;
-                    *hessian = (*hessian - g * g.transpose()) / sd;
-                }
+                // Outside: sd = |o| over the axes where p is outside the slab; its Hessian is
+                // (P - u u^T) / sd with P the projection onto those axes and u the gradient.
+                for (int k = 0; k < 3; ++k)
+                    if (g[k] != 0.0)
+                        (*hessian)(k, k) = 1.0;
+                *hessian = (*hessian - g * g.transpose()) / sd;
             }
-            return sd;
         }
-        case RowKind::CageWall:
-        {
-            const double dx = p.x() - spec_.cageCenter->x();
-            const double dy = p.y() - spec_.cageCenter->y();
-            if (gradient)
-                *gradient = Vec3(2.0 * dx, 2.0 * dy, 0.0);
-            if (hessian)
-                *hessian = Eigen::Vector3d(2.0, 2.0, 0.0).asDiagonal();
-            return dx * dx + dy * dy;
-        }
-        case RowKind::SegmentLength:
-        case RowKind::Turn:
-        {
-            if (gradient)
-                *gradient = 2.0 * p;
-            if (hessian)
-                *hessian = 2.0 * Eigen::Matrix3d::Identity();
-            return p.squaredNorm();
-        }
-        case RowKind::Climb:
-        {
-            const double t2 = *spec_.maxClimbTangent * *spec_.maxClimbTangent;
-            if (gradient)
-                *gradient = Vec3(2.0 * t2 * p.x(), 2.0 * t2 * p.y(), -2.0 * p.z());
-            if (hessian)
-                *hessian = Eigen::Vector3d(2.0 * t2, 2.0 * t2, -2.0).asDiagonal();
-            return t2 * (p.x() * p.x() + p.y() * p.y()) - p.z() * p.z();
-        }
-        case RowKind::PerceptionNear:
-        case RowKind::PerceptionFar:
-        {
-            const Vec3 d = p - spec_.perception->point;
-            if (gradient)
-                *gradient = 2.0 * d;
-            if (hessian)
-                *hessian = 2.0 * Eigen::Matrix3d::Identity();
-            return d.squaredNorm();
-        }
+        return sd;
+    }
+    case RowKind::CageWall:
+    {
+        const double dx = p.x() - spec_.cageCenter->x();
+        const double dy = p.y() - spec_.cageCenter->y();
+        if (gradient)
+            *gradient = Vec3(2.0 * dx, 2.0 * dy, 0.0);
+        if (hessian)
+            *hessian = Eigen::Vector3d(2.0, 2.0, 0.0).asDiagonal();
+        return dx * dx + dy * dy;
+    }
+    case RowKind::SegmentLength:
+    case RowKind::Turn:
+    {
+        if (gradient)
+            *gradient = 2.0 * p;
+        if (hessian)
+            *hessian = 2.0 * Eigen::Matrix3d::Identity();
+        return p.squaredNorm();
+    }
+    case RowKind::Climb:
+    {
+        const double t2 = *spec_.maxClimbTangent * *spec_.maxClimbTangent;
+        if (gradient)
+            *gradient = Vec3(2.0 * t2 * p.x(), 2.0 * t2 * p.y(), -2.0 * p.z());
+        if (hessian)
+            *hessian = Eigen::Vector3d(2.0 * t2, 2.0 * t2, -2.0).asDiagonal();
+        return t2 * (p.x() * p.x() + p.y() * p.y()) - p.z() * p.z();
+    }
+    case RowKind::PerceptionNear:
+    case RowKind::PerceptionFar:
+    {
+        const Vec3 d = p - spec_.perception->point;
+        if (gradient)
+            *gradient = 2.0 * d;
+        if (hessian)
+            *hessian = 2.0 * Eigen::Matrix3d::Identity();
+        return d.squaredNorm();
+    }
     }
     return 0.0;
 }
@@ -515,7 +516,7 @@ void NmpcProblem::hessianValues(const double *x, double objectiveFactor, const d
             {
                 const int sl = row.state[static_cast<std::size_t>(l)];
                 if (sl < 1 || sl > sm || sl >= spec_.intervals)
-                    continue;  // each unordered pair once, from the row (larger) side
+                    continue; // each unordered pair once, from the row (larger) side
                 const double scale =
                     lambda[r] * row.weight[static_cast<std::size_t>(m)] * row.weight[static_cast<std::size_t>(l)];
                 addBlockLower(values, sm - 1, sl - 1, scale * h);
@@ -524,7 +525,7 @@ void NmpcProblem::hessianValues(const double *x, double objectiveFactor, const d
     }
 }
 
-}  // namespace auvplan::local
+} // namespace auvplan::local
 
 namespace auvplan::local
 {
@@ -542,4 +543,4 @@ double NmpcProblem::maxViolation(const double *x) const
         worst = std::max({worst, lower[v] - x[v], x[v] - upper[v]});
     return worst;
 }
-}  // namespace auvplan::local
+} // namespace auvplan::local

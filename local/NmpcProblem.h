@@ -51,58 +51,58 @@ struct NlpObstacle
 {
     enum class Shape
     {
-        Sphere,  ///< keep ||p - center|| >= keepOut
-        Box,     ///< keep sd_box(p) >= keepOut
+        Sphere, ///< keep ||p - center|| >= keepOut
+        Box,    ///< keep sd_box(p) >= keepOut
     };
     Shape shape{Shape::Sphere};
-    Vec3 center{Vec3::Zero()};  ///< sphere centre
-    Vec3 min{Vec3::Zero()};     ///< box corner
-    Vec3 max{Vec3::Zero()};     ///< box corner
-    double keepOut{0.0};        ///< sphere: distance from the centre; box: distance from the surface
-    int source{-1};             ///< static obstacle index, or -(1 + moving obstacle id) for predicted ones
+    Vec3 center{Vec3::Zero()}; ///< sphere centre
+    Vec3 min{Vec3::Zero()};    ///< box corner
+    Vec3 max{Vec3::Zero()};    ///< box corner
+    double keepOut{0.0};       ///< sphere: distance from the centre; box: distance from the surface
+    int source{-1};            ///< static obstacle index, or -(1 + moving obstacle id) for predicted ones
 };
 
 /** @brief One clearance constraint: obstacle @c obstacle at p = (1 - alpha) s_i + alpha s_{i+1}. */
 struct ClearanceTerm
 {
     int obstacle{0};
-    int segment{0};  ///< i in [0, n - 1]
+    int segment{0}; ///< i in [0, n - 1]
     double alpha{0.0};
 };
 
 /** @brief Active perception (eq. 7) on one state. */
 struct PerceptionTerm
 {
-    Vec3 point{Vec3::Zero()};  ///< the point of interest x_k
-    int state{1};              ///< the state pulled towards it (1 .. n-1)
-    double minDistance{0.0};   ///< r_robot (+ margin): do not touch
-    double maxDistance{0.0};   ///< r_robot + d_obsrv: close enough to observe
-    double weight{100.0};      ///< penalty on the slack of the upper bound (exact penalty)
+    Vec3 point{Vec3::Zero()}; ///< the point of interest x_k
+    int state{1};             ///< the state pulled towards it (1 .. n-1)
+    double minDistance{0.0};  ///< r_robot (+ margin): do not touch
+    double maxDistance{0.0};  ///< r_robot + d_obsrv: close enough to observe
+    double weight{100.0};     ///< penalty on the slack of the upper bound (exact penalty)
 };
 
 /** @brief Everything that defines one NLP. */
 struct NmpcProblemSpec
 {
-    Vec3 start{Vec3::Zero()};        ///< s_0 = x_init
-    Vec3 end{Vec3::Zero()};          ///< s_n = x_N
-    int intervals{1};                ///< n >= 1
-    std::vector<Vec3> initialGuess;  ///< n + 1 states (s_0 and s_n are ignored)
+    Vec3 start{Vec3::Zero()};       ///< s_0 = x_init
+    Vec3 end{Vec3::Zero()};         ///< s_n = x_N
+    int intervals{1};               ///< n >= 1
+    std::vector<Vec3> initialGuess; ///< n + 1 states (s_0 and s_n are ignored)
 
     std::vector<NlpObstacle> obstacles;
     std::vector<ClearanceTerm> clearanceTerms;
 
-    environment::Aabb stateBounds;  ///< box every free state stays in (bounds, net bottom)
+    environment::Aabb stateBounds; ///< box every free state stays in (bounds, net bottom)
     bool hasStateBounds{false};
 
-    std::optional<Eigen::Vector2d> cageCenter;  ///< net axis when there is a cage
-    double cageMaxRadius{0.0};                  ///< Rc: the radius the vehicle centre stays within
+    std::optional<Eigen::Vector2d> cageCenter; ///< net axis when there is a cage
+    double cageMaxRadius{0.0};                 ///< Rc: the radius the vehicle centre stays within
 
-    std::optional<double> maxSegmentLength;  ///< L
-    std::optional<double> minSegmentLength;  ///< keeps segments long enough for the turn limit to hold
-    std::optional<double> maxSecondDifference;  ///< T (turn limit), see the file comment
-    std::optional<Vec3> initialDirection;       ///< unit heading at s_0 for the first turn term
-    double nominalSegmentLength{1.0};           ///< l used with initialDirection
-    std::optional<double> maxClimbTangent;      ///< tan(phi_max)
+    std::optional<double> maxSegmentLength;    ///< L
+    std::optional<double> minSegmentLength;    ///< keeps segments long enough for the turn limit to hold
+    std::optional<double> maxSecondDifference; ///< T (turn limit), see the file comment
+    std::optional<Vec3> initialDirection;      ///< unit heading at s_0 for the first turn term
+    double nominalSegmentLength{1.0};          ///< l used with initialDirection
+    std::optional<double> maxClimbTangent;     ///< tan(phi_max)
 
     std::optional<PerceptionTerm> perception;
 
@@ -166,14 +166,14 @@ private:
     struct Row
     {
         RowKind kind{RowKind::SphereClearance};
-        int count{0};                     ///< number of states in p
-        std::array<int, 3> state{};       ///< which states
-        std::array<double, 3> weight{};   ///< their weights in p
-        Vec3 offset{Vec3::Zero()};        ///< constant part of p
-        int parameter{-1};                ///< obstacle index
+        int count{0};                   ///< number of states in p
+        std::array<int, 3> state{};     ///< which states
+        std::array<double, 3> weight{}; ///< their weights in p
+        Vec3 offset{Vec3::Zero()};      ///< constant part of p
+        int parameter{-1};              ///< obstacle index
         double lower{0.0};
         double upper{0.0};
-        bool slack{false};                ///< g = phi(p) - sigma
+        bool slack{false}; ///< g = phi(p) - sigma
     };
 
     Vec3 state(const double *x, int i) const;
@@ -182,7 +182,7 @@ private:
     void addRow(Row row);
     void buildRows();
     void buildSparsity();
-    int hessianBlock(int a, int b) const;  // offset of block (a, b), a >= b, free-state indices
+    int hessianBlock(int a, int b) const; // offset of block (a, b), a >= b, free-state indices
     void addBlockLower(double *values, int a, int b, const Eigen::Matrix3d &h) const;
 
     NmpcProblemSpec spec_;
@@ -194,7 +194,7 @@ private:
     std::vector<int> jacobianCols_;
     std::vector<int> hessianRows_;
     std::vector<int> hessianCols_;
-    std::vector<int> blockOffsets_;  // index [a * (bandwidth + 1) + (a - b)]
+    std::vector<int> blockOffsets_; // index [a * (bandwidth + 1) + (a - b)]
 };
 
-}  // namespace auvplan::local
+} // namespace auvplan::local

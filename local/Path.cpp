@@ -13,7 +13,8 @@ double pathLength(const Path &path)
     return length;
 }
 
-Polyline::Polyline(Path points) : points_(std::move(points))
+Polyline::Polyline(Path points)
+  : points_(std::move(points))
 {
     cumulative_.reserve(points_.size());
     double s = 0.0;
@@ -113,7 +114,7 @@ std::vector<double> timeStamps(const Path &path, double speed, double startTime)
     for (std::size_t i = 0; i < path.size(); ++i)
     {
         if (i > 0)
-            t += (path[i] - path[i - 1]).norm() / speed;  // eq. (14)
+            t += (path[i] - path[i - 1]).norm() / speed; // eq. (14)
         times.push_back(t);
     }
     return times;
@@ -150,4 +151,4 @@ double maxClimbAngle(const Path &path, double minSegment)
     return worst;
 }
 
-}  // namespace auvplan::local
+} // namespace auvplan::local

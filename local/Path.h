@@ -65,4 +65,4 @@ double maxTurnAngle(const Path &path, double minSegment = 1e-6);
 /** @brief The steepest segment angle from the horizontal (rad). */
 double maxClimbAngle(const Path &path, double minSegment = 1e-6);
 
-}  // namespace auvplan::local
+} // namespace auvplan::local

@@ -29,4 +29,4 @@ Path pathResolution(const Vec3 &horizonStart, const Vec3 &horizonEnd, const Path
  */
 Path resolveAlong(const Path &route, int intervals);
 
-}  // namespace auvplan::local
+} // namespace auvplan::local

@@ -73,8 +73,8 @@ PlanCheckResult checkPlan(const environment::World &world, const Path &path, con
         why << std::fixed;
         why.precision(2);
         why << "predicted clearance to a moving obstacle within " << settings.commitTime << " s is "
-            << result.movingClearance << " m, less than "
-            << kMovingAcceptanceFraction * settings.movingObstacleMargin << " m";
+            << result.movingClearance << " m, less than " << kMovingAcceptanceFraction * settings.movingObstacleMargin
+            << " m";
     }
     if (const std::string limits = limitViolation(path, request.heading, settings); !limits.empty())
     {
@@ -119,9 +119,8 @@ std::string limitViolation(const Path &path, const std::optional<Vec3> &heading,
             const double turn = std::atan2(previous->cross(d).norm(), previous->dot(d));
             if (turn > *settings.maxTurnAngle + kLimitTolerance)
             {
-                why << "segment " << i - 1 << " turns " << turn * kDeg << " deg"
-                    << (i == 1 ? " from the heading" : "") << ", above the " << *settings.maxTurnAngle * kDeg
-                    << " deg limit";
+                why << "segment " << i - 1 << " turns " << turn * kDeg << " deg" << (i == 1 ? " from the heading" : "")
+                    << ", above the " << *settings.maxTurnAngle * kDeg << " deg limit";
                 return why.str();
             }
         }
@@ -190,7 +189,8 @@ std::optional<Path> evadePath(const environment::World &world, const LocalPlanRe
     const double lookahead = 2.0 * settings.commitTime;
     const double distance = settings.speed * lookahead;
     std::optional<Path> best;
-    std::pair<double, double> bestScore{-std::numeric_limits<double>::infinity(), -std::numeric_limits<double>::infinity()};
+    std::pair<double, double> bestScore{-std::numeric_limits<double>::infinity(),
+                                        -std::numeric_limits<double>::infinity()};
     // Within the limits first; only when no such direction is free, any.
     const bool limited = settings.maxTurnAngle || settings.maxClimbAngle;
     std::vector<Vec3> ordered;
@@ -207,7 +207,7 @@ std::optional<Path> evadePath(const environment::World &world, const LocalPlanRe
     for (std::size_t k = 0; k < candidates.size(); ++k)
     {
         if (limited && k == withinLimits && best && bestScore.first >= 0.0)
-            break;  // a direction within the limits is predicted safe: no need to break a limit
+            break; // a direction within the limits is predicted safe: no need to break a limit
         const Vec3 &u = candidates[k];
         const Path candidate{request.position, request.position + distance * u};
         if (!world.segmentIsFree(candidate[0], candidate[1], settings.vehicleRadius, 0.0))
@@ -227,4 +227,4 @@ std::optional<Path> evadePath(const environment::World &world, const LocalPlanRe
     return best;
 }
 
-}  // namespace auvplan::local
+} // namespace auvplan::local

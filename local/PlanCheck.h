@@ -69,4 +69,4 @@ inline constexpr double kPredictionTimeStep = 0.05;
 std::optional<Path> evadePath(const environment::World &world, const LocalPlanRequest &request,
                               const LocalPlannerSettings &settings);
 
-}  // namespace auvplan::local
+} // namespace auvplan::local

@@ -15,4 +15,4 @@ const std::string &defaultScenarioText();
 /** @brief The name messages use for it. */
 inline constexpr const char *kDefaultScenarioSource = "<built-in scenarios/default_inspection.yaml>";
 
-}  // namespace auvplan::mission
+} // namespace auvplan::mission

@@ -30,8 +30,8 @@ enum class FailureReason
     Unexplained,          ///< a failure whose text no class recognises (a defect to report)
 };
 
-/** @brief "none", "time_limit", "leg_time_limit", "stuck", "global_planning_failed", "collision", "motion_check", "invalid",
- *         "crash", "run_timeout", "unexplained". */
+/** @brief "none", "time_limit", "leg_time_limit", "stuck", "global_planning_failed", "collision", "motion_check",
+ * "invalid", "crash", "run_timeout", "unexplained". */
 const char *toString(FailureReason reason);
 
 /** @brief The reason named @p name (as toString() writes it); nothing when unknown. */

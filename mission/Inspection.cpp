@@ -13,7 +13,8 @@ std::optional<Vec3> findViewpoint(const environment::World &world, const Vec3 &p
 {
     const double distance = radius + fraction * observationDistance;
     std::vector<Vec3> directions;
-    const auto addDirection = [&](const Vec3 &d) {
+    const auto addDirection = [&](const Vec3 &d)
+    {
         if (d.norm() > 1e-9)
             directions.push_back(d.normalized());
     };
@@ -31,7 +32,8 @@ std::optional<Vec3> findViewpoint(const environment::World &world, const Vec3 &p
             for (int z = -1; z <= 1; ++z)
                 if (x != 0 || y != 0 || z != 0)
                     addDirection(Vec3(x, y, z));
-    const auto freeAt = [&](const Vec3 &candidate) {
+    const auto freeAt = [&](const Vec3 &candidate)
+    {
         // The global planner's rule: inside the bounds, `clearance` from the net and obstacles.
         const bool insideBounds = environment::boundsMargin(world.bounds(), candidate) >= 0.0;
         const double obstacleClearance =
@@ -88,16 +90,16 @@ InspectionPlan planInspection(const Scenario &scenario, const std::string &globa
         {
             const VehicleSpec &vehicle = scenario.vehicles[v];
             if (fixedRoute(vehicle))
-                continue;  // a fixed route: points are only observed on the way
+                continue; // a fixed route: points are only observed on the way
             Vec3 from = vehicle.start;
             for (std::size_t leg = 0; leg < vehicle.goals.size(); ++leg)
             {
                 const Vec3 to = vehicle.goals[leg];
                 const double t = environment::closestParameterOnSegment(pois[k], from, to);
                 const Vec3 nearest = from + t * (to - from);
-                const auto view = findViewpoint(*scenario.world, pois[k], vehicle.radius,
-                                                scenario.planner.global.clearance, scenario.planner.observationDistance,
-                                                nearest);
+                const auto view =
+                    findViewpoint(*scenario.world, pois[k], vehicle.radius, scenario.planner.global.clearance,
+                                  scenario.planner.observationDistance, nearest);
                 if (view)
                 {
                     const double detour = (*view - from).norm() + (to - *view).norm() - (to - from).norm();
@@ -131,9 +133,9 @@ InspectionPlan planInspection(const Scenario &scenario, const std::string &globa
             Vec3 at = from;
             while (!views.empty())
             {
-                const auto next = std::min_element(views.begin(), views.end(), [&](const Viewpoint &a, const Viewpoint &b) {
-                    return (a.position - at).norm() < (b.position - at).norm();
-                });
+                const auto next = std::min_element(views.begin(), views.end(),
+                                                   [&](const Viewpoint &a, const Viewpoint &b)
+                                                   { return (a.position - at).norm() < (b.position - at).norm(); });
                 at = next->position;
                 ordered.push_back(*next);
                 views.erase(next);
@@ -145,4 +147,4 @@ InspectionPlan planInspection(const Scenario &scenario, const std::string &globa
     return plan;
 }
 
-}  // namespace auvplan::mission
+} // namespace auvplan::mission

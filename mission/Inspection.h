@@ -22,7 +22,7 @@ namespace auvplan::mission
 /** @brief A place to look at a point of interest from. */
 struct Viewpoint
 {
-    int poi{0};                  ///< index in world.points_of_interest
+    int poi{0}; ///< index in world.points_of_interest
     Vec3 position{Vec3::Zero()};
 };
 
@@ -35,9 +35,9 @@ struct LegInspection
 /** @brief Inspection plan of every vehicle: per vehicle, per leg. */
 struct InspectionPlan
 {
-    std::vector<std::vector<LegInspection>> legs;  ///< [vehicle][leg]
-    std::vector<int> unreachable;                  ///< points with no free viewpoint
-    std::vector<int> unrouted;                     ///< points left to active perception alone (fixed routes, opportunistic inspection)
+    std::vector<std::vector<LegInspection>> legs; ///< [vehicle][leg]
+    std::vector<int> unreachable;                 ///< points with no free viewpoint
+    std::vector<int> unrouted; ///< points left to active perception alone (fixed routes, opportunistic inspection)
 };
 
 /**
@@ -58,4 +58,4 @@ std::optional<Vec3> findViewpoint(const environment::World &world, const Vec3 &p
  */
 InspectionPlan planInspection(const Scenario &scenario, const std::string &globalPlanner);
 
-}  // namespace auvplan::mission
+} // namespace auvplan::mission

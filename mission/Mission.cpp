@@ -63,26 +63,28 @@ struct VehicleRun
     VehicleOutcome outcome;
 
     Vec3 position{Vec3::Zero()};
-    Vec3 lastStep{Vec3::Zero()};    ///< movement of the last simulation step
-    local::Polyline plan;           ///< current local plan, flown from its start
-    double planProgress{0.0};       ///< arc length flown along it
+    Vec3 lastStep{Vec3::Zero()}; ///< movement of the last simulation step
+    local::Polyline plan;        ///< current local plan, flown from its start
+    double planProgress{0.0};    ///< arc length flown along it
     std::size_t leg{0};
     bool done{false};
     double nextPlanTime{0.0};
     int cycle{0};
     int replansThisLeg{0};
     double legStartTime{0.0};
-    std::vector<Viewpoint> legViewpoints;  ///< still to visit on this leg
-    std::set<int> lastPredicted;           ///< obstacle ids predicted in the last cycle
-    std::optional<int> lastPerception;     ///< point of interest the last plan was pulled to
-    std::set<int> skippedPois;             ///< points given up on this leg (the vehicle got stuck on them)
+    std::vector<Viewpoint> legViewpoints; ///< still to visit on this leg
+    std::set<int> lastPredicted;          ///< obstacle ids predicted in the last cycle
+    std::optional<int> lastPerception;    ///< point of interest the last plan was pulled to
+    std::set<int> skippedPois;            ///< points given up on this leg (the vehicle got stuck on them)
 };
 
 class MissionRunner
 {
 public:
     MissionRunner(const Scenario &scenario, const MissionOptions &options)
-      : scenario_(scenario), options_(options), world_(*scenario.world)
+      : scenario_(scenario)
+      , options_(options)
+      , world_(*scenario.world)
     {
     }
 
@@ -93,7 +95,8 @@ public:
         result_.seed = options_.seed.value_or(scenario_.planner.global.seed);
         result_.globalPlanner =
             options_.globalPlanner.empty() ? scenario_.planner.global.algorithm : options_.globalPlanner;
-        result_.localPlanner = options_.localPlanner.empty() ? scenario_.planner.local.algorithm : options_.localPlanner;
+        result_.localPlanner =
+            options_.localPlanner.empty() ? scenario_.planner.local.algorithm : options_.localPlanner;
         if (const std::string why = options_.validate(); !why.empty())
         {
             result_.failure = "invalid mission options: " + why;
@@ -118,9 +121,8 @@ public:
         const double dt = options_.simulationStep;
         const double limit = scenario_.limits.timeS;
         double t = 0.0;
-        const auto finished = [&] {
-            return std::all_of(vehicles_.begin(), vehicles_.end(), [](const VehicleRun &v) { return v.done; });
-        };
+        const auto finished = [&]
+        { return std::all_of(vehicles_.begin(), vehicles_.end(), [](const VehicleRun &v) { return v.done; }); };
         const bool somethingMoves = !world_.movingObstacles().empty() || vehicles_.size() > 1;
         long step = 0;
         while (!finished() && t < limit - 1e-9)
@@ -174,9 +176,9 @@ public:
             o.minClearance = safety[i].minClearance;
             o.minClearanceWhat = safety[i].minClearanceWhat;
             o.collisionDetail = safety[i].firstCollision;
-            o.motion = {safety[i].maxStep,      safety[i].maxTurnAngle,    safety[i].maxClimbAngle,
-                        safety[i].jumps,        safety[i].turnViolations,  safety[i].climbViolations,
-                        safety[i].firstMotionViolation};
+            o.motion = {
+                safety[i].maxStep,        safety[i].maxTurnAngle,    safety[i].maxClimbAngle,       safety[i].jumps,
+                safety[i].turnViolations, safety[i].climbViolations, safety[i].firstMotionViolation};
             o.goalsReached = static_cast<std::size_t>(
                 std::count_if(o.goals.begin(), o.goals.end(), [](const GoalOutcome &g) { return g.reached; }));
             o.pathLength = 0.0;
@@ -195,8 +197,8 @@ public:
                     for (const GoalOutcome &g : o.goals)
                         if (!g.reached)
                         {
-                            result_.failure = fmt::format("{} did not reach goal {}: {}", o.name, formatPoint(g.goal),
-                                                          g.reason);
+                            result_.failure =
+                                fmt::format("{} did not reach goal {}: {}", o.name, formatPoint(g.goal), g.reason);
                             break;
                         }
                 }
@@ -222,7 +224,8 @@ private:
             for (const Vec3 &g : v.spec->goals)
                 v.outcome.goals.push_back({g, false, 0.0, ""});
             std::string error;
-            v.globalPlanner = global::PlannerRegistry::instance().create(result_.globalPlanner, scenario_.world, &error);
+            v.globalPlanner =
+                global::PlannerRegistry::instance().create(result_.globalPlanner, scenario_.world, &error);
             if (!v.globalPlanner)
             {
                 result_.failure = error;
@@ -235,16 +238,17 @@ private:
                 result_.failure = "invalid local planner settings: " + why;
                 return false;
             }
-            v.localPlanner = options_.localPlannerFactory
-                                 ? options_.localPlannerFactory(scenario_.world, v.settings)
-                                 : local::LocalPlannerRegistry::instance().create(result_.localPlanner, scenario_.world,
-                                                                                  v.settings);
+            v.localPlanner =
+                options_.localPlannerFactory
+                    ? options_.localPlannerFactory(scenario_.world, v.settings)
+                    : local::LocalPlannerRegistry::instance().create(result_.localPlanner, scenario_.world, v.settings);
             if (!v.localPlanner)
             {
                 std::string known;
                 for (const auto &n : local::LocalPlannerRegistry::instance().names())
                     known += (known.empty() ? "" : ", ") + n;
-                result_.failure = fmt::format("unknown local planner '{}'; known planners: {}", result_.localPlanner, known);
+                result_.failure =
+                    fmt::format("unknown local planner '{}'; known planners: {}", result_.localPlanner, known);
                 return false;
             }
             vehicles_.push_back(std::move(v));
@@ -269,8 +273,9 @@ private:
         r.maxClimbAngle = scenario_.planner.local.maxClimbAngle;
         // Deterministic runs: no wall-clock limit may decide a plan; the planners stop on their
         // own rule (first solution or cost convergence), with a generous safety net.
-        r.timeLimitS = options_.deterministic ? std::max(scenario_.planner.global.timeLimitS, kDeterministicGlobalLimitS)
-                                              : scenario_.planner.global.timeLimitS;
+        r.timeLimitS = options_.deterministic
+                           ? std::max(scenario_.planner.global.timeLimitS, kDeterministicGlobalLimitS)
+                           : scenario_.planner.global.timeLimitS;
         r.seed = result_.seed + 7919u * v.index + 104729u * static_cast<std::uint64_t>(v.outcome.globalReplans);
         return r;
     }
@@ -317,11 +322,14 @@ private:
         const bool waypointRoute = result_.globalPlanner == "waypoints";
         if (waypointRoute)
         {
-            const std::vector<Vec3> via =
-                v.leg < v.spec->waypoints.size() && v.outcome.globalReplans == 0 ? v.spec->waypoints[v.leg] : std::vector<Vec3>{};
+            const std::vector<Vec3> via = v.leg < v.spec->waypoints.size() && v.outcome.globalReplans == 0
+                                              ? v.spec->waypoints[v.leg]
+                                              : std::vector<Vec3>{};
             const global::PlanResult r = planSegment(v, v.position, goal, via, scenario_.planner.global.timeLimitS);
             if (!r.usable())
-                return failGoal(v, t, fmt::format("global planner {}: {}: {}", result_.globalPlanner, toString(r.status), r.message));
+                return failGoal(
+                    v, t,
+                    fmt::format("global planner {}: {}: {}", result_.globalPlanner, toString(r.status), r.message));
             route = r.waypoints;
         }
         else
@@ -345,7 +353,9 @@ private:
             v.legViewpoints = kept;
             const global::PlanResult r = planSegment(v, route.back(), goal, {}, share);
             if (!r.usable())
-                return failGoal(v, t, fmt::format("global planner {}: {}: {}", result_.globalPlanner, toString(r.status), r.message));
+                return failGoal(
+                    v, t,
+                    fmt::format("global planner {}: {}: {}", result_.globalPlanner, toString(r.status), r.message));
             route.insert(route.end(), r.waypoints.begin() + 1, r.waypoints.end());
         }
         v.localPlanner->setReference(route);
@@ -431,7 +441,8 @@ private:
             while (k > 0 && trajectory[k].time > t - window + 1e-9)
                 --k;
             const double span = trajectory.back().time - trajectory[k].time;
-            e.velocity = span > 1e-9 ? Vec3((trajectory.back().position - trajectory[k].position) / span) : Vec3::Zero();
+            e.velocity =
+                span > 1e-9 ? Vec3((trajectory.back().position - trajectory[k].position) / span) : Vec3::Zero();
             e.observedAt = t;
             request.movingObstacles.push_back(e);
         }
@@ -445,9 +456,8 @@ private:
                 continue;
             const bool mine = std::any_of(v.legViewpoints.begin(), v.legViewpoints.end(),
                                           [id](const Viewpoint &view) { return view.poi == id; });
-            const auto listed = [id](const std::vector<int> &list) {
-                return std::find(list.begin(), list.end(), id) != list.end();
-            };
+            const auto listed = [id](const std::vector<int> &list)
+            { return std::find(list.begin(), list.end(), id) != list.end(); };
             // Points with no free viewpoint at all cannot be observed: they would only pull the
             // path towards something it cannot reach. Points given up on this leg are left out.
             if ((mine || listed(inspection_.unrouted)) && !listed(inspection_.unreachable) && !v.skippedPois.count(id))
@@ -488,21 +498,25 @@ private:
             std::string ids;
             for (const int id : predicted)
                 ids += (ids.empty() ? "" : ", ") +
-                       (id >= kVehicleIdBase ? fmt::format("vehicle {}", vehicles_[static_cast<std::size_t>(id - kVehicleIdBase)].outcome.name)
-                                             : fmt::format("moving obstacle {}", id));
+                       (id >= kVehicleIdBase
+                            ? fmt::format("vehicle {}",
+                                          vehicles_[static_cast<std::size_t>(id - kVehicleIdBase)].outcome.name)
+                            : fmt::format("moving obstacle {}", id));
             event(t, v.outcome.name, "predicted_collision", fmt::format("with {}", ids));
         }
         v.lastPredicted = predicted;
         if (r.perceptionTarget != v.lastPerception)
         {
             if (r.perceptionTarget)
-                event(t, v.outcome.name, "perception",
-                      fmt::format("pulled towards point of interest {} ({:.2f} m away)", *r.perceptionTarget,
-                                  (v.position - world_.pointsOfInterest()[static_cast<std::size_t>(*r.perceptionTarget)]).norm()));
+                event(
+                    t, v.outcome.name, "perception",
+                    fmt::format("pulled towards point of interest {} ({:.2f} m away)", *r.perceptionTarget,
+                                (v.position - world_.pointsOfInterest()[static_cast<std::size_t>(*r.perceptionTarget)])
+                                    .norm()));
             v.lastPerception = r.perceptionTarget;
         }
         if (v.done)
-            return;  // station keeping: no progress to show, no replanning
+            return; // station keeping: no progress to show, no replanning
         if (options_.onProgress)
         {
             MissionProgress p;
@@ -521,7 +535,8 @@ private:
             // point up for this leg rather than the goal.
             v.skippedPois.insert(*r.perceptionTarget);
             v.legViewpoints.erase(std::remove_if(v.legViewpoints.begin(), v.legViewpoints.end(),
-                                                 [&](const Viewpoint &view) { return view.poi == *r.perceptionTarget; }),
+                                                 [&](const Viewpoint &view)
+                                                 { return view.poi == *r.perceptionTarget; }),
                                   v.legViewpoints.end());
             event(t, v.outcome.name, "poi_skipped",
                   fmt::format("point of interest {}: no progress while pulled towards it; given up on this leg",
@@ -645,7 +660,7 @@ private:
     std::set<int> observed_;
     MissionResult result_;
 };
-}  // namespace
+} // namespace
 
 std::string MissionOptions::validate() const
 {
@@ -680,4 +695,4 @@ MissionResult runMission(const Scenario &scenario, const MissionOptions &options
     return runner.run();
 }
 
-}  // namespace auvplan::mission
+} // namespace auvplan::mission

@@ -33,7 +33,8 @@ struct MissionEvent
 {
     double time{0.0};
     std::string vehicle;
-    std::string type;    ///< global_plan, replan, fallback, predicted_collision, poi_observed, goal_reached, goal_failed, ...
+    std::string
+        type; ///< global_plan, replan, fallback, predicted_collision, poi_observed, goal_reached, goal_failed, ...
     std::string detail;
 };
 
@@ -42,21 +43,21 @@ struct MissionProgress
 {
     double time{0.0};
     std::string vehicle;
-    std::size_t leg{0};          ///< 0-based
+    std::size_t leg{0}; ///< 0-based
     std::size_t legs{0};
     double distanceToGoal{0.0};
     double planningMs{0.0};
-    std::string status;          ///< the local plan status
+    std::string status; ///< the local plan status
 };
 
 /** @brief Options of a run; the scenario gives everything else. */
 struct MissionOptions
 {
-    std::optional<std::uint64_t> seed;   ///< overrides planner.global.seed
-    std::string globalPlanner;           ///< overrides planner.global.algorithm when not empty
-    std::string localPlanner;            ///< overrides planner.local.algorithm when not empty
-    double simulationStep{0.05};         ///< s, <= 0.05
-    double safetySubStep{0.01};          ///< s, the independent check's sampling step
+    std::optional<std::uint64_t> seed; ///< overrides planner.global.seed
+    std::string globalPlanner;         ///< overrides planner.global.algorithm when not empty
+    std::string localPlanner;          ///< overrides planner.local.algorithm when not empty
+    double simulationStep{0.05};       ///< s, <= 0.05
+    double safetySubStep{0.01};        ///< s, the independent check's sampling step
     /** No wall-clock limit decides anything: the local planner has no deadline (see
         LocalPlannerSettings::deterministic) and the global planner stops on its own rule
         (first solution or cost convergence) with a 10 s safety net instead of its time limit. */
@@ -93,7 +94,7 @@ struct PlanRecord
 struct LegRoute
 {
     std::size_t leg{0};
-    int replan{0};  ///< 0: the leg's first route; 1, 2, ...: routes after the vehicle got stuck
+    int replan{0}; ///< 0: the leg's first route; 1, 2, ...: routes after the vehicle got stuck
     double time{0.0};
     std::vector<Vec3> waypoints;
 };
@@ -103,8 +104,8 @@ struct GoalOutcome
 {
     Vec3 goal{Vec3::Zero()};
     bool reached{false};
-    double time{0.0};     ///< when reached, or when it failed
-    std::string reason;   ///< why it failed (empty when reached)
+    double time{0.0};   ///< when reached, or when it failed
+    std::string reason; ///< why it failed (empty when reached)
 };
 
 /** @brief The independent check of the executed motion (SafetyCheck's MotionLimits). */
@@ -129,23 +130,23 @@ struct VehicleOutcome
     std::vector<GoalOutcome> goals;
     std::size_t goalsReached{0};
     bool collided{false};
-    double minClearance{0.0};        ///< independent check: smallest clearance to obstacles, net, vehicles (m)
-    std::string minClearanceWhat;    ///< what it was measured against, and when
-    std::string collisionDetail;     ///< the first collision found, when collided
-    MotionOutcome motion;            ///< independent check of the motion: jumps, turn and climb limits
+    double minClearance{0.0};     ///< independent check: smallest clearance to obstacles, net, vehicles (m)
+    std::string minClearanceWhat; ///< what it was measured against, and when
+    std::string collisionDetail;  ///< the first collision found, when collided
+    MotionOutcome motion;         ///< independent check of the motion: jumps, turn and climb limits
     double pathLength{0.0};
-    double duration{0.0};            ///< until the last goal was reached, or the end of the run
-    std::vector<int> poisObserved;   ///< indices, sorted
+    double duration{0.0};          ///< until the last goal was reached, or the end of the run
+    std::vector<int> poisObserved; ///< indices, sorted
     std::vector<TrajectorySample> trajectory;
     std::vector<PlanRecord> plans;
-    std::vector<global::LegPlan> globalPlans;  ///< every global planner call, with its request and result
-    std::vector<LegRoute> routes;              ///< the routes flown, per leg and replan
+    std::vector<global::LegPlan> globalPlans; ///< every global planner call, with its request and result
+    std::vector<LegRoute> routes;             ///< the routes flown, per leg and replan
     int cycles{0};
     int fallbacks{0};
     int globalReplans{0};
-    std::vector<double> planningMs;  ///< per cycle
-    double globalPlanningS{0.0};     ///< wall time in the global planner
-    std::map<std::string, int> cycleStatuses;  ///< local plan status -> cycles
+    std::vector<double> planningMs;           ///< per cycle
+    double globalPlanningS{0.0};              ///< wall time in the global planner
+    std::map<std::string, int> cycleStatuses; ///< local plan status -> cycles
     int solverCalls{0};
     int solverIterations{0};
 };
@@ -163,7 +164,7 @@ struct MissionResult
     std::string localPlanner;
     double simulatedTime{0.0};
     double wallTime{0.0};
-    std::string failure;  ///< why it failed, in one line (empty on success)
+    std::string failure; ///< why it failed, in one line (empty on success)
 };
 
 /**
@@ -175,4 +176,4 @@ MissionResult runMission(const Scenario &scenario, const MissionOptions &options
 /** @brief The local-planner settings a scenario's vehicle gets. */
 local::LocalPlannerSettings localSettingsFor(const Scenario &scenario, const VehicleSpec &vehicle);
 
-}  // namespace auvplan::mission
+} // namespace auvplan::mission

@@ -14,7 +14,8 @@ using environment::Vec3;
 
 RrtReplanPlanner::RrtReplanPlanner(environment::WorldPtr world, local::LocalPlannerSettings settings,
                                    std::string globalPlanner)
-  : local::LocalPlanner(std::move(world), std::move(settings)), globalPlanner_(std::move(globalPlanner))
+  : local::LocalPlanner(std::move(world), std::move(settings))
+  , globalPlanner_(std::move(globalPlanner))
 {
 }
 
@@ -35,7 +36,8 @@ local::LocalPlanResult RrtReplanPlanner::plan(const local::LocalPlanRequest &req
         setReference({request.position});
     progress_ = local::advanceProgress(request.position, reference_, progress_, s.step);
     result.stuck = progressMonitor_.update(progress_, request.time, s.stuckTime);
-    const auto finish = [&](LocalPlanStatus status, local::Path path) {
+    const auto finish = [&](LocalPlanStatus status, local::Path path)
+    {
         result.status = status;
         result.path = std::move(path);
         result.planningTimeS = std::chrono::duration<double>(std::chrono::steady_clock::now() - started).count();
@@ -43,8 +45,9 @@ local::LocalPlanResult RrtReplanPlanner::plan(const local::LocalPlanRequest &req
     };
 
     const local::Path hold{request.position};
-    if ((request.position - reference_.points().back()).norm() < 1e-6 && local::checkPlan(*world_, hold, request, s).ok())
-        return finish(LocalPlanStatus::ClosedForm, hold);  // at the goal and safe there: stay
+    if ((request.position - reference_.points().back()).norm() < 1e-6 &&
+        local::checkPlan(*world_, hold, request, s).ok())
+        return finish(LocalPlanStatus::ClosedForm, hold); // at the goal and safe there: stay
 
     // The world as this cycle sees it: moving obstacles swept over the commit time.
     environment::WorldDescription d = world_->description();
@@ -53,8 +56,8 @@ local::LocalPlanResult RrtReplanPlanner::plan(const local::LocalPlanRequest &req
     {
         const Vec3 now = o.predict(request.time);
         const Vec3 later = o.predict(request.time + s.commitTime);
-        d.obstacles.emplace_back(environment::Sphere{0.5 * (now + later),
-                                                     o.radius + 0.5 * (later - now).norm() + s.movingObstacleMargin});
+        d.obstacles.emplace_back(
+            environment::Sphere{0.5 * (now + later), o.radius + 0.5 * (later - now).norm() + s.movingObstacleMargin});
     }
     const environment::WorldPtr snapshot = environment::World::create(std::move(d));
 
@@ -103,7 +106,8 @@ local::LocalPlanResult RrtReplanPlanner::plan(const local::LocalPlanRequest &req
     if (local::checkPlan(*world_, hold, request, s).ok())
         return finish(LocalPlanStatus::Hold, hold);
     if (const auto evade = local::evadePath(*world_, request, s))
-        return finish(local::checkPlan(*world_, *evade, request, s).ok() ? LocalPlanStatus::Evade : LocalPlanStatus::Failed,
+        return finish(local::checkPlan(*world_, *evade, request, s).ok() ? LocalPlanStatus::Evade
+                                                                         : LocalPlanStatus::Failed,
                       *evade);
     return finish(LocalPlanStatus::Failed, hold);
 }
@@ -111,14 +115,15 @@ local::LocalPlanResult RrtReplanPlanner::plan(const local::LocalPlanRequest &req
 void registerMissionLocalPlanners()
 {
     static std::once_flag once;
-    std::call_once(once, [] {
-        local::LocalPlannerRegistry::instance().add(
-            "rrt_replan",
-            [](const environment::WorldPtr &world, const local::LocalPlannerSettings &settings) {
-                return std::make_unique<RrtReplanPlanner>(world, settings);
-            },
-            "RRT* from scratch every cycle (baseline)");
-    });
+    std::call_once(once,
+                   []
+                   {
+                       local::LocalPlannerRegistry::instance().add(
+                           "rrt_replan",
+                           [](const environment::WorldPtr &world, const local::LocalPlannerSettings &settings)
+                           { return std::make_unique<RrtReplanPlanner>(world, settings); },
+                           "RRT* from scratch every cycle (baseline)");
+                   });
 }
 
-}  // namespace auvplan::mission
+} // namespace auvplan::mission

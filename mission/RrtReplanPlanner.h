@@ -38,4 +38,4 @@ private:
 /** @brief Registers the local planners that live in mission/ ("rrt_replan"); idempotent. */
 void registerMissionLocalPlanners();
 
-}  // namespace auvplan::mission
+} // namespace auvplan::mission

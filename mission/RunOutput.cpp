@@ -48,7 +48,7 @@ std::string writeText(const std::filesystem::path &path, const std::string &text
         return fmt::format("cannot write {}: {}", path.string(), std::strerror(errno));
     return "";
 }
-}  // namespace
+} // namespace
 
 Percentiles percentiles(std::vector<double> values)
 {
@@ -56,7 +56,8 @@ Percentiles percentiles(std::vector<double> values)
     if (values.empty())
         return p;
     std::sort(values.begin(), values.end());
-    const auto rank = [&](double q) {
+    const auto rank = [&](double q)
+    {
         const std::size_t index = static_cast<std::size_t>(std::ceil(q * static_cast<double>(values.size()))) - 1;
         return values[std::min(values.size() - 1, index)];
     };
@@ -111,21 +112,22 @@ json summaryJson(const MissionResult &result, const Scenario &scenario, const st
             entry["motion_violation"] = v.motion.firstViolation;
         vehicles.push_back(entry);
     }
-    json summary = {{"scenario", result.scenario},
-                    {"success", result.success},
-                    {"vehicles", vehicles},
-                    {"planning_ms", percentileJson(percentiles(allPlanning))},
-                    {"seed", result.seed},
-                    {"global_planner", result.globalPlanner},
-                    {"local_planner", result.localPlanner},
-                    {"points_of_interest", scenario.world->pointsOfInterest().size()},
-                    {"unreachable_pois", result.unreachablePois},
-                    {"inspection", scenario.planner.inspection == Inspection::Opportunistic ? "opportunistic" : "route"},
-                    {"simulated_time_s", rounded(result.simulatedTime, 1e-3)},
-                    {"wall_time_s", rounded(result.wallTime, 1e-3)},
-                    {"real_time_factor", rounded(result.wallTime > 0 ? result.simulatedTime / result.wallTime : 0.0, 0.1)},
-                    {"replay", fmt::format("auvplan run {}/scenario.yaml --seed {} --global-planner {}", outDir,
-                                           result.seed, result.globalPlanner)}};
+    json summary = {
+        {"scenario", result.scenario},
+        {"success", result.success},
+        {"vehicles", vehicles},
+        {"planning_ms", percentileJson(percentiles(allPlanning))},
+        {"seed", result.seed},
+        {"global_planner", result.globalPlanner},
+        {"local_planner", result.localPlanner},
+        {"points_of_interest", scenario.world->pointsOfInterest().size()},
+        {"unreachable_pois", result.unreachablePois},
+        {"inspection", scenario.planner.inspection == Inspection::Opportunistic ? "opportunistic" : "route"},
+        {"simulated_time_s", rounded(result.simulatedTime, 1e-3)},
+        {"wall_time_s", rounded(result.wallTime, 1e-3)},
+        {"real_time_factor", rounded(result.wallTime > 0 ? result.simulatedTime / result.wallTime : 0.0, 0.1)},
+        {"replay", fmt::format("auvplan run {}/scenario.yaml --seed {} --global-planner {}", outDir, result.seed,
+                               result.globalPlanner)}};
     if (!result.failure.empty())
         summary["failure"] = result.failure;
     return summary;
@@ -160,7 +162,8 @@ std::string writeRunFiles(const MissionResult &result, const Scenario &scenario,
     for (const VehicleOutcome &v : result.vehicles)
     {
         for (const PlanRecord &p : v.plans)
-            cycles += fmt::format("{},{},{:.3f},{:.3f},{}\n", v.name, p.cycle, p.time, p.planningMs, local::toString(p.status));
+            cycles += fmt::format("{},{},{:.3f},{:.3f},{}\n", v.name, p.cycle, p.time, p.planningMs,
+                                  local::toString(p.status));
         for (const PlanRecord &p : v.plans)
             for (std::size_t i = 0; i < p.path.size(); ++i)
                 plans += fmt::format("{},{},{:.3f},{},{:.6f},{:.6f},{:.6f}\n", v.name, p.cycle, p.time, i,
@@ -182,15 +185,15 @@ std::string writeRunFiles(const MissionResult &result, const Scenario &scenario,
                       .dump() +
                   "\n";
 
-    for (const auto &[name, text] :
-         std::vector<std::pair<std::string, std::string>>{{"trajectory.csv", trajectory},
-                                                          {"plans.csv", plans},
-                                                          {"cycles.csv", cycles},
-                                                          {"global_path.csv", global},
-                                                          {"global_replans.csv", replans},
-                                                          {"events.jsonl", events},
-                                                          {"scenario.yaml", scenario.sourceText},
-                                                          {"summary.json", summaryJson(result, scenario, outDir).dump(2) + "\n"}})
+    for (const auto &[name, text] : std::vector<std::pair<std::string, std::string>>{
+             {"trajectory.csv", trajectory},
+             {"plans.csv", plans},
+             {"cycles.csv", cycles},
+             {"global_path.csv", global},
+             {"global_replans.csv", replans},
+             {"events.jsonl", events},
+             {"scenario.yaml", scenario.sourceText},
+             {"summary.json", summaryJson(result, scenario, outDir).dump(2) + "\n"}})
     {
         if (const std::string error = writeText(dir / name, text); !error.empty())
             return error;
@@ -198,4 +201,4 @@ std::string writeRunFiles(const MissionResult &result, const Scenario &scenario,
     return "";
 }
 
-}  // namespace auvplan::mission
+} // namespace auvplan::mission

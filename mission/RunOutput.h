@@ -39,4 +39,4 @@ nlohmann::json summaryJson(const MissionResult &result, const Scenario &scenario
  */
 std::string writeRunFiles(const MissionResult &result, const Scenario &scenario, const std::string &outDir);
 
-}  // namespace auvplan::mission
+} // namespace auvplan::mission

@@ -59,7 +59,7 @@ void violation(SafetyReport &report, int &count, const std::string &what)
 void checkMotion(const std::vector<TrajectorySample> &samples, const MotionLimits &limits, SafetyReport &report)
 {
     constexpr double kDeg = 180.0 / M_PI;
-    Vec3 previous = Vec3::Zero();  // the last moving step (zero: at rest, nothing to turn from)
+    Vec3 previous = Vec3::Zero(); // the last moving step (zero: at rest, nothing to turn from)
     for (std::size_t k = 1; k < samples.size(); ++k)
     {
         const TrajectorySample &a = samples[k - 1];
@@ -107,7 +107,7 @@ void checkMotion(const std::vector<TrajectorySample> &samples, const MotionLimit
         previous = step;
     }
 }
-}  // namespace
+} // namespace
 
 std::vector<SafetyReport> checkTrajectories(const environment::World &world, const std::vector<VehicleTrack> &tracks,
                                             double subStep)
@@ -213,4 +213,4 @@ std::vector<SafetyReport> checkTrajectories(const environment::World &world, con
     return reports;
 }
 
-}  // namespace auvplan::mission
+} // namespace auvplan::mission

@@ -24,10 +24,10 @@ struct TrajectorySample;
 /** @brief What the motion of a vehicle may do (a limit left empty is not checked). */
 struct MotionLimits
 {
-    std::optional<double> speed;          ///< m/s: a step longer than speed * dt is a jump
-    std::optional<double> maxTurnAngle;   ///< rad, between consecutive executed steps
-    std::optional<double> maxClimbAngle;  ///< rad, of an executed step from the horizontal (not of a
-                                          ///< step that cuts a corner: a chord, steeper than both sides)
+    std::optional<double> speed;         ///< m/s: a step longer than speed * dt is a jump
+    std::optional<double> maxTurnAngle;  ///< rad, between consecutive executed steps
+    std::optional<double> maxClimbAngle; ///< rad, of an executed step from the horizontal (not of a
+                                         ///< step that cuts a corner: a chord, steeper than both sides)
 };
 
 /** @brief A vehicle's executed trajectory. */
@@ -35,7 +35,7 @@ struct VehicleTrack
 {
     std::string name;
     double radius{0.5};
-    const std::vector<TrajectorySample> *trajectory{nullptr};  ///< time-ordered
+    const std::vector<TrajectorySample> *trajectory{nullptr}; ///< time-ordered
     MotionLimits limits;
 };
 
@@ -51,19 +51,19 @@ inline constexpr double kMovingStepFraction = 0.1;
 struct SafetyReport
 {
     bool collided{false};
-    double minClearance{0.0};      ///< to static and moving obstacles, the net and other vehicles (m)
-    std::string minClearanceWhat;  ///< e.g. "static obstacle 3 at t = 12.35 s"
-    std::string firstCollision;    ///< what and when, when collided
+    double minClearance{0.0};     ///< to static and moving obstacles, the net and other vehicles (m)
+    std::string minClearanceWhat; ///< e.g. "static obstacle 3 at t = 12.35 s"
+    std::string firstCollision;   ///< what and when, when collided
     bool leftBounds{false};
 
     // The motion check (MotionLimits):
-    double maxStep{0.0};        ///< longest executed step (m)
-    double maxTurnAngle{0.0};   ///< largest turn between consecutive moving steps (rad)
-    double maxClimbAngle{0.0};  ///< steepest moving step from the horizontal (rad), corner chords left out
-    int jumps{0};               ///< steps longer than the speed allows
-    int turnViolations{0};      ///< steps turning more than the limit
-    int climbViolations{0};     ///< steps climbing or diving more than the limit
-    std::string firstMotionViolation;  ///< what and when, the first of the three
+    double maxStep{0.0};              ///< longest executed step (m)
+    double maxTurnAngle{0.0};         ///< largest turn between consecutive moving steps (rad)
+    double maxClimbAngle{0.0};        ///< steepest moving step from the horizontal (rad), corner chords left out
+    int jumps{0};                     ///< steps longer than the speed allows
+    int turnViolations{0};            ///< steps turning more than the limit
+    int climbViolations{0};           ///< steps climbing or diving more than the limit
+    std::string firstMotionViolation; ///< what and when, the first of the three
 
     bool motionOk() const { return jumps == 0 && turnViolations == 0 && climbViolations == 0; }
 };
@@ -75,4 +75,4 @@ struct SafetyReport
 std::vector<SafetyReport> checkTrajectories(const environment::World &world, const std::vector<VehicleTrack> &tracks,
                                             double subStep);
 
-}  // namespace auvplan::mission
+} // namespace auvplan::mission

@@ -42,10 +42,12 @@ constexpr const char *kFormat = "auvplan-scenario/1";
 /// [a-z0-9_-]+, or [A-Za-z0-9_-]+ with @p upper (names of scenarios and vehicles).
 bool isName(const std::string &text, bool upper)
 {
-    return !text.empty() && std::all_of(text.begin(), text.end(), [upper](char c) {
-        return (c >= 'a' && c <= 'z') || (upper && c >= 'A' && c <= 'Z') || (c >= '0' && c <= '9') || c == '_' ||
-               c == '-';
-    });
+    return !text.empty() && std::all_of(text.begin(), text.end(),
+                                        [upper](char c)
+                                        {
+                                            return (c >= 'a' && c <= 'z') || (upper && c >= 'A' && c <= 'Z') ||
+                                                   (c >= '0' && c <= '9') || c == '_' || c == '-';
+                                        });
 }
 
 /// What a number must satisfy.
@@ -65,16 +67,16 @@ const char *typeName(const Node &node)
 {
     switch (node.Type())
     {
-        case NodeType::Null:
-            return "nothing";
-        case NodeType::Scalar:
-            return node.Tag() == "!" ? "a string" : "a scalar";
-        case NodeType::Sequence:
-            return "a list";
-        case NodeType::Map:
-            return "a map";
-        case NodeType::Undefined:
-            return "nothing";
+    case NodeType::Null:
+        return "nothing";
+    case NodeType::Scalar:
+        return node.Tag() == "!" ? "a string" : "a scalar";
+    case NodeType::Sequence:
+        return "a list";
+    case NodeType::Map:
+        return "a map";
+    case NodeType::Undefined:
+        return "nothing";
     }
     return "something else";
 }
@@ -83,7 +85,11 @@ const char *typeName(const Node &node)
 class Checker
 {
 public:
-    Checker(std::string file, const LoaderLimits &limits) : file_(std::move(file)), limits_(limits) {}
+    Checker(std::string file, const LoaderLimits &limits)
+      : file_(std::move(file))
+      , limits_(limits)
+    {
+    }
 
     std::vector<ScenarioError> &errors() { return errors_; }
     bool failed() const { return !errors_.empty(); }
@@ -118,7 +124,8 @@ public:
     }
 
     /// Check that @p node is a map whose keys are all in @p allowed and appear once.
-    bool map(const Node &node, const std::string &key, int fallbackLine, std::initializer_list<std::string_view> allowed)
+    bool map(const Node &node, const std::string &key, int fallbackLine,
+             std::initializer_list<std::string_view> allowed)
     {
         if (!node.IsMap())
         {
@@ -319,9 +326,9 @@ bool checkStructure(const Node &root, const LoaderLimits &limits, Checker &check
         stack.pop_back();
         if (++visited > limits.maxNodes)
         {
-            checker.error(Checker::lineOf(node, 1), "",
-                          fmt::format("the document has more than {} nodes (aliases expanded); refusing it",
-                                      limits.maxNodes));
+            checker.error(
+                Checker::lineOf(node, 1), "",
+                fmt::format("the document has more than {} nodes (aliases expanded); refusing it", limits.maxNodes));
             return false;
         }
         if (depth > limits.maxDepth)
@@ -361,19 +368,24 @@ struct CheckedPoint
     std::string key;
     int line;
     std::size_t vehicle;
-    bool atStart;  ///< also checked against moving obstacles at t = 0
+    bool atStart; ///< also checked against moving obstacles at t = 0
 };
 
 class ScenarioParser
 {
 public:
-    ScenarioParser(std::string file, const LoaderLimits &limits) : file_(std::move(file)), check_(file_, limits) {}
+    ScenarioParser(std::string file, const LoaderLimits &limits)
+      : file_(std::move(file))
+      , check_(file_, limits)
+    {
+    }
 
     LoadResult parse(const Node &root, std::string sourceText)
     {
         LoadResult result;
-        if (!check_.map(root, "", 1,
-                        {"format", "name", "description", "vehicle", "planner", "world", "vehicles", "limits", "expect"}))
+        if (!check_.map(
+                root, "", 1,
+                {"format", "name", "description", "vehicle", "planner", "world", "vehicles", "limits", "expect"}))
         {
             result.errors = std::move(check_.errors());
             return result;
@@ -451,16 +463,17 @@ private:
 
     void parsePlanner(const Node &node, int line, PlannerSpec &planner)
     {
-        if (!check_.map(node, "planner", line,
-                        {"horizon", "step", "rate_hz", "observation_distance", "prediction", "inspection", "global",
-                         "local"}))
+        if (!check_.map(
+                node, "planner", line,
+                {"horizon", "step", "rate_hz", "observation_distance", "prediction", "inspection", "global", "local"}))
             return;
         if (const Node n = node["horizon"]; n.IsDefined())
         {
             if (const auto v = check_.integer(n, "planner.horizon", line, 2))
             {
                 if (*v > 1000)
-                    check_.error(Checker::lineOf(n, line), "planner.horizon", fmt::format("must be <= 1000, got {}", *v));
+                    check_.error(Checker::lineOf(n, line), "planner.horizon",
+                                 fmt::format("must be <= 1000, got {}", *v));
                 else
                     planner.horizon = static_cast<int>(*v);
             }
@@ -554,10 +567,12 @@ private:
                     }
                 }
                 if (const Node n = l["safety_margin"]; n.IsDefined())
-                    planner.local.safetyMargin = check_.number(n, "planner.local.safety_margin", lLine, Rule::NonNegative)
-                                                     .value_or(planner.local.safetyMargin);
+                    planner.local.safetyMargin =
+                        check_.number(n, "planner.local.safety_margin", lLine, Rule::NonNegative)
+                            .value_or(planner.local.safetyMargin);
                 constexpr double kPi = 3.14159265358979323846;
-                const auto angle = [&](const char *name, double maximum) -> std::optional<double> {
+                const auto angle = [&](const char *name, double maximum) -> std::optional<double>
+                {
                     const Node n = l[name];
                     if (!n.IsDefined())
                         return std::nullopt;
@@ -663,7 +678,8 @@ private:
         }
         else
             ok = false;
-        const auto readPositive = [&](const char *name, double &out, Rule rule) {
+        const auto readPositive = [&](const char *name, double &out, Rule rule)
+        {
             const auto n = check_.required(c, "world.cage", name, line);
             const auto v = n ? check_.number(*n, std::string("world.cage.") + name, line, rule) : std::nullopt;
             if (v)
@@ -922,23 +938,23 @@ private:
     {
         switch (c.kind)
         {
-            case ContactKind::Bounds:
-                return "is outside world.bounds";
-            case ContactKind::NetWall:
-            case ContactKind::NetBottom:
-                return fmt::format("violates the net clearance: the gap between the vehicle surface and the {} is "
-                                   "{:.2f} m, world.cage.net_clearance is {:g} m (vehicle radius {:g})",
-                                   c.kind == ContactKind::NetWall ? "net wall" : "net bottom",
-                                   c.clearance + world.cage()->netClearance, world.cage()->netClearance, radius);
-            case ContactKind::StaticObstacle:
-                return fmt::format("is in collision with world.obstacles[{}] (clearance {:.2f} m for vehicle radius {:g})",
-                                   c.index, c.clearance, radius);
-            case ContactKind::MovingObstacle:
-                return fmt::format(
-                    "is in collision with world.moving_obstacles[{}] at t = 0 (clearance {:.2f} m for vehicle radius {:g})",
-                    c.index, c.clearance, radius);
-            case ContactKind::None:
-                break;
+        case ContactKind::Bounds:
+            return "is outside world.bounds";
+        case ContactKind::NetWall:
+        case ContactKind::NetBottom:
+            return fmt::format("violates the net clearance: the gap between the vehicle surface and the {} is "
+                               "{:.2f} m, world.cage.net_clearance is {:g} m (vehicle radius {:g})",
+                               c.kind == ContactKind::NetWall ? "net wall" : "net bottom",
+                               c.clearance + world.cage()->netClearance, world.cage()->netClearance, radius);
+        case ContactKind::StaticObstacle:
+            return fmt::format("is in collision with world.obstacles[{}] (clearance {:.2f} m for vehicle radius {:g})",
+                               c.index, c.clearance, radius);
+        case ContactKind::MovingObstacle:
+            return fmt::format(
+                "is in collision with world.moving_obstacles[{}] at t = 0 (clearance {:.2f} m for vehicle radius {:g})",
+                c.index, c.clearance, radius);
+        case ContactKind::None:
+            break;
         }
         return "is not a valid position";
     }
@@ -956,9 +972,9 @@ private:
                 continue;
             const auto &[line, key] = waypointLines_[waypointList++];
             if (v.waypoints.size() != v.goals.size())
-                check_.error(line, key,
-                             fmt::format("must have one list per leg ({} goals), got {}", v.goals.size(),
-                                         v.waypoints.size()));
+                check_.error(
+                    line, key,
+                    fmt::format("must have one list per leg ({} goals), got {}", v.goals.size(), v.waypoints.size()));
             for (const auto &leg : v.waypoints)
             {
                 for (std::size_t k = 0; k < leg.size(); ++k, ++pending)
@@ -975,7 +991,8 @@ private:
             const unsigned scope = p.atStart ? environment::kScopeAll : environment::kScopeStaticWorld;
             const auto c = world.clearance(p.point, radius, 0.0, scope);
             if (c.clearance < 0.0)
-                check_.error(p.line, p.key, fmt::format("{} {}", formatPoint(p.point), describeViolation(c, world, radius)));
+                check_.error(p.line, p.key,
+                             fmt::format("{} {}", formatPoint(p.point), describeViolation(c, world, radius)));
         }
         for (std::size_t i = 0; i < scenario.vehicles.size(); ++i)
         {
@@ -1000,7 +1017,7 @@ private:
     std::vector<int> vehicleLines_;
 };
 
-}  // namespace
+} // namespace
 
 std::string ScenarioError::str() const
 {
@@ -1024,7 +1041,7 @@ std::string LoadResult::errorText() const
 
 LoadResult loadScenarioText(const std::string &text, const std::string &displayName, const LoaderLimits &limits)
 {
-    registerMissionLocalPlanners();  // so that planner.local.algorithm may name them
+    registerMissionLocalPlanners(); // so that planner.local.algorithm may name them
     LoadResult result;
     if (text.size() > limits.maxFileBytes)
     {
@@ -1046,8 +1063,8 @@ LoadResult loadScenarioText(const std::string &text, const std::string &displayN
     }
     catch (const YAML::ParserException &e)
     {
-        result.errors.push_back({displayName, e.mark.line >= 0 ? e.mark.line + 1 : 0, "",
-                                 fmt::format("is not valid YAML: {}", e.msg)});
+        result.errors.push_back(
+            {displayName, e.mark.line >= 0 ? e.mark.line + 1 : 0, "", fmt::format("is not valid YAML: {}", e.msg)});
         return result;
     }
     catch (const std::exception &e)
@@ -1109,4 +1126,4 @@ LoadResult loadScenarioFile(const std::string &path, const LoaderLimits &limits)
     return loadScenarioText(buffer.str(), path, limits);
 }
 
-}  // namespace auvplan::mission
+} // namespace auvplan::mission

@@ -22,8 +22,8 @@ namespace auvplan::mission
 struct ScenarioError
 {
     std::string file;
-    int line{0};      ///< 1-based; 0 when the problem is about the whole file
-    std::string key;  ///< dotted key path, e.g. "world.obstacles[2].sphere.radius"; may be empty
+    int line{0};     ///< 1-based; 0 when the problem is about the whole file
+    std::string key; ///< dotted key path, e.g. "world.obstacles[2].sphere.radius"; may be empty
     std::string message;
 
     /** @brief "file:line: key message" (the form the command line prints). */
@@ -44,17 +44,16 @@ struct LoadResult
 /** @brief Limits applied to input before and while parsing. */
 struct LoaderLimits
 {
-    std::size_t maxFileBytes{1u << 20};  ///< 1 MiB
-    int maxDepth{32};                    ///< nesting of maps and sequences
-    std::size_t maxNodes{200000};        ///< nodes visited (guards against alias expansion)
-    std::size_t maxErrors{25};           ///< stop collecting after this many
+    std::size_t maxFileBytes{1u << 20}; ///< 1 MiB
+    int maxDepth{32};                   ///< nesting of maps and sequences
+    std::size_t maxNodes{200000};       ///< nodes visited (guards against alias expansion)
+    std::size_t maxErrors{25};          ///< stop collecting after this many
 };
 
 /** @brief Load and check a scenario file. */
 LoadResult loadScenarioFile(const std::string &path, const LoaderLimits &limits = {});
 
 /** @brief Load and check a scenario from text; @p displayName is used in messages. */
-LoadResult loadScenarioText(const std::string &text, const std::string &displayName,
-                            const LoaderLimits &limits = {});
+LoadResult loadScenarioText(const std::string &text, const std::string &displayName, const LoaderLimits &limits = {});
 
-}  // namespace auvplan::mission
+} // namespace auvplan::mission

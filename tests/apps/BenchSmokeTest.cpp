@@ -1,10 +1,9 @@
 // Smoke runs of `auvplan bench ...`: small, but they check what the full benchmarks report
 // (their figures come from scripts/benchmarks.sh, never from a timed test).
-#include <gmock/gmock.h>
-#include <gtest/gtest.h>
-
 #include "support/RunAuvplan.h"
 
+#include <gmock/gmock.h>
+#include <gtest/gtest.h>
 #include <nlohmann/json.hpp>
 
 #include <cstdlib>
@@ -66,7 +65,7 @@ std::vector<std::vector<std::string>> tableRows(const std::string &text, const s
     }
     return rows;
 }
-}  // namespace
+} // namespace
 
 TEST(BenchSmoke, NmpcRowsAreLikeForLikeAndRecordTheirOptions)
 {
@@ -128,10 +127,10 @@ TEST(BenchSmoke, ScalingKeepsFarObstaclesOutOfTheNlp)
     for (const auto &row : {small[0], large[0]})
     {
         ASSERT_EQ(row.size(), 8u);
-        EXPECT_GT(std::stoi(row[1]), 0);       // cycles
-        EXPECT_GT(std::stod(row[2]), 0.0);     // p50 ms
-        EXPECT_TRUE(row[6] == "yes" || row[6] == "no");  // goal reached (20 cycles only: not yet)
-        EXPECT_GT(std::stod(row[7]), 0.0);     // min clearance
+        EXPECT_GT(std::stoi(row[1]), 0);                // cycles
+        EXPECT_GT(std::stod(row[2]), 0.0);              // p50 ms
+        EXPECT_TRUE(row[6] == "yes" || row[6] == "no"); // goal reached (20 cycles only: not yet)
+        EXPECT_GT(std::stod(row[7]), 0.0);              // min clearance
     }
     // A world of 1,000 obstacles puts no more into the NLP than one of 10 (sound culling).
     EXPECT_LE(std::stod(large[0][4]), std::stod(small[0][4]) + 1.0);
@@ -147,13 +146,13 @@ TEST(BenchSmoke, LocalPlannersAreComparedOnTheSameMissions)
         const auto summary = tableRows(o.output, planner);
         ASSERT_EQ(summary.size(), 1u) << o.output;
         ASSERT_EQ(summary[0].size(), 6u);
-        const std::string &missions = summary[0][1];  // "k/n"
+        const std::string &missions = summary[0][1]; // "k/n"
         EXPECT_NE(missions.find('/'), std::string::npos);
         EXPECT_NE(missions.substr(missions.find('/') + 1), "0");
         if (planner == "nmpc")
         {
             EXPECT_EQ(missions.substr(0, missions.find('/')), missions.substr(missions.find('/') + 1));
-            EXPECT_EQ(summary[0][3], "0");  // collisions
+            EXPECT_EQ(summary[0][3], "0"); // collisions
         }
     }
 }

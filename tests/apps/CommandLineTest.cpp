@@ -1,8 +1,8 @@
 // The command line as users and external test suites call it: exit statuses and files.
+#include "support/RunAuvplan.h"
+
 #include <gmock/gmock.h>
 #include <gtest/gtest.h>
-
-#include "support/RunAuvplan.h"
 
 #include <array>
 #include <cstdio>
@@ -28,11 +28,12 @@ std::filesystem::path temporary(const std::string &name)
     std::filesystem::remove_all(dir);
     return dir;
 }
-}  // namespace
+} // namespace
 
 TEST(CommandLine, CheckPrintsOneLinePerFileAndExitsZero)
 {
-    const Outcome o = runAuvplan("check " + scenario("case1_cluttered.yaml") + " " + scenario("case6_obstacle_rich.yaml"));
+    const Outcome o =
+        runAuvplan("check " + scenario("case1_cluttered.yaml") + " " + scenario("case6_obstacle_rich.yaml"));
     EXPECT_EQ(o.status, 0) << o.output;
     EXPECT_THAT(o.output, HasSubstr("case1_cluttered.yaml: ok"));
     EXPECT_THAT(o.output, HasSubstr("case6_obstacle_rich.yaml: ok"));
@@ -43,9 +44,10 @@ TEST(CommandLine, InvalidScenarioExitsTwoNamingLineAndKey)
     const auto dir = temporary("bad");
     std::filesystem::create_directories(dir);
     const auto file = dir / "bad.yaml";
-    std::ofstream(file) << "format: auvplan-scenario/1\nname: bad\nworld:\n  bounds: {min: [0, 0, 0], max: [10, 10, 10]}\n"
-                           "  obstacles:\n    - sphere: {center: [5, 5, 5], radius: -1}\nvehicles:\n"
-                           "  - {name: a, start: [1, 1, 1], goals: [[9, 9, 9]]}\n";
+    std::ofstream(file)
+        << "format: auvplan-scenario/1\nname: bad\nworld:\n  bounds: {min: [0, 0, 0], max: [10, 10, 10]}\n"
+           "  obstacles:\n    - sphere: {center: [5, 5, 5], radius: -1}\nvehicles:\n"
+           "  - {name: a, start: [1, 1, 1], goals: [[9, 9, 9]]}\n";
     Outcome o = runAuvplan("check " + file.string());
     EXPECT_EQ(o.status, 2);
     EXPECT_THAT(o.output, HasSubstr(file.string() + ":6: world.obstacles[0].sphere.radius must be > 0, got -1"));
@@ -74,7 +76,7 @@ TEST(CommandLine, UsageErrorsExitTwo)
     EXPECT_EQ(runAuvplan("check").status, 2);
     const Outcome o = runAuvplan("run " + scenario("case1_cluttered.yaml") + " --global-planner rrtstar --quiet");
     EXPECT_EQ(o.status, 2);
-    EXPECT_THAT(o.output, HasSubstr("RRTstar"));  // the suggestion
+    EXPECT_THAT(o.output, HasSubstr("RRTstar")); // the suggestion
     EXPECT_EQ(runAuvplan("run /nonexistent.yaml").status, 2);
     EXPECT_EQ(runAuvplan("--help").status, 0);
 }
@@ -84,7 +86,8 @@ TEST(CommandLine, RunWritesTheContractFilesAndExitsZero)
     const auto out = temporary("run");
     const Outcome o = runAuvplan("run " + scenario("case1_cluttered.yaml") + " --out " + out.string() + " --seed 3");
     EXPECT_EQ(o.status, 0) << o.output;
-    for (const char *file : {"summary.json", "trajectory.csv", "global_path.csv", "plans.csv", "events.jsonl", "scenario.yaml"})
+    for (const char *file :
+         {"summary.json", "trajectory.csv", "global_path.csv", "plans.csv", "events.jsonl", "scenario.yaml"})
         EXPECT_TRUE(std::filesystem::exists(out / file)) << file;
     EXPECT_THAT(o.output, HasSubstr("SUCCESS"));
     std::filesystem::remove_all(out);

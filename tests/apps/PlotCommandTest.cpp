@@ -1,9 +1,9 @@
 // `auvplan plot RUN_DIR` and `auvplan run ... --plot` as users call them: the figures and the
 // replay page of a real run, and exit status 2 with a message on bad input.
+#include "support/RunAuvplan.h"
+
 #include <gmock/gmock.h>
 #include <gtest/gtest.h>
-
-#include "support/RunAuvplan.h"
 
 #include <array>
 #include <cstdio>
@@ -51,7 +51,7 @@ void expectFiguresAndReplay(const fs::path &dir)
         const fs::path svg = dir / "figures" / (std::string(stem) + ".svg");
         ASSERT_TRUE(fs::is_regular_file(png)) << png;
         ASSERT_TRUE(fs::is_regular_file(svg)) << svg;
-        EXPECT_GT(fs::file_size(png), 20000U) << png;  // a drawn figure, not an empty canvas
+        EXPECT_GT(fs::file_size(png), 20000U) << png; // a drawn figure, not an empty canvas
         EXPECT_EQ(readFile(png).substr(0, 8), pngSignature) << png;
         const std::string text = readFile(svg);
         EXPECT_THAT(text, HasSubstr("<svg")) << svg;
@@ -63,7 +63,7 @@ void expectFiguresAndReplay(const fs::path &dir)
     const fs::path replay = dir / "replay.html";
     ASSERT_TRUE(fs::is_regular_file(replay)) << replay;
     const std::string page = readFile(replay);
-    EXPECT_GT(page.size(), 100000U);  // three.js is inlined
+    EXPECT_GT(page.size(), 100000U); // three.js is inlined
     EXPECT_THAT(page, HasSubstr("id=\"auvplan-run\""));
     EXPECT_THAT(page, HasSubstr("id=\"replay-time\""));
     EXPECT_THAT(page, HasSubstr("\"scenario\":\"case3_narrow_passage\""));
@@ -71,14 +71,14 @@ void expectFiguresAndReplay(const fs::path &dir)
     EXPECT_THAT(page, ::testing::Not(HasSubstr("<script src=")));
     EXPECT_THAT(page, ::testing::Not(HasSubstr("<link ")));
 }
-}  // namespace
+} // namespace
 
 TEST(PlotCommand, RunWithPlotThenPlotAgainWriteFiguresAndReplay)
 {
     const auto dir = temporary("case3");
     Outcome o = runAuvplan("run " + scenario("case3_narrow_passage.yaml") + " --quiet --plot --out " + dir.string());
     ASSERT_EQ(o.status, 0) << o.output;
-    EXPECT_EQ(o.output, "");  // --quiet holds for the plotting too
+    EXPECT_EQ(o.output, ""); // --quiet holds for the plotting too
     expectFiguresAndReplay(dir);
 
     fs::remove_all(dir / "figures");

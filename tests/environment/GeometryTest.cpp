@@ -21,8 +21,7 @@ Vec3 randomPoint(std::mt19937 &rng, double extent)
 }
 
 /// Brute-force minimum of a function along a segment by dense sampling.
-template <class F>
-double sampledMinimum(const Vec3 &a, const Vec3 &b, F f, int samples = 20000)
+template <class F> double sampledMinimum(const Vec3 &a, const Vec3 &b, F f, int samples = 20000)
 {
     double best = std::numeric_limits<double>::infinity();
     for (int i = 0; i <= samples; ++i)
@@ -61,7 +60,7 @@ fcl::Transform3d capsulePose(const Vec3 &a, const Vec3 &b)
     tf.linear() = Eigen::Quaterniond::FromTwoVectors(Vec3::UnitZ(), (b - a).normalized()).toRotationMatrix();
     return tf;
 }
-}  // namespace
+} // namespace
 
 TEST(Geometry, PointSegmentDistanceMatchesSampling)
 {
@@ -163,7 +162,7 @@ TEST(Geometry, SegmentBoxDistanceMatchesSamplingAndFcl)
         const Vec3 size = (randomPoint(rng, 1.5).cwiseAbs().array() + 0.05).matrix();
         const Box box{lo, lo + size};
         Vec3 a = randomPoint(rng, 6), b = randomPoint(rng, 6);
-        if (trial % 3 == 0)  // aim every third segment through the box
+        if (trial % 3 == 0) // aim every third segment through the box
             b = a + 2.0 * (lo + 0.5 * size - a) + randomPoint(rng, 0.3);
         const double exact = segmentDistance(box, a, b);
         const double sampled = sampledMinimum(a, b, [&](const Vec3 &q) { return signedDistance(box, q); });
@@ -227,11 +226,11 @@ TEST(Geometry, AabbOperations)
     EXPECT_EQ(a.max, Vec3(1, 5, 3));
     EXPECT_TRUE(a.contains(Vec3(0, 3, 1)));
     EXPECT_FALSE(a.contains(Vec3(0, 6, 1)));
-    EXPECT_TRUE(a.intersects(Aabb{Vec3(1, 5, 3), Vec3(2, 6, 4)}));  // touching corner
+    EXPECT_TRUE(a.intersects(Aabb{Vec3(1, 5, 3), Vec3(2, 6, 4)})); // touching corner
     EXPECT_FALSE(a.intersects(Aabb{Vec3(1.01, 5, 3), Vec3(2, 6, 4)}));
     EXPECT_EQ(a.inflated(1.0).min, Vec3(-2, 1, -1));
     const Aabb sphereBox = boundingBox(Sphere{Vec3(1, 1, 1), 2});
     EXPECT_EQ(sphereBox.min, Vec3(-1, -1, -1));
 }
 
-}  // namespace auvplan::environment
+} // namespace auvplan::environment

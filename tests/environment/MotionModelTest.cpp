@@ -29,7 +29,7 @@ void expectSweptBoundsTight(const MotionModel &m, double t0, double t1)
     EXPECT_LT((box.min - sampled.min).cwiseAbs().maxCoeff(), 1e-3);
     EXPECT_LT((box.max - sampled.max).cwiseAbs().maxCoeff(), 1e-3);
 }
-}  // namespace
+} // namespace
 
 TEST(MotionModel, ConstantVelocity)
 {
@@ -51,11 +51,11 @@ TEST(MotionModel, SinusoidOfCaseStudySix)
         EXPECT_DOUBLE_EQ(m.position(t).x(), 8.0);
         EXPECT_TRUE(m.velocity(t).isApprox(finiteDifference(m, t), 1e-6) || m.velocity(t).norm() < 1e-6);
     }
-    EXPECT_NEAR(m.velocity(0.0).y(), 8.0, 1e-12);  // 40 * 0.2
+    EXPECT_NEAR(m.velocity(0.0).y(), 8.0, 1e-12); // 40 * 0.2
     EXPECT_NEAR(m.maxSpeed(), 8.0, 1e-12);
-    expectSweptBoundsTight(m, 0.0, 3.0);     // monotone part
-    expectSweptBoundsTight(m, 5.0, 12.0);    // through the maximum at t = 7.85
-    expectSweptBoundsTight(m, 2.0, 30.0);    // both extremes
+    expectSweptBoundsTight(m, 0.0, 3.0);  // monotone part
+    expectSweptBoundsTight(m, 5.0, 12.0); // through the maximum at t = 7.85
+    expectSweptBoundsTight(m, 2.0, 30.0); // both extremes
     const Aabb full = m.sweptBounds(0.0, 100.0);
     EXPECT_NEAR(full.min.y(), 0.0, 1e-12);
     EXPECT_NEAR(full.max.y(), 80.0, 1e-12);
@@ -80,7 +80,7 @@ TEST(MotionModel, WaypointsInterpolateAndHoldAtTheEnds)
     EXPECT_TRUE(m.position(12.5).isApprox(Vec3(7.5, -5, 3)));
     EXPECT_TRUE(m.position(99.0).isApprox(Vec3(10, -5, 4)));
     EXPECT_TRUE(m.velocity(5.0).isApprox(Vec3(0, -1, 0)));
-    EXPECT_TRUE(m.velocity(10.0).isApprox(Vec3(1, 0, 0.4)));  // right derivative
+    EXPECT_TRUE(m.velocity(10.0).isApprox(Vec3(1, 0, 0.4))); // right derivative
     EXPECT_TRUE(m.velocity(20.0).isZero());
     EXPECT_TRUE(m.velocity(-1.0).isZero());
     EXPECT_NEAR(m.maxSpeed(), Vec3(1, 0, 0.4).norm(), 1e-12);
@@ -108,4 +108,4 @@ TEST(MotionModel, MovingObstacleSphereAtTime)
     EXPECT_DOUBLE_EQ(s.radius, 1.2);
 }
 
-}  // namespace auvplan::environment
+} // namespace auvplan::environment

@@ -49,7 +49,7 @@ Vec3 randomPoint(std::mt19937 &rng, const Aabb &box)
         p[k] = std::uniform_real_distribution<double>(box.min[k], box.max[k])(rng);
     return p;
 }
-}  // namespace
+} // namespace
 
 TEST(World, PointClearanceMatchesBruteForce)
 {
@@ -120,7 +120,7 @@ TEST(World, SegmentClearanceMatchesBruteForceAndIsExact)
         const double brute = bruteSegmentObstacleClearance(d, a, b, r);
         EXPECT_NEAR(c.clearance, brute, 1e-9);
         for (const double margin : {0.0, 0.3})
-            EXPECT_EQ(world.segmentIsFree(a, b, r, margin) ,
+            EXPECT_EQ(world.segmentIsFree(a, b, r, margin),
                       brute >= margin && world.segmentClearance(a, b, r, kScopeBounds | kScopeNet).clearance >= margin)
                 << a.transpose() << " -> " << b.transpose();
     }
@@ -182,9 +182,11 @@ TEST(World, MovingObstaclesNearMatchesBruteForceAcrossWindows)
     {
         const double r = 0.5 + (i % 5) * 0.2;
         if (i % 3 == 0)
-            d.movingObstacles.push_back({r, MotionModel(ConstantVelocityMotion{Vec3(u(rng), u(rng), 10), Vec3(u(rng) / 20, u(rng) / 20, 0)})});
+            d.movingObstacles.push_back(
+                {r, MotionModel(ConstantVelocityMotion{Vec3(u(rng), u(rng), 10), Vec3(u(rng) / 20, u(rng) / 20, 0)})});
         else if (i % 3 == 1)
-            d.movingObstacles.push_back({r, MotionModel(SinusoidMotion{Vec3(u(rng), u(rng), 5), Vec3(u(rng) / 3, u(rng) / 3, 1), 0.3, u(rng)})});
+            d.movingObstacles.push_back({r, MotionModel(SinusoidMotion{Vec3(u(rng), u(rng), 5),
+                                                                       Vec3(u(rng) / 3, u(rng) / 3, 1), 0.3, u(rng)})});
         else
         {
             WaypointMotion w;
@@ -197,7 +199,7 @@ TEST(World, MovingObstaclesNearMatchesBruteForceAcrossWindows)
     std::vector<int> found;
     for (int trial = 0; trial < 200; ++trial)
     {
-        const double t0 = trial * 0.37;  // crosses several index windows
+        const double t0 = trial * 0.37; // crosses several index windows
         const double t1 = t0 + 3.0;
         const Vec3 c(u(rng), u(rng), 6);
         const Aabb region{c.array() - 4.0, c.array() + 4.0};
@@ -233,7 +235,8 @@ TEST(World, TenThousandObstaclesStayCorrect)
     for (int trial = 0; trial < 100; ++trial)
     {
         const Vec3 p = randomPoint(rng, d.bounds);
-        EXPECT_NEAR(world.clearance(p, 0.5, 0.0, kScopeStatic).clearance, bruteStaticObstacleClearance(d, p, 0.5), 1e-12);
+        EXPECT_NEAR(world.clearance(p, 0.5, 0.0, kScopeStatic).clearance, bruteStaticObstacleClearance(d, p, 0.5),
+                    1e-12);
         const Vec3 q = p + Vec3(2, -1, 1);
         EXPECT_NEAR(world.segmentClearance(p, q, 0.5, kScopeStatic).clearance,
                     bruteSegmentObstacleClearance(d, p, q, 0.5), 1e-9);
@@ -245,8 +248,8 @@ TEST(World, DescribeNamesTheContact)
     ClearanceResult c;
     c.consider(0.4217, ContactKind::StaticObstacle, 3);
     EXPECT_EQ(c.describe(), "0.422 m to static obstacle 3");
-    c.consider(0.5, ContactKind::NetWall);  // larger: ignored
+    c.consider(0.5, ContactKind::NetWall); // larger: ignored
     EXPECT_EQ(c.kind, ContactKind::StaticObstacle);
 }
 
-}  // namespace auvplan::environment
+} // namespace auvplan::environment

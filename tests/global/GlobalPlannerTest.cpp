@@ -30,10 +30,9 @@ public:
 
 TEST(PlanStatusTest, EveryStatusHasItsOwnName)
 {
-    const std::vector<PlanStatus> all{PlanStatus::ExactSolution, PlanStatus::ApproximateSolution,
-                                      PlanStatus::Timeout,       PlanStatus::NoSolution,
-                                      PlanStatus::InvalidStart,  PlanStatus::InvalidGoal,
-                                      PlanStatus::InvalidRequest};
+    const std::vector<PlanStatus> all{
+        PlanStatus::ExactSolution, PlanStatus::ApproximateSolution, PlanStatus::Timeout,       PlanStatus::NoSolution,
+        PlanStatus::InvalidStart,  PlanStatus::InvalidGoal,         PlanStatus::InvalidRequest};
     std::set<std::string> names;
     for (const PlanStatus status : all)
         names.insert(toString(status));
@@ -77,7 +76,10 @@ TEST(PlanRequestTest, ValidateNamesEveryBrokenField)
     EXPECT_THAT(problem([&](PlanRequest &r) { r.step = nan; }), HasSubstr("step"));
     EXPECT_THAT(problem([](PlanRequest &r) { r.timeLimitS = 0.0; }), HasSubstr("timeLimitS"));
     EXPECT_THAT(problem([](PlanRequest &r) { r.costThreshold = -1.0; }), HasSubstr("costThreshold"));
-    EXPECT_THAT(problem([&](PlanRequest &r) { r.viaPoints = {Vec3::Zero(), Vec3(nan, 0, 0)}; }),
+    EXPECT_THAT(problem(
+                    [&](PlanRequest &r) {
+                        r.viaPoints = {Vec3::Zero(), Vec3(nan, 0, 0)};
+                    }),
                 HasSubstr("viaPoints[1]"));
     // Two problems: both are named.
     const std::string both = problem([](PlanRequest &r) { r.step = -1.0, r.vehicleRadius = -1.0; });
@@ -177,5 +179,5 @@ TEST_F(CheckPathTest, ASinglePointPathIsCheckedAsAPoint)
     EXPECT_THAT(planner.checkPath({here.start}, here), HasSubstr("collision"));
 }
 
-}  // namespace
-}  // namespace auvplan::global
+} // namespace
+} // namespace auvplan::global

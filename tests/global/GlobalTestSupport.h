@@ -49,12 +49,12 @@ inline environment::WorldPtr trapWorld()
     description.bounds = {{0, 0, 0}, {30, 30, 30}};
     const double lo = 18.0, hi = 28.0, wall = 0.5, holeLo = 22.3, holeHi = 23.7;
     description.obstacles = {
-        Box{{lo, lo, lo}, {lo + wall, hi, hi}},                      // -x wall
-        Box{{lo, lo, lo}, {hi, lo + wall, hi}},                      // -y wall
-        Box{{lo, hi - wall, lo}, {hi, hi, hi}},                      // +y wall
-        Box{{lo, lo, lo}, {hi, hi, lo + wall}},                      // -z wall
-        Box{{lo, lo, hi - wall}, {hi, hi, hi}},                      // +z wall
-        Box{{hi - wall, lo, lo}, {hi, holeLo, hi}},                  // +x wall, around the hole
+        Box{{lo, lo, lo}, {lo + wall, hi, hi}},     // -x wall
+        Box{{lo, lo, lo}, {hi, lo + wall, hi}},     // -y wall
+        Box{{lo, hi - wall, lo}, {hi, hi, hi}},     // +y wall
+        Box{{lo, lo, lo}, {hi, hi, lo + wall}},     // -z wall
+        Box{{lo, lo, hi - wall}, {hi, hi, hi}},     // +z wall
+        Box{{hi - wall, lo, lo}, {hi, holeLo, hi}}, // +x wall, around the hole
         Box{{hi - wall, holeHi, lo}, {hi, hi, hi}},
         Box{{hi - wall, holeLo, lo}, {hi, holeHi, holeLo}},
         Box{{hi - wall, holeLo, holeHi}, {hi, holeHi, hi}},
@@ -102,7 +102,7 @@ inline mission::Scenario loadScenario(const std::string &name)
 /// One leg of one vehicle, as a request with the scenario's settings.
 struct Leg
 {
-    std::string label;  ///< "case1_cluttered auv1 leg 0"
+    std::string label; ///< "case1_cluttered auv1 leg 0"
     PlanRequest request;
 };
 
@@ -153,4 +153,4 @@ inline void expectFlyable(const environment::World &world, const PlanRequest &re
     EXPECT_NEAR(result.length, length, 1e-9) << label;
 }
 
-}  // namespace auvplan::global::test
+} // namespace auvplan::global::test

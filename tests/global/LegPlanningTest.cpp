@@ -53,8 +53,8 @@ TEST(LegPlanningTest, EveryLegOfAMultiGoalMissionGetsItsOwnPlan)
         EXPECT_THAT(line, StartsWith("auv1,"));
         ++rows;
     }
-    EXPECT_EQ(rows, plans[0].result.waypoints.size() + plans[1].result.waypoints.size() +
-                        plans[2].result.waypoints.size());
+    EXPECT_EQ(rows,
+              plans[0].result.waypoints.size() + plans[1].result.waypoints.size() + plans[2].result.waypoints.size());
     EXPECT_THAT(csv.str(), HasSubstr("auv1,0,0,0.000000,1.000000,0.000000\n"));
 }
 
@@ -75,5 +75,5 @@ TEST(LegPlanningTest, ViaPointsGoToTheirLegAndFailedLegsWriteNoRows)
     EXPECT_THAT(csv.str(), StartsWith("auv,1,0,18.000000,2.000000,5.000000\n"));
 }
 
-}  // namespace
-}  // namespace auvplan::global
+} // namespace
+} // namespace auvplan::global

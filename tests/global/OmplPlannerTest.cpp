@@ -11,9 +11,9 @@
 #include <gmock/gmock.h>
 #include <gtest/gtest.h>
 
-#include <ctime>
 #include <cstdio>
 #include <cstdlib>
+#include <ctime>
 #include <filesystem>
 #include <fstream>
 #include <limits>
@@ -280,7 +280,7 @@ TEST(OmplTimeLimitTest, TheHardProblemIsSolvableGivenTime)
 {
     const auto world = test::trapWorld();
     PlanRequest request = test::trapRequest();
-    request.timeLimitS = 60.0;  // about 1 s in a release build, 5 s with the sanitizers
+    request.timeLimitS = 60.0; // about 1 s in a release build, 5 s with the sanitizers
     request.costThreshold = kInfinity;
     const PlanResult result = makeOmplPlanner("RRTConnect", world)->plan(request);
     test::expectFlyable(*world, request, result, "trap");
@@ -299,7 +299,8 @@ TEST(OmplTimeLimitTest, ApproximateSolutionsAreCheckedPartialPathsWhenAskedFor)
         request.timeLimitS = 0.02;
         request.seed = seed;
         const PlanResult result = planner->plan(request);
-        ASSERT_THAT(result.status, AnyOf(PlanStatus::ApproximateSolution, PlanStatus::Timeout, PlanStatus::ExactSolution))
+        ASSERT_THAT(result.status,
+                    AnyOf(PlanStatus::ApproximateSolution, PlanStatus::Timeout, PlanStatus::ExactSolution))
             << result.message;
         if (result.status != PlanStatus::ApproximateSolution)
             continue;
@@ -340,7 +341,7 @@ TEST(OmplRequestTest, InvalidStartsAndGoalsSayWhatTheyHit)
     EXPECT_EQ(result.status, PlanStatus::InvalidGoal);
     EXPECT_THAT(result.message, HasSubstr("outside the workspace bounds"));
 
-    request.goal = {12.6, 10, 5};  // 0.1 m beyond the vehicle radius, clearance 0.2 asked
+    request.goal = {12.6, 10, 5}; // 0.1 m beyond the vehicle radius, clearance 0.2 asked
     result = planner->plan(request);
     EXPECT_EQ(result.status, PlanStatus::InvalidGoal);
     EXPECT_THAT(result.message, HasSubstr("required clearance"));
@@ -493,7 +494,7 @@ TEST(OmplPlannerClimb, AGoalStraightAboveIsReachedWithinTheClimbLimit)
     request.start = Vec3(10, 10, 1);
     request.goal = Vec3(10, 10, 9);
     request.timeLimitS = 2.0;
-    request.costThreshold = kInfinity;  // the first solution
+    request.costThreshold = kInfinity; // the first solution
     request.maxClimbAngle = 30.0 * M_PI / 180.0;
     for (std::uint64_t seed = 1; seed <= 5; ++seed)
     {
@@ -502,7 +503,7 @@ TEST(OmplPlannerClimb, AGoalStraightAboveIsReachedWithinTheClimbLimit)
         ASSERT_TRUE(result.usable()) << result.message;
         EXPECT_EQ(result.status, PlanStatus::ExactSolution) << result.message;
         EXPECT_LE(local::maxClimbAngle(result.waypoints), *request.maxClimbAngle + 1e-6) << "seed " << seed;
-        EXPECT_GE(result.length, 8.0 / std::sin(*request.maxClimbAngle) - 1e-6);  // no shorter way up
+        EXPECT_GE(result.length, 8.0 / std::sin(*request.maxClimbAngle) - 1e-6); // no shorter way up
         EXPECT_LT((result.waypoints.back() - request.goal).norm(), 1e-9);
     }
     // Without the limit the straight line is the path.
@@ -514,5 +515,5 @@ TEST(OmplPlannerClimb, AGoalStraightAboveIsReachedWithinTheClimbLimit)
     EXPECT_NE(request.validate().find("maxClimbAngle"), std::string::npos);
 }
 
-}  // namespace
-}  // namespace auvplan::global
+} // namespace
+} // namespace auvplan::global

@@ -4,10 +4,9 @@
 
 #include "tests/global/GlobalTestSupport.h"
 
+#include <gtest/gtest.h>
 #include <ompl/base/DiscreteMotionValidator.h>
 #include <ompl/base/ScopedState.h>
-
-#include <gtest/gtest.h>
 
 #include <deque>
 
@@ -57,7 +56,7 @@ TEST_F(OmplSpaceTest, StatesRoundTrip)
 TEST_F(OmplSpaceTest, ValidityAndClearanceComeFromTheWorld)
 {
     EXPECT_TRUE(si->isValid(state({2, 2, 0})));
-    EXPECT_FALSE(si->isValid(state({10, 10, 7})));  // inside the sphere's clearance
+    EXPECT_FALSE(si->isValid(state({10, 10, 7}))); // inside the sphere's clearance
     const auto &checker = *si->getStateValidityChecker();
     EXPECT_NEAR(checker.clearance(state({12.75, 10, 5})), 0.05, 1e-12);
     EXPECT_LT(checker.clearance(state({10, 10, 5})), 0.0);
@@ -100,7 +99,7 @@ TEST(OmplMotionValidatorTest, OmplsDiscreteValidatorStepsOverAThinWallTheExactOn
     const unsigned samples = probe->getStateSpace()->validSegmentCount(a.get(), b.get());
     ASSERT_GE(samples, 4u);
     const double spacing = (to - from).norm() / samples;
-    ASSERT_GT(spacing, 0.13 + 2 * 0.02 + 0.05);  // the wall fits between two samples
+    ASSERT_GT(spacing, 0.13 + 2 * 0.02 + 0.05); // the wall fits between two samples
     const double middle = from.x() + (samples / 2 + 0.5) * spacing;
     description.obstacles.push_back(environment::Box{{middle - 0.065, 0, 0}, {middle + 0.065, 20, 10}});
     const auto world = environment::World::create(description);
@@ -136,13 +135,12 @@ TEST(OmplSamplerTest, ASeededSamplerRepeatsItsSamples)
 TEST(OmplSamplerTest, TheSpaceUsesTheGivenSamplerSeeds)
 {
     std::uint32_t next = 7;
-    const auto si =
-        makeSpaceInformation(PlanningClearance(test::sphereWorld(), 0.5, 0.2), [&next] { return next++; });
+    const auto si = makeSpaceInformation(PlanningClearance(test::sphereWorld(), 0.5, 0.2), [&next] { return next++; });
     const std::uint32_t before = next;
     const auto first = si->allocStateSampler();
     ASSERT_NE(std::dynamic_pointer_cast<SeededRealVectorStateSampler>(first), nullptr);
     EXPECT_EQ(next, before + 1);
 }
 
-}  // namespace
-}  // namespace auvplan::global
+} // namespace
+} // namespace auvplan::global

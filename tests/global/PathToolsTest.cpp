@@ -44,7 +44,7 @@ TEST(PathToolsTest, SubdivideKeepsEveryPointAndBoundsTheSegments)
 {
     const std::vector<Vec3> path{{0, 0, 0}, {3.5, 0, 0}, {3.5, 1, 0}};
     const std::vector<Vec3> out = subdivide(path, 1.0);
-    ASSERT_EQ(out.size(), 6u);  // 4 pieces + 1 piece
+    ASSERT_EQ(out.size(), 6u); // 4 pieces + 1 piece
     EXPECT_EQ(out.front(), path.front());
     EXPECT_EQ(out[4], path[1]);
     EXPECT_EQ(out.back(), path.back());
@@ -100,7 +100,7 @@ TEST(PathToolsTest, ResampleSpacesACurveAtTheStep)
         arc.push_back({10 * std::cos(angle), 10 * std::sin(angle), 1.0});
     }
     const std::vector<Vec3> out = resample(arc, 1.0, kAlwaysFree);
-    EXPECT_EQ(out.size(), 17u);  // ceil(15.7 m / 1 m) = 16 pieces
+    EXPECT_EQ(out.size(), 17u); // ceil(15.7 m / 1 m) = 16 pieces
     EXPECT_EQ(out.front(), arc.front());
     EXPECT_EQ(out.back(), arc.back());
     EXPECT_LE(longestSegment(out), 1.0);
@@ -122,8 +122,10 @@ TEST(PathToolsTest, ResampleKeepsTheInputWhereAChordIsNotFree)
         for (std::size_t i = 0; i + 1 < arc.size(); ++i)
         {
             const Vec3 d = arc[i + 1] - arc[i];
-            const auto onSegment = [&](const Vec3 &p)
-            { return (p - arc[i]).cross(d).norm() < 1e-9 && (p - arc[i]).dot(d) >= -1e-12 && (p - arc[i + 1]).dot(d) <= 1e-12; };
+            const auto onSegment = [&](const Vec3 &p) {
+                return (p - arc[i]).cross(d).norm() < 1e-9 && (p - arc[i]).dot(d) >= -1e-12 &&
+                       (p - arc[i + 1]).dot(d) <= 1e-12;
+            };
             if (onSegment(a) && onSegment(b))
                 return true;
         }
@@ -136,5 +138,5 @@ TEST(PathToolsTest, ResampleKeepsTheInputWhereAChordIsNotFree)
     EXPECT_LE(longestSegment(out), 1.3);
 }
 
-}  // namespace
-}  // namespace auvplan::global
+} // namespace
+} // namespace auvplan::global

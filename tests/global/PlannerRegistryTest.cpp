@@ -3,14 +3,13 @@
 #include "global/PlannerRegistry.h"
 
 #include "examples/GridAStarPlanner.h"
-#include "global/OmplPlanners.h"
 #include "global/OmplPlannerRegistry.h"
+#include "global/OmplPlanners.h"
 #include "tests/global/GlobalTestSupport.h"
-
-#include <ompl/geometric/planners/est/EST.h>
 
 #include <gmock/gmock.h>
 #include <gtest/gtest.h>
+#include <ompl/geometric/planners/est/EST.h>
 
 namespace auvplan::global
 {
@@ -61,7 +60,7 @@ TEST(PlannerRegistryTest, AnUnknownNameGivesNullAndAClearErrorListingTheKnownNam
     error.clear();
     EXPECT_EQ(PlannerRegistry::instance().create("Dijkstra", test::sphereWorld(), &error), nullptr);
     EXPECT_THAT(error, HasSubstr("unknown global planner 'Dijkstra'; known planners: "));
-    EXPECT_EQ(PlannerRegistry::instance().create("Dijkstra", test::sphereWorld()), nullptr);  // no error wanted
+    EXPECT_EQ(PlannerRegistry::instance().create("Dijkstra", test::sphereWorld()), nullptr); // no error wanted
 }
 
 TEST(PlannerRegistryTest, MisuseThrows)
@@ -135,5 +134,5 @@ TEST(PlannerRegistryTest, AnOmplAllocatorIsPluggedInByName)
     test::expectFlyable(*scenario.world, leg.request, result, "EST");
 }
 
-}  // namespace
-}  // namespace auvplan::global
+} // namespace
+} // namespace auvplan::global

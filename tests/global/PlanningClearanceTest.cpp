@@ -15,7 +15,7 @@ using ::testing::HasSubstr;
 TEST(PlanningClearanceTest, TheCentreMayTouchTheBoundsButKeepsTheClearanceFromObstacles)
 {
     const PlanningClearance rule(test::sphereWorld(), 0.5, 0.2);
-    EXPECT_TRUE(rule.stateIsFree({2, 2, 0}));  // on the surface z = 0, like case4's start
+    EXPECT_TRUE(rule.stateIsFree({2, 2, 0})); // on the surface z = 0, like case4's start
     EXPECT_EQ(rule.pointProblem({2, 2, 0}, "start"), "");
     EXPECT_FALSE(rule.stateIsFree({2, 2, -0.01}));
     // 2.6 m from the sphere centre: 0.1 m beyond the vehicle radius, less than 0.2.
@@ -27,7 +27,8 @@ TEST(PlanningClearanceTest, TheCentreMayTouchTheBoundsButKeepsTheClearanceFromOb
 TEST(PlanningClearanceTest, PointProblemsSayWhatIsHit)
 {
     const PlanningClearance rule(test::sphereWorld(), 0.5, 0.2);
-    EXPECT_THAT(rule.pointProblem({2, 2, -1}, "start"), HasSubstr("start [2.000, 2.000, -1.000] is outside the workspace bounds"));
+    EXPECT_THAT(rule.pointProblem({2, 2, -1}, "start"),
+                HasSubstr("start [2.000, 2.000, -1.000] is outside the workspace bounds"));
     EXPECT_THAT(rule.pointProblem({10, 10, 5}, "goal"), HasSubstr("goal [10.000, 10.000, 5.000] is in collision"));
     EXPECT_THAT(rule.pointProblem({10, 10, 5}, "goal"), HasSubstr("static obstacle 0"));
     EXPECT_THAT(rule.pointProblem({12.6, 10, 5}, "start"), HasSubstr("less than the required clearance 0.200 m"));
@@ -50,7 +51,7 @@ TEST(PlanningClearanceTest, SegmentsUseTheWorldsExactCheckWithTheClearanceAddedT
     }
     EXPECT_FALSE(rule.segmentIsFree({2, 12.69, 5}, {18, 12.69, 5}));
     EXPECT_TRUE(rule.segmentIsFree({2, 12.71, 5}, {18, 12.71, 5}));
-    EXPECT_TRUE(rule.segmentIsFree({2, 2, 0}, {18, 2, 0}));  // along the surface
+    EXPECT_TRUE(rule.segmentIsFree({2, 2, 0}, {18, 2, 0})); // along the surface
 }
 
 TEST(PlanningClearanceTest, NeedsAWorld)
@@ -58,5 +59,5 @@ TEST(PlanningClearanceTest, NeedsAWorld)
     EXPECT_THROW(PlanningClearance(nullptr, 0.5, 0.2), std::invalid_argument);
 }
 
-}  // namespace
-}  // namespace auvplan::global
+} // namespace
+} // namespace auvplan::global

@@ -132,5 +132,5 @@ vehicles:
     }
 }
 
-}  // namespace
-}  // namespace auvplan::global
+} // namespace
+} // namespace auvplan::global

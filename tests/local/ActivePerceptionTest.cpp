@@ -1,6 +1,7 @@
 // Active Perception (eq. 7, thesis Figure 5): the state nearest the point of interest is
 // pulled to within observation distance without touching it.
 #include "local/ActivePerception.h"
+
 #include "local/IpoptSolver.h"
 
 #include <gtest/gtest.h>
@@ -25,7 +26,7 @@ Path straight(int n)
         p.push_back(Vec3(i, 0, 2));
     return p;
 }
-}  // namespace
+} // namespace
 
 TEST(ActivePerception, ChoosesTheNearestStateOfThePointInReach)
 {
@@ -55,7 +56,7 @@ TEST(ActivePerception, APointTheGlobalPathDetoursToAttractsAStraightInitialPath)
     const auto choice = activePerception(straight(10), {{3, poi}}, s, reference);
     ASSERT_TRUE(choice.has_value());
     EXPECT_EQ(choice->poi, 3);
-    EXPECT_EQ(choice->term.state, 5);  // the initial path's state nearest the point
+    EXPECT_EQ(choice->term.state, 5); // the initial path's state nearest the point
     // A point far from both is still out of reach.
     EXPECT_FALSE(activePerception(straight(10), {{4, Vec3(5, 20, 2)}}, s, reference).has_value());
 }
@@ -79,17 +80,17 @@ TEST(ActivePerception, TheSolvedPathComesWithinObservationDistance)
     const Path solved = problem.states(report.x.data());
     const double d = (solved[static_cast<std::size_t>(choice->term.state)] - poi).norm();
     EXPECT_LE(d, choice->term.maxDistance + 1e-3);
-    EXPECT_GT(d, s.vehicleRadius);  // does not touch it
-    EXPECT_TRUE(isObserved(solved[static_cast<std::size_t>(choice->term.state)], poi, s.vehicleRadius,
-                           s.observationDistance));
-    EXPECT_NEAR(report.x.back(), 0.0, 1e-4);  // the soft bound holds: no slack used
+    EXPECT_GT(d, s.vehicleRadius); // does not touch it
+    EXPECT_TRUE(
+        isObserved(solved[static_cast<std::size_t>(choice->term.state)], poi, s.vehicleRadius, s.observationDistance));
+    EXPECT_NEAR(report.x.back(), 0.0, 1e-4); // the soft bound holds: no slack used
 }
 
 TEST(ActivePerception, AnUnreachablePointDoesNotMakeTheProblemInfeasible)
 {
     PerceptionSettings s;
     s.reach = 10.0;
-    const Vec3 poi(5, 8, 2);  // beyond the wall at y = 3
+    const Vec3 poi(5, 8, 2); // beyond the wall at y = 3
     const auto choice = activePerception(straight(10), {{0, poi}}, s);
     ASSERT_TRUE(choice);
     NmpcProblemSpec spec;
@@ -104,8 +105,8 @@ TEST(ActivePerception, AnUnreachablePointDoesNotMakeTheProblemInfeasible)
     IpoptSolver solver;
     const SolveReport report = solver.solve(problem, untimed());
     ASSERT_TRUE(isConverged(report.status)) << report.message;
-    EXPECT_GT(report.x.back(), 0.0);  // the slack takes what cannot be reached
+    EXPECT_GT(report.x.back(), 0.0); // the slack takes what cannot be reached
     const Path solved = problem.states(report.x.data());
     EXPECT_NEAR(solved[static_cast<std::size_t>(choice->term.state)].y(), 3.0, 1e-3);
 }
-}  // namespace auvplan::local
+} // namespace auvplan::local

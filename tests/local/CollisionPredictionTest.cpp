@@ -12,7 +12,7 @@ TEST(CollisionPrediction, ObstacleOnACollisionCourseIsPredictedWhereTheyMeet)
     Path states;
     for (int i = 0; i <= 10; ++i)
         states.push_back(Vec3(i, 0, 2));
-    const std::vector<double> times = timeStamps(states, 1.0, 0.0);  // eq. (14)
+    const std::vector<double> times = timeStamps(states, 1.0, 0.0); // eq. (14)
     EXPECT_DOUBLE_EQ(times[6], 6.0);
     MovingObstacleEstimate o;
     o.id = 3;
@@ -31,7 +31,7 @@ TEST(CollisionPrediction, ObstacleOnACollisionCourseIsPredictedWhereTheyMeet)
         if (c.state == 6)
         {
             atSix = true;
-            EXPECT_TRUE(c.obstaclePosition.isApprox(Vec3(6, 0, 2)));  // eq. (15)
+            EXPECT_TRUE(c.obstaclePosition.isApprox(Vec3(6, 0, 2))); // eq. (15)
         }
     }
     EXPECT_TRUE(atSix);
@@ -44,7 +44,7 @@ TEST(CollisionPrediction, PassingBehindIsNoCollision)
         states.push_back(Vec3(i, 0, 2));
     MovingObstacleEstimate o;
     o.radius = 0.5;
-    o.position = Vec3(6, -12, 2);  // reaches the path at t = 12, after the vehicle is gone
+    o.position = Vec3(6, -12, 2); // reaches the path at t = 12, after the vehicle is gone
     o.velocity = Vec3(0, 1, 0);
     EXPECT_TRUE(collisionPrediction(states, timeStamps(states, 1.0, 0.0), {o}, 0.5, 0.0).empty());
 }
@@ -58,7 +58,7 @@ TEST(CollisionPrediction, DenseCheckCatchesWhatStatesMiss)
     o.id = 1;
     o.radius = 0.3;
     o.position = Vec3(2, -20, 0);
-    o.velocity = Vec3(0, 10, 0);  // at (2, 0, 0) at t = 2, when the vehicle is there
+    o.velocity = Vec3(0, 10, 0); // at (2, 0, 0) at t = 2, when the vehicle is there
     EXPECT_TRUE(collisionPrediction(states, timeStamps(states, 1.0, 0.0), {o}, 0.3, 0.0).empty());
     const auto dense = predictCollisionsAlongPath(states, 0.0, 1.0, {o}, 0.3, 0.0, 0.01, 4.0);
     ASSERT_FALSE(dense.empty());
@@ -89,4 +89,4 @@ TEST(CollisionPrediction, HoldingPositionIsCheckedToo)
     EXPECT_LT(predictedClearance(Path{Vec3(0, 0, 0)}, 0.0, 1.0, {o}, 0.5, 0.05, 6.0), 0.0);
     EXPECT_GT(predictedClearance(Path{Vec3(0, 0, 0)}, 0.0, 1.0, {o}, 0.5, 0.05, 2.0), 0.0);
 }
-}  // namespace auvplan::local
+} // namespace auvplan::local

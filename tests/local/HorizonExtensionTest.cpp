@@ -18,9 +18,11 @@ TEST(HorizonExtension, EndInsideAnObstacleMovesToTheFirstFreeState)
     // A free x_N stays.
     EXPECT_EQ(extendHorizon(path, 5, collides, 30), 5);
     // Never past the end of the path or the limit.
-    EXPECT_EQ(extendHorizon(path, 10, [](int) { return true; }, 30), 20);
+    EXPECT_EQ(extendHorizon(
+                  path, 10, [](int) { return true; }, 30),
+              20);
     EXPECT_EQ(extendHorizon(path, 10, collides, 11), 11);
     // A horizon longer than the path is the path's end.
     EXPECT_EQ(extendHorizon(path, 40, collides, 60), 20);
 }
-}  // namespace auvplan::local
+} // namespace auvplan::local

@@ -26,7 +26,7 @@ TEST(InitialPathUpdate, RecomputedFromTheVehicleAsItMoves)
     // starts at its new state and still ends at the goal.
     const Vec3 goal(20, 0, 2);
     const Path first = initialPathUpdate(Vec3(0, 0, 2), goal, 1.0);
-    const Vec3 moved(2, 1.5, 2.5);  // pushed sideways by an obstacle
+    const Vec3 moved(2, 1.5, 2.5); // pushed sideways by an obstacle
     const Path second = initialPathUpdate(moved, goal, 1.0);
     EXPECT_EQ(second.front(), moved);
     EXPECT_EQ(second.back(), goal);
@@ -62,4 +62,4 @@ TEST(InitialPathUpdate, AlongAReferenceFollowsItsCorners)
     referencePathUpdate(Vec3(3, 0, 0), reference, progress, 1.0);
     EXPECT_GE(progress, before - 1.0);
 }
-}  // namespace auvplan::local
+} // namespace auvplan::local

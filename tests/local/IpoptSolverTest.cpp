@@ -25,7 +25,8 @@ NmpcProblemSpec straightProblem(int intervals)
     spec.end = Vec3(10, 0, 2);
     spec.intervals = intervals;
     for (int i = 0; i <= intervals; ++i)
-        spec.initialGuess.push_back(spec.start + (spec.end - spec.start) * (double(i) / intervals) + Vec3(0, 0.3 * (i % 2), 0));
+        spec.initialGuess.push_back(spec.start + (spec.end - spec.start) * (double(i) / intervals) +
+                                    Vec3(0, 0.3 * (i % 2), 0));
     return spec;
 }
 
@@ -46,7 +47,7 @@ NmpcProblemSpec obstacleOnTheLine()
         spec.initialGuess[i].y() = 0.5;
     return spec;
 }
-}  // namespace
+} // namespace
 
 TEST(IpoptSolver, UnconstrainedOptimumIsTheEvenlySpacedLine)
 {
@@ -57,7 +58,7 @@ TEST(IpoptSolver, UnconstrainedOptimumIsTheEvenlySpacedLine)
     const auto states = problem.states(report.x.data());
     for (int i = 0; i <= 5; ++i)
         EXPECT_NEAR((states[static_cast<std::size_t>(i)] - Vec3(2.0 * i, 0, 2)).norm(), 0.0, 1e-4);
-    EXPECT_NEAR(report.objective, 5 * 4.0, 1e-3);  // eq. (3): five segments of 2 m
+    EXPECT_NEAR(report.objective, 5 * 4.0, 1e-3); // eq. (3): five segments of 2 m
 }
 
 TEST(IpoptSolver, AvoidsAnObstacleOnTheStraightPath)
@@ -132,7 +133,7 @@ TEST(IpoptSolver, InfeasibleProblemIsReportedNotSolved)
     spec.stateBounds = {Vec3(-1, -3, 0), Vec3(11, 3, 4)};
     IpoptSolver solver;
     SolveOptions options;
-    options.wallTimeLimitS = 10.0;  // let Ipopt reach its own verdict
+    options.wallTimeLimitS = 10.0; // let Ipopt reach its own verdict
     options.maxIterations = 500;
     const SolveReport report = solver.solve(NmpcProblem(spec), options);
     EXPECT_FALSE(isConverged(report.status)) << toString(report.status);
@@ -153,4 +154,4 @@ TEST(IpoptSolver, StatusNamesAreDistinct)
     EXPECT_FALSE(isConverged(SolverStatus::WallTimeExceeded));
 }
 
-}  // namespace auvplan::local
+} // namespace auvplan::local

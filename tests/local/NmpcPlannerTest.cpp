@@ -1,7 +1,8 @@
 // The assembled NMPC cycle (thesis Algorithm 5 without its loop, Figure 6) and the
 // receding-horizon behaviour, the fallback chain, culling and vehicle limits.
-#include "local/IpoptSolver.h"
 #include "local/NmpcPlanner.h"
+
+#include "local/IpoptSolver.h"
 #include "local/PlanCheck.h"
 
 #include <gtest/gtest.h>
@@ -40,7 +41,7 @@ struct RunResult
 {
     bool reached{false};
     double minStaticClearance{1e9};
-    double minMovingDistance{1e9};  ///< centre distance minus radii, true motion
+    double minMovingDistance{1e9}; ///< centre distance minus radii, true motion
     int cycles{0};
     int iterations{0};
     int fallbacks{0};
@@ -94,7 +95,8 @@ RunResult fly(LocalPlanner &planner, const environment::World &world, Vec3 x, co
             const double tau = t + dt * k / 10.0;
             const Vec3 p = line.pointAt(s.speed * dt * k / 10.0);
             out.minStaticClearance =
-                std::min(out.minStaticClearance, world.clearance(p, s.vehicleRadius, tau, environment::kScopeObstacles).clearance);
+                std::min(out.minStaticClearance,
+                         world.clearance(p, s.vehicleRadius, tau, environment::kScopeObstacles).clearance);
             for (const auto &m : world.movingObstacles())
                 out.minMovingDistance =
                     std::min(out.minMovingDistance, (p - m.motion.position(tau)).norm() - m.radius - s.vehicleRadius);
@@ -112,7 +114,11 @@ RunResult fly(LocalPlanner &planner, const environment::World &world, Vec3 x, co
 class ScriptedSolver final : public NlpSolver
 {
 public:
-    ScriptedSolver(SolverStatus status, bool returnGuess) : status_(status), returnGuess_(returnGuess) {}
+    ScriptedSolver(SolverStatus status, bool returnGuess)
+      : status_(status)
+      , returnGuess_(returnGuess)
+    {
+    }
     std::string name() const override { return "scripted"; }
     SolveReport solve(const NmpcProblem &problem, const SolveOptions &) override
     {
@@ -137,7 +143,10 @@ private:
 class FlakySolver final : public NlpSolver
 {
 public:
-    explicit FlakySolver(std::set<int> failing) : failing_(std::move(failing)) {}
+    explicit FlakySolver(std::set<int> failing)
+      : failing_(std::move(failing))
+    {
+    }
     std::string name() const override { return "flaky"; }
     SolveReport solve(const NmpcProblem &problem, const SolveOptions &options) override
     {
@@ -155,7 +164,7 @@ private:
     int call_{0};
     IpoptSolver ipopt_;
 };
-}  // namespace
+} // namespace
 
 TEST(NmpcPlanner, WarmStartIsDroppedAfterAFailure)
 {
@@ -180,8 +189,8 @@ TEST(NmpcPlanner, WarmStartIsDroppedAfterAFailure)
     }
     EXPECT_FALSE(warm[0]);
     EXPECT_TRUE(warm[1]);
-    EXPECT_EQ(statuses[1], LocalPlanStatus::PreviousPlan);  // the fallback after the failure
-    EXPECT_FALSE(warm[2]);                                  // no warm start from a failed cycle
+    EXPECT_EQ(statuses[1], LocalPlanStatus::PreviousPlan); // the fallback after the failure
+    EXPECT_FALSE(warm[2]);                                 // no warm start from a failed cycle
     EXPECT_TRUE(warm[3]);
 }
 
@@ -283,7 +292,7 @@ TEST(NmpcPlanner, CullingKeepsTheNlpIndependentOfWorldSize)
     std::vector<environment::StaticShape> many = near;
     std::mt19937 rng(3);
     std::uniform_real_distribution<double> u(0, 1);
-    for (int i = 0; i < 10000; ++i)  // far away from the horizon
+    for (int i = 0; i < 10000; ++i) // far away from the horizon
         many.emplace_back(Sphere{Vec3(25 + 15 * u(rng), -10 + 20 * u(rng), 10 * u(rng)), 0.3});
     const auto small = worldWith(near);
     const auto big = worldWith(many);
@@ -335,7 +344,8 @@ TEST(NmpcPlanner, HoldsWhenNothingElseIsSafeAndEvadesWhenHoldingIsNot)
     // Walled in: the only free motion is none.
     const auto world = worldWith({Box{Vec3(1, -10, 0), Vec3(2, 10, 10)}});
     LocalPlannerSettings s = testSettings();
-    NmpcPlanner planner(world, s, NmpcOptions{}, std::make_unique<ScriptedSolver>(SolverStatus::RestorationFailed, false));
+    NmpcPlanner planner(world, s, NmpcOptions{},
+                        std::make_unique<ScriptedSolver>(SolverStatus::RestorationFailed, false));
     planner.setReference({Vec3(0, 0, 3), Vec3(0.2, 0, 3)});
     LocalPlanRequest request;
     request.position = Vec3(0, 0, 3);
@@ -348,19 +358,21 @@ TEST(NmpcPlanner, HoldsWhenNothingElseIsSafeAndEvadesWhenHoldingIsNot)
     threat.position = Vec3(-4, 0, 3);
     threat.velocity = Vec3(1.5, 0, 0);
     request.movingObstacles = {threat};
-    NmpcPlanner evading(worldWith({}), s, NmpcOptions{}, std::make_unique<ScriptedSolver>(SolverStatus::RestorationFailed, false));
+    NmpcPlanner evading(worldWith({}), s, NmpcOptions{},
+                        std::make_unique<ScriptedSolver>(SolverStatus::RestorationFailed, false));
     evading.setReference({Vec3(0, 0, 3), Vec3(0.1, 0, 3)});
     r = evading.plan(request);
     EXPECT_EQ(r.status, LocalPlanStatus::Evade) << r.reason;
-    EXPECT_GT(predictedClearance(r.path, 0.0, s.speed, request.movingObstacles, s.vehicleRadius, 0.05, s.commitTime), 0.0);
+    EXPECT_GT(predictedClearance(r.path, 0.0, s.speed, request.movingObstacles, s.vehicleRadius, 0.05, s.commitTime),
+              0.0);
 }
 
 TEST(NmpcPlanner, VehicleLimitsAreRespected)
 {
     const auto world = worldWith({Sphere{Vec3(8, 0.2, 3), 1.5}});
     LocalPlannerSettings s = testSettings();
-    s.maxTurnAngle = 0.35;   // 20 degrees
-    s.maxClimbAngle = 0.26;  // 15 degrees
+    s.maxTurnAngle = 0.35;  // 20 degrees
+    s.maxClimbAngle = 0.26; // 15 degrees
     NmpcPlanner planner(world, s);
     const RunResult run = fly(planner, *world, Vec3(0, 0, 3), Vec3(20, 0, 3), 60.0);
     EXPECT_TRUE(run.reached);
@@ -380,15 +392,15 @@ TEST(NmpcPlanner, TheClimbLimitShapesTheWayOver)
     // planner that knows no climb limit would draw it). Unconstrained, the NMPC climbs steeper
     // than 15 degrees; limited, it never does.
     const auto world = worldWith({Box{Vec3(8, -10, 0), Vec3(10, 10, 3.4)}});
-    const Path over{Vec3(0, 0, 3), Vec3(6.5, 0, 3), Vec3(7.5, 0, 4.2), Vec3(10.5, 0, 4.2), Vec3(11.5, 0, 3),
-                    Vec3(20, 0, 3)};
+    const Path over{Vec3(0, 0, 3),      Vec3(6.5, 0, 3),  Vec3(7.5, 0, 4.2),
+                    Vec3(10.5, 0, 4.2), Vec3(11.5, 0, 3), Vec3(20, 0, 3)};
     LocalPlannerSettings s = testSettings();
-    s.maxClimbAngle = 0.26;  // 15 degrees
+    s.maxClimbAngle = 0.26; // 15 degrees
     NmpcPlanner limited(world, s);
     const RunResult run = fly(limited, *world, Vec3(0, 0, 3), Vec3(20, 0, 3), 60.0, true, over);
     EXPECT_TRUE(run.reached);
     EXPECT_GT(run.minStaticClearance, 0.0);
-    EXPECT_GT(run.maxClimb, 0.05);  // it did climb
+    EXPECT_GT(run.maxClimb, 0.05); // it did climb
     EXPECT_LT(run.maxClimb, 0.26 + 1e-3);
     NmpcPlanner free(world, testSettings());
     const RunResult freeRun = fly(free, *world, Vec3(0, 0, 3), Vec3(20, 0, 3), 60.0, true, over);
@@ -402,7 +414,7 @@ TEST(NmpcPlanner, ReportsStuckWhenThereIsNoProgress)
     LocalPlannerSettings s = testSettings();
     s.stuckTime = 2.0;
     NmpcPlanner planner(world, s);
-    planner.setReference({Vec3(0, 0, 3), Vec3(5, 0, 3)});  // straight through the wall
+    planner.setReference({Vec3(0, 0, 3), Vec3(5, 0, 3)}); // straight through the wall
     LocalPlanResult r;
     for (double t = 0.0; t <= 3.0; t += 0.2)
     {
@@ -426,4 +438,4 @@ TEST(NmpcPlanner, SettingsValidation)
     EXPECT_NE(why.find("speed"), std::string::npos);
 }
 
-}  // namespace auvplan::local
+} // namespace auvplan::local

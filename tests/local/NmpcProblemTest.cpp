@@ -1,7 +1,8 @@
 // The NLP on its own: derivatives against finite differences and Ipopt's derivative checker,
 // sparsity, bounds.
-#include "local/IpoptSolver.h"
 #include "local/NmpcProblem.h"
+
+#include "local/IpoptSolver.h"
 
 #include <gtest/gtest.h>
 
@@ -26,7 +27,8 @@ NmpcProblemSpec everyRowKind()
     for (int i = 0; i <= spec.intervals; ++i)
     {
         const double t = static_cast<double>(i) / spec.intervals;
-        spec.initialGuess.push_back(spec.start + t * (spec.end - spec.start) + Vec3(noise(rng), noise(rng), noise(rng)));
+        spec.initialGuess.push_back(spec.start + t * (spec.end - spec.start) +
+                                    Vec3(noise(rng), noise(rng), noise(rng)));
     }
     NlpObstacle sphere;
     sphere.center = Vec3(3, 0.2, 2.3);
@@ -73,7 +75,7 @@ std::vector<double> randomPoint(const NmpcProblem &problem, std::mt19937 &rng)
         x.back() = std::abs(x.back()) + 0.1;
     return x;
 }
-}  // namespace
+} // namespace
 
 TEST(NmpcProblem, SpecValidation)
 {
@@ -183,7 +185,8 @@ TEST(NmpcProblem, DerivativesMatchFiniteDifferences)
         for (double &l : lambda)
             l = u(rng);
         const double sigma = 0.7;
-        const auto lagrangianGradient = [&](const std::vector<double> &at) {
+        const auto lagrangianGradient = [&](const std::vector<double> &at)
+        {
             std::vector<double> g(static_cast<std::size_t>(n));
             problem.objectiveGradient(at.data(), g.data());
             std::vector<double> values(jr.size());
@@ -239,4 +242,4 @@ TEST(NmpcProblem, ViolationAndVariableRoundTrip)
     EXPECT_GT(problem.maxViolation(x.data()), 0.0);
 }
 
-}  // namespace auvplan::local
+} // namespace auvplan::local

@@ -1,15 +1,15 @@
 // `auvplan campaign` end to end (the binary, as users and batch schedulers call it): the
 // files it writes, shards and merge, failing scenarios saved for replay, stopped runs, and
 // usage errors.
+#include "support/RunAuvplan.h"
+
 #include <gmock/gmock.h>
 #include <gtest/gtest.h>
-
-#include "support/RunAuvplan.h"
 #include <nlohmann/json.hpp>
 
 #include <array>
-#include <cstdio>
 #include <cmath>
+#include <cstdio>
 #include <filesystem>
 #include <fstream>
 #include <map>

@@ -500,16 +500,16 @@ public:
             return r;
         switch (how_)
         {
-            case Misplan::Offset:
-                for (Vec3 &p : r.path)
-                    p += Vec3(0.0, 2.0, 0.0);
-                break;
-            case Misplan::NaN:
-                r.path.back().x() = std::nan("");
-                break;
-            case Misplan::Empty:
-                r.path.clear();
-                break;
+        case Misplan::Offset:
+            for (Vec3 &p : r.path)
+                p += Vec3(0.0, 2.0, 0.0);
+            break;
+        case Misplan::NaN:
+            r.path.back().x() = std::nan("");
+            break;
+        case Misplan::Empty:
+            r.path.clear();
+            break;
         }
         ++misplans;
         return r;
@@ -534,8 +534,9 @@ TEST(FaultInjection, APlanThatDoesNotStartAtTheVehicleIsRefused)
         MissionOptions options;
         options.deterministic = true;
         int *misplans = nullptr;
-        options.localPlannerFactory = [how, &misplans](const environment::WorldPtr &world,
-                                                       const local::LocalPlannerSettings &settings) {
+        options.localPlannerFactory =
+            [how, &misplans](const environment::WorldPtr &world, const local::LocalPlannerSettings &settings)
+        {
             auto planner = std::make_unique<MisbehavingPlanner>(world, settings, how);
             misplans = &planner->misplans;
             return planner;
@@ -549,9 +550,11 @@ TEST(FaultInjection, APlanThatDoesNotStartAtTheVehicleIsRefused)
         EXPECT_EQ(v.motion.jumps, 0) << v.motion.firstViolation;
         EXPECT_LE(v.motion.maxStep, 1.0 * 0.05 * (1 + 1e-6));
         EXPECT_GE(v.fallbacks, *misplans);
-        const int refused = static_cast<int>(std::count_if(r.events.begin(), r.events.end(), [](const MissionEvent &e) {
-            return e.type == "fallback" && e.detail.find("refused") != std::string::npos;
-        }));
+        const int refused = static_cast<int>(std::count_if(r.events.begin(), r.events.end(),
+                                                           [](const MissionEvent &e) {
+                                                               return e.type == "fallback" &&
+                                                                      e.detail.find("refused") != std::string::npos;
+                                                           }));
         EXPECT_EQ(refused, *misplans);
         // Every plan flown starts where the vehicle is at that time.
         int matched = 0;
@@ -560,9 +563,9 @@ TEST(FaultInjection, APlanThatDoesNotStartAtTheVehicleIsRefused)
             ASSERT_FALSE(plan.path.empty());
             for (const Vec3 &p : plan.path)
                 ASSERT_TRUE(p.allFinite());
-            const auto at = std::find_if(v.trajectory.begin(), v.trajectory.end(), [&](const TrajectorySample &s) {
-                return std::abs(s.time - plan.time) < 1e-9;
-            });
+            const auto at =
+                std::find_if(v.trajectory.begin(), v.trajectory.end(),
+                             [&](const TrajectorySample &s) { return std::abs(s.time - plan.time) < 1e-9; });
             if (at == v.trajectory.end())
                 continue;
             ++matched;

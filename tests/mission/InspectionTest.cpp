@@ -31,7 +31,7 @@ void expectGoodViewpoint(const environment::World &world, const Vec3 &view, cons
               clearance - 1e-9)
         << view.transpose();
 }
-}  // namespace
+} // namespace
 
 TEST(Inspection, ViewpointOfAPointInOpenWaterIsAtTheNominalDistance)
 {
@@ -40,7 +40,7 @@ TEST(Inspection, ViewpointOfAPointInOpenWaterIsAtTheNominalDistance)
     const auto view = findViewpoint(*world, poi, 0.4, 0.2, 2.0, Vec3(5, 0, 10));
     ASSERT_TRUE(view);
     EXPECT_NEAR((*view - poi).norm(), 0.4 + 0.5 * 2.0, 1e-9);
-    EXPECT_GT(view->x(), poi.x());  // towards the preferred side first
+    EXPECT_GT(view->x(), poi.x()); // towards the preferred side first
     expectGoodViewpoint(*world, *view, poi, 0.4, 0.2, 2.0);
 }
 
@@ -68,7 +68,7 @@ TEST(Inspection, EveryPointGoesToTheLegItCostsLeastAndUnobservablePointsAreListe
 {
     Scenario scenario;
     scenario.world = cageWorld(1.0, {Vec3(-10, 1, 10), Vec3(10, 1, 10), Vec3(0, 0, 25.0)});
-    scenario.planner.observationDistance = 0.5;  // the point on the bottom cannot be observed
+    scenario.planner.observationDistance = 0.5; // the point on the bottom cannot be observed
     VehicleSpec v;
     v.start = Vec3(-15, 0, 10);
     v.goals = {Vec3(0, 0, 10), Vec3(15, 0, 10)};
@@ -85,4 +85,4 @@ TEST(Inspection, EveryPointGoesToTheLegItCostsLeastAndUnobservablePointsAreListe
     EXPECT_TRUE(plan.unrouted.empty());
 }
 
-}  // namespace auvplan::mission
+} // namespace auvplan::mission

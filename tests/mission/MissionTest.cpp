@@ -1,6 +1,7 @@
 // Scenario tests: the six case studies of the thesis flown end to end, waypoint routes, and
 // determinism. Every verdict comes from the independent safety check.
 #include "mission/Mission.h"
+
 #include "mission/ScenarioLoader.h"
 
 #include <gtest/gtest.h>
@@ -62,7 +63,7 @@ void expectEveryPointObserved(const MissionResult &result, std::size_t pois)
     seen.erase(std::unique(seen.begin(), seen.end()), seen.end());
     EXPECT_EQ(seen.size(), pois);
 }
-}  // namespace
+} // namespace
 
 TEST(Mission, CaseStudy1ClutteredEnvironment)
 {
@@ -141,7 +142,7 @@ TEST(Mission, WaypointRouteIsFlown)
         double flown = 1e9;
         for (const auto &s : result.vehicles[0].trajectory)
             flown = std::min(flown, (s.position - w).norm());
-        EXPECT_LT(flown, 2.5);  // the NMPC shortens the corners of the route
+        EXPECT_LT(flown, 2.5); // the NMPC shortens the corners of the route
     }
 }
 
@@ -156,7 +157,7 @@ TEST(Mission, WaypointRouteWithTwoLegs)
 TEST(Mission, ACollidingRouteFailsTheGoalWithTheReason)
 {
     Scenario scenario = load("tests/mission/data/case6_waypoints.yaml");
-    scenario.vehicles[0].waypoints[1].clear();  // leg 2 straight through o_0 and o_1
+    scenario.vehicles[0].waypoints[1].clear(); // leg 2 straight through o_0 and o_1
     const MissionResult result = runMission(scenario, deterministic());
     EXPECT_FALSE(result.success);
     EXPECT_EQ(result.vehicles[0].goalsReached, 1u);
@@ -205,7 +206,7 @@ TEST(Mission, TimeLimitEndsTheRunWithAReason)
 TEST(Mission, LegTimeLimitFailsTheLegAndGoesOn)
 {
     Scenario scenario = load("scenarios/case6_obstacle_rich.yaml");
-    scenario.limits.legTimeS = 8.0;  // leg 1 needs about 19 s
+    scenario.limits.legTimeS = 8.0; // leg 1 needs about 19 s
     const MissionResult result = runMission(scenario, deterministic());
     EXPECT_FALSE(result.success);
     const auto &goals = result.vehicles[0].goals;
@@ -229,7 +230,8 @@ class CampaignRegression : public ::testing::TestWithParam<const char *>
 
 TEST_P(CampaignRegression, NoCollision)
 {
-    const MissionResult result = runMission(load(std::string("tests/mission/data/regression/") + GetParam()), deterministic());
+    const MissionResult result =
+        runMission(load(std::string("tests/mission/data/regression/") + GetParam()), deterministic());
     for (const VehicleOutcome &v : result.vehicles)
     {
         EXPECT_FALSE(v.collided) << v.name << ": " << v.collisionDetail;
@@ -265,7 +267,7 @@ TEST_P(InspectionRegression, EveryPointWithAViewpointIsObserved)
     EXPECT_EQ(observed.size(), scenario.world->pointsOfInterest().size());
 }
 
-INSTANTIATE_TEST_SUITE_P(Seeds, InspectionRegression, ::testing::Values("random_16.yaml", "random_2035.yaml",
-                                                                                "random_181.yaml", "random_63.yaml"));
+INSTANTIATE_TEST_SUITE_P(Seeds, InspectionRegression,
+                         ::testing::Values("random_16.yaml", "random_2035.yaml", "random_181.yaml", "random_63.yaml"));
 
-}  // namespace auvplan::mission
+} // namespace auvplan::mission

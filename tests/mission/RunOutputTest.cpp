@@ -1,6 +1,7 @@
 // The files of a run, as docs/scenario-format.md fixes them.
-#include "mission/Mission.h"
 #include "mission/RunOutput.h"
+
+#include "mission/Mission.h"
 #include "mission/ScenarioLoader.h"
 
 #include <gtest/gtest.h>
@@ -26,7 +27,7 @@ std::string firstLine(const std::string &text)
 {
     return text.substr(0, text.find('\n'));
 }
-}  // namespace
+} // namespace
 
 TEST(RunOutput, Percentiles)
 {
@@ -42,7 +43,7 @@ TEST(RunOutput, FilesFollowTheContract)
     const LoadResult r = loadScenarioFile(std::string(AUVPLAN_SOURCE_DIR) + "/scenarios/case2_multi_robot.yaml");
     ASSERT_TRUE(r.ok());
     Scenario scenario = *r.scenario;
-    scenario.limits.timeS = 6.0;  // a short, failed run still writes everything
+    scenario.limits.timeS = 6.0; // a short, failed run still writes everything
     const MissionResult result = runMission(scenario);
     const auto dir = std::filesystem::temp_directory_path() / "auvplan-run-output-test";
     std::filesystem::remove_all(dir);
@@ -63,7 +64,7 @@ TEST(RunOutput, FilesFollowTheContract)
     EXPECT_EQ(summary["success"], false);
     ASSERT_EQ(summary["vehicles"].size(), 2u);
     EXPECT_EQ(summary["points_of_interest"], 0);
-    EXPECT_EQ(summary["inspection"], "route");  // the default of planner.inspection
+    EXPECT_EQ(summary["inspection"], "route"); // the default of planner.inspection
     for (const auto &v : summary["vehicles"])
     {
         for (const char *key : {"name", "goals_reached", "goals_total", "collided", "min_clearance_m", "path_length_m",
@@ -88,7 +89,7 @@ TEST(RunOutput, FilesFollowTheContract)
         EXPECT_TRUE(e.contains("t") && e.contains("type") && e.contains("vehicle"));
         ++count;
     }
-    EXPECT_GE(count, 2);  // a global plan per vehicle at least
+    EXPECT_GE(count, 2); // a global plan per vehicle at least
     std::filesystem::remove_all(dir);
 }
 
@@ -101,4 +102,4 @@ TEST(RunOutput, UnwritableDirectoryIsAnError)
     EXPECT_NE(writeRunFiles(result, *r.scenario, "/proc/auvplan-cannot-write-here"), "");
 }
 
-}  // namespace auvplan::mission
+} // namespace auvplan::mission

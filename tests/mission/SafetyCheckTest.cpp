@@ -1,6 +1,7 @@
 // The independent safety check finds collisions the planners did not predict.
-#include "mission/Mission.h"
 #include "mission/SafetyCheck.h"
+
+#include "mission/Mission.h"
 
 #include <gtest/gtest.h>
 
@@ -18,7 +19,7 @@ std::vector<TrajectorySample> straight(const Vec3 &a, const Vec3 &b, double dura
         out.push_back({k * 0.05, a + (b - a) * (static_cast<double>(k) / steps)});
     return out;
 }
-}  // namespace
+} // namespace
 
 TEST(SafetyCheck, ThinWallBetweenSamplesIsACollision)
 {
@@ -59,10 +60,11 @@ TEST(SafetyCheck, LeavingTheBoundsAndTheNet)
     d.bounds = {Vec3(-20, -20, 0), Vec3(20, 20, 20)};
     d.cage = environment::Cage{Eigen::Vector2d(0, 0), 10.0, 10.0, 1.0};
     const environment::World world(std::move(d));
-    const auto outward = straight(Vec3(0, 0, 2), Vec3(9, 0, 2), 9.0);  // 9 + 0.5 > 10 - 1
-    const auto up = straight(Vec3(0, 5, 2), Vec3(0, 5, -1), 3.0);      // out of the water
+    const auto outward = straight(Vec3(0, 0, 2), Vec3(9, 0, 2), 9.0); // 9 + 0.5 > 10 - 1
+    const auto up = straight(Vec3(0, 5, 2), Vec3(0, 5, -1), 3.0);     // out of the water
     const auto safe = straight(Vec3(0, -5, 2), Vec3(3, -5, 2), 5.0);
-    const auto reports = checkTrajectories(world, {{"a", 0.5, &outward, {}}, {"b", 0.5, &up, {}}, {"c", 0.5, &safe, {}}}, 0.01);
+    const auto reports =
+        checkTrajectories(world, {{"a", 0.5, &outward, {}}, {"b", 0.5, &up, {}}, {"c", 0.5, &safe, {}}}, 0.01);
     EXPECT_TRUE(reports[0].collided);
     EXPECT_NE(reports[0].minClearanceWhat.find("net wall"), std::string::npos);
     EXPECT_TRUE(reports[1].collided);
@@ -115,7 +117,7 @@ environment::World openWater()
     d.bounds = {Vec3(-50, -50, 0), Vec3(50, 50, 50)};
     return environment::World(std::move(d));
 }
-}  // namespace
+} // namespace
 
 TEST(SafetyCheck, AStepLongerThanTheSpeedAllowsIsAJump)
 {
@@ -133,8 +135,7 @@ TEST(SafetyCheck, AStepLongerThanTheSpeedAllowsIsAJump)
     EXPECT_EQ(reports[0].jumps, 2);
     EXPECT_NE(reports[0].firstMotionViolation.find("a jump of 0.206 m in 0.050 s"), std::string::npos)
         << reports[0].firstMotionViolation;
-    EXPECT_NE(reports[0].firstMotionViolation.find("t = 1.95 s"), std::string::npos)
-        << reports[0].firstMotionViolation;
+    EXPECT_NE(reports[0].firstMotionViolation.find("t = 1.95 s"), std::string::npos) << reports[0].firstMotionViolation;
     // Nothing to compare with when the speed is not given.
     reports = checkTrajectories(world, {{"a", 0.5, &track, {}}}, 0.01);
     EXPECT_EQ(reports[0].jumps, 0);
@@ -156,7 +157,7 @@ TEST(SafetyCheck, TurnsAndClimbsAboveTheLimitsAreFlagged)
     limits.maxTurnAngle = M_PI / 3;
     limits.maxClimbAngle = M_PI / 3;
     reports = checkTrajectories(world, {{"a", 0.5, &track, limits}}, 0.01);
-    EXPECT_EQ(reports[0].turnViolations, 1);  // the corner; the 45 degree kink into the climb is below 60
+    EXPECT_EQ(reports[0].turnViolations, 1); // the corner; the 45 degree kink into the climb is below 60
     EXPECT_EQ(reports[0].climbViolations, 0);
     EXPECT_NE(reports[0].firstMotionViolation.find("a turn of 90.0 deg above the 60.0 deg limit at t = 3.00 s"),
               std::string::npos)
@@ -224,4 +225,4 @@ TEST(SafetyCheck, AVehicleAtRestMayTurnOnTheSpot)
     EXPECT_NEAR(reports[0].maxTurnAngle, M_PI, 1e-9);
 }
 
-}  // namespace auvplan::mission
+} // namespace auvplan::mission

@@ -93,7 +93,7 @@ std::string sourceDir()
 {
     return AUVPLAN_SOURCE_DIR;
 }
-}  // namespace
+} // namespace
 
 TEST(ScenarioLoader, ValidScenarioLoadsWithEveryField)
 {
@@ -185,7 +185,8 @@ TEST(ScenarioLoader, WrongTypes)
     text = with("  horizon: 10", "  horizon: 10.5");
     expectSingleError(text, lineOf(text, "horizon: 10.5"), "planner.horizon", "must be an integer");
     text = with("start: [0, 1, 0]", "start: [0, 1]");
-    expectSingleError(text, lineOf(text, "start: [0, 1]"), "vehicles[0].start", "must be a list of 3 numbers, got 2 items");
+    expectSingleError(text, lineOf(text, "start: [0, 1]"), "vehicles[0].start",
+                      "must be a list of 3 numbers, got 2 items");
     text = with("  speed: 1.0", "  speed: \"1.0\"");
     expectSingleError(text, lineOf(text, "speed: \"1.0\""), "vehicle.speed", "must be a number, got a string");
     text = with("obstacles:\n    - sphere", "obstacles: 5\n    - sphere");
@@ -215,15 +216,14 @@ TEST(ScenarioLoader, NonPositiveRadiiSpeedsAndRates)
         const char *to;
         const char *key;
     };
-    for (const Case &c : {Case{"  radius: 0.5", "  radius: 0", "vehicle.radius"},
-                          Case{"  speed: 1.0", "  speed: -1", "vehicle.speed"},
-                          Case{"rate_hz: 5.0", "rate_hz: 0", "planner.rate_hz"},
-                          Case{"  step: 1.0", "  step: -0.5", "planner.step"},
-                          Case{"observation_distance: 2.0", "observation_distance: 0", "planner.observation_distance"},
-                          Case{"time_limit_s: 1.0", "time_limit_s: 0", "planner.global.time_limit_s"},
-                          Case{"radius: 1.2", "radius: -1.2", "world.moving_obstacles[1].radius"},
-                          Case{"omega: 0.2", "omega: 0", "world.moving_obstacles[1].motion.sinusoid.omega"},
-                          Case{"goal_tolerance: 0.5", "goal_tolerance: 0", "limits.goal_tolerance"}})
+    for (const Case &c :
+         {Case{"  radius: 0.5", "  radius: 0", "vehicle.radius"}, Case{"  speed: 1.0", "  speed: -1", "vehicle.speed"},
+          Case{"rate_hz: 5.0", "rate_hz: 0", "planner.rate_hz"}, Case{"  step: 1.0", "  step: -0.5", "planner.step"},
+          Case{"observation_distance: 2.0", "observation_distance: 0", "planner.observation_distance"},
+          Case{"time_limit_s: 1.0", "time_limit_s: 0", "planner.global.time_limit_s"},
+          Case{"radius: 1.2", "radius: -1.2", "world.moving_obstacles[1].radius"},
+          Case{"omega: 0.2", "omega: 0", "world.moving_obstacles[1].motion.sinusoid.omega"},
+          Case{"goal_tolerance: 0.5", "goal_tolerance: 0", "limits.goal_tolerance"}})
     {
         const std::string text = with(c.from, c.to);
         expectSingleError(text, lineOf(text, c.to), c.key, "must be > 0");
@@ -259,7 +259,8 @@ TEST(ScenarioLoader, WaypointInCollision)
 TEST(ScenarioLoader, WaypointLegsMustMatchGoals)
 {
     const std::string text = with("      - []\n", "");
-    expectSingleError(text, lineOf(text, "    waypoints:\n      - [[5"), "vehicles[0].waypoints", "must have one list per leg (2 goals), got 1");
+    expectSingleError(text, lineOf(text, "    waypoints:\n      - [[5"), "vehicles[0].waypoints",
+                      "must have one list per leg (2 goals), got 1");
 }
 
 TEST(ScenarioLoader, EmptyGoals)
@@ -305,13 +306,15 @@ TEST(ScenarioLoader, GeometryRules)
     text = with("        constant_velocity: {start: [0, 6, 2], velocity: [0.5, 0, 0]}",
                 "        constant_velocity: {start: [0, 6, 2], velocity: [0.5, 0, 0]}\n"
                 "        waypoints: [[0, 1, 1, 1]]");
-    expectSingleError(text, lineOf(text, "      motion:"), "world.moving_obstacles[0].motion", "exactly one motion model");
+    expectSingleError(text, lineOf(text, "      motion:"), "world.moving_obstacles[0].motion",
+                      "exactly one motion model");
 }
 
 TEST(ScenarioLoader, VehicleOverrideAndDuplicateNames)
 {
     const std::string two = with("limits:", "  - name: auv1\n    start: [1, 4, 1]\n    goals: [[2, 4, 1]]\nlimits:");
-    expectSingleError(two, lineOf(two, "  - name: auv1\n    start: [1, 4") , "vehicles[1].name", "is used by another vehicle");
+    expectSingleError(two, lineOf(two, "  - name: auv1\n    start: [1, 4"), "vehicles[1].name",
+                      "is used by another vehicle");
     const std::string big = with("    start: [0, 1, 0]", "    radius: 2.0\n    start: [0, 1, 0]");
     // radius 2.0 at z = 0 is fine for bounds (the centre stays inside), but hits the box at y = -0.7.
     const LoadResult r = loadScenarioText(big, "x.yaml");
@@ -452,4 +455,4 @@ TEST(ScenarioLoader, CaseStudyFourOriginalPositionsOnTheNetAreRefused)
     EXPECT_THAT(r.errors[1].message, HasSubstr("[-25, 0, 15] violates the net clearance"));
 }
 
-}  // namespace auvplan::mission
+} // namespace auvplan::mission

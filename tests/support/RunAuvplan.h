@@ -15,8 +15,8 @@ namespace auvplan::test
 /** @brief What a run of the binary gave. */
 struct Outcome
 {
-    int status{-1};      ///< exit status; -1 when it did not run or ended on a signal
-    std::string output;  ///< stdout and stderr
+    int status{-1};     ///< exit status; -1 when it did not run or ended on a signal
+    std::string output; ///< stdout and stderr
 };
 
 /**
@@ -25,8 +25,7 @@ struct Outcome
  */
 inline Outcome runAuvplan(const std::string &arguments, const std::string &environment = "")
 {
-    const std::string command =
-        environment + " " + std::string(AUVPLAN_BINARY_DIR) + "/auvplan " + arguments + " 2>&1";
+    const std::string command = environment + " " + std::string(AUVPLAN_BINARY_DIR) + "/auvplan " + arguments + " 2>&1";
     Outcome out;
     FILE *pipe = popen(command.c_str(), "r");
     if (!pipe)
@@ -38,4 +37,4 @@ inline Outcome runAuvplan(const std::string &arguments, const std::string &envir
     out.status = WIFEXITED(raw) ? WEXITSTATUS(raw) : -1;
     return out;
 }
-}  // namespace auvplan::test
+} // namespace auvplan::test
