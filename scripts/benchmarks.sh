@@ -1,7 +1,7 @@
 #!/usr/bin/env bash
 # Regenerates docs/benchmarks.md: every benchmark of auvplan on this machine, now.
 #   scripts/benchmarks.sh [--quick]      (--quick: smoke sizes, for trying the script)
-# Builds first (scripts/bootstrap build). Takes about 15-25 minutes on 2 cores.
+# Builds first (scripts/bootstrap build). Takes about 30-45 minutes on 2 cores.
 set -euo pipefail
 ROOT=$(cd "$(dirname "${BASH_SOURCE[0]}")/.." && pwd)
 BUILD_DIR=${BUILD_DIR:-$ROOT/build}
@@ -53,18 +53,27 @@ Every figure below was measured by that run; nothing is typed in.
 
 ## 1. NMPC solve time per cycle against horizon length and obstacles
 
-\`auvplan bench nmpc\`: a receding-horizon run along the straight path of case study A.1
-(start [0, 0, 1], goal [29, 0, 6], |k| = 1 m, 5 Hz, 0.2 m flown per cycle) among the first
-0, 1, 4 or 9 of A.1's spheres (nearest the path first). Every cycle is planned by auvplan's
-NMPC (wall clock around the whole cycle: prediction, culling, the NLP, the checks), and the
-same cycle's problem is also solved the thesis's way ("seed": every obstacle at every state
-and midpoint, no culling, cold start from the straight line, Ipopt's default options, same
-Ipopt), and by NLopt's SLSQP (a dense SQP, standing in for the thesis's SQP solver) on the
-seed formulation (every 5th cycle at N = 50, every 10th at N = 100: it is slow there).
-"Success" is a converged solve whose path passes the exact collision check. "Solver share":
-cycles where auvplan called Ipopt at all (the others had a feasible straight line: the exact
-optimum, no solve needed). Rows: \`docs/nmpc_benchmark.json\`; drawn as the thesis's
-Figure 19 in \`docs/figures/planning_time_vs_horizon.png\`:
+\`auvplan bench nmpc\`: a receding-horizon run along a straight 130 m route (start [0, 0, 1],
+goal [130, 0, 6], |k| = 1 m, 5 Hz, 0.2 m flown per cycle): longer than the largest horizon,
+so that every N is a real horizon (the "states" column says how many states each row
+optimised on average; near the goal the horizon is what is left). Among the first 0, 1, 4 or
+9 of case study A.1's nine spheres, stretched along the route (x scaled by 130 / 29; y, z and
+radii as in A.1), nearest the path first. Every cycle is planned by auvplan's NMPC (wall clock
+around the whole cycle: prediction, culling, the NLP, the checks), which moves the vehicle.
+The same requests go to a second auvplan NMPC on Ipopt's default options, and the same
+cycle's problem is solved the thesis's way ("seed": every obstacle at every state and
+midpoint, no culling, cold start from the straight line) on auvplan's options (with
+auvplan's closed-form skip: a feasible straight line is the optimum, no solve) and on Ipopt's
+default options, with the same Ipopt; and by NLopt's SLSQP (a dense SQP, standing in for the
+thesis's SQP solver) on the seed formulation. Option sets are spelled out under the table.
+The seed rows time every 2nd cycle at N = 50 and every 4th at N = 100, SLSQP every 5th and
+10th (they are slow there). "Success": a converged (or feasible) solve whose path passes the
+exact collision check. "Solver share": cycles that called a solver at all. **The first table
+is the like-for-like comparison** (both formulations on the same options); the mixed ratio
+(the seed on Ipopt's defaults against auvplan on its own options) mixes solver tuning into
+the formulation's gain and is shown only for comparison with earlier figures. Rows:
+\`docs/nmpc_benchmark.json\`; drawn as the thesis's Figure 19, both formulations on auvplan's
+options, in \`docs/figures/planning_time_vs_horizon.png\`:
 
 ![planning time against horizon length](figures/planning_time_vs_horizon.png)
 
@@ -118,3 +127,5 @@ MID
 cat "$TMP/missions.md"
 } > "$ROOT/docs/benchmarks.md"
 echo "wrote $ROOT/docs/benchmarks.md" >&2
+echo "benchmarks: where the instructions go (callgrind, docs/profile.md)" >&2
+"$ROOT/scripts/profile-nmpc.sh" >/dev/null 2>&1 || echo "benchmarks: scripts/profile-nmpc.sh failed (valgrind?)" >&2
