@@ -82,12 +82,22 @@ void checkMotion(const std::vector<TrajectorySample> &samples, const MotionLimit
             previous = Vec3::Zero();
             continue;
         }
-        // A step that cuts a corner of the path flown (its neighbours point different ways) is
-        // a chord of two segments: steeper than either when the path turns while it climbs.
-        // Its neighbours are judged; the chord is not the vehicle's motion.
-        const bool corner = k >= 2 && k + 1 < samples.size() &&
-                            angleBetween(samples[k - 1].position - samples[k - 2].position,
-                                         samples[k + 1].position - samples[k].position) > kAngleTolerance;
+        // Climbs are judged on straight stretches: a step whose neighbours move the same way.
+        // A step at a corner of the path flown may be a chord of two segments, steeper than
+        // either when the path turns while it climbs; the steps beside it are judged instead.
+        const auto movingStep = [&](std::size_t i) -> Vec3
+        {
+            if (i < 1 || i >= samples.size())
+                return Vec3::Zero();
+            const Vec3 d = samples[i].position - samples[i - 1].position;
+            return d.norm() > std::max(kMovingStepFraction * (limits.speed ? *limits.speed * dt : 0.0), 1e-9)
+                       ? d
+                       : Vec3::Zero();
+        };
+        const Vec3 before = movingStep(k - 1);
+        const Vec3 after = movingStep(k + 1);
+        const bool corner = before.squaredNorm() == 0.0 || after.squaredNorm() == 0.0 ||
+                            angleBetween(before, step) > kAngleTolerance || angleBetween(step, after) > kAngleTolerance;
         const double climb = std::atan2(std::abs(step.z()), std::hypot(step.x(), step.y()));
         if (!corner)
             report.maxClimbAngle = std::max(report.maxClimbAngle, climb);

@@ -167,9 +167,9 @@ TEST(SafetyCheck, TurnsAndClimbsAboveTheLimitsAreFlagged)
     limits.maxClimbAngle = M_PI / 6;
     reports = checkTrajectories(world, {{"a", 0.5, &track, limits}}, 0.01);
     EXPECT_EQ(reports[0].turnViolations, 0);
-    // Every step of the climb (85 of 4.24 m at 45 degrees) but the first, which starts at the
-    // corner into it (a corner step is judged by its neighbours).
-    EXPECT_EQ(reports[0].climbViolations, 84);
+    // Every step of the climb (85 of 4.24 m at 45 degrees) but the first, at the corner into
+    // it, and the last, where the motion ends: climbs are judged on straight stretches.
+    EXPECT_EQ(reports[0].climbViolations, 83);
     EXPECT_NE(reports[0].firstMotionViolation.find("a climb of 45.0 deg above the 30.0 deg limit"), std::string::npos)
         << reports[0].firstMotionViolation;
 }
@@ -198,7 +198,7 @@ TEST(SafetyCheck, AChordAcrossAClimbingTurnIsNotAClimb)
     // The same limit on a straight 45 degree climb is broken on every step.
     const auto steep = alongCorners({Vec3(0, 0, 5), Vec3(2, 0, 7)}, 1.0);
     reports = checkTrajectories(world, {{"a", 0.5, &steep, limits}}, 0.01);
-    EXPECT_EQ(reports[0].climbViolations, static_cast<int>(steep.size()) - 1);
+    EXPECT_EQ(reports[0].climbViolations, static_cast<int>(steep.size()) - 3); // steps less the two ends
 }
 
 TEST(SafetyCheck, AVehicleAtRestMayTurnOnTheSpot)
