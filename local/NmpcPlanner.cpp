@@ -694,11 +694,21 @@ LocalPlanResult NmpcPlanner::plan(const LocalPlanRequest &request)
         }
     }
     {
+        // The global path ahead, up to the first corner the vehicle cannot take at speed (the
+        // global planner knows no turn limit): it stops there, and turns at rest.
         Path segment{request.position};
         const Path ahead = reference_.between(progress_, progress_ + s.horizon * s.step);
         for (const Vec3 &p : ahead)
-            if ((p - segment.back()).norm() > 1e-6)
-                segment.push_back(p);
+        {
+            if ((p - segment.back()).norm() <= 1e-6)
+                continue;
+            segment.push_back(p);
+            if (!limitViolation(segment, request.heading, s).empty())
+            {
+                segment.pop_back();
+                break;
+            }
+        }
         if (segment.size() >= 2 && checkPlan(*world_, segment, request, s).ok())
             return finish(LocalPlanStatus::GlobalSegment, segment);
     }
