@@ -275,6 +275,9 @@ std::string SolveOptions::validate() const
 struct IpoptSolver::Application
 {
     Ipopt::SmartPtr<Ipopt::IpoptApplication> app;
+    /// The options as constructed: every solve starts from them, so that what one solve's
+    /// SolveOptions::solverOptions set does not stay set for the next.
+    Ipopt::OptionsList baseline;
 };
 
 IpoptSolver::IpoptSolver()
@@ -288,6 +291,7 @@ IpoptSolver::IpoptSolver()
     options.SetStringValue("hessian_approximation", "exact");
     options.SetStringValue("linear_solver", "mumps");
     app_->app->Initialize(""); // no ipopt.opt from the working directory
+    app_->baseline = options;
 }
 
 IpoptSolver::~IpoptSolver() = default;
@@ -315,6 +319,7 @@ SolveReport IpoptSolver::solve(const NmpcProblem &problem, const SolveOptions &o
         return *rejected;
     SolveReport report;
     Ipopt::OptionsList &o = *app_->app->Options();
+    o = app_->baseline;
     o.SetIntegerValue("max_iter", options.maxIterations);
     o.SetNumericValue("tol", options.tolerance);
     o.SetNumericValue("acceptable_tol", options.acceptableTolerance);
@@ -416,6 +421,7 @@ int IpoptSolver::derivativeCheckErrors(const NmpcProblem &problem)
     o.SetStringValue("output_file", path);
     o.SetIntegerValue("file_print_level", 5);
     checker.app_->app->Initialize(""); // opens output_file
+    checker.app_->baseline = o;        // every solve of the checker starts from these
     SolveOptions options;
     options.maxIterations = 0;
     options.wallTimeLimitS = 10.0;

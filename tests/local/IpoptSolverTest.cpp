@@ -79,6 +79,21 @@ TEST(IpoptSolver, AvoidsAnObstacleOnTheStraightPath)
     EXPECT_GT(states[5].y(), 1.0);
 }
 
+TEST(IpoptSolver, SolverOptionsOfOneSolveDoNotStayForTheNext)
+{
+    IpoptSolver solver;
+    const NmpcProblem problem(straightProblem(5));
+    // An option no SolveOptions field sets: a negative objective scaling makes Ipopt maximise
+    // the path length, which does not converge.
+    SolveOptions maximise = untimed();
+    maximise.solverOptions = {{"obj_scaling_factor", "-1"}};
+    EXPECT_FALSE(isConverged(solver.solve(problem, maximise).status));
+    // The same solver without it minimises again.
+    const SolveReport plain = solver.solve(problem, untimed());
+    EXPECT_EQ(plain.status, SolverStatus::Solved) << plain.message;
+    EXPECT_NEAR(plain.objective, 5 * 4.0, 1e-3);
+}
+
 TEST(IpoptSolver, EveryFailureHasItsOwnStatus)
 {
     IpoptSolver solver;
