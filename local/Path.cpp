@@ -1,5 +1,7 @@
 #include "local/Path.h"
 
+#include <Eigen/Geometry>
+
 #include <algorithm>
 #include <cmath>
 
@@ -120,6 +122,16 @@ std::vector<double> timeStamps(const Path &path, double speed, double startTime)
     return times;
 }
 
+double angleBetween(const Vec3 &a, const Vec3 &b)
+{
+    return std::atan2(a.cross(b).norm(), a.dot(b));
+}
+
+double climbAngle(const Vec3 &d)
+{
+    return std::atan2(std::abs(d.z()), std::hypot(d.x(), d.y()));
+}
+
 double maxTurnAngle(const Path &path, double minSegment)
 {
     double worst = 0.0;
@@ -146,7 +158,7 @@ double maxClimbAngle(const Path &path, double minSegment)
         const Vec3 d = path[i + 1] - path[i];
         if (d.norm() < minSegment)
             continue;
-        worst = std::max(worst, std::atan2(std::abs(d.z()), std::hypot(d.x(), d.y())));
+        worst = std::max(worst, climbAngle(d));
     }
     return worst;
 }

@@ -59,6 +59,12 @@ Path resampleAtStep(const Path &path, double step);
  */
 std::vector<double> timeStamps(const Path &path, double speed, double startTime);
 
+/** @brief The angle between directions @p a and @p b (rad, in [0, pi]; 0 when either is zero). */
+double angleBetween(const Vec3 &a, const Vec3 &b);
+
+/** @brief The angle of direction @p d from the horizontal (rad, in [0, pi/2]), up or down. */
+double climbAngle(const Vec3 &d);
+
 /** @brief The largest angle between consecutive segments (rad); 0 for fewer than 3 states. */
 double maxTurnAngle(const Path &path, double minSegment = 1e-6);
 

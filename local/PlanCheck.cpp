@@ -8,27 +8,33 @@
 
 namespace auvplan::local
 {
+std::string planStartProblem(const Path &path, const Vec3 &position)
+{
+    if (path.empty())
+        return "the plan is empty";
+    for (std::size_t i = 0; i < path.size(); ++i)
+        if (!path[i].allFinite())
+            return "state " + std::to_string(i) + " of the plan is not finite";
+    const double offset = (path.front() - position).norm();
+    if (offset > 1e-6)
+    {
+        std::ostringstream why;
+        why.precision(3);
+        why << "the plan starts " << offset << " m from the vehicle at [" << position.x() << ", " << position.y()
+            << ", " << position.z() << "]";
+        return why.str();
+    }
+    return "";
+}
+
 PlanCheckResult checkPlan(const environment::World &world, const Path &path, const LocalPlanRequest &request,
                           const LocalPlannerSettings &settings)
 {
     PlanCheckResult result;
-    if (path.empty())
+    if (std::string problem = planStartProblem(path, request.position); !problem.empty())
     {
-        result.reason = "empty path";
+        result.reason = std::move(problem);
         return result;
-    }
-    if ((path.front() - request.position).norm() > 1e-6)
-    {
-        result.reason = "the path does not start at the vehicle";
-        return result;
-    }
-    for (const Vec3 &p : path)
-    {
-        if (!p.allFinite())
-        {
-            result.reason = "the path has a non-finite state";
-            return result;
-        }
     }
     // Static: exact, every segment (a single state: the point itself). A plan keeps at least
     // half the safety margin from obstacles and the net, or, when the vehicle is already
@@ -106,7 +112,7 @@ std::string limitViolation(const Path &path, const std::optional<Vec3> &heading,
             continue;
         if (settings.maxClimbAngle)
         {
-            const double climb = std::atan2(std::abs(d.z()), std::hypot(d.x(), d.y()));
+            const double climb = climbAngle(d);
             if (climb > *settings.maxClimbAngle + kLimitTolerance)
             {
                 why << "segment " << i - 1 << " climbs " << climb * kDeg << " deg, above the "
@@ -116,7 +122,7 @@ std::string limitViolation(const Path &path, const std::optional<Vec3> &heading,
         }
         if (settings.maxTurnAngle && previous)
         {
-            const double turn = std::atan2(previous->cross(d).norm(), previous->dot(d));
+            const double turn = angleBetween(*previous, d);
             if (turn > *settings.maxTurnAngle + kLimitTolerance)
             {
                 why << "segment " << i - 1 << " turns " << turn * kDeg << " deg" << (i == 1 ? " from the heading" : "")
@@ -191,39 +197,38 @@ std::optional<Path> evadePath(const environment::World &world, const LocalPlanRe
     std::optional<Path> best;
     std::pair<double, double> bestScore{-std::numeric_limits<double>::infinity(),
                                         -std::numeric_limits<double>::infinity()};
-    // Within the limits first; only when no such direction is free, any.
-    const bool limited = settings.maxTurnAngle || settings.maxClimbAngle;
-    std::vector<Vec3> ordered;
-    if (limited)
+    const auto choose = [&](const std::vector<Vec3> &among)
     {
+        for (const Vec3 &u : among)
+        {
+            const Path candidate{request.position, request.position + distance * u};
+            if (!world.segmentIsFree(candidate[0], candidate[1], settings.vehicleRadius, 0.0))
+                continue;
+            const double soon = predictedClearance(candidate, request.time, settings.speed, request.movingObstacles,
+                                                   settings.vehicleRadius, kPredictionTimeStep, settings.commitTime);
+            const double later = predictedClearance(candidate, request.time, settings.speed, request.movingObstacles,
+                                                    settings.vehicleRadius, kPredictionTimeStep, lookahead);
+            // Within the commit time only the sign and a margin matter; beyond that, more is better.
+            const std::pair<double, double> score{std::min(soon, settings.movingObstacleMargin), later};
+            if (score > bestScore)
+            {
+                bestScore = score;
+                best = candidate;
+            }
+        }
+    };
+    // Within the limits first; only when no such direction is predicted safe, any.
+    if (settings.maxTurnAngle || settings.maxClimbAngle)
+    {
+        std::vector<Vec3> withinLimits;
         for (const Vec3 &u : directions)
             if (limitViolation({request.position, request.position + u}, request.heading, settings).empty())
-                ordered.push_back(u);
+                withinLimits.push_back(u);
+        choose(withinLimits);
+        if (best && bestScore.first >= 0.0)
+            return best;
     }
-    const std::size_t withinLimits = ordered.size();
-    if (limited)
-        ordered.insert(ordered.end(), directions.begin(), directions.end());
-    const std::vector<Vec3> &candidates = limited ? ordered : directions;
-    for (std::size_t k = 0; k < candidates.size(); ++k)
-    {
-        if (limited && k == withinLimits && best && bestScore.first >= 0.0)
-            break; // a direction within the limits is predicted safe: no need to break a limit
-        const Vec3 &u = candidates[k];
-        const Path candidate{request.position, request.position + distance * u};
-        if (!world.segmentIsFree(candidate[0], candidate[1], settings.vehicleRadius, 0.0))
-            continue;
-        const double soon = predictedClearance(candidate, request.time, settings.speed, request.movingObstacles,
-                                               settings.vehicleRadius, kPredictionTimeStep, settings.commitTime);
-        const double later = predictedClearance(candidate, request.time, settings.speed, request.movingObstacles,
-                                                settings.vehicleRadius, kPredictionTimeStep, lookahead);
-        // Within the commit time only the sign and a margin matter; beyond that, more is better.
-        const std::pair<double, double> score{std::min(soon, settings.movingObstacleMargin), later};
-        if (score > bestScore)
-        {
-            bestScore = score;
-            best = candidate;
-        }
-    }
+    choose(directions);
     return best;
 }
 

@@ -26,6 +26,13 @@ struct PlanCheckResult
 };
 
 /**
+ * @brief Why @p path cannot be flown from @p position at all, empty when it can: it is empty,
+ *        has a non-finite state, or does not start at @p position (1e-6 m). The first check of
+ *        checkPlan, and the mission's check of any planner's plan.
+ */
+std::string planStartProblem(const Path &path, const Vec3 &position);
+
+/**
  * @brief Check @p path (starting at the vehicle) for @p request: exact static check of every
  *        segment with the vehicle radius (clearance to obstacles and the net >=
  *        min(kStaticAcceptanceFraction * safetyMargin, the clearance the vehicle has now), the

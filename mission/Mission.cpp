@@ -30,26 +30,9 @@ constexpr double kDeterministicGlobalLimitS = 10.0;
 /// Global replans per leg before the goal is given up.
 constexpr int kMaxGlobalReplans = 8;
 
-/// A local plan must start this close to the vehicle (m): any planner, a user's own included.
-constexpr double kPlanStartTolerance = 1e-6;
-
 std::string formatPoint(const Vec3 &p)
 {
     return fmt::format("[{:.2f}, {:.2f}, {:.2f}]", p.x(), p.y(), p.z());
-}
-
-/// Why the mission refuses a local plan as flown from @p position; empty when it may be flown.
-std::string refusePlan(const local::Path &path, const Vec3 &position)
-{
-    if (path.empty())
-        return "the plan is empty";
-    for (std::size_t i = 0; i < path.size(); ++i)
-        if (!path[i].allFinite())
-            return fmt::format("state {} of the plan is not finite", i);
-    const double offset = (path.front() - position).norm();
-    if (offset > kPlanStartTolerance)
-        return fmt::format("the plan starts {:.3g} m from the vehicle at {}", offset, formatPoint(position));
-    return "";
 }
 
 /// One vehicle during the run.
@@ -470,7 +453,8 @@ private:
     {
         const local::LocalPlanRequest request = requestAt(v, t);
         local::LocalPlanResult r = v.localPlanner->plan(request);
-        if (const std::string why = refusePlan(r.path, v.position); !why.empty())
+        // Any planner's plan, a user's own included, must start where the vehicle is.
+        if (const std::string why = local::planStartProblem(r.path, v.position); !why.empty())
             fallBackFromRefusedPlan(v, request, why, r);
         const double ms = 1000.0 * r.planningTimeS;
         v.outcome.planningMs.push_back(ms);
@@ -559,7 +543,7 @@ private:
     }
 
     /**
-     * The mission's own fallback chain for a plan it refuses (see refusePlan): the rest of the
+     * The mission's own fallback chain for a plan it refuses (local::planStartProblem): the rest of the
      * previous plan when it still checks, else hold when predicted safe, else evade, else hold.
      */
     void fallBackFromRefusedPlan(const VehicleRun &v, const local::LocalPlanRequest &request, const std::string &why,

@@ -1,8 +1,8 @@
 #include "mission/SafetyCheck.h"
 
+#include "local/Path.h"
 #include "mission/Mission.h"
 
-#include <Eigen/Geometry>
 #include <fmt/format.h>
 
 #include <algorithm>
@@ -43,11 +43,6 @@ void consider(SafetyReport &report, double clearance, const std::string &what, d
     }
 }
 
-double angleBetween(const Vec3 &a, const Vec3 &b)
-{
-    return std::atan2(a.cross(b).norm(), a.dot(b));
-}
-
 void violation(SafetyReport &report, int &count, const std::string &what)
 {
     if (report.motionOk())
@@ -60,6 +55,17 @@ void checkMotion(const std::vector<TrajectorySample> &samples, const MotionLimit
 {
     constexpr double kDeg = 180.0 / M_PI;
     Vec3 previous = Vec3::Zero(); // the last moving step (zero: at rest, nothing to turn from)
+    // Step i (samples i-1 to i) when the vehicle moves on it, else zero.
+    const auto movingStep = [&](std::size_t i) -> Vec3
+    {
+        if (i < 1 || i >= samples.size())
+            return Vec3::Zero();
+        const Vec3 d = samples[i].position - samples[i - 1].position;
+        const double dt = samples[i].time - samples[i - 1].time;
+        return d.norm() > std::max(kMovingStepFraction * (limits.speed ? *limits.speed * dt : 0.0), 1e-9)
+                   ? d
+                   : Vec3::Zero();
+    };
     for (std::size_t k = 1; k < samples.size(); ++k)
     {
         const TrajectorySample &a = samples[k - 1];
@@ -76,8 +82,7 @@ void checkMotion(const std::vector<TrajectorySample> &samples, const MotionLimit
                           fmt::format("a jump of {:.3f} m in {:.3f} s (speed {:g} m/s allows {:.3f} m) at t = {:.2f} s",
                                       length, dt, *limits.speed, allowed, a.time));
         }
-        const double moving = kMovingStepFraction * (limits.speed ? *limits.speed * dt : 0.0);
-        if (!(length > std::max(moving, 1e-9)))
+        if (movingStep(k).squaredNorm() == 0.0)
         {
             previous = Vec3::Zero();
             continue;
@@ -85,20 +90,12 @@ void checkMotion(const std::vector<TrajectorySample> &samples, const MotionLimit
         // Climbs are judged on straight stretches: a step whose neighbours move the same way.
         // A step at a corner of the path flown may be a chord of two segments, steeper than
         // either when the path turns while it climbs; the steps beside it are judged instead.
-        const auto movingStep = [&](std::size_t i) -> Vec3
-        {
-            if (i < 1 || i >= samples.size())
-                return Vec3::Zero();
-            const Vec3 d = samples[i].position - samples[i - 1].position;
-            return d.norm() > std::max(kMovingStepFraction * (limits.speed ? *limits.speed * dt : 0.0), 1e-9)
-                       ? d
-                       : Vec3::Zero();
-        };
         const Vec3 before = movingStep(k - 1);
         const Vec3 after = movingStep(k + 1);
         const bool corner = before.squaredNorm() == 0.0 || after.squaredNorm() == 0.0 ||
-                            angleBetween(before, step) > kAngleTolerance || angleBetween(step, after) > kAngleTolerance;
-        const double climb = std::atan2(std::abs(step.z()), std::hypot(step.x(), step.y()));
+                            local::angleBetween(before, step) > kAngleTolerance ||
+                            local::angleBetween(step, after) > kAngleTolerance;
+        const double climb = local::climbAngle(step);
         if (!corner)
             report.maxClimbAngle = std::max(report.maxClimbAngle, climb);
         if (!corner && limits.maxClimbAngle && climb > *limits.maxClimbAngle + kAngleTolerance)
@@ -107,7 +104,7 @@ void checkMotion(const std::vector<TrajectorySample> &samples, const MotionLimit
                                   *limits.maxClimbAngle * kDeg, a.time));
         if (previous.squaredNorm() > 0.0)
         {
-            const double turn = angleBetween(previous, step);
+            const double turn = local::angleBetween(previous, step);
             report.maxTurnAngle = std::max(report.maxTurnAngle, turn);
             if (limits.maxTurnAngle && turn > *limits.maxTurnAngle + kAngleTolerance)
                 violation(report, report.turnViolations,
