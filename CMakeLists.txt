@@ -37,15 +37,40 @@ elseif(AUVPLAN_FUZZ)
   message(WARNING "auvplan: AUVPLAN_FUZZ needs clang (CC=clang CXX=clang++); the fuzz targets are not built")
 endif()
 
-# Everything includes from the repository root: #include "environment/World.h".
 add_library(auvplan_options INTERFACE)
-target_include_directories(auvplan_options INTERFACE ${PROJECT_SOURCE_DIR})
 auvplan_set_warnings(auvplan_options)
+
+# Includes name the library folder (#include "environment/World.h"), but a library sees only
+# the folders it may depend on: each target gets a directory of links to those folders
+# (auvplan_layout in cmake/AuvplanTooling.cmake), so an include the wrong way fails to build.
+# The libraries, in dependency order (each may include only those before it):
+#   common       header-only: the planner registry template
+#   environment  the world and its collision queries
+#   global       the global planner contract, the registry, OMPL planners, "waypoints"
+#   local        the local planner contract, the NMPC of the thesis, its NLP and solvers
+#   baselines    baseline local planners (potential field, RRT replanning)
+#   planners     the one composition point: every built-in planner registered by name
+#   scenario     the scenario model, loader, writer and the built-in mission
+#   verify       the independent safety and motion check (needs only the world)
+#   sim          the mission sequencer and the simulation
+#   report       a run's files and typed failure reasons
+#   campaign     the random scenario generator and the campaign engine
+set(AUVPLAN_LIBRARY_FOLDERS common environment global local baselines planners scenario verify sim report campaign)
+# Programs, tests, examples and benchmarks see every library.
+add_library(auvplan_everything INTERFACE)
+auvplan_layout(auvplan_everything INTERFACE ${AUVPLAN_LIBRARY_FOLDERS} apps bench examples tests)
+target_link_libraries(auvplan_everything INTERFACE auvplan_options)
 
 add_subdirectory(environment)
 add_subdirectory(global)
 add_subdirectory(local)
-add_subdirectory(mission)
+add_subdirectory(baselines)
+add_subdirectory(planners)
+add_subdirectory(scenario)
+add_subdirectory(verify)
+add_subdirectory(sim)
+add_subdirectory(report)
+add_subdirectory(campaign)
 add_subdirectory(bench)   # the benchmark library is part of `auvplan bench`
 add_subdirectory(apps)
 add_subdirectory(tools)

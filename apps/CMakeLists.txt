@@ -7,7 +7,7 @@ add_executable(auvplan
   PlotCommand.cpp
   RunCommand.cpp)
 target_compile_definitions(auvplan PRIVATE AUVPLAN_VERSION="${PROJECT_VERSION}" AUVPLAN_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
-target_link_libraries(auvplan PRIVATE auvplan_mission auvplan_bench CLI11::CLI11 fmt::fmt)
+target_link_libraries(auvplan PRIVATE auvplan_campaign auvplan_planners auvplan_bench auvplan_everything CLI11::CLI11 fmt::fmt)
 set_target_properties(auvplan PROPERTIES RUNTIME_OUTPUT_DIRECTORY ${PROJECT_BINARY_DIR})
 # `auvplan plot` runs tools/plot_run.py from the source tree and inlines the replay bundle
 # that tools/CMakeLists.txt builds.

@@ -1,6 +1,6 @@
 /**
  * @file CampaignCommand.cpp
- * @brief `auvplan campaign`: many random scenarios (mission/ScenarioGenerator.h), each flown
+ * @brief `auvplan campaign`: many random scenarios (campaign/ScenarioGenerator.h), each flown
  *        by a separate `auvplan run` process, summarised with typed failure reasons.
  *
  *   auvplan campaign --count N --seed S [--jobs J] [--shard I/K] --out DIR
@@ -21,9 +21,9 @@
  * Every file is rewritten after each run, so an interrupted campaign leaves what it did.
  */
 #include "apps/Commands.h"
-#include "mission/FailureReason.h"
-#include "mission/RunOutput.h"
-#include "mission/ScenarioGenerator.h"
+#include "campaign/ScenarioGenerator.h"
+#include "report/RunOutput.h"
+#include "sim/FailureReason.h"
 
 #include <CLI/CLI.hpp>
 #include <boost/math/special_functions/beta.hpp>

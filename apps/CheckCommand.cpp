@@ -1,5 +1,5 @@
 #include "apps/Commands.h"
-#include "mission/ScenarioLoader.h"
+#include "scenario/ScenarioLoader.h"
 
 #include <CLI/CLI.hpp>
 #include <fmt/format.h>

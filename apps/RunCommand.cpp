@@ -1,10 +1,9 @@
 #include "apps/Commands.h"
-#include "global/PlannerRegistry.h"
-#include "local/LocalPlanner.h"
-#include "mission/DefaultScenario.h"
-#include "mission/Mission.h"
-#include "mission/RunOutput.h"
-#include "mission/ScenarioLoader.h"
+#include "planners/Planners.h"
+#include "report/RunOutput.h"
+#include "scenario/DefaultScenario.h"
+#include "scenario/ScenarioLoader.h"
+#include "sim/Mission.h"
 
 #include <CLI/CLI.hpp>
 #include <fmt/format.h>
@@ -96,19 +95,16 @@ int runCommand(const RunArguments &args)
         return kExitInvalidInput;
     }
     const mission::Scenario &scenario = *loaded.scenario;
-    if (!args.globalPlanner.empty() && !global::PlannerRegistry::instance().has(args.globalPlanner))
+    if (!args.globalPlanner.empty() && !planners::globalPlanners().has(args.globalPlanner))
     {
         fmt::print(stderr, "auvplan run: --global-planner: {}\n",
-                   global::PlannerRegistry::instance().unknownNameMessage(args.globalPlanner));
+                   planners::globalPlanners().unknownNameMessage(args.globalPlanner));
         return kExitInvalidInput;
     }
-    if (!args.localPlanner.empty() && !local::LocalPlannerRegistry::instance().has(args.localPlanner))
+    if (!args.localPlanner.empty() && !planners::localPlanners().has(args.localPlanner))
     {
-        std::string known;
-        for (const auto &n : local::LocalPlannerRegistry::instance().names())
-            known += (known.empty() ? "" : ", ") + n;
-        fmt::print(stderr, "auvplan run: --local-planner: unknown local planner '{}'; known planners: {}\n",
-                   args.localPlanner, known);
+        fmt::print(stderr, "auvplan run: --local-planner: {}\n",
+                   planners::localPlanners().unknownNameMessage(args.localPlanner));
         return kExitInvalidInput;
     }
     const std::string out = args.out.empty() ? "out/" + scenario.name : args.out;

@@ -3,7 +3,7 @@
 #include "local/IpoptSolver.h"
 #include "local/NloptSolver.h"
 #include "local/NmpcPlanner.h"
-#include "mission/RunOutput.h"
+#include "report/RunOutput.h"
 
 #include <fmt/format.h>
 #include <nlohmann/json.hpp>

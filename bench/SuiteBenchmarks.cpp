@@ -1,10 +1,10 @@
 #include "bench/SuiteBenchmarks.h"
 
+#include "campaign/ScenarioGenerator.h"
 #include "local/NmpcPlanner.h"
-#include "mission/Mission.h"
-#include "mission/RunOutput.h"
-#include "mission/ScenarioGenerator.h"
-#include "mission/ScenarioLoader.h"
+#include "report/RunOutput.h"
+#include "scenario/ScenarioLoader.h"
+#include "sim/Mission.h"
 
 #include <fmt/format.h>
 #include <nlohmann/json.hpp>

@@ -18,7 +18,7 @@
 #include "global/OmplPlanners.h"
 #include "global/OmplProblem.h"
 #include "global/OmplRandomSession.h"
-#include "mission/ScenarioLoader.h"
+#include "scenario/ScenarioLoader.h"
 
 #include <CLI/CLI.hpp>
 #include <fmt/format.h>

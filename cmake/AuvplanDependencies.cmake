@@ -14,10 +14,7 @@ find_package(ompl 1.5 REQUIRED)
 find_package(NLopt 2.7 REQUIRED)   # SLSQP, the dense SQP baseline of the benchmarks
 pkg_check_modules(IPOPT REQUIRED IMPORTED_TARGET ipopt>=3.11)
 
-# OMPL ships variables, not a target.
-add_library(auvplan_ompl INTERFACE)
-target_include_directories(auvplan_ompl SYSTEM INTERFACE ${OMPL_INCLUDE_DIRS})
-target_link_libraries(auvplan_ompl INTERFACE ${OMPL_LIBRARIES} Boost::boost)
+# OMPL ships variables, not a target: global/CMakeLists.txt makes auvplan_global_ompl.
 
 # Ipopt's headers come through pkg-config; mark them SYSTEM.
 add_library(auvplan_ipopt INTERFACE)

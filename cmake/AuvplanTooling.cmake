@@ -21,3 +21,17 @@ if(AUVPLAN_SANITIZE)
   add_compile_options(-fsanitize=address,undefined -fno-omit-frame-pointer -fno-sanitize-recover=undefined)
   add_link_options(-fsanitize=address,undefined)
 endif()
+
+# auvplan_layout(TARGET PRIVATE|INTERFACE FOLDER...): TARGET includes from a directory that
+# holds a link to each FOLDER of the source tree and nothing else, so `#include "x/y.h"`
+# builds only when x is one of the folders the target may depend on. The links are made again
+# at every configure (a folder dropped from the list is gone).
+function(auvplan_layout target scope)
+  set(dir ${PROJECT_BINARY_DIR}/layout/${target})
+  file(REMOVE_RECURSE ${dir}) # removes the links, never what they point to
+  file(MAKE_DIRECTORY ${dir})
+  foreach(folder IN LISTS ARGN)
+    file(CREATE_LINK ${PROJECT_SOURCE_DIR}/${folder} ${dir}/${folder} SYMBOLIC)
+  endforeach()
+  target_include_directories(${target} ${scope} ${dir})
+endfunction()

@@ -4,6 +4,7 @@ add_library(auvplan_environment
   MotionModel.cpp
   World.cpp)
 add_library(auvplan::environment ALIAS auvplan_environment)
+auvplan_layout(auvplan_environment PRIVATE common environment)
 target_link_libraries(auvplan_environment
   PUBLIC auvplan_options auvplan_eigen
   PRIVATE auvplan_fcl)

@@ -6,7 +6,7 @@
  * It is everything a custom planner needs: one class implementing GlobalPlanner (name() and
  * plan()), and one line to register it (see custom_global_planner.cpp):
  * @code
- * PlannerRegistry::instance().add("gridAstar", GridAStarPlanner::factory(), "A* on a grid");
+ * planners::globalPlanners().add("gridAstar", GridAStarPlanner::factory(), "A* on a grid");
  * @endcode
  *
  * The grid has the request's step as its cell size (coarsened so that it has at most

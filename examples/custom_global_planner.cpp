@@ -8,7 +8,8 @@
 #include "examples/GridAStarPlanner.h"
 #include "global/OmplPlannerRegistry.h"
 #include "global/PlannerRegistry.h"
-#include "mission/ScenarioLoader.h"
+#include "planners/Planners.h"
+#include "scenario/ScenarioLoader.h"
 
 #include <ompl/geometric/planners/est/EST.h>
 
@@ -29,17 +30,18 @@ int main(int argc, char **argv)
     const mission::Scenario &scenario = *loaded.scenario;
 
     // (1) A user planner: one class (GridAStarPlanner.h), one line to register it.
-    global::PlannerRegistry::instance().add("gridAstar", examples::GridAStarPlanner::factory(), "A* on a grid");
+    planners::globalPlanners().add("gridAstar", examples::GridAStarPlanner::factory(), "A* on a grid");
 
     // (2) Any OMPL planner, through its allocator: one line too.
-    global::addOmpl("EST", [](const ompl::base::SpaceInformationPtr &si)
-                    { return std::make_shared<ompl::geometric::EST>(si); });
+    global::addOmpl(
+        "EST", [](const ompl::base::SpaceInformationPtr &si) { return std::make_shared<ompl::geometric::EST>(si); },
+        "OMPL EST", {}, planners::globalPlanners());
 
     int failures = 0;
     for (const std::string name : {"gridAstar", "EST", "RRTstar"})
     {
         std::string error;
-        const auto planner = global::PlannerRegistry::instance().create(name, scenario.world, &error);
+        const auto planner = planners::globalPlanners().create(name, scenario.world, &error);
         if (!planner)
         {
             std::fprintf(stderr, "%s\n", error.c_str());

@@ -8,8 +8,9 @@
  */
 #include "examples/GridAStarPlanner.h"
 #include "global/PlannerRegistry.h"
-#include "mission/Mission.h"
-#include "mission/RunOutput.h"
+#include "planners/Planners.h"
+#include "report/RunOutput.h"
+#include "sim/Mission.h"
 
 #include <cstdio>
 #include <string>
@@ -45,7 +46,7 @@ int main(int argc, char **argv)
     scenario.limits.timeS = 300;
 
     // A custom global planner, registered with one line and chosen by name.
-    global::PlannerRegistry::instance().add("gridAstar", examples::GridAStarPlanner::factory(), "A* on a grid");
+    planners::globalPlanners().add("gridAstar", examples::GridAStarPlanner::factory(), "A* on a grid");
     scenario.planner.global.algorithm = "gridAstar";
 
     mission::MissionOptions options;

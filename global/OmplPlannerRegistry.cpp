@@ -5,7 +5,7 @@
 namespace auvplan::global
 {
 void addOmpl(const std::string &name, ompl::base::PlannerAllocator allocator, const std::string &description,
-             const OmplPlannerOptions &options, PlannerRegistry &registry)
+             const OmplPlannerOptions &options, PlannerRegistry &registry, bool optimising)
 {
     if (!allocator)
         throw std::invalid_argument("addOmpl: the allocator for '" + name + "' is empty");
@@ -15,7 +15,8 @@ void addOmpl(const std::string &name, ompl::base::PlannerAllocator allocator, co
         name,
         [name, allocator = std::move(allocator), options](const environment::WorldPtr &world)
         { return std::make_unique<OmplPlanner>(world, name, allocator, options); },
-        description.empty() ? "OMPL planner (user allocator)" : description);
+        description.empty() ? "OMPL planner (user allocator)" : description,
+        optimising ? Capability::Sampling | Capability::Optimising : Capability::Sampling);
 }
 
 } // namespace auvplan::global

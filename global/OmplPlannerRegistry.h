@@ -5,7 +5,7 @@
  * @code
  * #include <ompl/geometric/planners/est/EST.h>
  * addOmpl("EST", [](const ompl::base::SpaceInformationPtr &si)
- *                { return std::make_shared<ompl::geometric::EST>(si); });
+ *                { return std::make_shared<ompl::geometric::EST>(si); }, "OMPL EST", {}, planners::globalPlanners());
  * @endcode
  * The planner then plans in the world's space with the exact motion validator, the
  * path-length objective, simplification and resampling, like the built-in ones (OmplPlanner.h).
@@ -22,11 +22,12 @@
 namespace auvplan::global
 {
 /**
- * @brief Registers @p allocator under @p name in @p registry (the process-wide one by
- *        default); each created planner is an OmplPlanner with @p options.
+ * @brief Registers @p allocator under @p name in @p registry (planners::globalPlanners() for
+ *        the process-wide one); each created planner is an OmplPlanner with @p options, declared
+ *        Sampling (and Optimising when @p optimising: OMPL's PlannerSpecs::optimizingPaths).
  * @throws std::invalid_argument as PlannerRegistry::add() does.
  */
-void addOmpl(const std::string &name, ompl::base::PlannerAllocator allocator, const std::string &description = {},
-             const OmplPlannerOptions &options = {}, PlannerRegistry &registry = PlannerRegistry::instance());
+void addOmpl(const std::string &name, ompl::base::PlannerAllocator allocator, const std::string &description,
+             const OmplPlannerOptions &options, PlannerRegistry &registry, bool optimising = false);
 
 } // namespace auvplan::global

@@ -59,20 +59,21 @@ const std::vector<OmplPlannerInfo> &builtinOmplPlanners()
 {
     static const std::vector<OmplPlannerInfo> planners{
         {"RRTstar", "OMPL RRT*: asymptotically optimal rapidly-exploring random tree (default)",
-         allocate<og::RRTstar>()},
+         allocate<og::RRTstar>(), true},
         {"InformedRRTstar", "OMPL Informed RRT*: RRT* sampling the ellipsoid that can improve the solution",
-         allocate<og::InformedRRTstar>()},
+         allocate<og::InformedRRTstar>(), true},
         {"SORRTstar", "OMPL Sorted RRT*: Informed RRT* with samples ordered by heuristic cost",
-         allocate<og::SORRTstar>()},
-        {"RRTsharp", "OMPL RRT#: RRT* with cost-to-come propagation", allocate<og::RRTsharp>()},
-        {"RRTXstatic", "OMPL RRTX (static): RRT* with rewiring cascades", allocate<og::RRTXstatic>()},
-        {"BITstar", "OMPL BIT*: batch informed trees", allocateNamed<og::BITstar>("kBITstar")},
-        {"ABITstar", "OMPL ABIT*: advanced batch informed trees", allocateNamed<og::ABITstar>("kABITstar")},
-        {"AITstar", "OMPL AIT*: adaptively informed trees", allocate<og::AITstar>()},
-        {"PRMstar", "OMPL PRM*: asymptotically optimal roadmap (runs threads)", allocate<og::PRMstar>()},
-        {"LazyPRMstar", "OMPL Lazy PRM*: PRM* checking edges only on candidate paths", allocate<og::LazyPRMstar>()},
-        {"PRM", "OMPL PRM: probabilistic roadmap (runs threads)", allocate<og::PRM>()},
-        {"LazyPRM", "OMPL Lazy PRM", allocate<og::LazyPRM>()},
+         allocate<og::SORRTstar>(), true},
+        {"RRTsharp", "OMPL RRT#: RRT* with cost-to-come propagation", allocate<og::RRTsharp>(), true},
+        {"RRTXstatic", "OMPL RRTX (static): RRT* with rewiring cascades", allocate<og::RRTXstatic>(), true},
+        {"BITstar", "OMPL BIT*: batch informed trees", allocateNamed<og::BITstar>("kBITstar"), true},
+        {"ABITstar", "OMPL ABIT*: advanced batch informed trees", allocateNamed<og::ABITstar>("kABITstar"), true},
+        {"AITstar", "OMPL AIT*: adaptively informed trees", allocate<og::AITstar>(), true},
+        {"PRMstar", "OMPL PRM*: asymptotically optimal roadmap (runs threads)", allocate<og::PRMstar>(), true},
+        {"LazyPRMstar", "OMPL Lazy PRM*: PRM* checking edges only on candidate paths", allocate<og::LazyPRMstar>(),
+         true},
+        {"PRM", "OMPL PRM: probabilistic roadmap (runs threads)", allocate<og::PRM>(), true},
+        {"LazyPRM", "OMPL Lazy PRM", allocate<og::LazyPRM>(), true},
         {"FMT", "OMPL FMT*: fast marching tree over a fixed batch of samples", allocate<og::FMT>()},
         {"BFMT", "OMPL BFMT*: bidirectional FMT*", allocate<og::BFMT>()},
         {"RRTConnect", "OMPL RRT-Connect: bidirectional RRT, first solution", allocate<og::RRTConnect>()},
@@ -81,8 +82,8 @@ const std::vector<OmplPlannerInfo> &builtinOmplPlanners()
         {"LBTRRT", "OMPL LBT-RRT: lower-bound tree RRT, near-optimal", allocate<og::LBTRRT>()},
         {"TRRT", "OMPL T-RRT: transition-based RRT", allocate<og::TRRT>()},
         {"BiTRRT", "OMPL Bi-T-RRT: bidirectional T-RRT", allocate<og::BiTRRT>()},
-        {"SPARS", "OMPL SPARS: sparse roadmap spanner (runs threads)", allocate<og::SPARS>()},
-        {"SPARStwo", "OMPL SPARS2: sparse roadmap spanner (runs threads)", allocate<og::SPARStwo>()},
+        {"SPARS", "OMPL SPARS: sparse roadmap spanner (runs threads)", allocate<og::SPARS>(), true},
+        {"SPARStwo", "OMPL SPARS2: sparse roadmap spanner (runs threads)", allocate<og::SPARStwo>(), true},
         {"KPIECE1", "OMPL KPIECE: projection-based exploration", allocate<og::KPIECE1>()},
         {"BKPIECE1", "OMPL BKPIECE: bidirectional KPIECE", allocate<og::BKPIECE1>()},
         {"LBKPIECE1", "OMPL LBKPIECE: lazy bidirectional KPIECE", allocate<og::LBKPIECE1>()},
@@ -104,7 +105,7 @@ void registerOmplPlanners(PlannerRegistry &registry)
             info.name,
             [name = info.name, allocator = info.allocator](const environment::WorldPtr &world)
             { return std::make_unique<OmplPlanner>(world, name, allocator); },
-            info.description);
+            info.description, info.optimising ? Capability::Sampling | Capability::Optimising : Capability::Sampling);
     }
 }
 

@@ -38,12 +38,16 @@ struct OmplPlannerInfo
     std::string name;
     std::string description;
     OmplPlannerAllocator allocator;
+    /** Asymptotically (near-)optimal in path length: OMPL's PlannerSpecs::optimizingPaths
+        (tests/global/PlannerRegistryTest.cpp checks the two agree). */
+    bool optimising{false};
 };
 
 /** @brief The built-in OMPL planners, in registration order. */
 const std::vector<OmplPlannerInfo> &builtinOmplPlanners();
 
-/** @brief Adds every builtinOmplPlanners() entry to @p registry as an OmplPlanner. */
+/** @brief Adds every builtinOmplPlanners() entry to @p registry as an OmplPlanner (capabilities:
+ *         Sampling, and Optimising where OmplPlannerInfo::optimising). */
 void registerOmplPlanners(PlannerRegistry &registry);
 
 } // namespace auvplan::global

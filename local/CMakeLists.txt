@@ -1,7 +1,6 @@
 # auvplan::local: the NMPC local planner of the thesis on Ipopt, and the local-planner contract.
 add_library(auvplan_local
   ActivePerception.cpp
-  ApfPlanner.cpp
   CollisionPrediction.cpp
   HorizonExtension.cpp
   InitialPathUpdate.cpp
@@ -14,6 +13,7 @@ add_library(auvplan_local
   PathResolution.cpp
   PlanCheck.cpp)
 add_library(auvplan::local ALIAS auvplan_local)
+auvplan_layout(auvplan_local PRIVATE common environment local)
 target_link_libraries(auvplan_local
   PUBLIC auvplan_environment
   PRIVATE auvplan_ipopt NLopt::nlopt fmt::fmt)

@@ -1,6 +1,5 @@
 #include "local/LocalPlanner.h"
 
-#include "local/ApfPlanner.h"
 #include "local/NmpcPlanner.h"
 
 #include <algorithm>
@@ -66,55 +65,13 @@ const char *toString(LocalPlanStatus status)
     return "unknown";
 }
 
-LocalPlannerRegistry::LocalPlannerRegistry()
+void registerBuiltinPlanners(LocalPlannerRegistry &registry)
 {
-    add(
+    registry.add(
         "nmpc",
         [](const environment::WorldPtr &world, const LocalPlannerSettings &settings)
         { return std::make_unique<NmpcPlanner>(world, settings); },
-        "NMPC of the thesis on Ipopt (default)");
-    add(
-        "apf",
-        [](const environment::WorldPtr &world, const LocalPlannerSettings &settings)
-        { return std::make_unique<ApfPlanner>(world, settings); },
-        "artificial potential field (baseline)");
-}
-
-LocalPlannerRegistry &LocalPlannerRegistry::instance()
-{
-    static LocalPlannerRegistry registry;
-    return registry;
-}
-
-void LocalPlannerRegistry::add(const std::string &name, LocalPlannerFactory factory, const std::string &description)
-{
-    const auto it = std::find_if(entries_.begin(), entries_.end(), [&](const Entry &e) { return e.name == name; });
-    if (it != entries_.end())
-        *it = Entry{name, std::move(factory), description};
-    else
-        entries_.push_back(Entry{name, std::move(factory), description});
-}
-
-bool LocalPlannerRegistry::has(const std::string &name) const
-{
-    return std::any_of(entries_.begin(), entries_.end(), [&](const Entry &e) { return e.name == name; });
-}
-
-std::vector<std::string> LocalPlannerRegistry::names() const
-{
-    std::vector<std::string> out;
-    for (const auto &e : entries_)
-        out.push_back(e.name);
-    return out;
-}
-
-std::unique_ptr<LocalPlanner> LocalPlannerRegistry::create(const std::string &name, const environment::WorldPtr &world,
-                                                           const LocalPlannerSettings &settings) const
-{
-    for (const auto &e : entries_)
-        if (e.name == name)
-            return e.factory(world, settings);
-    return nullptr;
+        "NMPC of the thesis on Ipopt (default)", Capability::Optimising);
 }
 
 } // namespace auvplan::local

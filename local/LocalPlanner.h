@@ -10,6 +10,7 @@
  * check, and the moving-obstacle check over the commit time unless its status says Failed.
  */
 
+#include "common/Registry.h"
 #include "environment/World.h"
 #include "local/ActivePerception.h"
 #include "local/CollisionPrediction.h"
@@ -164,28 +165,27 @@ protected:
 using LocalPlannerFactory =
     std::function<std::unique_ptr<LocalPlanner>(const environment::WorldPtr &, const LocalPlannerSettings &)>;
 
-/** @brief Registry of local planners by name ("nmpc" built in). */
-class LocalPlannerRegistry
+/** @brief Name -> factory of local planners (common/Registry.h); planners::localPlanners()
+ *         (planners/Planners.h) is the process-wide one with every built-in planner. */
+class LocalPlannerRegistry : public Registry<LocalPlannerFactory>
 {
 public:
-    static LocalPlannerRegistry &instance();
-
-    void add(const std::string &name, LocalPlannerFactory factory, const std::string &description = "");
-    bool has(const std::string &name) const;
-    std::vector<std::string> names() const;
-    /** @brief nullptr when unknown. */
-    std::unique_ptr<LocalPlanner> create(const std::string &name, const environment::WorldPtr &world,
-                                         const LocalPlannerSettings &settings) const;
-
-private:
-    LocalPlannerRegistry();
-    struct Entry
+    LocalPlannerRegistry()
+      : Registry<LocalPlannerFactory>("local planner")
     {
-        std::string name;
-        LocalPlannerFactory factory;
-        std::string description;
-    };
-    std::vector<Entry> entries_;
+    }
+
+    /** @brief A new planner @p name, or nullptr when unknown (then @p error, if given, says so
+     *         and lists the known ones). */
+    std::unique_ptr<LocalPlanner> create(const std::string &name, const environment::WorldPtr &world,
+                                         const LocalPlannerSettings &settings, std::string *error = nullptr) const
+    {
+        const LocalPlannerFactory factory = factoryOf(name, error);
+        return factory ? factory(world, settings) : nullptr;
+    }
 };
+
+/** @brief Adds the local planners this library ships ("nmpc") to @p registry. */
+void registerBuiltinPlanners(LocalPlannerRegistry &registry);
 
 } // namespace auvplan::local

@@ -5,10 +5,10 @@
 #
 # Builds tests/fuzz/scenario_loader_fuzzer with clang, libFuzzer, ASan and UBSan (the loader and
 # everything it links instrumented the same way) in $BUILD_DIR (default build-fuzz), seeds it
-# from scenarios/, tests/mission/data/ and the regression inputs tests/mission/data/fuzz/, and
+# from scenarios/, tests/data/ and the regression inputs tests/data/fuzz/, and
 # runs it. New interesting inputs go to $BUILD_DIR/fuzz-corpus (kept between runs); crashes,
 # leaks, timeouts and out-of-memory inputs go to $CRASH_DIR (default $BUILD_DIR/fuzz-crashes).
-# Every input found there should become a file in tests/mission/data/fuzz/ (the
+# Every input found there should become a file in tests/data/fuzz/ (the
 # FuzzRegression tests then check it gives a clean error).
 #
 # Environment: BUILD_DIR, CRASH_DIR, FUZZ_JOBS (parallel fuzzing processes, default 1),
@@ -43,8 +43,8 @@ cmake --build "$BUILD_DIR" --target scenario_loader_fuzzer --parallel "$JOBS" ||
 
 corpus="$BUILD_DIR/fuzz-corpus"
 mkdir -p "$corpus" "$CRASH_DIR"
-seeds=("$ROOT/scenarios" "$ROOT/tests/mission/data")
-[[ -d "$ROOT/tests/mission/data/fuzz" ]] && seeds+=("$ROOT/tests/mission/data/fuzz")
+seeds=("$ROOT/scenarios" "$ROOT/tests/data")
+[[ -d "$ROOT/tests/data/fuzz" ]] && seeds+=("$ROOT/tests/data/fuzz")
 parallel=()
 if (( FUZZ_JOBS > 1 )); then
   parallel=(-jobs="$FUZZ_JOBS" -workers="$FUZZ_JOBS")

@@ -6,7 +6,7 @@ include(GoogleTest)
 function(auvplan_add_test_suite name)
   cmake_parse_arguments(ARG "" "" "SOURCES;LIBS" ${ARGN})
   add_executable(${name} ${ARG_SOURCES})
-  target_link_libraries(${name} PRIVATE ${ARG_LIBS} GTest::gtest GTest::gmock GTest::gtest_main auvplan_options)
+  target_link_libraries(${name} PRIVATE ${ARG_LIBS} GTest::gtest GTest::gmock GTest::gtest_main auvplan_everything)
   target_include_directories(${name} PRIVATE ${CMAKE_CURRENT_FUNCTION_LIST_DIR})
   target_compile_definitions(${name} PRIVATE AUVPLAN_SOURCE_DIR="${PROJECT_SOURCE_DIR}"
                                              AUVPLAN_BINARY_DIR="${PROJECT_BINARY_DIR}")
@@ -19,7 +19,11 @@ endfunction()
 add_subdirectory(environment)
 add_subdirectory(global)
 add_subdirectory(local)
-add_subdirectory(mission)
+add_subdirectory(scenario)
+add_subdirectory(verify)
+add_subdirectory(sim)
+add_subdirectory(report)
+add_subdirectory(campaign)
 add_subdirectory(apps)
 add_subdirectory(tools)
 
@@ -28,10 +32,17 @@ add_subdirectory(tools)
 find_program(AUVPLAN_CLANG_FORMAT NAMES clang-format clang-format-14)
 if(AUVPLAN_CLANG_FORMAT)
   file(GLOB_RECURSE _auvplan_formatted CONFIGURE_DEPENDS
+       ${PROJECT_SOURCE_DIR}/common/*.h
        ${PROJECT_SOURCE_DIR}/environment/*.cpp ${PROJECT_SOURCE_DIR}/environment/*.h
        ${PROJECT_SOURCE_DIR}/global/*.cpp ${PROJECT_SOURCE_DIR}/global/*.h
        ${PROJECT_SOURCE_DIR}/local/*.cpp ${PROJECT_SOURCE_DIR}/local/*.h
-       ${PROJECT_SOURCE_DIR}/mission/*.cpp ${PROJECT_SOURCE_DIR}/mission/*.h
+       ${PROJECT_SOURCE_DIR}/baselines/*.cpp ${PROJECT_SOURCE_DIR}/baselines/*.h
+       ${PROJECT_SOURCE_DIR}/planners/*.cpp ${PROJECT_SOURCE_DIR}/planners/*.h
+       ${PROJECT_SOURCE_DIR}/scenario/*.cpp ${PROJECT_SOURCE_DIR}/scenario/*.h
+       ${PROJECT_SOURCE_DIR}/verify/*.cpp ${PROJECT_SOURCE_DIR}/verify/*.h
+       ${PROJECT_SOURCE_DIR}/sim/*.cpp ${PROJECT_SOURCE_DIR}/sim/*.h
+       ${PROJECT_SOURCE_DIR}/report/*.cpp ${PROJECT_SOURCE_DIR}/report/*.h
+       ${PROJECT_SOURCE_DIR}/campaign/*.cpp ${PROJECT_SOURCE_DIR}/campaign/*.h
        ${PROJECT_SOURCE_DIR}/apps/*.cpp ${PROJECT_SOURCE_DIR}/apps/*.h
        ${PROJECT_SOURCE_DIR}/bench/*.cpp ${PROJECT_SOURCE_DIR}/bench/*.h
        ${PROJECT_SOURCE_DIR}/examples/*.cpp ${PROJECT_SOURCE_DIR}/examples/*.h

@@ -19,7 +19,7 @@ import yaml
 #: Files a run directory must hold for the figures and the replay.
 REQUIRED_FILES = ("summary.json", "trajectory.csv", "global_path.csv", "plans.csv")
 
-#: Vehicle defaults of the scenario format (mission/Scenario.h).
+#: Vehicle defaults of the scenario format (scenario/Scenario.h).
 DEFAULT_VEHICLE_RADIUS = 0.5
 DEFAULT_OBSERVATION_DISTANCE = 2.0
 #: Smallest depth range of the depth colour scale (m).

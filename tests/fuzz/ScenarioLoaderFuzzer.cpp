@@ -2,8 +2,8 @@
 // scripts/fuzz.sh). Any input must give either a scenario or errors naming the file, never a
 // crash, a sanitizer report or a hang; a scenario that loads must write back (ScenarioWriter)
 // to a file that loads again to the same file text.
-#include "mission/ScenarioLoader.h"
-#include "mission/ScenarioWriter.h"
+#include "scenario/ScenarioLoader.h"
+#include "scenario/ScenarioWriter.h"
 
 #include <cstddef>
 #include <cstdint>

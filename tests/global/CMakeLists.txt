@@ -9,4 +9,4 @@ auvplan_add_test_suite(test_global
     OmplPlannerTest.cpp
     LegPlanningTest.cpp
     WaypointPlannerTest.cpp
-  LIBS auvplan_global auvplan_mission)
+  LIBS auvplan_global auvplan_planners auvplan_scenario)

@@ -3,7 +3,7 @@
 // and their legs as planning requests.
 #include "environment/World.h"
 #include "global/GlobalPlanner.h"
-#include "mission/ScenarioLoader.h"
+#include "scenario/ScenarioLoader.h"
 
 #include <gtest/gtest.h>
 

@@ -2,6 +2,7 @@
 #include "global/LegPlanning.h"
 
 #include "global/PlannerRegistry.h"
+#include "planners/Planners.h"
 #include "tests/global/GlobalTestSupport.h"
 
 #include <gmock/gmock.h>
@@ -19,7 +20,7 @@ using ::testing::StartsWith;
 TEST(LegPlanningTest, EveryLegOfAMultiGoalMissionGetsItsOwnPlan)
 {
     const mission::Scenario scenario = test::loadScenario("case6_obstacle_rich");
-    const auto planner = PlannerRegistry::instance().create("RRTstar", scenario.world);
+    const auto planner = planners::globalPlanners().create("RRTstar", scenario.world);
     const mission::VehicleSpec &vehicle = scenario.vehicles.front();
     PlanRequest settings;
     settings.vehicleRadius = vehicle.radius;
@@ -60,7 +61,7 @@ TEST(LegPlanningTest, EveryLegOfAMultiGoalMissionGetsItsOwnPlan)
 
 TEST(LegPlanningTest, ViaPointsGoToTheirLegAndFailedLegsWriteNoRows)
 {
-    const auto planner = PlannerRegistry::instance().create("waypoints", test::sphereWorld());
+    const auto planner = planners::globalPlanners().create("waypoints", test::sphereWorld());
     const std::vector<Vec3> goals{{18, 2, 5}, {18, 18, 5}};
     // Leg 0 has its via point inside the sphere (no solution); leg 1 goes straight.
     const std::vector<std::vector<Vec3>> via{{{10, 10, 5}}};

@@ -6,6 +6,7 @@
 #include "global/OmplPlanners.h"
 #include "global/PlannerRegistry.h"
 #include "local/Path.h"
+#include "planners/Planners.h"
 #include "tests/global/GlobalTestSupport.h"
 
 #include <gmock/gmock.h>
@@ -37,7 +38,7 @@ constexpr double kInfinity = std::numeric_limits<double>::infinity();
 std::unique_ptr<OmplPlanner> makeOmplPlanner(const std::string &name, const environment::WorldPtr &world,
                                              const OmplPlannerOptions &options = {})
 {
-    std::unique_ptr<GlobalPlanner> created = PlannerRegistry::instance().create(name, world);
+    std::unique_ptr<GlobalPlanner> created = planners::globalPlanners().create(name, world);
     auto *ompl = dynamic_cast<OmplPlanner *>(created.get());
     if (!ompl)
         throw std::runtime_error(name + " is not an OMPL planner");
@@ -99,7 +100,7 @@ TEST_P(ShippedScenarioTest, EveryLegSucceedsForTwentySeedsWithinOneSecond)
 TEST_P(ShippedScenarioTest, DefaultSettingsSolveEveryLeg)
 {
     const mission::Scenario scenario = test::loadScenario(GetParam());
-    const auto planner = PlannerRegistry::instance().create(scenario.planner.global.algorithm, scenario.world);
+    const auto planner = planners::globalPlanners().create(scenario.planner.global.algorithm, scenario.world);
     ASSERT_NE(planner, nullptr);
     for (test::Leg leg : test::legsOf(scenario))
     {

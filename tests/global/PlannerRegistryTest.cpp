@@ -5,10 +5,13 @@
 #include "examples/GridAStarPlanner.h"
 #include "global/OmplPlannerRegistry.h"
 #include "global/OmplPlanners.h"
+#include "planners/Planners.h"
 #include "tests/global/GlobalTestSupport.h"
 
 #include <gmock/gmock.h>
 #include <gtest/gtest.h>
+#include <ompl/base/SpaceInformation.h>
+#include <ompl/base/spaces/RealVectorStateSpace.h>
 #include <ompl/geometric/planners/est/EST.h>
 
 namespace auvplan::global
@@ -19,7 +22,7 @@ using ::testing::HasSubstr;
 
 TEST(PlannerRegistryTest, TheBuiltInPlannersAreRegistered)
 {
-    const PlannerRegistry &registry = PlannerRegistry::instance();
+    const PlannerRegistry &registry = planners::globalPlanners();
     EXPECT_TRUE(registry.has(kDefaultGlobalPlanner));
     EXPECT_TRUE(registry.has("waypoints"));
     for (const std::string name : {"RRTstar", "InformedRRTstar", "BITstar", "ABITstar", "AITstar", "PRMstar",
@@ -40,7 +43,7 @@ TEST(PlannerRegistryTest, CreatedPlannersCarryTheirName)
     const auto world = test::sphereWorld();
     for (const std::string name : {"RRTstar", "BITstar", "waypoints"})
     {
-        const auto planner = PlannerRegistry::instance().create(name, world);
+        const auto planner = planners::globalPlanners().create(name, world);
         ASSERT_NE(planner, nullptr) << name;
         EXPECT_EQ(planner->name(), name);
         EXPECT_EQ(planner->world(), world);
@@ -50,7 +53,7 @@ TEST(PlannerRegistryTest, CreatedPlannersCarryTheirName)
 TEST(PlannerRegistryTest, AnUnknownNameGivesNullAndAClearErrorListingTheKnownNames)
 {
     std::string error;
-    EXPECT_EQ(PlannerRegistry::instance().create("rrtstar", test::sphereWorld(), &error), nullptr);
+    EXPECT_EQ(planners::globalPlanners().create("rrtstar", test::sphereWorld(), &error), nullptr);
     EXPECT_THAT(error, HasSubstr("unknown global planner 'rrtstar'"));
     EXPECT_THAT(error, HasSubstr("did you mean 'RRTstar'?"));
     EXPECT_THAT(error, HasSubstr("known planners: "));
@@ -58,9 +61,9 @@ TEST(PlannerRegistryTest, AnUnknownNameGivesNullAndAClearErrorListingTheKnownNam
     EXPECT_THAT(error, HasSubstr("waypoints"));
 
     error.clear();
-    EXPECT_EQ(PlannerRegistry::instance().create("Dijkstra", test::sphereWorld(), &error), nullptr);
+    EXPECT_EQ(planners::globalPlanners().create("Dijkstra", test::sphereWorld(), &error), nullptr);
     EXPECT_THAT(error, HasSubstr("unknown global planner 'Dijkstra'; known planners: "));
-    EXPECT_EQ(PlannerRegistry::instance().create("Dijkstra", test::sphereWorld()), nullptr); // no error wanted
+    EXPECT_EQ(planners::globalPlanners().create("Dijkstra", test::sphereWorld()), nullptr); // no error wanted
 }
 
 TEST(PlannerRegistryTest, MisuseThrows)
@@ -96,9 +99,9 @@ TEST(PlannerRegistryTest, AUserPlannerIsRegisteredWithOneLineAndPlansByName)
     }
 
     // The process-wide registry takes it the same way.
-    if (!PlannerRegistry::instance().has("gridAstar"))
-        PlannerRegistry::instance().add("gridAstar", examples::GridAStarPlanner::factory(), "A* on a grid");
-    EXPECT_NE(PlannerRegistry::instance().create("gridAstar", scenario.world), nullptr);
+    if (!planners::globalPlanners().has("gridAstar"))
+        planners::globalPlanners().add("gridAstar", examples::GridAStarPlanner::factory(), "A* on a grid");
+    EXPECT_NE(planners::globalPlanners().create("gridAstar", scenario.world), nullptr);
 }
 
 TEST(PlannerRegistryTest, TheUserPlannerReportsItsStatuses)
@@ -132,6 +135,48 @@ TEST(PlannerRegistryTest, AnOmplAllocatorIsPluggedInByName)
     test::Leg leg = test::legsOf(scenario).front();
     const PlanResult result = planner->plan(leg.request);
     test::expectFlyable(*scenario.world, leg.request, result, "EST");
+}
+
+TEST(PlannerRegistryTest, CapabilitiesAreDeclaredNotInferredFromNames)
+{
+    const PlannerRegistry &registry = planners::globalPlanners();
+    EXPECT_TRUE(registry.capabilities("waypoints").has(Capability::FollowsViaPoints));
+    EXPECT_FALSE(registry.capabilities("waypoints").has(Capability::Sampling));
+    EXPECT_FALSE(registry.capabilities("RRTstar").has(Capability::FollowsViaPoints));
+    EXPECT_TRUE(registry.capabilities("RRTstar").has(Capability::Sampling));
+    EXPECT_EQ(registry.capabilities("no such planner"), Capabilities{});
+
+    // Optimising is what OMPL itself says of the planner (PlannerSpecs::optimizingPaths).
+    auto space = std::make_shared<ompl::base::RealVectorStateSpace>(3);
+    ompl::base::RealVectorBounds bounds(3);
+    bounds.setLow(0.0);
+    bounds.setHigh(1.0);
+    space->setBounds(bounds);
+    const auto si = std::make_shared<ompl::base::SpaceInformation>(space);
+    for (const auto &info : builtinOmplPlanners())
+    {
+        const ompl::base::PlannerPtr planner = info.allocator(si);
+        EXPECT_EQ(registry.capabilities(info.name).has(Capability::Optimising), planner->getSpecs().optimizingPaths)
+            << info.name;
+    }
+}
+
+TEST(PlannerRegistryTest, TheLocalPlannersComeFromTheSameCompositionPointWithTheSameRules)
+{
+    local::LocalPlannerRegistry &registry = planners::localPlanners();
+    // Every built-in, before any scenario was loaded or mission run.
+    EXPECT_EQ(registry.names(), (std::vector<std::string>{"apf", "nmpc", "rrt_replan"}));
+    EXPECT_TRUE(registry.capabilities("nmpc").has(Capability::Optimising));
+    EXPECT_FALSE(registry.capabilities("apf").has(Capability::Optimising));
+    const local::LocalPlannerFactory factory = registry.entries().front().factory;
+    EXPECT_THROW(registry.add("nmpc", factory), std::invalid_argument); // never silently replaced
+    std::string error;
+    EXPECT_EQ(registry.create("NMPC", test::sphereWorld(), local::LocalPlannerSettings{}, &error), nullptr);
+    EXPECT_THAT(error, HasSubstr("unknown local planner 'NMPC' (did you mean 'nmpc'?); known planners: apf, nmpc, "
+                                 "rrt_replan"));
+    const auto planner = registry.create("rrt_replan", test::sphereWorld(), local::LocalPlannerSettings{});
+    ASSERT_NE(planner, nullptr);
+    EXPECT_EQ(planner->name(), "rrt_replan");
 }
 
 } // namespace

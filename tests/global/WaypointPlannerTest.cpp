@@ -2,6 +2,7 @@
 #include "global/WaypointPlanner.h"
 
 #include "global/PlannerRegistry.h"
+#include "planners/Planners.h"
 #include "tests/global/GlobalTestSupport.h"
 
 #include <gmock/gmock.h>
@@ -119,7 +120,7 @@ vehicles:
     const mission::LoadResult loaded = mission::loadScenarioText(text, "waypoint_route.yaml");
     ASSERT_TRUE(loaded.ok()) << loaded.errorText();
     const mission::Scenario &scenario = *loaded.scenario;
-    const auto planner = PlannerRegistry::instance().create(scenario.planner.global.algorithm, scenario.world);
+    const auto planner = planners::globalPlanners().create(scenario.planner.global.algorithm, scenario.world);
     ASSERT_NE(planner, nullptr);
     const std::vector<test::Leg> legs = test::legsOf(scenario);
     ASSERT_EQ(legs.size(), 2u);

@@ -8,4 +8,4 @@ auvplan_add_test_suite(test_local
     NmpcPlannerTest.cpp
     NmpcProblemTest.cpp
     PathResolutionTest.cpp
-  LIBS auvplan_local)
+  LIBS auvplan_local auvplan_planners auvplan_scenario)

@@ -1,0 +1,95 @@
+#pragma once
+/**
+ * @file ScenarioGenerator.h
+ * @brief Seeded random fish-farm scenarios for reliability campaigns (`auvplan campaign`).
+ *
+ * A scenario is a net cage of a real size (20-50 m in diameter, 15-48 m deep) with what is
+ * found in one: buoys and ballast weights (spheres, some on or through the net), feed pipes,
+ * beams through the net and sensor frames (boxes), fish schools circling or swimming back and
+ * forth and ROVs crossing (the three motion models, at most ~1.5 m/s), points of interest on
+ * or near the net and on structures, 1-3 vehicles (0.3-0.7 m radius, 0.6-1.5 m/s) with 1-4
+ * goals each, and planner settings around the thesis's (some with turn or climb limits, known
+ * motion prediction or opportunistic inspection).
+ *
+ * Every scenario is valid by the contract and fair:
+ *  - starts and goals keep `freeMargin` of static clearance (beyond the vehicle radius and the
+ *    net clearance); starts are `vehicleSeparation` apart and `movingStartMargin` from every
+ *    moving obstacle at t = 0;
+ *  - every goal is connected to its vehicle's start through free water: a flood fill over a
+ *    grid of `reachabilityCell` metres, cells and the segments between them checked exactly
+ *    (World::segmentIsFree). Goals in pockets walled off by structures and the net are not
+ *    generated (a planner cannot reach them; the grid may also reject goals reachable only
+ *    through passages narrower than about one cell);
+ *  - goals of different vehicles keep apart (a vehicle parks at its last goal);
+ *  - no moving obstacle parks for good: circling schools circle past the time limit,
+ *    oscillations repeat, crossing ROVs leave;
+ *  - the time limit is three times a straight-line estimate of the mission plus a minute.
+ * Nothing else is excluded, and some hard cases are made on purpose: a structure on the
+ * straight line of a leg (for up to one leg per vehicle, when the scenario stays fair), ROVs
+ * and schools aimed at where a vehicle would be if it flew straight; obstacles may crowd the
+ * vehicles, moving obstacles may be faster than the vehicles and cross their goals, points of
+ * interest may be impossible to observe (on the net, closer than the net clearance allows).
+ *
+ * The same seed gives the same file with the same generator version (kGeneratorVersion);
+ * the file, not the seed, is what replays a run across versions.
+ */
+
+#include "scenario/Scenario.h"
+#include "scenario/ScenarioWriter.h"
+
+#include <cstddef>
+#include <cstdint>
+#include <string>
+
+namespace auvplan::mission
+{
+/** @brief Bumped whenever the same seed would give a different scenario. */
+inline constexpr int kGeneratorVersion = 1;
+
+/** @brief What the generator draws from. Aggregate with defaults; validate() explains. */
+struct GeneratorOptions
+{
+    double minCageDiameter{20.0}; ///< m
+    double maxCageDiameter{50.0}; ///< m
+    double minCageDepth{15.0};    ///< m
+    double maxCageDepth{48.0};    ///< m
+    int maxVehicles{3};           ///< 1 .. this many vehicles
+    int maxGoals{4};              ///< 1 .. this many goals per vehicle
+    int maxStaticObstacles{8};    ///< 0 .. this many spheres and boxes (plus up to one per vehicle in the way of a leg)
+    int maxMovingObstacles{4};    ///< 0 .. this many moving obstacles
+    int maxPointsOfInterest{6};   ///< 0 .. this many points of interest
+    double maxObstacleSpeed{1.5}; ///< m/s, fastest moving obstacle
+    double freeMargin{1.0};       ///< m of static clearance around starts and goals
+    double movingStartMargin{3.0}; ///< m between a start and every moving obstacle at t = 0 (surfaces)
+    double vehicleSeparation{2.0}; ///< m between the vehicles' starts (surfaces)
+    double goalSeparation{2.0};    ///< m between goals of different vehicles (surfaces), and between consecutive goals
+    double reachabilityCell{1.0};  ///< m, grid of the reachability flood fill
+
+    /** @brief Empty when valid, else what is wrong. */
+    std::string validate() const;
+};
+
+/** @brief A generated scenario. */
+struct GeneratedScenario
+{
+    std::uint64_t seed{0};
+    std::string text;  ///< the scenario file (auvplan-scenario/1)
+    Scenario scenario; ///< loadScenarioText(text), so exactly what a run of the file sees
+    ScenarioComments comments;
+};
+
+/**
+ * @brief The seed of scenario @p index of a campaign with seed @p campaignSeed:
+ *        campaignSeed + index (so that scenario names read random_<seed> in order, and any
+ *        shard derives the same seeds).
+ */
+std::uint64_t campaignScenarioSeed(std::uint64_t campaignSeed, std::size_t index);
+
+/**
+ * @brief The scenario of @p seed, named `random_<seed>`. Throws std::invalid_argument for
+ *        invalid options, std::logic_error when the generated file does not load (a
+ *        generator defect).
+ */
+GeneratedScenario generateScenario(std::uint64_t seed, const GeneratorOptions &options = {});
+
+} // namespace auvplan::mission

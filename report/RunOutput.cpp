@@ -1,0 +1,204 @@
+#include "report/RunOutput.h"
+
+#include <fmt/format.h>
+#include <fmt/os.h>
+#include <nlohmann/json.hpp>
+
+#include <algorithm>
+#include <cerrno>
+#include <cmath>
+#include <cstring>
+#include <filesystem>
+#include <fstream>
+#include <sstream>
+
+namespace auvplan::mission
+{
+namespace
+{
+using nlohmann::json;
+
+json point(const Vec3 &p)
+{
+    return json::array({p.x(), p.y(), p.z()});
+}
+
+/// Rounds for JSON so that the text does not carry noise digits (and stays reproducible).
+double rounded(double value, double unit = 1e-6)
+{
+    if (!std::isfinite(value))
+        return value;
+    const double scale = std::round(1.0 / unit);
+    return std::round(value * scale) / scale;
+}
+
+json percentileJson(const Percentiles &p)
+{
+    return {{"p50", rounded(p.p50, 1e-3)}, {"p95", rounded(p.p95, 1e-3)}, {"max", rounded(p.max, 1e-3)}};
+}
+
+std::string writeText(const std::filesystem::path &path, const std::string &text)
+{
+    std::ofstream out(path, std::ios::binary | std::ios::trunc);
+    if (!out)
+        return fmt::format("cannot write {}: {}", path.string(), std::strerror(errno));
+    out << text;
+    out.close();
+    if (!out)
+        return fmt::format("cannot write {}: {}", path.string(), std::strerror(errno));
+    return "";
+}
+} // namespace
+
+Percentiles percentiles(std::vector<double> values)
+{
+    Percentiles p;
+    if (values.empty())
+        return p;
+    std::sort(values.begin(), values.end());
+    const auto rank = [&](double q)
+    {
+        const std::size_t index = static_cast<std::size_t>(std::ceil(q * static_cast<double>(values.size()))) - 1;
+        return values[std::min(values.size() - 1, index)];
+    };
+    p.p50 = rank(0.50);
+    p.p95 = rank(0.95);
+    p.max = values.back();
+    return p;
+}
+
+json summaryJson(const MissionResult &result, const Scenario &scenario, const std::string &outDir)
+{
+    json vehicles = json::array();
+    std::vector<double> allPlanning;
+    for (const VehicleOutcome &v : result.vehicles)
+    {
+        json goals = json::array();
+        for (const GoalOutcome &g : v.goals)
+        {
+            json goal = {{"goal", point(g.goal)}, {"reached", g.reached}, {"time_s", rounded(g.time, 1e-3)}};
+            if (!g.reached)
+                goal["reason"] = g.reason;
+            goals.push_back(goal);
+        }
+        allPlanning.insert(allPlanning.end(), v.planningMs.begin(), v.planningMs.end());
+        json entry = {{"name", v.name},
+                      {"goals_reached", v.goalsReached},
+                      {"goals_total", v.goals.size()},
+                      {"collided", v.collided},
+                      {"min_clearance_m", rounded(v.minClearance)},
+                      {"path_length_m", rounded(v.pathLength)},
+                      {"duration_s", rounded(v.duration, 1e-3)},
+                      {"pois_observed", v.poisObserved},
+                      {"min_clearance_to", v.minClearanceWhat},
+                      {"goals", goals},
+                      {"cycles", v.cycles},
+                      {"fallbacks", v.fallbacks},
+                      {"global_replans", v.globalReplans},
+                      {"global_planning_s", rounded(v.globalPlanningS, 1e-3)},
+                      {"cycle_statuses", v.cycleStatuses},
+                      {"solver_calls", v.solverCalls},
+                      {"solver_iterations", v.solverIterations},
+                      {"planning_ms", percentileJson(percentiles(v.planningMs))}};
+        if (v.collided)
+            entry["collision"] = v.collisionDetail;
+        entry["motion"] = {{"max_step_m", rounded(v.motion.maxStep)},
+                           {"max_turn_deg", rounded(v.motion.maxTurnAngle * 180.0 / M_PI, 1e-2)},
+                           {"max_climb_deg", rounded(v.motion.maxClimbAngle * 180.0 / M_PI, 1e-2)},
+                           {"jumps", v.motion.jumps},
+                           {"turn_violations", v.motion.turnViolations},
+                           {"climb_violations", v.motion.climbViolations}};
+        if (!v.motion.ok())
+            entry["motion_violation"] = v.motion.firstViolation;
+        vehicles.push_back(entry);
+    }
+    json summary = {
+        {"scenario", result.scenario},
+        {"success", result.success},
+        {"vehicles", vehicles},
+        {"planning_ms", percentileJson(percentiles(allPlanning))},
+        {"seed", result.seed},
+        {"global_planner", result.globalPlanner},
+        {"local_planner", result.localPlanner},
+        {"points_of_interest", scenario.world->pointsOfInterest().size()},
+        {"unreachable_pois", result.unreachablePois},
+        {"inspection", scenario.planner.inspection == Inspection::Opportunistic ? "opportunistic" : "route"},
+        {"simulated_time_s", rounded(result.simulatedTime, 1e-3)},
+        {"wall_time_s", rounded(result.wallTime, 1e-3)},
+        {"real_time_factor", rounded(result.wallTime > 0 ? result.simulatedTime / result.wallTime : 0.0, 0.1)},
+        {"replay", fmt::format("auvplan run {}/scenario.yaml --seed {} --global-planner {}", outDir, result.seed,
+                               result.globalPlanner)}};
+    if (!result.failure.empty())
+        summary["failure"] = result.failure;
+    return summary;
+}
+
+std::string writeRunFiles(const MissionResult &result, const Scenario &scenario, const std::string &outDir)
+{
+    namespace fs = std::filesystem;
+    std::error_code ec;
+    fs::create_directories(outDir, ec);
+    if (ec)
+        return fmt::format("cannot create {}: {}", outDir, ec.message());
+    const fs::path dir(outDir);
+
+    std::string trajectory = "vehicle,t,x,y,z\n";
+    std::string plans = "vehicle,cycle,t,index,x,y,z\n";
+    std::string cycles = "vehicle,cycle,t,planning_ms,status\n";
+    std::string global = std::string(global::kGlobalPathCsvHeader) + "\n";
+    std::string replans = "vehicle,leg,replan,t,index,x,y,z\n";
+    // trajectory.csv in time order, vehicles in scenario order at each time.
+    std::size_t longest = 0;
+    for (const VehicleOutcome &v : result.vehicles)
+        longest = std::max(longest, v.trajectory.size());
+    for (std::size_t k = 0; k < longest; ++k)
+        for (const VehicleOutcome &v : result.vehicles)
+            if (k < v.trajectory.size())
+            {
+                const auto &s = v.trajectory[k];
+                trajectory += fmt::format("{},{:.3f},{:.6f},{:.6f},{:.6f}\n", v.name, s.time, s.position.x(),
+                                          s.position.y(), s.position.z());
+            }
+    for (const VehicleOutcome &v : result.vehicles)
+    {
+        for (const PlanRecord &p : v.plans)
+            cycles += fmt::format("{},{},{:.3f},{:.3f},{}\n", v.name, p.cycle, p.time, p.planningMs,
+                                  local::toString(p.status));
+        for (const PlanRecord &p : v.plans)
+            for (std::size_t i = 0; i < p.path.size(); ++i)
+                plans += fmt::format("{},{},{:.3f},{},{:.6f},{:.6f},{:.6f}\n", v.name, p.cycle, p.time, i,
+                                     p.path[i].x(), p.path[i].y(), p.path[i].z());
+        for (const LegRoute &route : v.routes)
+            for (std::size_t i = 0; i < route.waypoints.size(); ++i)
+            {
+                const Vec3 &p = route.waypoints[i];
+                if (route.replan == 0)
+                    global += fmt::format("{},{},{},{:.6f},{:.6f},{:.6f}\n", v.name, route.leg, i, p.x(), p.y(), p.z());
+                else
+                    replans += fmt::format("{},{},{},{:.3f},{},{:.6f},{:.6f},{:.6f}\n", v.name, route.leg, route.replan,
+                                           route.time, i, p.x(), p.y(), p.z());
+            }
+    }
+    std::string events;
+    for (const MissionEvent &e : result.events)
+        events += json({{"t", rounded(e.time, 1e-3)}, {"vehicle", e.vehicle}, {"type", e.type}, {"detail", e.detail}})
+                      .dump() +
+                  "\n";
+
+    for (const auto &[name, text] : std::vector<std::pair<std::string, std::string>>{
+             {"trajectory.csv", trajectory},
+             {"plans.csv", plans},
+             {"cycles.csv", cycles},
+             {"global_path.csv", global},
+             {"global_replans.csv", replans},
+             {"events.jsonl", events},
+             {"scenario.yaml", scenario.sourceText},
+             {"summary.json", summaryJson(result, scenario, outDir).dump(2) + "\n"}})
+    {
+        if (const std::string error = writeText(dir / name, text); !error.empty())
+            return error;
+    }
+    return "";
+}
+
+} // namespace auvplan::mission

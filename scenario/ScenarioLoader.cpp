@@ -1,0 +1,1122 @@
+#include "scenario/ScenarioLoader.h"
+
+#include "local/LocalPlanner.h"
+#include "planners/Planners.h"
+
+#include <fmt/format.h>
+#include <yaml-cpp/depthguard.h>
+#include <yaml-cpp/yaml.h>
+
+#include <algorithm>
+#include <cerrno>
+#include <cmath>
+#include <cstdlib>
+#include <cstring>
+#include <filesystem>
+#include <fstream>
+#include <functional>
+#include <initializer_list>
+#include <set>
+#include <sstream>
+#include <string_view>
+
+namespace auvplan::mission
+{
+namespace
+{
+using environment::Aabb;
+using environment::Box;
+using environment::Cage;
+using environment::ContactKind;
+using environment::MotionModel;
+using environment::MovingObstacle;
+using environment::Sphere;
+using environment::StaticShape;
+using environment::WorldDescription;
+using YAML::Node;
+using YAML::NodeType;
+
+constexpr const char *kFormat = "auvplan-scenario/1";
+
+/// [a-z0-9_-]+, or [A-Za-z0-9_-]+ with @p upper (names of scenarios and vehicles).
+bool isName(const std::string &text, bool upper)
+{
+    return !text.empty() && std::all_of(text.begin(), text.end(),
+                                        [upper](char c)
+                                        {
+                                            return (c >= 'a' && c <= 'z') || (upper && c >= 'A' && c <= 'Z') ||
+                                                   (c >= '0' && c <= '9') || c == '_' || c == '-';
+                                        });
+}
+
+/// What a number must satisfy.
+enum class Rule
+{
+    Finite,
+    Positive,
+    NonNegative,
+};
+
+std::string formatPoint(const Vec3 &p)
+{
+    return fmt::format("[{:g}, {:g}, {:g}]", p.x(), p.y(), p.z());
+}
+
+const char *typeName(const Node &node)
+{
+    switch (node.Type())
+    {
+    case NodeType::Null:
+        return "nothing";
+    case NodeType::Scalar:
+        return node.Tag() == "!" ? "a string" : "a scalar";
+    case NodeType::Sequence:
+        return "a list";
+    case NodeType::Map:
+        return "a map";
+    case NodeType::Undefined:
+        return "nothing";
+    }
+    return "something else";
+}
+
+/// Reads YAML nodes into values, recording each problem with its line and key.
+class Checker
+{
+public:
+    Checker(std::string file, const LoaderLimits &limits)
+      : file_(std::move(file))
+      , limits_(limits)
+    {
+    }
+
+    std::vector<ScenarioError> &errors() { return errors_; }
+    bool failed() const { return !errors_.empty(); }
+
+    /// Line of the key @p name in @p map (where a section starts), else @p fallback.
+    static int keyLine(const Node &map, const char *name, int fallback)
+    {
+        if (map.IsMap())
+        {
+            for (auto it = map.begin(); it != map.end(); ++it)
+            {
+                const Node k = it->first;
+                if (k.IsScalar() && k.Scalar() == name)
+                    return lineOf(k, fallback);
+            }
+        }
+        return fallback;
+    }
+
+    static int lineOf(const Node &node, int fallback)
+    {
+        if (!node.IsDefined())
+            return fallback;
+        const YAML::Mark mark = node.Mark();
+        return mark.line >= 0 ? mark.line + 1 : fallback;
+    }
+
+    void error(int line, const std::string &key, const std::string &message)
+    {
+        if (errors_.size() < limits_.maxErrors)
+            errors_.push_back({file_, line, key, message});
+    }
+
+    /// Check that @p node is a map whose keys are all in @p allowed and appear once.
+    bool map(const Node &node, const std::string &key, int fallbackLine,
+             std::initializer_list<std::string_view> allowed)
+    {
+        if (!node.IsMap())
+        {
+            error(lineOf(node, fallbackLine), key, fmt::format("must be a map, got {}", typeName(node)));
+            return false;
+        }
+        std::set<std::string> seen;
+        for (auto it = node.begin(); it != node.end(); ++it)
+        {
+            const Node k = it->first;
+            const int line = lineOf(k, lineOf(node, fallbackLine));
+            if (!k.IsScalar())
+            {
+                error(line, key, "has a key that is not a plain name");
+                continue;
+            }
+            const std::string name = k.Scalar();
+            const std::string path = key.empty() ? name : key + "." + name;
+            if (!seen.insert(name).second)
+                error(line, path, "is given twice");
+            if (std::find(allowed.begin(), allowed.end(), name) == allowed.end())
+            {
+                std::string expected;
+                for (const auto &a : allowed)
+                    expected += (expected.empty() ? "" : ", ") + std::string(a);
+                error(line, path, fmt::format("is not a known key (expected one of: {})", expected));
+            }
+        }
+        return true;
+    }
+
+    static std::string join(const std::string &key, const char *name)
+    {
+        return key.empty() ? std::string(name) : key + "." + name;
+    }
+
+    /// A required child: reports "is required" when absent.
+    std::optional<Node> required(const Node &parent, const std::string &key, const char *name, int parentLine)
+    {
+        const Node child = parent[name];
+        if (!child.IsDefined() || child.IsNull())
+        {
+            error(child.IsDefined() ? lineOf(child, parentLine) : parentLine, join(key, name), "is required");
+            return std::nullopt;
+        }
+        return child;
+    }
+
+    std::optional<double> number(const Node &node, const std::string &key, int fallbackLine, Rule rule = Rule::Finite)
+    {
+        const int line = lineOf(node, fallbackLine);
+        if (!node.IsScalar() || node.Tag() == "!")
+        {
+            error(line, key, fmt::format("must be a number, got {}", typeName(node)));
+            return std::nullopt;
+        }
+        const std::string &text = node.Scalar();
+        std::string lowered = text;
+        std::transform(lowered.begin(), lowered.end(), lowered.begin(),
+                       [](unsigned char c) { return static_cast<char>(std::tolower(c)); });
+        if (lowered == ".nan" || lowered == ".inf" || lowered == "+.inf" || lowered == "-.inf")
+        {
+            error(line, key, fmt::format("must be a finite number, got {}", text));
+            return std::nullopt;
+        }
+        errno = 0;
+        char *end = nullptr;
+        const double value = std::strtod(text.c_str(), &end);
+        if (text.empty() || end != text.c_str() + text.size() || errno == ERANGE)
+        {
+            error(line, key, fmt::format("must be a number, got \"{}\"", text));
+            return std::nullopt;
+        }
+        if (!std::isfinite(value))
+        {
+            error(line, key, fmt::format("must be a finite number, got {}", text));
+            return std::nullopt;
+        }
+        if (rule == Rule::Positive && !(value > 0.0))
+        {
+            error(line, key, fmt::format("must be > 0, got {}", text));
+            return std::nullopt;
+        }
+        if (rule == Rule::NonNegative && !(value >= 0.0))
+        {
+            error(line, key, fmt::format("must be >= 0, got {}", text));
+            return std::nullopt;
+        }
+        return value;
+    }
+
+    std::optional<long long> integer(const Node &node, const std::string &key, int fallbackLine, long long minimum)
+    {
+        const int line = lineOf(node, fallbackLine);
+        if (!node.IsScalar() || node.Tag() == "!")
+        {
+            error(line, key, fmt::format("must be an integer, got {}", typeName(node)));
+            return std::nullopt;
+        }
+        const std::string &text = node.Scalar();
+        errno = 0;
+        char *end = nullptr;
+        const long long value = std::strtoll(text.c_str(), &end, 10);
+        if (text.empty() || end != text.c_str() + text.size() || errno == ERANGE)
+        {
+            error(line, key, fmt::format("must be an integer, got {}", text));
+            return std::nullopt;
+        }
+        if (value < minimum)
+        {
+            error(line, key, fmt::format("must be >= {}, got {}", minimum, text));
+            return std::nullopt;
+        }
+        return value;
+    }
+
+    std::optional<std::string> string(const Node &node, const std::string &key, int fallbackLine)
+    {
+        if (!node.IsScalar())
+        {
+            error(lineOf(node, fallbackLine), key, fmt::format("must be a string, got {}", typeName(node)));
+            return std::nullopt;
+        }
+        return node.Scalar();
+    }
+
+    std::optional<bool> boolean(const Node &node, const std::string &key, int fallbackLine)
+    {
+        if (node.IsScalar() && node.Tag() != "!")
+        {
+            const std::string &text = node.Scalar();
+            if (text == "true" || text == "True" || text == "TRUE")
+                return true;
+            if (text == "false" || text == "False" || text == "FALSE")
+                return false;
+        }
+        error(lineOf(node, fallbackLine), key,
+              fmt::format("must be true or false, got {}", node.IsScalar() ? node.Scalar() : typeName(node)));
+        return std::nullopt;
+    }
+
+    /// A list of exactly @p size numbers.
+    std::optional<std::vector<double>> numbers(const Node &node, const std::string &key, int fallbackLine,
+                                               std::size_t size)
+    {
+        const int line = lineOf(node, fallbackLine);
+        if (!node.IsSequence() || node.size() != size)
+        {
+            error(line, key,
+                  fmt::format("must be a list of {} numbers, got {}", size,
+                              node.IsSequence() ? fmt::format("{} items", node.size()) : typeName(node)));
+            return std::nullopt;
+        }
+        std::vector<double> values;
+        for (std::size_t i = 0; i < size; ++i)
+        {
+            const auto v = number(node[i], fmt::format("{}[{}]", key, i), line);
+            if (!v)
+                return std::nullopt;
+            values.push_back(*v);
+        }
+        return values;
+    }
+
+    std::optional<Vec3> vec3(const Node &node, const std::string &key, int fallbackLine)
+    {
+        const auto v = numbers(node, key, fallbackLine, 3);
+        if (!v)
+            return std::nullopt;
+        return Vec3((*v)[0], (*v)[1], (*v)[2]);
+    }
+
+    /// A sequence (possibly empty); reports a type error otherwise.
+    bool sequence(const Node &node, const std::string &key, int fallbackLine)
+    {
+        if (!node.IsSequence())
+        {
+            error(lineOf(node, fallbackLine), key, fmt::format("must be a list, got {}", typeName(node)));
+            return false;
+        }
+        return true;
+    }
+
+private:
+    std::string file_;
+    LoaderLimits limits_;
+    std::vector<ScenarioError> errors_;
+};
+
+/// Walks the document without recursion to enforce the depth and node-count limits.
+bool checkStructure(const Node &root, const LoaderLimits &limits, Checker &checker)
+{
+    std::vector<std::pair<Node, int>> stack{{root, 1}};
+    std::size_t visited = 0;
+    while (!stack.empty())
+    {
+        auto [node, depth] = stack.back();
+        stack.pop_back();
+        if (++visited > limits.maxNodes)
+        {
+            checker.error(
+                Checker::lineOf(node, 1), "",
+                fmt::format("the document has more than {} nodes (aliases expanded); refusing it", limits.maxNodes));
+            return false;
+        }
+        if (depth > limits.maxDepth)
+        {
+            checker.error(Checker::lineOf(node, 1), "",
+                          fmt::format("nesting is deeper than {} levels; refusing the file", limits.maxDepth));
+            return false;
+        }
+        if (node.IsMap())
+        {
+            for (auto it = node.begin(); it != node.end(); ++it)
+            {
+                stack.emplace_back(it->first, depth + 1);
+                stack.emplace_back(it->second, depth + 1);
+            }
+        }
+        else if (node.IsSequence())
+        {
+            for (auto it = node.begin(); it != node.end(); ++it)
+                stack.emplace_back(*it, depth + 1);
+        }
+    }
+    return true;
+}
+
+/// Vehicle defaults from the top-level `vehicle` section.
+struct VehicleDefaults
+{
+    double radius{0.5};
+    double speed{1.0};
+};
+
+/// Positions that must be free, with the key and line they came from.
+struct CheckedPoint
+{
+    Vec3 point;
+    std::string key;
+    int line;
+    std::size_t vehicle;
+    bool atStart; ///< also checked against moving obstacles at t = 0
+};
+
+class ScenarioParser
+{
+public:
+    ScenarioParser(std::string file, const LoaderLimits &limits)
+      : file_(std::move(file))
+      , check_(file_, limits)
+    {
+    }
+
+    LoadResult parse(const Node &root, std::string sourceText)
+    {
+        LoadResult result;
+        if (!check_.map(
+                root, "", 1,
+                {"format", "name", "description", "vehicle", "planner", "world", "vehicles", "limits", "expect"}))
+        {
+            result.errors = std::move(check_.errors());
+            return result;
+        }
+        Scenario scenario;
+        scenario.sourceText = std::move(sourceText);
+        scenario.sourcePath = file_;
+
+        if (const auto node = check_.required(root, "", "format", 1))
+        {
+            if (const auto format = check_.string(*node, "format", 1); format && *format != kFormat)
+                check_.error(Checker::lineOf(*node, 1), "format",
+                             fmt::format("must be \"{}\", got \"{}\"", kFormat, *format));
+        }
+        if (const auto node = check_.required(root, "", "name", 1))
+        {
+            if (const auto name = check_.string(*node, "name", 1))
+            {
+                if (!isName(*name, false))
+                    check_.error(Checker::lineOf(*node, 1), "name",
+                                 fmt::format("must match [a-z0-9_-]+, got \"{}\"", *name));
+                scenario.name = *name;
+            }
+        }
+        if (const Node node = root["description"]; node.IsDefined() && !node.IsNull())
+        {
+            if (const auto text = check_.string(node, "description", 1))
+                scenario.description = *text;
+        }
+
+        VehicleDefaults defaults;
+        if (const Node node = root["vehicle"]; node.IsDefined())
+            parseVehicleDefaults(node, Checker::keyLine(root, "vehicle", 1), defaults);
+        if (const Node node = root["planner"]; node.IsDefined())
+            parsePlanner(node, Checker::keyLine(root, "planner", 1), scenario.planner);
+        if (const Node node = root["limits"]; node.IsDefined())
+            parseLimits(node, Checker::keyLine(root, "limits", 1), scenario.limits);
+        if (const Node node = root["expect"]; node.IsDefined())
+        {
+            const int line = Checker::keyLine(root, "expect", 1);
+            if (check_.map(node, "expect", line, {"success"}))
+            {
+                if (const Node s = node["success"]; s.IsDefined())
+                    scenario.expectSuccess = check_.boolean(s, "expect.success", line);
+            }
+        }
+
+        WorldDescription world;
+        if (const auto node = check_.required(root, "", "world", 1))
+            parseWorld(*node, Checker::keyLine(root, "world", 1), world);
+        if (const auto node = check_.required(root, "", "vehicles", 1))
+            parseVehicles(*node, Checker::keyLine(root, "vehicles", 1), defaults, scenario.vehicles);
+
+        if (!check_.failed())
+        {
+            scenario.world = environment::World::create(std::move(world));
+            checkPlacement(scenario);
+        }
+        result.errors = std::move(check_.errors());
+        if (result.errors.empty())
+            result.scenario = std::move(scenario);
+        return result;
+    }
+
+private:
+    void parseVehicleDefaults(const Node &node, int line, VehicleDefaults &defaults)
+    {
+        if (!check_.map(node, "vehicle", line, {"radius", "speed"}))
+            return;
+        if (const Node n = node["radius"]; n.IsDefined())
+            defaults.radius = check_.number(n, "vehicle.radius", line, Rule::Positive).value_or(defaults.radius);
+        if (const Node n = node["speed"]; n.IsDefined())
+            defaults.speed = check_.number(n, "vehicle.speed", line, Rule::Positive).value_or(defaults.speed);
+    }
+
+    void parsePlanner(const Node &node, int line, PlannerSpec &planner)
+    {
+        if (!check_.map(
+                node, "planner", line,
+                {"horizon", "step", "rate_hz", "observation_distance", "prediction", "inspection", "global", "local"}))
+            return;
+        if (const Node n = node["horizon"]; n.IsDefined())
+        {
+            if (const auto v = check_.integer(n, "planner.horizon", line, 2))
+            {
+                if (*v > 1000)
+                    check_.error(Checker::lineOf(n, line), "planner.horizon",
+                                 fmt::format("must be <= 1000, got {}", *v));
+                else
+                    planner.horizon = static_cast<int>(*v);
+            }
+        }
+        if (const Node n = node["step"]; n.IsDefined())
+            planner.step = check_.number(n, "planner.step", line, Rule::Positive).value_or(planner.step);
+        if (const Node n = node["rate_hz"]; n.IsDefined())
+            planner.rateHz = check_.number(n, "planner.rate_hz", line, Rule::Positive).value_or(planner.rateHz);
+        if (const Node n = node["observation_distance"]; n.IsDefined())
+            planner.observationDistance = check_.number(n, "planner.observation_distance", line, Rule::Positive)
+                                              .value_or(planner.observationDistance);
+        if (const Node n = node["prediction"]; n.IsDefined())
+        {
+            if (const auto v = check_.string(n, "planner.prediction", line))
+            {
+                if (*v == "constant_velocity")
+                    planner.prediction = Prediction::ConstantVelocity;
+                else if (*v == "known_motion")
+                    planner.prediction = Prediction::KnownMotion;
+                else
+                    check_.error(Checker::lineOf(n, line), "planner.prediction",
+                                 fmt::format("must be constant_velocity or known_motion, got \"{}\"", *v));
+            }
+        }
+        if (const Node n = node["inspection"]; n.IsDefined())
+        {
+            if (const auto v = check_.string(n, "planner.inspection", line))
+            {
+                if (*v == "route")
+                    planner.inspection = Inspection::Route;
+                else if (*v == "opportunistic")
+                    planner.inspection = Inspection::Opportunistic;
+                else
+                    check_.error(Checker::lineOf(n, line), "planner.inspection",
+                                 fmt::format("must be route or opportunistic, got \"{}\"", *v));
+            }
+        }
+        if (const Node g = node["global"]; g.IsDefined())
+        {
+            const int gLine = Checker::keyLine(node, "global", line);
+            if (check_.map(g, "planner.global", gLine, {"algorithm", "time_limit_s", "seed", "clearance"}))
+            {
+                if (const Node n = g["algorithm"]; n.IsDefined())
+                {
+                    if (const auto v = check_.string(n, "planner.global.algorithm", gLine))
+                    {
+                        const auto &registry = planners::globalPlanners();
+                        if (v->empty())
+                            check_.error(Checker::lineOf(n, gLine), "planner.global.algorithm", "must not be empty");
+                        else if (!registry.has(*v))
+                            check_.error(Checker::lineOf(n, gLine), "planner.global.algorithm",
+                                         registry.unknownNameMessage(*v));
+                        else
+                            planner.global.algorithm = *v;
+                    }
+                }
+                if (const Node n = g["time_limit_s"]; n.IsDefined())
+                    planner.global.timeLimitS =
+                        check_.number(n, "planner.global.time_limit_s", gLine, Rule::Positive).value_or(1.0);
+                if (const Node n = g["seed"]; n.IsDefined())
+                {
+                    if (const auto v = check_.integer(n, "planner.global.seed", gLine, 0))
+                        planner.global.seed = static_cast<std::uint64_t>(*v);
+                }
+                if (const Node n = g["clearance"]; n.IsDefined())
+                    planner.global.clearance = check_.number(n, "planner.global.clearance", gLine, Rule::NonNegative)
+                                                   .value_or(planner.global.clearance);
+            }
+        }
+        if (const Node l = node["local"]; l.IsDefined())
+        {
+            const int lLine = Checker::keyLine(node, "local", line);
+            if (check_.map(l, "planner.local", lLine,
+                           {"algorithm", "safety_margin", "max_turn_angle", "max_climb_angle", "solver_time_fraction"}))
+            {
+                if (const Node n = l["algorithm"]; n.IsDefined())
+                {
+                    if (const auto v = check_.string(n, "planner.local.algorithm", lLine))
+                    {
+                        const auto &registry = planners::localPlanners();
+                        if (!registry.has(*v))
+                            check_.error(Checker::lineOf(n, lLine), "planner.local.algorithm",
+                                         registry.unknownNameMessage(*v));
+                        else
+                            planner.local.algorithm = *v;
+                    }
+                }
+                if (const Node n = l["safety_margin"]; n.IsDefined())
+                    planner.local.safetyMargin =
+                        check_.number(n, "planner.local.safety_margin", lLine, Rule::NonNegative)
+                            .value_or(planner.local.safetyMargin);
+                constexpr double kPi = 3.14159265358979323846;
+                const auto angle = [&](const char *name, double maximum) -> std::optional<double>
+                {
+                    const Node n = l[name];
+                    if (!n.IsDefined())
+                        return std::nullopt;
+                    const std::string key = std::string("planner.local.") + name;
+                    const auto v = check_.number(n, key, lLine, Rule::Positive);
+                    if (v && *v > maximum)
+                    {
+                        check_.error(Checker::lineOf(n, lLine), key,
+                                     fmt::format("must be <= {:.6g} (radians), got {}", maximum, n.Scalar()));
+                        return std::nullopt;
+                    }
+                    return v;
+                };
+                planner.local.maxTurnAngle = angle("max_turn_angle", kPi);
+                planner.local.maxClimbAngle = angle("max_climb_angle", kPi / 2);
+                if (const Node n = l["solver_time_fraction"]; n.IsDefined())
+                {
+                    const auto v = check_.number(n, "planner.local.solver_time_fraction", lLine, Rule::Positive);
+                    if (v && *v > 1.0)
+                        check_.error(Checker::lineOf(n, lLine), "planner.local.solver_time_fraction",
+                                     fmt::format("must be <= 1, got {}", n.Scalar()));
+                    else
+                        planner.local.solverTimeFraction = v;
+                }
+            }
+        }
+    }
+
+    void parseLimits(const Node &node, int line, Limits &limits)
+    {
+        if (!check_.map(node, "limits", line, {"time_s", "goal_tolerance", "leg_time_s"}))
+            return;
+        if (const Node n = node["leg_time_s"]; n.IsDefined())
+            limits.legTimeS = check_.number(n, "limits.leg_time_s", line, Rule::Positive);
+        if (const Node n = node["time_s"]; n.IsDefined())
+            limits.timeS = check_.number(n, "limits.time_s", line, Rule::Positive).value_or(limits.timeS);
+        if (const Node n = node["goal_tolerance"]; n.IsDefined())
+            limits.goalTolerance =
+                check_.number(n, "limits.goal_tolerance", line, Rule::Positive).value_or(limits.goalTolerance);
+    }
+
+    void parseWorld(const Node &node, int line, WorldDescription &world)
+    {
+        if (!check_.map(node, "world", line, {"bounds", "cage", "obstacles", "moving_obstacles", "points_of_interest"}))
+            return;
+        if (const auto b = check_.required(node, "world", "bounds", line))
+        {
+            const int bLine = Checker::keyLine(node, "bounds", line);
+            if (check_.map(*b, "world.bounds", bLine, {"min", "max"}))
+            {
+                const auto lo = check_.required(*b, "world.bounds", "min", bLine);
+                const auto hi = check_.required(*b, "world.bounds", "max", bLine);
+                const auto vlo = lo ? check_.vec3(*lo, "world.bounds.min", bLine) : std::nullopt;
+                const auto vhi = hi ? check_.vec3(*hi, "world.bounds.max", bLine) : std::nullopt;
+                if (vlo && vhi)
+                {
+                    if (!((vlo->array() < vhi->array()).all()))
+                        check_.error(bLine, "world.bounds",
+                                     fmt::format("min must be below max on every axis, got min {} max {}",
+                                                 formatPoint(*vlo), formatPoint(*vhi)));
+                    world.bounds = {*vlo, *vhi};
+                }
+            }
+        }
+        if (const Node c = node["cage"]; c.IsDefined())
+            parseCage(c, Checker::keyLine(node, "cage", line), world);
+        if (const Node list = node["obstacles"]; list.IsDefined() && check_.sequence(list, "world.obstacles", line))
+        {
+            for (std::size_t i = 0; i < list.size(); ++i)
+                parseObstacle(list[i], fmt::format("world.obstacles[{}]", i), Checker::lineOf(list, line), world);
+        }
+        if (const Node list = node["moving_obstacles"];
+            list.IsDefined() && check_.sequence(list, "world.moving_obstacles", line))
+        {
+            for (std::size_t i = 0; i < list.size(); ++i)
+                parseMovingObstacle(list[i], fmt::format("world.moving_obstacles[{}]", i), Checker::lineOf(list, line),
+                                    world);
+        }
+        if (const Node list = node["points_of_interest"];
+            list.IsDefined() && check_.sequence(list, "world.points_of_interest", line))
+        {
+            for (std::size_t i = 0; i < list.size(); ++i)
+            {
+                if (const auto p = check_.vec3(list[i], fmt::format("world.points_of_interest[{}]", i),
+                                               Checker::lineOf(list, line)))
+                    world.pointsOfInterest.push_back(*p);
+            }
+        }
+    }
+
+    void parseCage(const Node &c, int line, WorldDescription &world)
+    {
+        if (!check_.map(c, "world.cage", line, {"center", "radius", "depth", "net_clearance"}))
+            return;
+        Cage cage;
+        bool ok = true;
+        if (const auto n = check_.required(c, "world.cage", "center", line))
+        {
+            if (const auto v = check_.numbers(*n, "world.cage.center", line, 2))
+                cage.center = {(*v)[0], (*v)[1]};
+            else
+                ok = false;
+        }
+        else
+            ok = false;
+        const auto readPositive = [&](const char *name, double &out, Rule rule)
+        {
+            const auto n = check_.required(c, "world.cage", name, line);
+            const auto v = n ? check_.number(*n, std::string("world.cage.") + name, line, rule) : std::nullopt;
+            if (v)
+                out = *v;
+            else
+                ok = false;
+        };
+        readPositive("radius", cage.radius, Rule::Positive);
+        readPositive("depth", cage.depth, Rule::Positive);
+        if (const Node n = c["net_clearance"]; n.IsDefined())
+        {
+            if (const auto v = check_.number(n, "world.cage.net_clearance", line, Rule::NonNegative))
+                cage.netClearance = *v;
+            else
+                ok = false;
+        }
+        if (ok)
+            world.cage = cage;
+    }
+
+    void parseObstacle(const Node &node, const std::string &key, int parentLine, WorldDescription &world)
+    {
+        const int line = Checker::lineOf(node, parentLine);
+        if (!check_.map(node, key, line, {"sphere", "box"}))
+            return;
+        if (node.size() != 1)
+        {
+            check_.error(line, key, "must have exactly one shape: sphere or box");
+            return;
+        }
+        if (const Node s = node["sphere"]; s.IsDefined())
+        {
+            const std::string sk = key + ".sphere";
+            const int sLine = Checker::keyLine(node, "sphere", line);
+            if (!check_.map(s, sk, sLine, {"center", "radius"}))
+                return;
+            const auto c = check_.required(s, sk, "center", sLine);
+            const auto r = check_.required(s, sk, "radius", sLine);
+            const auto vc = c ? check_.vec3(*c, sk + ".center", sLine) : std::nullopt;
+            const auto vr = r ? check_.number(*r, sk + ".radius", sLine, Rule::Positive) : std::nullopt;
+            if (vc && vr)
+                world.obstacles.emplace_back(Sphere{*vc, *vr});
+        }
+        else if (const Node b = node["box"]; b.IsDefined())
+        {
+            const std::string bk = key + ".box";
+            const int bLine = Checker::keyLine(node, "box", line);
+            if (!check_.map(b, bk, bLine, {"min", "max"}))
+                return;
+            const auto lo = check_.required(b, bk, "min", bLine);
+            const auto hi = check_.required(b, bk, "max", bLine);
+            const auto vlo = lo ? check_.vec3(*lo, bk + ".min", bLine) : std::nullopt;
+            const auto vhi = hi ? check_.vec3(*hi, bk + ".max", bLine) : std::nullopt;
+            if (vlo && vhi)
+            {
+                if (!((vlo->array() < vhi->array()).all()))
+                    check_.error(bLine, bk,
+                                 fmt::format("min must be below max on every axis, got min {} max {}",
+                                             formatPoint(*vlo), formatPoint(*vhi)));
+                else
+                    world.obstacles.emplace_back(Box{*vlo, *vhi});
+            }
+        }
+    }
+
+    void parseMovingObstacle(const Node &node, const std::string &key, int parentLine, WorldDescription &world)
+    {
+        const int line = Checker::lineOf(node, parentLine);
+        if (!check_.map(node, key, line, {"radius", "motion"}))
+            return;
+        const auto r = check_.required(node, key, "radius", line);
+        const auto radius = r ? check_.number(*r, key + ".radius", line, Rule::Positive) : std::nullopt;
+        const auto m = check_.required(node, key, "motion", line);
+        if (!m)
+            return;
+        const std::string mk = key + ".motion";
+        const int mLine = Checker::keyLine(node, "motion", line);
+        if (!check_.map(*m, mk, mLine, {"constant_velocity", "sinusoid", "waypoints"}))
+            return;
+        if (m->size() != 1)
+        {
+            check_.error(mLine, mk, "must have exactly one motion model: constant_velocity, sinusoid or waypoints");
+            return;
+        }
+        std::optional<MotionModel> motion;
+        if (const Node cv = (*m)["constant_velocity"]; cv.IsDefined())
+        {
+            const std::string ck = mk + ".constant_velocity";
+            const int cLine = Checker::keyLine(*m, "constant_velocity", mLine);
+            if (check_.map(cv, ck, cLine, {"start", "velocity"}))
+            {
+                const auto s = check_.required(cv, ck, "start", cLine);
+                const auto v = check_.required(cv, ck, "velocity", cLine);
+                const auto vs = s ? check_.vec3(*s, ck + ".start", cLine) : std::nullopt;
+                const auto vv = v ? check_.vec3(*v, ck + ".velocity", cLine) : std::nullopt;
+                if (vs && vv)
+                    motion = MotionModel(environment::ConstantVelocityMotion{*vs, *vv});
+            }
+        }
+        else if (const Node sn = (*m)["sinusoid"]; sn.IsDefined())
+        {
+            const std::string sk = mk + ".sinusoid";
+            const int sLine = Checker::keyLine(*m, "sinusoid", mLine);
+            if (check_.map(sn, sk, sLine, {"center", "amplitude", "omega", "phase"}))
+            {
+                const auto c = check_.required(sn, sk, "center", sLine);
+                const auto a = check_.required(sn, sk, "amplitude", sLine);
+                const auto o = check_.required(sn, sk, "omega", sLine);
+                const auto vc = c ? check_.vec3(*c, sk + ".center", sLine) : std::nullopt;
+                const auto va = a ? check_.vec3(*a, sk + ".amplitude", sLine) : std::nullopt;
+                const auto vo = o ? check_.number(*o, sk + ".omega", sLine, Rule::Positive) : std::nullopt;
+                std::optional<double> vp = 0.0;
+                if (const Node p = sn["phase"]; p.IsDefined())
+                    vp = check_.number(p, sk + ".phase", sLine);
+                if (vc && va && vo && vp)
+                    motion = MotionModel(environment::SinusoidMotion{*vc, *va, *vo, *vp});
+            }
+        }
+        else if (const Node wp = (*m)["waypoints"]; wp.IsDefined())
+        {
+            const std::string wk = mk + ".waypoints";
+            const int wLine = Checker::keyLine(*m, "waypoints", mLine);
+            if (check_.sequence(wp, wk, wLine))
+            {
+                if (wp.size() == 0)
+                    check_.error(wLine, wk, "must have at least one [t, x, y, z] row");
+                environment::WaypointMotion w;
+                bool ok = wp.size() > 0;
+                for (std::size_t i = 0; i < wp.size() && ok; ++i)
+                {
+                    const std::string rk = fmt::format("{}[{}]", wk, i);
+                    const auto row = check_.numbers(wp[i], rk, wLine, 4);
+                    if (!row)
+                    {
+                        ok = false;
+                        break;
+                    }
+                    if (!w.times.empty() && !((*row)[0] > w.times.back()))
+                    {
+                        check_.error(Checker::lineOf(wp[i], wLine), rk,
+                                     fmt::format("time must increase, got {:g} after {:g}", (*row)[0], w.times.back()));
+                        ok = false;
+                        break;
+                    }
+                    w.times.push_back((*row)[0]);
+                    w.points.emplace_back((*row)[1], (*row)[2], (*row)[3]);
+                }
+                if (ok)
+                    motion = MotionModel(std::move(w));
+            }
+        }
+        if (radius && motion)
+            world.movingObstacles.push_back(MovingObstacle{*radius, std::move(*motion)});
+    }
+
+    void parseVehicles(const Node &list, int line, const VehicleDefaults &defaults, std::vector<VehicleSpec> &vehicles)
+    {
+        if (!check_.sequence(list, "vehicles", line))
+            return;
+        if (list.size() == 0)
+        {
+            check_.error(line, "vehicles", "must list at least one vehicle");
+            return;
+        }
+        std::set<std::string> names;
+        for (std::size_t i = 0; i < list.size(); ++i)
+        {
+            const Node v = list[i];
+            const std::string key = fmt::format("vehicles[{}]", i);
+            const int vLine = Checker::lineOf(v, line);
+            if (!check_.map(v, key, vLine, {"name", "start", "goals", "waypoints", "radius", "speed"}))
+                continue;
+            VehicleSpec spec;
+            spec.radius = defaults.radius;
+            spec.speed = defaults.speed;
+            if (const auto n = check_.required(v, key, "name", vLine))
+            {
+                if (const auto name = check_.string(*n, key + ".name", vLine))
+                {
+                    if (!isName(*name, true))
+                        check_.error(Checker::lineOf(*n, vLine), key + ".name",
+                                     fmt::format("must match [A-Za-z0-9_-]+, got \"{}\"", *name));
+                    else if (!names.insert(*name).second)
+                        check_.error(Checker::lineOf(*n, vLine), key + ".name",
+                                     fmt::format("\"{}\" is used by another vehicle", *name));
+                    spec.name = *name;
+                }
+            }
+            if (const auto n = check_.required(v, key, "start", vLine))
+            {
+                if (const auto p = check_.vec3(*n, key + ".start", vLine))
+                {
+                    spec.start = *p;
+                    points_.push_back({*p, key + ".start", Checker::lineOf(*n, vLine), i, true});
+                }
+            }
+            if (const auto n = check_.required(v, key, "goals", vLine))
+            {
+                const int gLine = Checker::keyLine(v, "goals", vLine);
+                if (check_.sequence(*n, key + ".goals", vLine))
+                {
+                    if (n->size() == 0)
+                        check_.error(gLine, key + ".goals", "must list at least one goal");
+                    for (std::size_t g = 0; g < n->size(); ++g)
+                    {
+                        const std::string gk = fmt::format("{}.goals[{}]", key, g);
+                        if (const auto p = check_.vec3((*n)[g], gk, gLine))
+                        {
+                            spec.goals.push_back(*p);
+                            points_.push_back({*p, gk, Checker::lineOf((*n)[g], gLine), i, false});
+                        }
+                    }
+                }
+            }
+            if (const Node n = v["waypoints"]; n.IsDefined())
+                parseWaypoints(n, key, Checker::keyLine(v, "waypoints", vLine), spec);
+            if (const Node n = v["radius"]; n.IsDefined())
+                spec.radius = check_.number(n, key + ".radius", vLine, Rule::Positive).value_or(spec.radius);
+            if (const Node n = v["speed"]; n.IsDefined())
+                spec.speed = check_.number(n, key + ".speed", vLine, Rule::Positive).value_or(spec.speed);
+            vehicleLines_.push_back(vLine);
+            vehicles.push_back(std::move(spec));
+        }
+    }
+
+    void parseWaypoints(const Node &n, const std::string &key, int wLine, VehicleSpec &spec)
+    {
+        const std::string wk = key + ".waypoints";
+        if (!check_.sequence(n, wk, wLine))
+            return;
+        spec.hasWaypoints = true;
+        for (std::size_t leg = 0; leg < n.size(); ++leg)
+        {
+            const std::string lk = fmt::format("{}[{}]", wk, leg);
+            std::vector<Vec3> points;
+            if (check_.sequence(n[leg], lk, wLine))
+            {
+                const int lLine = Checker::lineOf(n[leg], wLine);
+                for (std::size_t k = 0; k < n[leg].size(); ++k)
+                {
+                    const std::string pk = fmt::format("{}[{}]", lk, k);
+                    if (const auto p = check_.vec3(n[leg][k], pk, lLine))
+                    {
+                        points.push_back(*p);
+                        pendingWaypoints_.push_back({*p, pk, Checker::lineOf(n[leg][k], lLine), 0, false});
+                    }
+                }
+            }
+            spec.waypoints.push_back(std::move(points));
+        }
+        waypointLines_.emplace_back(wLine, wk);
+    }
+
+    std::string describeViolation(const environment::ClearanceResult &c, const environment::World &world,
+                                  double radius) const
+    {
+        switch (c.kind)
+        {
+        case ContactKind::Bounds:
+            return "is outside world.bounds";
+        case ContactKind::NetWall:
+        case ContactKind::NetBottom:
+            return fmt::format("violates the net clearance: the gap between the vehicle surface and the {} is "
+                               "{:.2f} m, world.cage.net_clearance is {:g} m (vehicle radius {:g})",
+                               c.kind == ContactKind::NetWall ? "net wall" : "net bottom",
+                               c.clearance + world.cage()->netClearance, world.cage()->netClearance, radius);
+        case ContactKind::StaticObstacle:
+            return fmt::format("is in collision with world.obstacles[{}] (clearance {:.2f} m for vehicle radius {:g})",
+                               c.index, c.clearance, radius);
+        case ContactKind::MovingObstacle:
+            return fmt::format(
+                "is in collision with world.moving_obstacles[{}] at t = 0 (clearance {:.2f} m for vehicle radius {:g})",
+                c.index, c.clearance, radius);
+        case ContactKind::None:
+            break;
+        }
+        return "is not a valid position";
+    }
+
+    void checkPlacement(const Scenario &scenario)
+    {
+        const environment::World &world = *scenario.world;
+        // Waypoint lists belong to the vehicle that declared them, in declaration order.
+        std::size_t pending = 0;
+        std::size_t waypointList = 0;
+        for (std::size_t i = 0; i < scenario.vehicles.size(); ++i)
+        {
+            const auto &v = scenario.vehicles[i];
+            if (!v.hasWaypoints)
+                continue;
+            const auto &[line, key] = waypointLines_[waypointList++];
+            if (v.waypoints.size() != v.goals.size())
+                check_.error(
+                    line, key,
+                    fmt::format("must have one list per leg ({} goals), got {}", v.goals.size(), v.waypoints.size()));
+            for (const auto &leg : v.waypoints)
+            {
+                for (std::size_t k = 0; k < leg.size(); ++k, ++pending)
+                {
+                    CheckedPoint p = pendingWaypoints_[pending];
+                    p.vehicle = i;
+                    points_.push_back(p);
+                }
+            }
+        }
+        for (const auto &p : points_)
+        {
+            const double radius = scenario.vehicles[p.vehicle].radius;
+            const unsigned scope = p.atStart ? environment::kScopeAll : environment::kScopeStaticWorld;
+            const auto c = world.clearance(p.point, radius, 0.0, scope);
+            if (c.clearance < 0.0)
+                check_.error(p.line, p.key,
+                             fmt::format("{} {}", formatPoint(p.point), describeViolation(c, world, radius)));
+        }
+        for (std::size_t i = 0; i < scenario.vehicles.size(); ++i)
+        {
+            for (std::size_t j = i + 1; j < scenario.vehicles.size(); ++j)
+            {
+                const auto &a = scenario.vehicles[i];
+                const auto &b = scenario.vehicles[j];
+                const double gap = (a.start - b.start).norm() - a.radius - b.radius;
+                if (gap < 0.0)
+                    check_.error(vehicleLines_[j], fmt::format("vehicles[{}].start", j),
+                                 fmt::format("{} overlaps vehicle \"{}\" at its start (gap {:.2f} m)",
+                                             formatPoint(b.start), a.name, gap));
+            }
+        }
+    }
+
+    std::string file_;
+    Checker check_;
+    std::vector<CheckedPoint> points_;
+    std::vector<CheckedPoint> pendingWaypoints_;
+    std::vector<std::pair<int, std::string>> waypointLines_;
+    std::vector<int> vehicleLines_;
+};
+
+} // namespace
+
+std::string ScenarioError::str() const
+{
+    std::string out = file;
+    if (line > 0)
+        out += fmt::format(":{}", line);
+    out += ": ";
+    if (!key.empty())
+        out += key + " ";
+    out += message;
+    return out;
+}
+
+std::string LoadResult::errorText() const
+{
+    std::string text;
+    for (const auto &e : errors)
+        text += e.str() + "\n";
+    return text;
+}
+
+LoadResult loadScenarioText(const std::string &text, const std::string &displayName, const LoaderLimits &limits)
+{
+    LoadResult result;
+    if (text.size() > limits.maxFileBytes)
+    {
+        result.errors.push_back({displayName, 0, "",
+                                 fmt::format("the file is {} bytes, larger than the {} byte limit; refusing it",
+                                             text.size(), limits.maxFileBytes)});
+        return result;
+    }
+    Node root;
+    try
+    {
+        root = YAML::Load(text);
+    }
+    catch (const YAML::DeepRecursion &e)
+    {
+        result.errors.push_back({displayName, e.mark.line >= 0 ? e.mark.line + 1 : 0, "",
+                                 fmt::format("nesting is deeper than {} levels; refusing the file", limits.maxDepth)});
+        return result;
+    }
+    catch (const YAML::ParserException &e)
+    {
+        result.errors.push_back(
+            {displayName, e.mark.line >= 0 ? e.mark.line + 1 : 0, "", fmt::format("is not valid YAML: {}", e.msg)});
+        return result;
+    }
+    catch (const std::exception &e)
+    {
+        result.errors.push_back({displayName, 0, "", fmt::format("cannot be parsed: {}", e.what())});
+        return result;
+    }
+    Checker structure(displayName, limits);
+    if (!checkStructure(root, limits, structure))
+    {
+        result.errors = std::move(structure.errors());
+        return result;
+    }
+    try
+    {
+        ScenarioParser parser(displayName, limits);
+        return parser.parse(root, text);
+    }
+    catch (const std::exception &e)
+    {
+        // yaml-cpp throws on malformed node access we did not foresee; never crash.
+        result.errors.push_back({displayName, 0, "", fmt::format("cannot be read: {}", e.what())});
+        return result;
+    }
+}
+
+LoadResult loadScenarioFile(const std::string &path, const LoaderLimits &limits)
+{
+    LoadResult result;
+    std::error_code ec;
+    if (std::filesystem::is_directory(path, ec))
+    {
+        result.errors.push_back({path, 0, "", "is a directory, not a scenario file"});
+        return result;
+    }
+    std::ifstream in(path, std::ios::binary);
+    if (!in)
+    {
+        result.errors.push_back({path, 0, "", fmt::format("cannot be opened: {}", std::strerror(errno))});
+        return result;
+    }
+    in.seekg(0, std::ios::end);
+    const auto size = in.tellg();
+    if (size < 0)
+    {
+        result.errors.push_back({path, 0, "", "cannot be read (not a regular file?)"});
+        return result;
+    }
+    if (static_cast<std::size_t>(size) > limits.maxFileBytes)
+    {
+        result.errors.push_back({path, 0, "",
+                                 fmt::format("the file is {} bytes, larger than the {} byte limit; refusing it",
+                                             static_cast<long long>(size), limits.maxFileBytes)});
+        return result;
+    }
+    in.seekg(0, std::ios::beg);
+    std::ostringstream buffer;
+    buffer << in.rdbuf();
+    return loadScenarioText(buffer.str(), path, limits);
+}
+
+} // namespace auvplan::mission

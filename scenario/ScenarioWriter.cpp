@@ -1,0 +1,296 @@
+#include "scenario/ScenarioWriter.h"
+
+#include <fmt/format.h>
+#include <yaml-cpp/yaml.h>
+
+#include <cmath>
+#include <sstream>
+#include <stdexcept>
+#include <type_traits>
+#include <variant>
+
+namespace auvplan::mission
+{
+namespace
+{
+using environment::Box;
+using environment::ConstantVelocityMotion;
+using environment::SinusoidMotion;
+using environment::Sphere;
+using environment::WaypointMotion;
+
+/// Emits numbers as plain scalars in their exact shortest form.
+class Writer
+{
+public:
+    explicit Writer(YAML::Emitter &out)
+      : out_(out)
+    {
+    }
+
+    void number(double value) { out_ << formatExactNumber(value); }
+
+    void vec3(const Vec3 &p)
+    {
+        out_ << YAML::Flow << YAML::BeginSeq;
+        number(p.x());
+        number(p.y());
+        number(p.z());
+        out_ << YAML::EndSeq;
+    }
+
+    void points(const std::vector<Vec3> &list)
+    {
+        out_ << YAML::Flow << YAML::BeginSeq;
+        for (const Vec3 &p : list)
+            vec3(p);
+        out_ << YAML::EndSeq;
+    }
+
+    template <typename T> void entry(const char *key, const T &value)
+    {
+        out_ << YAML::Key << key << YAML::Value;
+        if constexpr (std::is_same_v<T, double>)
+            number(value);
+        else if constexpr (std::is_same_v<T, Vec3>)
+            vec3(value);
+        else
+            out_ << value;
+    }
+
+    void comment(const std::vector<std::string> &comments, std::size_t index)
+    {
+        if (index < comments.size() && !comments[index].empty())
+            out_ << YAML::Comment(comments[index]);
+    }
+
+    YAML::Emitter &out() { return out_; }
+
+private:
+    YAML::Emitter &out_;
+};
+
+const char *predictionName(Prediction p)
+{
+    return p == Prediction::KnownMotion ? "known_motion" : "constant_velocity";
+}
+
+const char *inspectionName(Inspection i)
+{
+    return i == Inspection::Opportunistic ? "opportunistic" : "route";
+}
+
+void writePlanner(Writer &w, const PlannerSpec &planner)
+{
+    YAML::Emitter &out = w.out();
+    out << YAML::Key << "planner" << YAML::Value << YAML::BeginMap;
+    w.entry("horizon", planner.horizon);
+    w.entry("step", planner.step);
+    w.entry("rate_hz", planner.rateHz);
+    w.entry("observation_distance", planner.observationDistance);
+    w.entry("prediction", predictionName(planner.prediction));
+    w.entry("inspection", inspectionName(planner.inspection));
+    out << YAML::Key << "global" << YAML::Value << YAML::Flow << YAML::BeginMap;
+    w.entry("algorithm", planner.global.algorithm);
+    w.entry("time_limit_s", planner.global.timeLimitS);
+    out << YAML::Key << "seed" << YAML::Value << std::to_string(planner.global.seed);
+    w.entry("clearance", planner.global.clearance);
+    out << YAML::EndMap;
+    out << YAML::Key << "local" << YAML::Value << YAML::Flow << YAML::BeginMap;
+    w.entry("algorithm", planner.local.algorithm);
+    w.entry("safety_margin", planner.local.safetyMargin);
+    if (planner.local.maxTurnAngle)
+        w.entry("max_turn_angle", *planner.local.maxTurnAngle);
+    if (planner.local.maxClimbAngle)
+        w.entry("max_climb_angle", *planner.local.maxClimbAngle);
+    if (planner.local.solverTimeFraction)
+        w.entry("solver_time_fraction", *planner.local.solverTimeFraction);
+    out << YAML::EndMap;
+    out << YAML::EndMap;
+}
+
+void writeMotion(Writer &w, const environment::MotionModel &motion)
+{
+    YAML::Emitter &out = w.out();
+    out << YAML::Key << "motion" << YAML::Value << YAML::BeginMap;
+    std::visit(
+        [&](const auto &m)
+        {
+            using M = std::decay_t<decltype(m)>;
+            if constexpr (std::is_same_v<M, ConstantVelocityMotion>)
+            {
+                out << YAML::Key << "constant_velocity" << YAML::Value << YAML::Flow << YAML::BeginMap;
+                w.entry("start", m.start);
+                w.entry("velocity", m.velocity);
+                out << YAML::EndMap;
+            }
+            else if constexpr (std::is_same_v<M, SinusoidMotion>)
+            {
+                out << YAML::Key << "sinusoid" << YAML::Value << YAML::Flow << YAML::BeginMap;
+                w.entry("center", m.center);
+                w.entry("amplitude", m.amplitude);
+                w.entry("omega", m.omega);
+                w.entry("phase", m.phase);
+                out << YAML::EndMap;
+            }
+            else
+            {
+                out << YAML::Key << "waypoints" << YAML::Value << YAML::BeginSeq;
+                for (std::size_t k = 0; k < m.times.size(); ++k)
+                {
+                    out << YAML::Flow << YAML::BeginSeq;
+                    w.number(m.times[k]);
+                    w.number(m.points[k].x());
+                    w.number(m.points[k].y());
+                    w.number(m.points[k].z());
+                    out << YAML::EndSeq;
+                }
+                out << YAML::EndSeq;
+            }
+        },
+        motion.model());
+    out << YAML::EndMap;
+}
+
+void writeWorld(Writer &w, const environment::World &world, const ScenarioComments &comments)
+{
+    YAML::Emitter &out = w.out();
+    out << YAML::Key << "world" << YAML::Value << YAML::BeginMap;
+    out << YAML::Key << "bounds" << YAML::Value << YAML::Flow << YAML::BeginMap;
+    w.entry("min", world.bounds().min);
+    w.entry("max", world.bounds().max);
+    out << YAML::EndMap;
+    if (const auto &cage = world.cage())
+    {
+        out << YAML::Key << "cage" << YAML::Value << YAML::Flow << YAML::BeginMap;
+        out << YAML::Key << "center" << YAML::Value << YAML::Flow << YAML::BeginSeq;
+        w.number(cage->center.x());
+        w.number(cage->center.y());
+        out << YAML::EndSeq;
+        w.entry("radius", cage->radius);
+        w.entry("depth", cage->depth);
+        w.entry("net_clearance", cage->netClearance);
+        out << YAML::EndMap;
+    }
+    if (!world.obstacles().empty())
+    {
+        out << YAML::Key << "obstacles" << YAML::Value << YAML::BeginSeq;
+        for (std::size_t i = 0; i < world.obstacles().size(); ++i)
+        {
+            out << YAML::BeginMap;
+            if (const auto *s = std::get_if<Sphere>(&world.obstacles()[i]))
+            {
+                out << YAML::Key << "sphere" << YAML::Value << YAML::Flow << YAML::BeginMap;
+                w.entry("center", s->center);
+                w.entry("radius", s->radius);
+            }
+            else
+            {
+                const Box &b = std::get<Box>(world.obstacles()[i]);
+                out << YAML::Key << "box" << YAML::Value << YAML::Flow << YAML::BeginMap;
+                w.entry("min", b.min);
+                w.entry("max", b.max);
+            }
+            out << YAML::EndMap;
+            w.comment(comments.obstacles, i);
+            out << YAML::EndMap;
+        }
+        out << YAML::EndSeq;
+    }
+    if (!world.movingObstacles().empty())
+    {
+        out << YAML::Key << "moving_obstacles" << YAML::Value << YAML::BeginSeq;
+        for (std::size_t i = 0; i < world.movingObstacles().size(); ++i)
+        {
+            const auto &m = world.movingObstacles()[i];
+            out << YAML::BeginMap;
+            w.entry("radius", m.radius);
+            w.comment(comments.movingObstacles, i);
+            writeMotion(w, m.motion);
+            out << YAML::EndMap;
+        }
+        out << YAML::EndSeq;
+    }
+    if (!world.pointsOfInterest().empty())
+    {
+        out << YAML::Key << "points_of_interest" << YAML::Value << YAML::BeginSeq;
+        for (std::size_t i = 0; i < world.pointsOfInterest().size(); ++i)
+        {
+            w.vec3(world.pointsOfInterest()[i]);
+            w.comment(comments.pointsOfInterest, i);
+        }
+        out << YAML::EndSeq;
+    }
+    out << YAML::EndMap;
+}
+
+void writeVehicles(Writer &w, const std::vector<VehicleSpec> &vehicles)
+{
+    YAML::Emitter &out = w.out();
+    out << YAML::Key << "vehicles" << YAML::Value << YAML::BeginSeq;
+    for (const VehicleSpec &v : vehicles)
+    {
+        out << YAML::BeginMap;
+        w.entry("name", v.name);
+        w.entry("start", v.start);
+        out << YAML::Key << "goals" << YAML::Value;
+        w.points(v.goals);
+        if (v.hasWaypoints)
+        {
+            out << YAML::Key << "waypoints" << YAML::Value << YAML::BeginSeq;
+            for (const auto &leg : v.waypoints)
+                w.points(leg);
+            out << YAML::EndSeq;
+        }
+        w.entry("radius", v.radius);
+        w.entry("speed", v.speed);
+        out << YAML::EndMap;
+    }
+    out << YAML::EndSeq;
+}
+} // namespace
+
+std::string formatExactNumber(double value)
+{
+    if (!std::isfinite(value))
+        throw std::invalid_argument(fmt::format("a scenario number must be finite, got {}", value));
+    // fmt's default format is the shortest text that round-trips (Dragonbox).
+    return fmt::format("{}", value);
+}
+
+std::string writeScenarioText(const Scenario &scenario, const ScenarioComments &comments)
+{
+    if (!scenario.world)
+        throw std::invalid_argument("writeScenarioText: the scenario has no world");
+    YAML::Emitter out;
+    out.SetIndent(2);
+    Writer w(out);
+    if (!comments.header.empty())
+        out << YAML::Comment(comments.header) << YAML::Newline;
+    out << YAML::BeginMap;
+    w.entry("format", "auvplan-scenario/1");
+    w.entry("name", scenario.name);
+    if (!scenario.description.empty())
+        out << YAML::Key << "description" << YAML::Value << YAML::DoubleQuoted << scenario.description;
+    writePlanner(w, scenario.planner);
+    writeWorld(w, *scenario.world, comments);
+    writeVehicles(w, scenario.vehicles);
+    out << YAML::Key << "limits" << YAML::Value << YAML::Flow << YAML::BeginMap;
+    w.entry("time_s", scenario.limits.timeS);
+    w.entry("goal_tolerance", scenario.limits.goalTolerance);
+    if (scenario.limits.legTimeS)
+        w.entry("leg_time_s", *scenario.limits.legTimeS);
+    out << YAML::EndMap;
+    if (scenario.expectSuccess)
+    {
+        out << YAML::Key << "expect" << YAML::Value << YAML::Flow << YAML::BeginMap;
+        w.entry("success", *scenario.expectSuccess ? "true" : "false");
+        out << YAML::EndMap;
+    }
+    out << YAML::EndMap;
+    if (!out.good())
+        throw std::logic_error("writeScenarioText: YAML emitter error: " + out.GetLastError());
+    return std::string(out.c_str()) + "\n";
+}
+
+} // namespace auvplan::mission

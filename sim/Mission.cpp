@@ -1,0 +1,678 @@
+#include "sim/Mission.h"
+
+#include "local/ActivePerception.h"
+#include "local/PlanCheck.h"
+#include "planners/Planners.h"
+#include "sim/Inspection.h"
+#include "verify/SafetyCheck.h"
+
+#include <fmt/format.h>
+
+#include <algorithm>
+#include <chrono>
+#include <cmath>
+#include <limits>
+#include <memory>
+#include <set>
+#include <sstream>
+
+namespace auvplan::mission
+{
+namespace
+{
+using Clock = std::chrono::steady_clock;
+
+/// Identifiers of other vehicles among moving-obstacle estimates start here.
+constexpr int kVehicleIdBase = 100000;
+/// The global planner's time limit in deterministic runs (a safety net; convergence ends them).
+constexpr double kDeterministicGlobalLimitS = 10.0;
+/// Global replans per leg before the goal is given up.
+constexpr int kMaxGlobalReplans = 8;
+
+std::string formatPoint(const Vec3 &p)
+{
+    return fmt::format("[{:.2f}, {:.2f}, {:.2f}]", p.x(), p.y(), p.z());
+}
+
+/// One vehicle during the run.
+struct VehicleRun
+{
+    const VehicleSpec *spec{nullptr};
+    std::size_t index{0};
+    std::unique_ptr<global::GlobalPlanner> globalPlanner;
+    std::unique_ptr<local::LocalPlanner> localPlanner;
+    local::LocalPlannerSettings settings;
+    VehicleOutcome outcome;
+
+    Vec3 position{Vec3::Zero()};
+    Vec3 lastStep{Vec3::Zero()}; ///< movement of the last simulation step
+    local::Polyline plan;        ///< current local plan, flown from its start
+    double planProgress{0.0};    ///< arc length flown along it
+    std::size_t leg{0};
+    bool done{false};
+    double nextPlanTime{0.0};
+    int cycle{0};
+    int replansThisLeg{0};
+    double legStartTime{0.0};
+    std::vector<Viewpoint> legViewpoints; ///< still to visit on this leg
+    std::set<int> lastPredicted;          ///< obstacle ids predicted in the last cycle
+    std::optional<int> lastPerception;    ///< point of interest the last plan was pulled to
+    std::set<int> skippedPois;            ///< points given up on this leg (the vehicle got stuck on them)
+};
+
+class MissionRunner
+{
+public:
+    MissionRunner(const Scenario &scenario, const MissionOptions &options)
+      : scenario_(scenario)
+      , options_(options)
+      , world_(*scenario.world)
+    {
+    }
+
+    MissionResult run()
+    {
+        const auto started = Clock::now();
+        result_.scenario = scenario_.name;
+        result_.seed = options_.seed.value_or(scenario_.planner.global.seed);
+        result_.globalPlanner =
+            options_.globalPlanner.empty() ? scenario_.planner.global.algorithm : options_.globalPlanner;
+        result_.localPlanner =
+            options_.localPlanner.empty() ? scenario_.planner.local.algorithm : options_.localPlanner;
+        if (const std::string why = options_.validate(); !why.empty())
+        {
+            result_.failure = "invalid mission options: " + why;
+            return std::move(result_);
+        }
+        if (!createVehicles())
+            return std::move(result_);
+
+        const InspectionPlan inspection = planInspection(
+            scenario_,
+            planners::globalPlanners().capabilities(result_.globalPlanner).has(Capability::FollowsViaPoints));
+        result_.unreachablePois = inspection.unreachable;
+        for (const int k : inspection.unreachable)
+            event(0.0, "", "poi_unreachable", fmt::format("point of interest {} has no free viewpoint", k));
+        inspection_ = inspection;
+
+        for (VehicleRun &v : vehicles_)
+        {
+            v.outcome.trajectory.push_back({0.0, v.position});
+            startLeg(v, 0.0);
+        }
+        observePointsOfInterest(0.0);
+
+        const double dt = options_.simulationStep;
+        const double limit = scenario_.limits.timeS;
+        double t = 0.0;
+        const auto finished = [&]
+        { return std::all_of(vehicles_.begin(), vehicles_.end(), [](const VehicleRun &v) { return v.done; }); };
+        const bool somethingMoves = !world_.movingObstacles().empty() || vehicles_.size() > 1;
+        long step = 0;
+        while (!finished() && t < limit - 1e-9)
+        {
+            for (VehicleRun &v : vehicles_)
+                if ((!v.done || somethingMoves) && t >= v.nextPlanTime - 1e-9)
+                    planCycle(v, t);
+            ++step;
+            const double next = std::min(limit, step * dt);
+            for (VehicleRun &v : vehicles_)
+                move(v, next - t);
+            t = next;
+            for (VehicleRun &v : vehicles_)
+                v.outcome.trajectory.push_back({t, v.position});
+            observePointsOfInterest(t);
+            for (VehicleRun &v : vehicles_)
+                checkGoal(v, t);
+        }
+        result_.simulatedTime = t;
+        for (VehicleRun &v : vehicles_)
+        {
+            for (std::size_t g = v.leg; g < v.outcome.goals.size() && !v.done; ++g)
+            {
+                GoalOutcome &goal = v.outcome.goals[g];
+                if (!goal.reached && goal.reason.empty())
+                {
+                    goal.reason = fmt::format("mission time limit ({:g} s) reached", limit);
+                    goal.time = t;
+                    event(t, v.outcome.name, "goal_failed", fmt::format("goal {}: {}", g, goal.reason));
+                }
+            }
+            if (!v.done)
+                v.outcome.duration = t;
+        }
+        // The independent check, against the true world and the other vehicles.
+        std::vector<VehicleTrack> tracks;
+        for (const VehicleRun &v : vehicles_)
+        {
+            MotionLimits limits;
+            limits.speed = v.spec->speed;
+            limits.maxTurnAngle = scenario_.planner.local.maxTurnAngle;
+            limits.maxClimbAngle = scenario_.planner.local.maxClimbAngle;
+            tracks.push_back({v.outcome.name, v.spec->radius, &v.outcome.trajectory, limits});
+        }
+        const std::vector<SafetyReport> safety = checkTrajectories(world_, tracks, options_.safetySubStep);
+        result_.success = true;
+        for (std::size_t i = 0; i < vehicles_.size(); ++i)
+        {
+            VehicleOutcome &o = vehicles_[i].outcome;
+            o.collided = safety[i].collided;
+            o.minClearance = safety[i].minClearance;
+            o.minClearanceWhat = safety[i].minClearanceWhat;
+            o.collisionDetail = safety[i].firstCollision;
+            o.motion = {
+                safety[i].maxStep,        safety[i].maxTurnAngle,    safety[i].maxClimbAngle,       safety[i].jumps,
+                safety[i].turnViolations, safety[i].climbViolations, safety[i].firstMotionViolation};
+            o.goalsReached = static_cast<std::size_t>(
+                std::count_if(o.goals.begin(), o.goals.end(), [](const GoalOutcome &g) { return g.reached; }));
+            o.pathLength = 0.0;
+            for (std::size_t k = 1; k < o.trajectory.size(); ++k)
+                o.pathLength += (o.trajectory[k].position - o.trajectory[k - 1].position).norm();
+            std::sort(o.poisObserved.begin(), o.poisObserved.end());
+            const bool ok = !o.collided && o.motion.ok() && o.goalsReached == o.goals.size();
+            if (!ok && result_.failure.empty())
+            {
+                if (o.collided)
+                    result_.failure = fmt::format("{} collided: {}", o.name, o.collisionDetail);
+                else if (!o.motion.ok())
+                    result_.failure = fmt::format("{} failed the motion check: {}", o.name, o.motion.firstViolation);
+                else
+                {
+                    for (const GoalOutcome &g : o.goals)
+                        if (!g.reached)
+                        {
+                            result_.failure =
+                                fmt::format("{} did not reach goal {}: {}", o.name, formatPoint(g.goal), g.reason);
+                            break;
+                        }
+                }
+            }
+            result_.success = result_.success && ok;
+            result_.vehicles.push_back(std::move(o));
+        }
+        result_.wallTime = std::chrono::duration<double>(Clock::now() - started).count();
+        return std::move(result_);
+    }
+
+private:
+    bool createVehicles()
+    {
+        for (std::size_t i = 0; i < scenario_.vehicles.size(); ++i)
+        {
+            VehicleRun v;
+            v.spec = &scenario_.vehicles[i];
+            v.index = i;
+            v.position = v.spec->start;
+            v.outcome.name = v.spec->name;
+            v.outcome.radius = v.spec->radius;
+            for (const Vec3 &g : v.spec->goals)
+                v.outcome.goals.push_back({g, false, 0.0, ""});
+            std::string error;
+            v.globalPlanner = planners::globalPlanners().create(result_.globalPlanner, scenario_.world, &error);
+            if (!v.globalPlanner)
+            {
+                result_.failure = error;
+                return false;
+            }
+            v.settings = localSettingsFor(scenario_, *v.spec);
+            v.settings.deterministic = options_.deterministic;
+            if (const std::string why = v.settings.validate(); !why.empty())
+            {
+                result_.failure = "invalid local planner settings: " + why;
+                return false;
+            }
+            v.localPlanner =
+                options_.localPlannerFactory
+                    ? options_.localPlannerFactory(scenario_.world, v.settings)
+                    : planners::localPlanners().create(result_.localPlanner, scenario_.world, v.settings, &error);
+            if (!v.localPlanner)
+            {
+                result_.failure = error.empty() ? "the local planner factory made no planner" : error;
+                return false;
+            }
+            vehicles_.push_back(std::move(v));
+        }
+        return true;
+    }
+
+    void event(double t, const std::string &vehicle, const std::string &type, const std::string &detail)
+    {
+        MissionEvent e{t, vehicle, type, detail};
+        if (options_.onEvent)
+            options_.onEvent(e);
+        result_.events.push_back(std::move(e));
+    }
+
+    global::PlanRequest requestFor(const VehicleRun &v) const
+    {
+        global::PlanRequest r;
+        r.vehicleRadius = v.spec->radius;
+        r.clearance = scenario_.planner.global.clearance;
+        r.step = scenario_.planner.step;
+        r.maxClimbAngle = scenario_.planner.local.maxClimbAngle;
+        // Deterministic runs: no wall-clock limit may decide a plan; the planners stop on their
+        // own rule (first solution or cost convergence), with a generous safety net.
+        r.timeLimitS = options_.deterministic
+                           ? std::max(scenario_.planner.global.timeLimitS, kDeterministicGlobalLimitS)
+                           : scenario_.planner.global.timeLimitS;
+        r.seed = result_.seed + 7919u * v.index + 104729u * static_cast<std::uint64_t>(v.outcome.globalReplans);
+        return r;
+    }
+
+    /// Plans start -> via -> target, retrying without the extra clearance when the ends are
+    /// too close to something for it.
+    global::PlanResult planSegment(VehicleRun &v, const Vec3 &from, const Vec3 &to, const std::vector<Vec3> &via,
+                                   double timeLimit)
+    {
+        global::PlanRequest request = requestFor(v);
+        request.start = from;
+        request.goal = to;
+        request.viaPoints = via;
+        request.timeLimitS = options_.deterministic ? std::max(timeLimit, kDeterministicGlobalLimitS) : timeLimit;
+        global::PlanResult result = v.globalPlanner->plan(request);
+        if (!result.usable() && request.clearance > 0.0 &&
+            (result.status == global::PlanStatus::InvalidStart || result.status == global::PlanStatus::InvalidGoal ||
+             result.status == global::PlanStatus::NoSolution || result.status == global::PlanStatus::Timeout))
+        {
+            request.clearance = 0.0;
+            global::PlanResult retry = v.globalPlanner->plan(request);
+            v.outcome.globalPlanningS += retry.planningTimeS;
+            if (retry.usable())
+            {
+                retry.message += " (planned without the extra clearance: " + result.message + ")";
+                result = std::move(retry);
+            }
+        }
+        v.outcome.globalPlanningS += result.planningTimeS;
+        global::LegPlan record;
+        record.vehicle = v.outcome.name;
+        record.leg = v.leg;
+        record.request = request;
+        record.result = result;
+        v.outcome.globalPlans.push_back(std::move(record));
+        return result;
+    }
+
+    /// A global path from the vehicle through the leg's remaining viewpoints to its goal.
+    bool planLegRoute(VehicleRun &v, double t, const char *why)
+    {
+        const Vec3 goal = v.spec->goals[v.leg];
+        std::vector<Vec3> route{v.position};
+        const bool waypointRoute =
+            planners::globalPlanners().capabilities(result_.globalPlanner).has(Capability::FollowsViaPoints);
+        if (waypointRoute)
+        {
+            const std::vector<Vec3> via = v.leg < v.spec->waypoints.size() && v.outcome.globalReplans == 0
+                                              ? v.spec->waypoints[v.leg]
+                                              : std::vector<Vec3>{};
+            const global::PlanResult r = planSegment(v, v.position, goal, via, scenario_.planner.global.timeLimitS);
+            if (!r.usable())
+                return failGoal(
+                    v, t,
+                    fmt::format("global planner {}: {}: {}", result_.globalPlanner, toString(r.status), r.message));
+            route = r.waypoints;
+        }
+        else
+        {
+            std::vector<Viewpoint> kept;
+            const double share = scenario_.planner.global.timeLimitS / static_cast<double>(v.legViewpoints.size() + 1);
+            for (const Viewpoint &view : v.legViewpoints)
+            {
+                if (observed_.count(view.poi))
+                    continue;
+                const global::PlanResult r = planSegment(v, route.back(), view.position, {}, share);
+                if (!r.usable())
+                {
+                    event(t, v.outcome.name, "viewpoint_skipped",
+                          fmt::format("point of interest {}: {}: {}", view.poi, toString(r.status), r.message));
+                    continue;
+                }
+                route.insert(route.end(), r.waypoints.begin() + 1, r.waypoints.end());
+                kept.push_back(view);
+            }
+            v.legViewpoints = kept;
+            const global::PlanResult r = planSegment(v, route.back(), goal, {}, share);
+            if (!r.usable())
+                return failGoal(
+                    v, t,
+                    fmt::format("global planner {}: {}: {}", result_.globalPlanner, toString(r.status), r.message));
+            route.insert(route.end(), r.waypoints.begin() + 1, r.waypoints.end());
+        }
+        v.localPlanner->setReference(route);
+        v.outcome.routes.push_back({v.leg, v.replansThisLeg, t, route});
+        v.plan = local::Polyline(local::Path{v.position});
+        v.planProgress = 0.0;
+        v.nextPlanTime = t;
+        double length = 0.0;
+        for (std::size_t k = 1; k < route.size(); ++k)
+            length += (route[k] - route[k - 1]).norm();
+        event(t, v.outcome.name, why,
+              fmt::format("leg {}: {} waypoints, {:.1f} m, {} viewpoint(s)", v.leg, route.size(), length,
+                          v.legViewpoints.size()));
+        return true;
+    }
+
+    bool failGoal(VehicleRun &v, double t, const std::string &reason)
+    {
+        GoalOutcome &goal = v.outcome.goals[v.leg];
+        goal.reason = reason;
+        goal.time = t;
+        event(t, v.outcome.name, "goal_failed", fmt::format("goal {}: {}", v.leg, reason));
+        // Go on with the next goal from where the vehicle is.
+        ++v.leg;
+        startLeg(v, t);
+        return false;
+    }
+
+    void startLeg(VehicleRun &v, double t)
+    {
+        if (v.leg >= v.spec->goals.size())
+        {
+            // Done: the vehicle keeps station where it is, and keeps planning while anything
+            // moves, so that it can get out of the way of moving obstacles and other vehicles.
+            v.done = true;
+            v.plan = local::Polyline(local::Path{v.position});
+            v.planProgress = 0.0;
+            v.localPlanner->setReference({v.position});
+            v.nextPlanTime = t;
+            return;
+        }
+        v.replansThisLeg = 0;
+        v.legStartTime = t;
+        v.skippedPois.clear();
+        v.legViewpoints = inspection_.legs[v.index][v.leg].viewpoints;
+        planLegRoute(v, t, "global_plan");
+    }
+
+    local::LocalPlanRequest requestAt(const VehicleRun &v, double t) const
+    {
+        local::LocalPlanRequest request;
+        request.time = t;
+        request.position = v.position;
+        if (v.lastStep.norm() > 1e-9)
+            request.heading = v.lastStep.normalized();
+        const double dt = options_.simulationStep;
+        const auto &moving = world_.movingObstacles();
+        for (std::size_t j = 0; j < moving.size(); ++j)
+        {
+            // What the vehicle observes: the position now and, by finite differences, the velocity.
+            local::MovingObstacleEstimate e;
+            e.id = static_cast<int>(j);
+            e.radius = moving[j].radius;
+            e.position = moving[j].motion.position(t);
+            e.velocity = (e.position - moving[j].motion.position(t - dt)) / dt;
+            e.observedAt = t;
+            if (scenario_.planner.prediction == Prediction::KnownMotion)
+                e.knownMotion = &moving[j].motion;
+            request.movingObstacles.push_back(e);
+        }
+        for (const VehicleRun &other : vehicles_)
+        {
+            if (other.index == v.index)
+                continue;
+            local::MovingObstacleEstimate e;
+            e.id = kVehicleIdBase + static_cast<int>(other.index);
+            e.radius = other.spec->radius;
+            e.position = other.position;
+            // Finite differences over the last planner period of what was observed.
+            const auto &trajectory = other.outcome.trajectory;
+            const double window = v.settings.cyclePeriod();
+            std::size_t k = trajectory.size() - 1;
+            while (k > 0 && trajectory[k].time > t - window + 1e-9)
+                --k;
+            const double span = trajectory.back().time - trajectory[k].time;
+            e.velocity =
+                span > 1e-9 ? Vec3((trajectory.back().position - trajectory[k].position) / span) : Vec3::Zero();
+            e.observedAt = t;
+            request.movingObstacles.push_back(e);
+        }
+        // Route inspection: the leg's own points (and those nobody can route to); the thesis's
+        // opportunistic inspection: every point not yet observed.
+        const auto &pois = world_.pointsOfInterest();
+        for (std::size_t k = 0; k < pois.size(); ++k)
+        {
+            const int id = static_cast<int>(k);
+            if (observed_.count(id))
+                continue;
+            const bool mine = std::any_of(v.legViewpoints.begin(), v.legViewpoints.end(),
+                                          [id](const Viewpoint &view) { return view.poi == id; });
+            const auto listed = [id](const std::vector<int> &list)
+            { return std::find(list.begin(), list.end(), id) != list.end(); };
+            // Points with no free viewpoint at all cannot be observed: they would only pull the
+            // path towards something it cannot reach. Points given up on this leg are left out.
+            if ((mine || listed(inspection_.unrouted)) && !listed(inspection_.unreachable) && !v.skippedPois.count(id))
+                request.pointsOfInterest.push_back({id, pois[k]});
+        }
+        return request;
+    }
+
+    void planCycle(VehicleRun &v, double t)
+    {
+        const local::LocalPlanRequest request = requestAt(v, t);
+        local::LocalPlanResult r = v.localPlanner->plan(request);
+        // Any planner's plan, a user's own included, must start where the vehicle is.
+        if (const std::string why = local::planStartProblem(r.path, v.position); !why.empty())
+            fallBackFromRefusedPlan(v, request, why, r);
+        const double ms = 1000.0 * r.planningTimeS;
+        v.outcome.planningMs.push_back(ms);
+        ++v.outcome.cycleStatuses[local::toString(r.status)];
+        v.outcome.solverCalls += r.solves;
+        v.outcome.solverIterations += r.iterations;
+        v.outcome.plans.push_back({v.cycle, t, r.path, r.status, ms});
+        ++v.cycle;
+        ++v.outcome.cycles;
+        v.plan = local::Polyline(r.path);
+        v.planProgress = 0.0;
+        v.nextPlanTime += v.settings.cyclePeriod();
+        if (v.nextPlanTime <= t)
+            v.nextPlanTime = t + v.settings.cyclePeriod();
+        if (r.isFallback())
+        {
+            ++v.outcome.fallbacks;
+            event(t, v.outcome.name, "fallback", fmt::format("{}: {}", local::toString(r.status), r.reason));
+        }
+        std::set<int> predicted;
+        for (const auto &c : r.predictedCollisions)
+            predicted.insert(c.obstacleId);
+        if (!predicted.empty() && predicted != v.lastPredicted)
+        {
+            std::string ids;
+            for (const int id : predicted)
+                ids += (ids.empty() ? "" : ", ") +
+                       (id >= kVehicleIdBase
+                            ? fmt::format("vehicle {}",
+                                          vehicles_[static_cast<std::size_t>(id - kVehicleIdBase)].outcome.name)
+                            : fmt::format("moving obstacle {}", id));
+            event(t, v.outcome.name, "predicted_collision", fmt::format("with {}", ids));
+        }
+        v.lastPredicted = predicted;
+        if (r.perceptionTarget != v.lastPerception)
+        {
+            if (r.perceptionTarget)
+                event(
+                    t, v.outcome.name, "perception",
+                    fmt::format("pulled towards point of interest {} ({:.2f} m away)", *r.perceptionTarget,
+                                (v.position - world_.pointsOfInterest()[static_cast<std::size_t>(*r.perceptionTarget)])
+                                    .norm()));
+            v.lastPerception = r.perceptionTarget;
+        }
+        if (v.done)
+            return; // station keeping: no progress to show, no replanning
+        if (options_.onProgress)
+        {
+            MissionProgress p;
+            p.time = t;
+            p.vehicle = v.outcome.name;
+            p.leg = v.leg;
+            p.legs = v.spec->goals.size();
+            p.distanceToGoal = (v.position - v.spec->goals[v.leg]).norm();
+            p.planningMs = ms;
+            p.status = local::toString(r.status);
+            options_.onProgress(p);
+        }
+        if (r.stuck && r.perceptionTarget)
+        {
+            // Active perception holds the vehicle where it cannot observe the point: give the
+            // point up for this leg rather than the goal.
+            v.skippedPois.insert(*r.perceptionTarget);
+            v.legViewpoints.erase(std::remove_if(v.legViewpoints.begin(), v.legViewpoints.end(),
+                                                 [&](const Viewpoint &view)
+                                                 { return view.poi == *r.perceptionTarget; }),
+                                  v.legViewpoints.end());
+            event(t, v.outcome.name, "poi_skipped",
+                  fmt::format("point of interest {}: no progress while pulled towards it; given up on this leg",
+                              *r.perceptionTarget));
+            ++v.outcome.globalReplans;
+            planLegRoute(v, t, "replan");
+            return;
+        }
+        if (r.stuck)
+        {
+            if (v.replansThisLeg >= kMaxGlobalReplans)
+            {
+                failGoal(v, t, fmt::format("stuck: no progress after {} global replans", kMaxGlobalReplans));
+                return;
+            }
+            ++v.replansThisLeg;
+            ++v.outcome.globalReplans;
+            planLegRoute(v, t, "replan");
+        }
+    }
+
+    /**
+     * The mission's own fallback chain for a plan it refuses (local::planStartProblem): the rest of the
+     * previous plan when it still checks, else hold when predicted safe, else evade, else hold.
+     */
+    void fallBackFromRefusedPlan(const VehicleRun &v, const local::LocalPlanRequest &request, const std::string &why,
+                                 local::LocalPlanResult &r)
+    {
+        r.reason = fmt::format("refused {} plan of {}: {}", local::toString(r.status), v.localPlanner->name(), why);
+        const local::LocalPlannerSettings &s = v.settings;
+        if (v.plan.points().size() >= 2 && v.planProgress < v.plan.length())
+        {
+            local::Path rest = v.plan.between(v.planProgress, v.plan.length());
+            if (!rest.empty())
+                rest.front() = v.position;
+            if (rest.size() >= 2 && local::checkPlan(world_, rest, request, s).ok())
+            {
+                r.status = local::LocalPlanStatus::PreviousPlan;
+                r.path = std::move(rest);
+                return;
+            }
+        }
+        const local::Path hold{v.position};
+        if (local::checkPlan(world_, hold, request, s).movingFree)
+        {
+            r.status = local::LocalPlanStatus::Hold;
+            r.path = hold;
+            return;
+        }
+        if (auto evade = local::evadePath(world_, request, s))
+        {
+            r.status = local::LocalPlanStatus::Evade;
+            r.path = std::move(*evade);
+            return;
+        }
+        r.status = local::LocalPlanStatus::Failed;
+        r.path = hold;
+    }
+
+    void move(VehicleRun &v, double dt)
+    {
+        const Vec3 before = v.position;
+        if (v.plan.points().size() >= 2)
+        {
+            v.planProgress = std::min(v.plan.length(), v.planProgress + v.spec->speed * dt);
+            v.position = v.plan.pointAt(v.planProgress);
+        }
+        v.lastStep = v.position - before;
+    }
+
+    void checkGoal(VehicleRun &v, double t)
+    {
+        if (v.done)
+            return;
+        if (scenario_.limits.legTimeS && t - v.legStartTime > *scenario_.limits.legTimeS + 1e-9)
+        {
+            failGoal(v, t, fmt::format("leg time limit ({:g} s) reached", *scenario_.limits.legTimeS));
+            return;
+        }
+        if ((v.position - v.spec->goals[v.leg]).norm() <= scenario_.limits.goalTolerance)
+        {
+            GoalOutcome &goal = v.outcome.goals[v.leg];
+            goal.reached = true;
+            goal.time = t;
+            event(t, v.outcome.name, "goal_reached", fmt::format("goal {} {}", v.leg, formatPoint(goal.goal)));
+            ++v.leg;
+            if (v.leg >= v.spec->goals.size())
+                v.outcome.duration = t;
+            startLeg(v, t);
+        }
+    }
+
+    void observePointsOfInterest(double t)
+    {
+        const auto &pois = world_.pointsOfInterest();
+        for (VehicleRun &v : vehicles_)
+        {
+            for (std::size_t k = 0; k < pois.size(); ++k)
+            {
+                const int id = static_cast<int>(k);
+                if (std::find(v.outcome.poisObserved.begin(), v.outcome.poisObserved.end(), id) !=
+                    v.outcome.poisObserved.end())
+                    continue;
+                if (local::isObserved(v.position, pois[k], v.spec->radius, scenario_.planner.observationDistance))
+                {
+                    v.outcome.poisObserved.push_back(id);
+                    if (observed_.insert(id).second)
+                        event(t, v.outcome.name, "poi_observed",
+                              fmt::format("point of interest {} {} at {:.2f} m", k, formatPoint(pois[k]),
+                                          (v.position - pois[k]).norm()));
+                }
+            }
+        }
+    }
+
+    const Scenario &scenario_;
+    const MissionOptions &options_;
+    const environment::World &world_;
+    std::vector<VehicleRun> vehicles_;
+    InspectionPlan inspection_;
+    std::set<int> observed_;
+    MissionResult result_;
+};
+} // namespace
+
+std::string MissionOptions::validate() const
+{
+    if (!(simulationStep > 0.0 && simulationStep <= 0.05))
+        return fmt::format("simulationStep must be in (0, 0.05] s, got {}", simulationStep);
+    if (!(safetySubStep > 0.0 && safetySubStep <= simulationStep))
+        return fmt::format("safetySubStep must be in (0, simulationStep], got {}", safetySubStep);
+    return "";
+}
+
+local::LocalPlannerSettings localSettingsFor(const Scenario &scenario, const VehicleSpec &vehicle)
+{
+    local::LocalPlannerSettings s;
+    s.horizon = scenario.planner.horizon;
+    s.step = scenario.planner.step;
+    s.rateHz = scenario.planner.rateHz;
+    s.observationDistance = scenario.planner.observationDistance;
+    s.vehicleRadius = vehicle.radius;
+    s.speed = vehicle.speed;
+    s.safetyMargin = scenario.planner.local.safetyMargin;
+    s.maxTurnAngle = scenario.planner.local.maxTurnAngle;
+    s.maxClimbAngle = scenario.planner.local.maxClimbAngle;
+    if (scenario.planner.local.solverTimeFraction)
+        s.solverTimeFraction = *scenario.planner.local.solverTimeFraction;
+    return s;
+}
+
+MissionResult runMission(const Scenario &scenario, const MissionOptions &options)
+{
+    MissionRunner runner(scenario, options);
+    return runner.run();
+}
+
+} // namespace auvplan::mission

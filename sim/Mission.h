@@ -1,0 +1,173 @@
+#pragma once
+/**
+ * @file Mission.h
+ * @brief The mission sequencer and simulation: every vehicle flies its goals in order,
+ *        planning globally per leg and locally at the planner rate (thesis Algorithm 5's
+ *        loop), among moving obstacles and the other vehicles.
+ *
+ * Per vehicle and leg: a global plan (any registered planner) through the leg's inspection
+ * viewpoints to the goal; then the local planner at rate fz, the horizon end sliding along
+ * the global path; between replans the vehicle moves along its current plan at its speed
+ * (holonomic kinematic model, simulation step <= 0.05 s). A goal is reached within the
+ * tolerance. A local planner that reports being stuck gets a new global path from where the
+ * vehicle is. Vehicles see each other as moving obstacles, with the position they observe and
+ * the velocity from finite differences of it; they share no plans. After the run an
+ * independent check flies every trajectory again at a fine sub-step against the true world.
+ */
+
+#include "global/LegPlanning.h"
+#include "local/LocalPlanner.h"
+#include "scenario/Scenario.h"
+#include "verify/SafetyCheck.h"
+
+#include <cstdint>
+#include <functional>
+#include <map>
+#include <optional>
+#include <string>
+#include <vector>
+
+namespace auvplan::mission
+{
+/** @brief Something that happened during a run (written to events.jsonl). */
+struct MissionEvent
+{
+    double time{0.0};
+    std::string vehicle;
+    std::string
+        type; ///< global_plan, replan, fallback, predicted_collision, poi_observed, goal_reached, goal_failed, ...
+    std::string detail;
+};
+
+/** @brief What the progress display shows, once per planning cycle. */
+struct MissionProgress
+{
+    double time{0.0};
+    std::string vehicle;
+    std::size_t leg{0}; ///< 0-based
+    std::size_t legs{0};
+    double distanceToGoal{0.0};
+    double planningMs{0.0};
+    std::string status; ///< the local plan status
+};
+
+/** @brief Options of a run; the scenario gives everything else. */
+struct MissionOptions
+{
+    std::optional<std::uint64_t> seed; ///< overrides planner.global.seed
+    std::string globalPlanner;         ///< overrides planner.global.algorithm when not empty
+    std::string localPlanner;          ///< overrides planner.local.algorithm when not empty
+    double simulationStep{0.05};       ///< s, <= 0.05
+    double safetySubStep{0.01};        ///< s, the independent check's sampling step
+    /** No wall-clock limit decides anything: the local planner has no deadline (see
+        LocalPlannerSettings::deterministic) and the global planner stops on its own rule
+        (first solution or cost convergence) with a 10 s safety net instead of its time limit. */
+    bool deterministic{false};
+    /** When set, makes every vehicle's local planner instead of the registry (tests, fault
+        injection, a planner that is not registered). */
+    local::LocalPlannerFactory localPlannerFactory;
+    std::function<void(const MissionProgress &)> onProgress;
+    std::function<void(const MissionEvent &)> onEvent;
+
+    /** @brief Empty when valid. */
+    std::string validate() const;
+};
+
+/** @brief One cycle's locally optimal path. */
+struct PlanRecord
+{
+    int cycle{0};
+    double time{0.0};
+    local::Path path;
+    local::LocalPlanStatus status{local::LocalPlanStatus::Failed};
+    double planningMs{0.0};
+};
+
+/** @brief The global route a leg follows: the global planner's waypoints (through the
+ *         leg's viewpoints) from where the vehicle was to the leg's goal. */
+struct LegRoute
+{
+    std::size_t leg{0};
+    int replan{0}; ///< 0: the leg's first route; 1, 2, ...: routes after the vehicle got stuck
+    double time{0.0};
+    std::vector<Vec3> waypoints;
+};
+
+/** @brief How one goal ended. */
+struct GoalOutcome
+{
+    Vec3 goal{Vec3::Zero()};
+    bool reached{false};
+    double time{0.0};   ///< when reached, or when it failed
+    std::string reason; ///< why it failed (empty when reached)
+};
+
+/** @brief The independent check of the executed motion (SafetyCheck's MotionLimits). */
+struct MotionOutcome
+{
+    double maxStep{0.0};        ///< m, longest executed simulation step
+    double maxTurnAngle{0.0};   ///< rad, largest turn between consecutive moving steps
+    double maxClimbAngle{0.0};  ///< rad, steepest moving step
+    int jumps{0};               ///< steps longer than the vehicle's speed allows
+    int turnViolations{0};      ///< steps above planner.local.max_turn_angle (when set)
+    int climbViolations{0};     ///< steps above planner.local.max_climb_angle (when set)
+    std::string firstViolation; ///< what and when, when any
+
+    bool ok() const { return jumps == 0 && turnViolations == 0 && climbViolations == 0; }
+};
+
+/** @brief Everything about one vehicle's run. */
+struct VehicleOutcome
+{
+    std::string name;
+    double radius{0.5};
+    std::vector<GoalOutcome> goals;
+    std::size_t goalsReached{0};
+    bool collided{false};
+    double minClearance{0.0};     ///< independent check: smallest clearance to obstacles, net, vehicles (m)
+    std::string minClearanceWhat; ///< what it was measured against, and when
+    std::string collisionDetail;  ///< the first collision found, when collided
+    MotionOutcome motion;         ///< independent check of the motion: jumps, turn and climb limits
+    double pathLength{0.0};
+    double duration{0.0};          ///< until the last goal was reached, or the end of the run
+    std::vector<int> poisObserved; ///< indices, sorted
+    std::vector<TrajectorySample> trajectory;
+    std::vector<PlanRecord> plans;
+    std::vector<global::LegPlan> globalPlans; ///< every global planner call, with its request and result
+    std::vector<LegRoute> routes;             ///< the routes flown, per leg and replan
+    int cycles{0};
+    int fallbacks{0};
+    int globalReplans{0};
+    std::vector<double> planningMs;           ///< per cycle
+    double globalPlanningS{0.0};              ///< wall time in the global planner
+    std::map<std::string, int> cycleStatuses; ///< local plan status -> cycles
+    int solverCalls{0};
+    int solverIterations{0};
+};
+
+/** @brief The whole run. */
+struct MissionResult
+{
+    std::string scenario;
+    bool success{false};
+    std::vector<VehicleOutcome> vehicles;
+    std::vector<MissionEvent> events;
+    std::vector<int> unreachablePois;
+    std::uint64_t seed{0};
+    std::string globalPlanner;
+    std::string localPlanner;
+    double simulatedTime{0.0};
+    double wallTime{0.0};
+    std::string failure; ///< why it failed, in one line (empty on success)
+};
+
+/**
+ * @brief Run a scenario in simulation. Never throws for a valid scenario; a planner name that
+ *        is not registered gives a result with success false and the reason in failure.
+ */
+MissionResult runMission(const Scenario &scenario, const MissionOptions &options = {});
+
+/** @brief The local-planner settings a scenario's vehicle gets. */
+local::LocalPlannerSettings localSettingsFor(const Scenario &scenario, const VehicleSpec &vehicle);
+
+} // namespace auvplan::mission

@@ -1,0 +1,6 @@
+auvplan_add_test_suite(test_campaign
+  SOURCES
+    CampaignTest.cpp
+    ScenarioGeneratorTest.cpp
+  LIBS auvplan_campaign auvplan_planners)
+add_dependencies(test_campaign auvplan)

@@ -1,0 +1,369 @@
+// The random scenario generator (campaigns), the scenario writer (round trips through the
+// loader) and the typed failure reasons.
+#include "campaign/ScenarioGenerator.h"
+
+#include "global/PlannerRegistry.h"
+#include "planners/Planners.h"
+#include "scenario/ScenarioLoader.h"
+#include "scenario/ScenarioWriter.h"
+#include "sim/FailureReason.h"
+
+#include <gmock/gmock.h>
+#include <gtest/gtest.h>
+
+#include <filesystem>
+#include <fstream>
+#include <set>
+#include <variant>
+
+namespace auvplan::mission
+{
+namespace
+{
+using environment::Box;
+using environment::ConstantVelocityMotion;
+using environment::SinusoidMotion;
+using environment::Sphere;
+using environment::WaypointMotion;
+using ::testing::HasSubstr;
+
+/// Every value of two scenarios is the same (exactly: the writer's numbers round-trip).
+void expectSameScenario(const Scenario &a, const Scenario &b)
+{
+    EXPECT_EQ(a.name, b.name);
+    EXPECT_EQ(a.description, b.description);
+    EXPECT_EQ(a.expectSuccess, b.expectSuccess);
+    // planner
+    EXPECT_EQ(a.planner.horizon, b.planner.horizon);
+    EXPECT_EQ(a.planner.step, b.planner.step);
+    EXPECT_EQ(a.planner.rateHz, b.planner.rateHz);
+    EXPECT_EQ(a.planner.observationDistance, b.planner.observationDistance);
+    EXPECT_EQ(a.planner.prediction, b.planner.prediction);
+    EXPECT_EQ(a.planner.inspection, b.planner.inspection);
+    EXPECT_EQ(a.planner.global.algorithm, b.planner.global.algorithm);
+    EXPECT_EQ(a.planner.global.timeLimitS, b.planner.global.timeLimitS);
+    EXPECT_EQ(a.planner.global.seed, b.planner.global.seed);
+    EXPECT_EQ(a.planner.global.clearance, b.planner.global.clearance);
+    EXPECT_EQ(a.planner.local.algorithm, b.planner.local.algorithm);
+    EXPECT_EQ(a.planner.local.safetyMargin, b.planner.local.safetyMargin);
+    EXPECT_EQ(a.planner.local.maxTurnAngle, b.planner.local.maxTurnAngle);
+    EXPECT_EQ(a.planner.local.maxClimbAngle, b.planner.local.maxClimbAngle);
+    EXPECT_EQ(a.planner.local.solverTimeFraction, b.planner.local.solverTimeFraction);
+    EXPECT_EQ(a.limits.timeS, b.limits.timeS);
+    EXPECT_EQ(a.limits.goalTolerance, b.limits.goalTolerance);
+    EXPECT_EQ(a.limits.legTimeS, b.limits.legTimeS);
+    // vehicles
+    ASSERT_EQ(a.vehicles.size(), b.vehicles.size());
+    for (std::size_t i = 0; i < a.vehicles.size(); ++i)
+    {
+        const VehicleSpec &u = a.vehicles[i];
+        const VehicleSpec &v = b.vehicles[i];
+        EXPECT_EQ(u.name, v.name);
+        EXPECT_EQ(u.start, v.start);
+        EXPECT_EQ(u.goals, v.goals);
+        EXPECT_EQ(u.hasWaypoints, v.hasWaypoints);
+        EXPECT_EQ(u.waypoints, v.waypoints);
+        EXPECT_EQ(u.radius, v.radius);
+        EXPECT_EQ(u.speed, v.speed);
+    }
+    // world
+    ASSERT_TRUE(a.world && b.world);
+    const auto &w = a.world->description();
+    const auto &x = b.world->description();
+    EXPECT_EQ(w.bounds.min, x.bounds.min);
+    EXPECT_EQ(w.bounds.max, x.bounds.max);
+    ASSERT_EQ(w.cage.has_value(), x.cage.has_value());
+    if (w.cage)
+    {
+        EXPECT_EQ(w.cage->center, x.cage->center);
+        EXPECT_EQ(w.cage->radius, x.cage->radius);
+        EXPECT_EQ(w.cage->depth, x.cage->depth);
+        EXPECT_EQ(w.cage->netClearance, x.cage->netClearance);
+    }
+    ASSERT_EQ(w.obstacles.size(), x.obstacles.size());
+    for (std::size_t i = 0; i < w.obstacles.size(); ++i)
+    {
+        ASSERT_EQ(w.obstacles[i].index(), x.obstacles[i].index()) << "obstacle " << i;
+        if (const auto *s = std::get_if<Sphere>(&w.obstacles[i]))
+        {
+            EXPECT_EQ(s->center, std::get<Sphere>(x.obstacles[i]).center);
+            EXPECT_EQ(s->radius, std::get<Sphere>(x.obstacles[i]).radius);
+        }
+        else
+        {
+            EXPECT_EQ(std::get<Box>(w.obstacles[i]).min, std::get<Box>(x.obstacles[i]).min);
+            EXPECT_EQ(std::get<Box>(w.obstacles[i]).max, std::get<Box>(x.obstacles[i]).max);
+        }
+    }
+    ASSERT_EQ(w.movingObstacles.size(), x.movingObstacles.size());
+    for (std::size_t i = 0; i < w.movingObstacles.size(); ++i)
+    {
+        const auto &m = w.movingObstacles[i].motion.model();
+        const auto &n = x.movingObstacles[i].motion.model();
+        EXPECT_EQ(w.movingObstacles[i].radius, x.movingObstacles[i].radius);
+        ASSERT_EQ(m.index(), n.index()) << "moving obstacle " << i;
+        if (const auto *c = std::get_if<ConstantVelocityMotion>(&m))
+        {
+            EXPECT_EQ(c->start, std::get<ConstantVelocityMotion>(n).start);
+            EXPECT_EQ(c->velocity, std::get<ConstantVelocityMotion>(n).velocity);
+        }
+        else if (const auto *s = std::get_if<SinusoidMotion>(&m))
+        {
+            EXPECT_EQ(s->center, std::get<SinusoidMotion>(n).center);
+            EXPECT_EQ(s->amplitude, std::get<SinusoidMotion>(n).amplitude);
+            EXPECT_EQ(s->omega, std::get<SinusoidMotion>(n).omega);
+            EXPECT_EQ(s->phase, std::get<SinusoidMotion>(n).phase);
+        }
+        else
+        {
+            EXPECT_EQ(std::get<WaypointMotion>(m).times, std::get<WaypointMotion>(n).times);
+            EXPECT_EQ(std::get<WaypointMotion>(m).points, std::get<WaypointMotion>(n).points);
+        }
+    }
+    EXPECT_EQ(w.pointsOfInterest, x.pointsOfInterest);
+}
+
+Scenario reload(const Scenario &scenario, const ScenarioComments &comments = {})
+{
+    const std::string text = writeScenarioText(scenario, comments);
+    LoadResult r = loadScenarioText(text, "written.yaml");
+    EXPECT_TRUE(r.ok()) << r.errorText() << "\n" << text;
+    return r.ok() ? std::move(*r.scenario) : Scenario{};
+}
+
+double wallGap(const environment::Cage &cage, const Vec3 &p)
+{
+    return cage.radius - std::hypot(p.x() - cage.center.x(), p.y() - cage.center.y());
+}
+} // namespace
+
+TEST(ScenarioWriter, EveryShippedScenarioRoundTrips)
+{
+    std::vector<std::filesystem::path> files;
+    for (const char *folder : {"scenarios", "tests/data"})
+        for (const auto &entry : std::filesystem::directory_iterator(std::string(AUVPLAN_SOURCE_DIR) + "/" + folder))
+            if (entry.path().extension() == ".yaml")
+                files.push_back(entry.path());
+    ASSERT_GE(files.size(), 7u);
+    for (const auto &file : files)
+    {
+        SCOPED_TRACE(file.string());
+        const LoadResult original = loadScenarioFile(file.string());
+        ASSERT_TRUE(original.ok()) << original.errorText();
+        const Scenario again = reload(*original.scenario);
+        expectSameScenario(*original.scenario, again);
+        // Writing what was read back gives the same text: the writer is a fixed point.
+        EXPECT_EQ(writeScenarioText(again), writeScenarioText(*original.scenario));
+    }
+}
+
+TEST(ScenarioWriter, NumbersAreExactAndShort)
+{
+    EXPECT_EQ(formatExactNumber(0.1), "0.1");
+    EXPECT_EQ(formatExactNumber(-12.25), "-12.25");
+    EXPECT_EQ(formatExactNumber(3.0), "3");
+    EXPECT_EQ(formatExactNumber(1e-7), "1e-07");
+    for (const double v : {0.1 + 0.2, 1.0 / 3.0, -2.718281828459045, 1e300, 4.9e-324})
+        EXPECT_EQ(std::strtod(formatExactNumber(v).c_str(), nullptr), v) << formatExactNumber(v);
+    EXPECT_THROW(formatExactNumber(std::nan("")), std::invalid_argument);
+}
+
+TEST(ScenarioWriter, CommentsDoNotChangeTheScenario)
+{
+    const LoadResult r = loadScenarioFile(std::string(AUVPLAN_SOURCE_DIR) + "/scenarios/case6_obstacle_rich.yaml");
+    ASSERT_TRUE(r.ok());
+    ScenarioComments comments;
+    comments.header = "first line\nsecond line: with a colon # and a hash";
+    comments.obstacles = {"buoy", "", "pipe"};
+    comments.movingObstacles = {"fish"};
+    comments.pointsOfInterest = {"on the net"};
+    const std::string text = writeScenarioText(*r.scenario, comments);
+    EXPECT_THAT(text, HasSubstr("# first line\n# second line: with a colon # and a hash\n"));
+    EXPECT_THAT(text, HasSubstr("# buoy"));
+    expectSameScenario(*r.scenario, reload(*r.scenario, comments));
+}
+
+TEST(ScenarioGenerator, SameSeedSameFileOtherSeedOtherFile)
+{
+    const GeneratedScenario a = generateScenario(42);
+    const GeneratedScenario b = generateScenario(42);
+    const GeneratedScenario c = generateScenario(43);
+    EXPECT_EQ(a.text, b.text);
+    EXPECT_NE(a.text, c.text);
+    EXPECT_EQ(a.scenario.name, "random_42");
+    EXPECT_THAT(a.scenario.description, HasSubstr("seed 42"));
+    EXPECT_THAT(a.text, HasSubstr("# Replay: auvplan run random_42.yaml --deterministic"));
+    EXPECT_EQ(a.scenario.sourceText, a.text);
+    // Seeds of a campaign: index i of seed S is S + i, on any shard.
+    EXPECT_EQ(campaignScenarioSeed(1000, 0), 1000u);
+    EXPECT_EQ(campaignScenarioSeed(1000, 7), 1007u);
+    EXPECT_EQ(campaignScenarioSeed(~std::uint64_t{0}, 1), 0u);
+}
+
+TEST(ScenarioGenerator, GeneratedFilesRoundTrip)
+{
+    for (std::uint64_t seed = 1; seed <= 20; ++seed)
+    {
+        SCOPED_TRACE(seed);
+        const GeneratedScenario g = generateScenario(seed);
+        // The text read back and written again is the same text (comments aside).
+        const Scenario again = reload(g.scenario);
+        expectSameScenario(g.scenario, again);
+        EXPECT_EQ(writeScenarioText(again, g.comments), g.text);
+    }
+}
+
+TEST(ScenarioGenerator, ScenariosAreValidFairAndVaried)
+{
+    const GeneratorOptions options;
+    std::set<std::size_t> motionModels;
+    std::set<std::size_t> shapes;
+    std::set<std::size_t> vehicleCounts;
+    std::set<std::size_t> goalCounts;
+    int obstaclesThroughTheNet = 0;
+    int blockedLegs = 0;
+    int poisNearTheNet = 0;
+    for (std::uint64_t seed = 100; seed < 200; ++seed)
+    {
+        SCOPED_TRACE(seed);
+        const GeneratedScenario g = generateScenario(seed);
+        const Scenario &s = g.scenario;
+        const environment::World &world = *s.world;
+        ASSERT_TRUE(world.cage());
+        const environment::Cage &cage = *world.cage();
+        EXPECT_GE(2.0 * cage.radius, options.minCageDiameter);
+        EXPECT_LE(2.0 * cage.radius, options.maxCageDiameter);
+        EXPECT_GE(cage.depth, options.minCageDepth);
+        EXPECT_LE(cage.depth, options.maxCageDepth);
+        ASSERT_GE(s.vehicles.size(), 1u);
+        ASSERT_LE(s.vehicles.size(), 3u);
+        vehicleCounts.insert(s.vehicles.size());
+        // Up to maxStaticObstacles, plus up to one per vehicle in the way of one of its legs.
+        EXPECT_LE(world.obstacles().size(), static_cast<std::size_t>(options.maxStaticObstacles) + s.vehicles.size());
+        EXPECT_LE(world.movingObstacles().size(), static_cast<std::size_t>(options.maxMovingObstacles));
+        for (const auto &o : world.obstacles())
+        {
+            shapes.insert(o.index());
+            const auto box = environment::boundingBox(o);
+            const Vec3 c = 0.5 * (box.min + box.max);
+            const double halfWidth = 0.5 * (box.max - box.min).head<2>().maxCoeff();
+            if (std::abs(wallGap(cage, c)) < halfWidth)
+                ++obstaclesThroughTheNet;
+        }
+        for (const auto &m : world.movingObstacles())
+        {
+            motionModels.insert(m.motion.model().index());
+            EXPECT_LE(m.motion.maxSpeed(), options.maxObstacleSpeed + 1e-9) << m.motion.name();
+        }
+        for (const Vec3 &poi : world.pointsOfInterest())
+            if (wallGap(cage, poi) <= 1.0 + 1e-9 || std::abs(poi.z() - cage.depth) < 1e-9)
+                ++poisNearTheNet;
+        for (std::size_t i = 0; i < s.vehicles.size(); ++i)
+        {
+            const VehicleSpec &v = s.vehicles[i];
+            ASSERT_GE(v.goals.size(), 1u);
+            ASSERT_LE(v.goals.size(), 4u);
+            goalCounts.insert(v.goals.size());
+            Vec3 from = v.start;
+            for (const Vec3 &goal : v.goals)
+            {
+                blockedLegs += world.segmentIsFree(from, goal, v.radius) ? 0 : 1;
+                from = goal;
+            }
+            // Start and goals free with the margin; the start clear of moving obstacles.
+            EXPECT_GE(world.clearance(v.start, v.radius).clearance, options.freeMargin - 1e-9);
+            EXPECT_GE(world.clearance(v.start, v.radius, 0.0, environment::kScopeMoving).clearance,
+                      options.movingStartMargin - 1e-9);
+            for (const Vec3 &goal : v.goals)
+                EXPECT_GE(world.clearance(goal, v.radius).clearance, options.freeMargin - 1e-9);
+            for (std::size_t j = 0; j < i; ++j)
+            {
+                const VehicleSpec &u = s.vehicles[j];
+                EXPECT_GE((v.start - u.start).norm() - v.radius - u.radius, options.vehicleSeparation - 1e-9);
+                for (const Vec3 &a : v.goals)
+                    for (const Vec3 &b : u.goals)
+                        EXPECT_GE((a - b).norm() - v.radius - u.radius, options.goalSeparation - 1e-9);
+            }
+        }
+        // No moving obstacle parks for good before the time limit: waypoint motions run past it.
+        for (const auto &m : world.movingObstacles())
+        {
+            if (const auto *w = std::get_if<WaypointMotion>(&m.motion.model()))
+            {
+                EXPECT_GT(w->times.back(), s.limits.timeS);
+            }
+        }
+    }
+    EXPECT_EQ(motionModels.size(), 3u);
+    EXPECT_EQ(shapes.size(), 2u);
+    EXPECT_EQ(vehicleCounts, (std::set<std::size_t>{1, 2, 3}));
+    EXPECT_EQ(goalCounts, (std::set<std::size_t>{1, 2, 3, 4}));
+    EXPECT_GT(obstaclesThroughTheNet, 10);
+    EXPECT_GT(blockedLegs, 25); // the straight line is often not free: the planners have to work
+    EXPECT_GT(poisNearTheNet, 50);
+}
+
+TEST(ScenarioGenerator, GoalsAreReachableEvenInACrowdedCage)
+{
+    // A small cage crowded with structures, where pockets between frames, pipes and the net
+    // form: an independent planner (RRTConnect, no extra clearance) finds a path from every
+    // start to every goal, so the generator's flood fill kept goals out of the pockets.
+    GeneratorOptions options;
+    options.maxCageDiameter = 22.0;
+    options.maxCageDepth = 16.0;
+    options.maxStaticObstacles = 40;
+    for (std::uint64_t seed = 1; seed <= 6; ++seed)
+    {
+        SCOPED_TRACE(seed);
+        const GeneratedScenario g = generateScenario(seed, options);
+        const auto planner = planners::globalPlanners().create("RRTConnect", g.scenario.world);
+        ASSERT_TRUE(planner);
+        for (const VehicleSpec &v : g.scenario.vehicles)
+            for (const Vec3 &goal : v.goals)
+            {
+                global::PlanRequest request;
+                request.start = v.start;
+                request.goal = goal;
+                request.vehicleRadius = v.radius;
+                request.clearance = 0.0;
+                request.timeLimitS = 10.0;
+                request.seed = seed;
+                const global::PlanResult r = planner->plan(request);
+                EXPECT_TRUE(r.usable()) << v.name << " to " << goal.transpose() << ": " << r.message;
+            }
+    }
+    GeneratorOptions bad;
+    bad.maxVehicles = 0;
+    EXPECT_THROW(generateScenario(1, bad), std::invalid_argument);
+}
+
+TEST(FailureReason, EveryMissionReasonHasAClass)
+{
+    EXPECT_EQ(classifyGoalFailure("mission time limit (600 s) reached"), FailureReason::TimeLimit);
+    EXPECT_EQ(classifyGoalFailure("leg time limit (30 s) reached"), FailureReason::LegTimeLimit);
+    EXPECT_EQ(classifyGoalFailure("stuck: no progress after 8 global replans"), FailureReason::Stuck);
+    EXPECT_EQ(classifyGoalFailure("global planner RRTstar: timeout: no path found within the time limit of 1 s"),
+              FailureReason::GlobalPlanningFailed);
+    EXPECT_EQ(classifyGoalFailure(""), FailureReason::Unexplained);
+    EXPECT_EQ(classifyGoalFailure("the moon is in the way"), FailureReason::Unexplained);
+
+    EXPECT_EQ(classifyRunFailure(""), FailureReason::None);
+    EXPECT_EQ(classifyRunFailure("auv1 collided: static obstacle 2 at t = 3.2 s"), FailureReason::Collision);
+    EXPECT_EQ(
+        classifyRunFailure("auv2 did not reach goal [1.00, 2.00, 3.00]: stuck: no progress after 8 global replans"),
+        FailureReason::Stuck);
+    EXPECT_EQ(classifyRunFailure("auv1 did not reach goal [1.00, 2.00, 3.00]: mission time limit (60 s) reached"),
+              FailureReason::TimeLimit);
+    EXPECT_EQ(classifyRunFailure("invalid local planner settings: horizon must be >= 2"), FailureReason::InvalidInput);
+    EXPECT_EQ(classifyRunFailure("unknown local planner 'x'; known planners: nmpc"), FailureReason::InvalidInput);
+    EXPECT_EQ(classifyRunFailure("something new"), FailureReason::Unexplained);
+
+    for (const FailureReason r :
+         {FailureReason::None, FailureReason::TimeLimit, FailureReason::LegTimeLimit, FailureReason::Stuck,
+          FailureReason::GlobalPlanningFailed, FailureReason::Collision, FailureReason::InvalidInput,
+          FailureReason::Crash, FailureReason::RunTimeout, FailureReason::Unexplained})
+        EXPECT_EQ(failureReasonFromString(toString(r)), r) << toString(r);
+    EXPECT_FALSE(failureReasonFromString("nonsense"));
+}
+
+} // namespace auvplan::mission

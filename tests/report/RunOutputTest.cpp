@@ -1,0 +1,105 @@
+// The files of a run, as docs/scenario-format.md fixes them.
+#include "report/RunOutput.h"
+
+#include "scenario/ScenarioLoader.h"
+#include "sim/Mission.h"
+
+#include <gtest/gtest.h>
+#include <nlohmann/json.hpp>
+
+#include <filesystem>
+#include <fstream>
+#include <sstream>
+
+namespace auvplan::mission
+{
+namespace
+{
+std::string read(const std::filesystem::path &p)
+{
+    std::ifstream in(p);
+    std::stringstream s;
+    s << in.rdbuf();
+    return s.str();
+}
+
+std::string firstLine(const std::string &text)
+{
+    return text.substr(0, text.find('\n'));
+}
+} // namespace
+
+TEST(RunOutput, Percentiles)
+{
+    const Percentiles p = percentiles({5, 1, 4, 2, 3, 6, 7, 8, 9, 10});
+    EXPECT_DOUBLE_EQ(p.p50, 5.0);
+    EXPECT_DOUBLE_EQ(p.p95, 10.0);
+    EXPECT_DOUBLE_EQ(p.max, 10.0);
+    EXPECT_DOUBLE_EQ(percentiles({}).max, 0.0);
+}
+
+TEST(RunOutput, FilesFollowTheContract)
+{
+    const LoadResult r = loadScenarioFile(std::string(AUVPLAN_SOURCE_DIR) + "/scenarios/case2_multi_robot.yaml");
+    ASSERT_TRUE(r.ok());
+    Scenario scenario = *r.scenario;
+    scenario.limits.timeS = 6.0; // a short, failed run still writes everything
+    const MissionResult result = runMission(scenario);
+    const auto dir = std::filesystem::temp_directory_path() / "auvplan-run-output-test";
+    std::filesystem::remove_all(dir);
+    ASSERT_EQ(writeRunFiles(result, scenario, dir.string()), "");
+
+    const std::string trajectory = read(dir / "trajectory.csv");
+    EXPECT_EQ(firstLine(trajectory), "vehicle,t,x,y,z");
+    // Both vehicles at every step from 0 to 6 s at 0.05 s: 121 rows each.
+    EXPECT_EQ(std::count(trajectory.begin(), trajectory.end(), '\n'), 1 + 2 * 121);
+    EXPECT_NE(trajectory.find("\nauv2,6.000,"), std::string::npos);
+    EXPECT_EQ(firstLine(read(dir / "global_path.csv")), "vehicle,leg,index,x,y,z");
+    EXPECT_NE(read(dir / "global_path.csv").find("\nauv1,0,0,0.000000,5.000000,1.000000\n"), std::string::npos);
+    EXPECT_EQ(firstLine(read(dir / "plans.csv")), "vehicle,cycle,t,index,x,y,z");
+    EXPECT_EQ(read(dir / "scenario.yaml"), scenario.sourceText);
+
+    const nlohmann::json summary = nlohmann::json::parse(read(dir / "summary.json"));
+    EXPECT_EQ(summary["scenario"], "case2_multi_robot");
+    EXPECT_EQ(summary["success"], false);
+    ASSERT_EQ(summary["vehicles"].size(), 2u);
+    EXPECT_EQ(summary["points_of_interest"], 0);
+    EXPECT_EQ(summary["inspection"], "route"); // the default of planner.inspection
+    for (const auto &v : summary["vehicles"])
+    {
+        for (const char *key : {"name", "goals_reached", "goals_total", "collided", "min_clearance_m", "path_length_m",
+                                "duration_s", "pois_observed"})
+            EXPECT_TRUE(v.contains(key)) << key;
+        EXPECT_EQ(v["goals_reached"], 0);
+        EXPECT_EQ(v["goals_total"], 1);
+        EXPECT_TRUE(v["min_clearance_m"].is_number());
+        EXPECT_TRUE(v["pois_observed"].is_array());
+    }
+    for (const char *key : {"p50", "p95", "max"})
+        EXPECT_TRUE(summary["planning_ms"][key].is_number()) << key;
+    EXPECT_NE(summary["failure"].get<std::string>().find("time limit"), std::string::npos);
+
+    // Every event is one JSON object per line.
+    std::istringstream events(read(dir / "events.jsonl"));
+    std::string line;
+    int count = 0;
+    while (std::getline(events, line))
+    {
+        const auto e = nlohmann::json::parse(line);
+        EXPECT_TRUE(e.contains("t") && e.contains("type") && e.contains("vehicle"));
+        ++count;
+    }
+    EXPECT_GE(count, 2); // a global plan per vehicle at least
+    std::filesystem::remove_all(dir);
+}
+
+TEST(RunOutput, UnwritableDirectoryIsAnError)
+{
+    MissionResult result;
+    Scenario scenario;
+    const LoadResult r = loadScenarioFile(std::string(AUVPLAN_SOURCE_DIR) + "/scenarios/case1_cluttered.yaml");
+    ASSERT_TRUE(r.ok());
+    EXPECT_NE(writeRunFiles(result, *r.scenario, "/proc/auvplan-cannot-write-here"), "");
+}
+
+} // namespace auvplan::mission

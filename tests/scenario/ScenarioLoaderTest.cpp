@@ -1,0 +1,458 @@
+// The scenario loader: every error class (one bad file each, message and line), hostile
+// input, and every shipped scenario.
+#include "scenario/ScenarioLoader.h"
+
+#include <gmock/gmock.h>
+#include <gtest/gtest.h>
+
+#include <filesystem>
+#include <fstream>
+#include <regex>
+
+namespace auvplan::mission
+{
+namespace
+{
+using ::testing::HasSubstr;
+
+/// A valid scenario; tests replace one line to break one rule.
+const std::string kValid = R"(format: auvplan-scenario/1
+name: unit_test
+description: a small valid scenario
+vehicle:
+  radius: 0.5
+  speed: 1.0
+planner:
+  horizon: 10
+  step: 1.0
+  rate_hz: 5.0
+  observation_distance: 2.0
+  prediction: constant_velocity
+  global: {algorithm: RRTstar, time_limit_s: 1.0, seed: 1}
+world:
+  bounds: {min: [-1, -8, 0], max: [30, 8, 8]}
+  obstacles:
+    - sphere: {center: [18, -1, 4.5], radius: 2.0}
+    - box: {min: [0, -5, 0], max: [10, -0.7, 5]}
+  moving_obstacles:
+    - radius: 1.0
+      motion:
+        constant_velocity: {start: [0, 6, 2], velocity: [0.5, 0, 0]}
+    - radius: 1.2
+      motion:
+        sinusoid: {center: [12, 40, 1], amplitude: [0, 60, 0], omega: 0.2, phase: 0}
+    - radius: 0.8
+      motion:
+        waypoints: [[0, 5, 5, 2], [10, 5, -5, 2]]
+  points_of_interest: [[22, 5, 0], [17, 6, 0.5]]
+vehicles:
+  - name: auv1
+    start: [0, 1, 0]
+    goals: [[19, 2, 0.5], [25, 5, 3]]
+    waypoints:
+      - [[5, 1, 0], [10, 2, 0.5]]
+      - []
+limits:
+  time_s: 600
+  goal_tolerance: 0.5
+expect:
+  success: true
+)";
+
+/// kValid with the first occurrence of @p from replaced by @p to.
+std::string with(const std::string &from, const std::string &to, std::string text = kValid)
+{
+    const auto pos = text.find(from);
+    EXPECT_NE(pos, std::string::npos) << "test bug: '" << from << "' not in the scenario";
+    if (pos != std::string::npos)
+        text.replace(pos, from.size(), to);
+    return text;
+}
+
+/// 1-based line of the first line containing @p needle.
+int lineOf(const std::string &text, const std::string &needle)
+{
+    const auto pos = text.find(needle);
+    EXPECT_NE(pos, std::string::npos) << needle;
+    return 1 + static_cast<int>(std::count(text.begin(), text.begin() + static_cast<std::ptrdiff_t>(pos), '\n'));
+}
+
+/// Loads @p text and expects exactly one error at @p line whose text contains @p message.
+void expectSingleError(const std::string &text, int line, const std::string &key, const std::string &message)
+{
+    const LoadResult r = loadScenarioText(text, "scenarios/x.yaml");
+    ASSERT_FALSE(r.ok());
+    ASSERT_EQ(r.errors.size(), 1u) << r.errorText();
+    EXPECT_EQ(r.errors[0].line, line) << r.errorText();
+    EXPECT_EQ(r.errors[0].key, key) << r.errorText();
+    EXPECT_THAT(r.errors[0].message, HasSubstr(message)) << r.errorText();
+    EXPECT_THAT(r.errors[0].str(), HasSubstr("scenarios/x.yaml:" + std::to_string(line) + ": " + key));
+}
+
+std::string sourceDir()
+{
+    return AUVPLAN_SOURCE_DIR;
+}
+} // namespace
+
+TEST(ScenarioLoader, ValidScenarioLoadsWithEveryField)
+{
+    const LoadResult r = loadScenarioText(kValid, "valid.yaml");
+    ASSERT_TRUE(r.ok()) << r.errorText();
+    const Scenario &s = *r.scenario;
+    EXPECT_EQ(s.name, "unit_test");
+    EXPECT_EQ(s.planner.horizon, 10);
+    EXPECT_DOUBLE_EQ(s.planner.rateHz, 5.0);
+    EXPECT_EQ(s.planner.global.algorithm, "RRTstar");
+    EXPECT_EQ(s.planner.prediction, Prediction::ConstantVelocity);
+    EXPECT_EQ(s.world->obstacles().size(), 2u);
+    ASSERT_EQ(s.world->movingObstacles().size(), 3u);
+    EXPECT_STREQ(s.world->movingObstacles()[1].motion.name(), "sinusoid");
+    EXPECT_STREQ(s.world->movingObstacles()[2].motion.name(), "waypoints");
+    EXPECT_EQ(s.world->pointsOfInterest().size(), 2u);
+    ASSERT_EQ(s.vehicles.size(), 1u);
+    EXPECT_EQ(s.vehicles[0].goals.size(), 2u);
+    ASSERT_EQ(s.vehicles[0].waypoints.size(), 2u);
+    EXPECT_EQ(s.vehicles[0].waypoints[0].size(), 2u);
+    EXPECT_TRUE(s.vehicles[0].waypoints[1].empty());
+    EXPECT_DOUBLE_EQ(s.vehicles[0].radius, 0.5);
+    EXPECT_EQ(s.expectSuccess, std::optional<bool>(true));
+    EXPECT_EQ(s.sourceText, kValid);
+}
+
+TEST(ScenarioLoader, ContractExampleErrorMessage)
+{
+    const std::string text = with("radius: 2.0}", "radius: -1}");
+    expectSingleError(text, lineOf(text, "radius: -1"), "world.obstacles[0].sphere.radius", "must be > 0, got -1");
+    EXPECT_EQ(loadScenarioText(text, "scenarios/x.yaml").errors[0].str(),
+              "scenarios/x.yaml:" + std::to_string(lineOf(text, "radius: -1")) +
+                  ": world.obstacles[0].sphere.radius must be > 0, got -1");
+}
+
+TEST(ScenarioLoader, WrongFormatString)
+{
+    const std::string text = with("auvplan-scenario/1", "auvplan-scenario/2");
+    expectSingleError(text, 1, "format", "must be \"auvplan-scenario/1\"");
+}
+
+TEST(ScenarioLoader, BadName)
+{
+    const std::string text = with("name: unit_test", "name: Unit Test");
+    expectSingleError(text, 2, "name", "must match [a-z0-9_-]+");
+}
+
+TEST(ScenarioLoader, BadVehicleName)
+{
+    // Vehicle names may have capitals (AUV-2), not spaces or other characters.
+    EXPECT_TRUE(loadScenarioText(with("  - name: auv1", "  - name: AUV-1_b"), "x.yaml").ok());
+    for (const char *bad : {"auv 1", "auv.1", "\"\""})
+    {
+        const std::string text = with("  - name: auv1", std::string("  - name: ") + bad);
+        expectSingleError(text, lineOf(text, std::string("  - name: ") + bad), "vehicles[0].name",
+                          "must match [A-Za-z0-9_-]+");
+    }
+}
+
+TEST(ScenarioLoader, UnknownKeyIsATypo)
+{
+    const std::string text = with("  step: 1.0", "  stepp: 1.0");
+    expectSingleError(text, lineOf(text, "stepp"), "planner.stepp", "is not a known key");
+}
+
+TEST(ScenarioLoader, UnknownKeyDeepInside)
+{
+    const std::string text = with("omega: 0.2", "omgea: 0.2");
+    const LoadResult r = loadScenarioText(text, "x.yaml");
+    ASSERT_FALSE(r.ok());
+    // The typo, and the omega it should have been, both reported on that line.
+    ASSERT_EQ(r.errors.size(), 2u) << r.errorText();
+    EXPECT_EQ(r.errors[0].key, "world.moving_obstacles[1].motion.sinusoid.omgea");
+    EXPECT_EQ(r.errors[1].key, "world.moving_obstacles[1].motion.sinusoid.omega");
+    EXPECT_THAT(r.errors[1].message, HasSubstr("is required"));
+    EXPECT_EQ(r.errors[0].line, lineOf(text, "omgea"));
+}
+
+TEST(ScenarioLoader, DuplicateKey)
+{
+    const std::string text = with("  step: 1.0\n", "  step: 1.0\n  step: 2.0\n");
+    expectSingleError(text, lineOf(text, "step: 2.0"), "planner.step", "is given twice");
+}
+
+TEST(ScenarioLoader, WrongTypes)
+{
+    std::string text = with("  horizon: 10", "  horizon: ten");
+    expectSingleError(text, lineOf(text, "horizon: ten"), "planner.horizon", "must be an integer, got ten");
+    text = with("  horizon: 10", "  horizon: 10.5");
+    expectSingleError(text, lineOf(text, "horizon: 10.5"), "planner.horizon", "must be an integer");
+    text = with("start: [0, 1, 0]", "start: [0, 1]");
+    expectSingleError(text, lineOf(text, "start: [0, 1]"), "vehicles[0].start",
+                      "must be a list of 3 numbers, got 2 items");
+    text = with("  speed: 1.0", "  speed: \"1.0\"");
+    expectSingleError(text, lineOf(text, "speed: \"1.0\""), "vehicle.speed", "must be a number, got a string");
+    text = with("obstacles:\n    - sphere", "obstacles: 5\n    - sphere");
+    EXPECT_FALSE(loadScenarioText(text, "x.yaml").ok());
+    text = with("  success: true", "  success: maybe");
+    expectSingleError(text, lineOf(text, "maybe"), "expect.success", "must be true or false");
+    text = with("prediction: constant_velocity", "prediction: psychic");
+    expectSingleError(text, lineOf(text, "psychic"), "planner.prediction", "must be constant_velocity or known_motion");
+}
+
+TEST(ScenarioLoader, NonFiniteNumbers)
+{
+    for (const char *bad : {".nan", ".inf", "-.inf", ".NaN"})
+    {
+        const std::string text = with("time_s: 600", std::string("time_s: ") + bad);
+        expectSingleError(text, lineOf(text, "time_s"), "limits.time_s", "must be a finite number");
+    }
+    const std::string huge = with("time_s: 600", "time_s: 1e999");
+    expectSingleError(huge, lineOf(huge, "time_s"), "limits.time_s", "must be a number");
+}
+
+TEST(ScenarioLoader, NonPositiveRadiiSpeedsAndRates)
+{
+    struct Case
+    {
+        const char *from;
+        const char *to;
+        const char *key;
+    };
+    for (const Case &c :
+         {Case{"  radius: 0.5", "  radius: 0", "vehicle.radius"}, Case{"  speed: 1.0", "  speed: -1", "vehicle.speed"},
+          Case{"rate_hz: 5.0", "rate_hz: 0", "planner.rate_hz"}, Case{"  step: 1.0", "  step: -0.5", "planner.step"},
+          Case{"observation_distance: 2.0", "observation_distance: 0", "planner.observation_distance"},
+          Case{"time_limit_s: 1.0", "time_limit_s: 0", "planner.global.time_limit_s"},
+          Case{"radius: 1.2", "radius: -1.2", "world.moving_obstacles[1].radius"},
+          Case{"omega: 0.2", "omega: 0", "world.moving_obstacles[1].motion.sinusoid.omega"},
+          Case{"goal_tolerance: 0.5", "goal_tolerance: 0", "limits.goal_tolerance"}})
+    {
+        const std::string text = with(c.from, c.to);
+        expectSingleError(text, lineOf(text, c.to), c.key, "must be > 0");
+    }
+}
+
+TEST(ScenarioLoader, StartInCollision)
+{
+    const std::string text = with("start: [0, 1, 0]", "start: [18, -1, 3]");
+    expectSingleError(text, lineOf(text, "start: [18"), "vehicles[0].start", "is in collision with world.obstacles[0]");
+}
+
+TEST(ScenarioLoader, StartInMovingObstacleAtTimeZero)
+{
+    const std::string text = with("start: [0, 1, 0]", "start: [0, 6, 2.5]");
+    expectSingleError(text, lineOf(text, "start: [0, 6, 2.5]"), "vehicles[0].start",
+                      "is in collision with world.moving_obstacles[0] at t = 0");
+}
+
+TEST(ScenarioLoader, GoalOutsideBounds)
+{
+    const std::string text = with("[25, 5, 3]]", "[25, 5, 9]]");
+    expectSingleError(text, lineOf(text, "[25, 5, 9]"), "vehicles[0].goals[1]", "is outside world.bounds");
+}
+
+TEST(ScenarioLoader, WaypointInCollision)
+{
+    const std::string text = with("[10, 2, 0.5]]", "[5, -3, 2]]");
+    expectSingleError(text, lineOf(text, "[5, -3, 2]"), "vehicles[0].waypoints[0][1]",
+                      "is in collision with world.obstacles[1]");
+}
+
+TEST(ScenarioLoader, WaypointLegsMustMatchGoals)
+{
+    const std::string text = with("      - []\n", "");
+    expectSingleError(text, lineOf(text, "    waypoints:\n      - [[5"), "vehicles[0].waypoints",
+                      "must have one list per leg (2 goals), got 1");
+}
+
+TEST(ScenarioLoader, EmptyGoals)
+{
+    const std::string text = with("goals: [[19, 2, 0.5], [25, 5, 3]]", "goals: []");
+    const LoadResult r = loadScenarioText(text, "x.yaml");
+    ASSERT_FALSE(r.ok());
+    EXPECT_EQ(r.errors[0].key, "vehicles[0].goals");
+    EXPECT_THAT(r.errors[0].message, HasSubstr("at least one goal"));
+    EXPECT_EQ(r.errors[0].line, lineOf(text, "goals: []"));
+}
+
+TEST(ScenarioLoader, NoVehicles)
+{
+    std::string text = kValid.substr(0, kValid.find("vehicles:")) + "vehicles: []\n";
+    expectSingleError(text, lineOf(text, "vehicles: []"), "vehicles", "at least one vehicle");
+}
+
+TEST(ScenarioLoader, NonIncreasingWaypointTimes)
+{
+    const std::string text = with("[10, 5, -5, 2]]", "[0, 5, -5, 2]]");
+    expectSingleError(text, lineOf(text, "[[0, 5, 5, 2], [0, 5"), "world.moving_obstacles[2].motion.waypoints[1]",
+                      "time must increase, got 0 after 0");
+}
+
+TEST(ScenarioLoader, MissingRequiredKeys)
+{
+    std::string text = with("  bounds: {min: [-1, -8, 0], max: [30, 8, 8]}\n", "");
+    expectSingleError(text, lineOf(text, "world:"), "world.bounds", "is required");
+    text = with("format: auvplan-scenario/1\n", "");
+    expectSingleError(text, 1, "format", "is required");
+}
+
+TEST(ScenarioLoader, GeometryRules)
+{
+    std::string text = with("max: [10, -0.7, 5]", "max: [10, -6, 5]");
+    expectSingleError(text, lineOf(text, "max: [10, -6"), "world.obstacles[1].box", "min must be below max");
+    text = with("bounds: {min: [-1, -8, 0], max: [30, 8, 8]}", "bounds: {min: [-1, -8, 0], max: [30, -8, 8]}");
+    EXPECT_FALSE(loadScenarioText(text, "x.yaml").ok());
+    text = with("    - box: {min: [0, -5, 0], max: [10, -0.7, 5]}",
+                "    - {box: {min: [0, -5, 0], max: [10, -0.7, 5]}, sphere: {center: [1,1,1], radius: 1}}");
+    expectSingleError(text, lineOf(text, "- {box"), "world.obstacles[1]", "exactly one shape");
+    text = with("        constant_velocity: {start: [0, 6, 2], velocity: [0.5, 0, 0]}",
+                "        constant_velocity: {start: [0, 6, 2], velocity: [0.5, 0, 0]}\n"
+                "        waypoints: [[0, 1, 1, 1]]");
+    expectSingleError(text, lineOf(text, "      motion:"), "world.moving_obstacles[0].motion",
+                      "exactly one motion model");
+}
+
+TEST(ScenarioLoader, VehicleOverrideAndDuplicateNames)
+{
+    const std::string two = with("limits:", "  - name: auv1\n    start: [1, 4, 1]\n    goals: [[2, 4, 1]]\nlimits:");
+    expectSingleError(two, lineOf(two, "  - name: auv1\n    start: [1, 4"), "vehicles[1].name",
+                      "is used by another vehicle");
+    const std::string big = with("    start: [0, 1, 0]", "    radius: 2.0\n    start: [0, 1, 0]");
+    // radius 2.0 at z = 0 is fine for bounds (the centre stays inside), but hits the box at y = -0.7.
+    const LoadResult r = loadScenarioText(big, "x.yaml");
+    ASSERT_FALSE(r.ok());
+    EXPECT_EQ(r.errors[0].key, "vehicles[0].start");
+    EXPECT_EQ(r.errors[0].line, lineOf(big, "start: [0, 1, 0]"));
+    EXPECT_THAT(r.errors[0].message, HasSubstr("world.obstacles[1] (clearance -0.30 m for vehicle radius 2)"));
+}
+
+TEST(ScenarioLoader, SyntaxErrorNamesTheLine)
+{
+    const std::string text = with("  step: 1.0", "  step: [1.0");
+    const LoadResult r = loadScenarioText(text, "x.yaml");
+    ASSERT_EQ(r.errors.size(), 1u);
+    EXPECT_THAT(r.errors[0].message, HasSubstr("is not valid YAML"));
+    EXPECT_GT(r.errors[0].line, 0);
+}
+
+TEST(ScenarioLoader, HostileInputIsRefused)
+{
+    // Over 1 MiB.
+    std::string big = kValid + "# " + std::string(1u << 20, 'x') + "\n";
+    LoadResult r = loadScenarioText(big, "big.yaml");
+    ASSERT_EQ(r.errors.size(), 1u);
+    EXPECT_THAT(r.errors[0].message, HasSubstr("larger than the 1048576 byte limit"));
+    // Nesting deeper than 32, in flow and block style.
+    r = loadScenarioText("a: " + std::string(40, '[') + std::string(40, ']') + "\n", "deep.yaml");
+    ASSERT_EQ(r.errors.size(), 1u);
+    EXPECT_THAT(r.errors[0].message, HasSubstr("deeper than 32"));
+    std::string block;
+    for (int i = 0; i < 40; ++i)
+        block += std::string(static_cast<std::size_t>(2 * i), ' ') + "k" + std::to_string(i) + ":\n";
+    r = loadScenarioText(block, "deep2.yaml");
+    ASSERT_EQ(r.errors.size(), 1u);
+    EXPECT_THAT(r.errors[0].message, HasSubstr("deeper than 32"));
+    // Deep enough to exhaust a recursive parser: refused, not a crash.
+    r = loadScenarioText(std::string(500000, '[') + "\n", "stack.yaml");
+    EXPECT_FALSE(r.ok());
+    std::string dashes;
+    for (int i = 0; i < 100000; ++i)
+        dashes += "- ";
+    r = loadScenarioText(dashes + "x\n", "dashes.yaml");
+    EXPECT_FALSE(r.ok());
+    // An alias bomb: 9 levels of 10 references each.
+    std::string bomb = "a0: &a0 [x, x, x, x, x, x, x, x, x, x]\n";
+    for (int i = 1; i < 9; ++i)
+    {
+        bomb += "a" + std::to_string(i) + ": &a" + std::to_string(i) + " [";
+        for (int k = 0; k < 10; ++k)
+            bomb += std::string(k ? ", " : "") + "*a" + std::to_string(i - 1);
+        bomb += "]\n";
+    }
+    r = loadScenarioText(bomb, "bomb.yaml");
+    ASSERT_FALSE(r.ok());
+    EXPECT_THAT(r.errors[0].message, HasSubstr("nodes"));
+    // Garbage bytes.
+    r = loadScenarioText(std::string("\0\xff\xfe{[}]:::", 10), "garbage.yaml");
+    EXPECT_FALSE(r.ok());
+    r = loadScenarioText("", "empty.yaml");
+    EXPECT_FALSE(r.ok());
+}
+
+TEST(ScenarioLoader, MissingFile)
+{
+    const LoadResult r = loadScenarioFile("/nonexistent/dir/x.yaml");
+    ASSERT_EQ(r.errors.size(), 1u);
+    EXPECT_THAT(r.errors[0].str(), HasSubstr("/nonexistent/dir/x.yaml: cannot be opened"));
+}
+
+TEST(ScenarioLoader, ADirectoryIsNamedAsOne)
+{
+    // Not "the file is 9223372036854775807 bytes" (tellg on a directory stream).
+    const std::string dir = std::string(AUVPLAN_SOURCE_DIR) + "/scenarios";
+    const LoadResult r = loadScenarioFile(dir);
+    ASSERT_EQ(r.errors.size(), 1u);
+    EXPECT_EQ(r.errors[0].str(), dir + ": is a directory, not a scenario file");
+}
+
+TEST(ScenarioLoader, EveryShippedScenarioLoads)
+{
+    int count = 0;
+    for (const auto &entry : std::filesystem::directory_iterator(sourceDir() + "/scenarios"))
+    {
+        if (entry.path().extension() != ".yaml")
+            continue;
+        const LoadResult r = loadScenarioFile(entry.path().string());
+        EXPECT_TRUE(r.ok()) << r.errorText();
+        if (r.ok())
+        {
+            EXPECT_EQ(r.scenario->name + ".yaml", entry.path().filename().string());
+        }
+        ++count;
+    }
+    EXPECT_GE(count, 7);
+}
+
+TEST(ScenarioLoader, CaseStudiesKeepTheAppendixNumbers)
+{
+    const LoadResult c1 = loadScenarioFile(sourceDir() + "/scenarios/case1_cluttered.yaml");
+    ASSERT_TRUE(c1.ok()) << c1.errorText();
+    EXPECT_EQ(c1.scenario->world->obstacles().size(), 9u);
+    EXPECT_EQ(c1.scenario->vehicles[0].start, Vec3(0, 0, 1));
+    EXPECT_EQ(c1.scenario->vehicles[0].goals[0], Vec3(29, 0, 6));
+    EXPECT_EQ(c1.scenario->planner.horizon, 10);
+
+    const LoadResult c6 = loadScenarioFile(sourceDir() + "/scenarios/case6_obstacle_rich.yaml");
+    ASSERT_TRUE(c6.ok()) << c6.errorText();
+    ASSERT_EQ(c6.scenario->world->movingObstacles().size(), 2u);
+    // o_3 = [8, 40 sin(0.2 t) + 40, 1]
+    const auto &o3 = c6.scenario->world->movingObstacles()[0];
+    for (const double t : {0.0, 3.0, 17.0})
+        EXPECT_TRUE(o3.motion.position(t).isApprox(Vec3(8, 40 * std::sin(0.2 * t) + 40, 1)));
+    EXPECT_EQ(c6.scenario->vehicles[0].goals.size(), 3u);
+
+    const LoadResult c4 = loadScenarioFile(sourceDir() + "/scenarios/case4_inspect_cage.yaml");
+    ASSERT_TRUE(c4.ok()) << c4.errorText();
+    EXPECT_EQ(c4.scenario->planner.horizon, 20);
+    EXPECT_EQ(c4.scenario->world->pointsOfInterest().size(), 5u);
+    ASSERT_TRUE(c4.scenario->world->cage().has_value());
+    EXPECT_DOUBLE_EQ(c4.scenario->world->cage()->radius, 25.0);
+    EXPECT_DOUBLE_EQ(c4.scenario->world->cage()->depth, 25.0);
+}
+
+TEST(ScenarioLoader, CaseStudyFourOriginalPositionsOnTheNetAreRefused)
+{
+    // Appendix A.4 puts start and goal on the 25 m net; the shipped file moves them inside.
+    std::ifstream in(sourceDir() + "/scenarios/case4_inspect_cage.yaml");
+    std::string text((std::istreambuf_iterator<char>(in)), std::istreambuf_iterator<char>());
+    text = with("start: [23.0, 0.0, 0.0]", "start: [25.0, 0.0, 0.0]", text);
+    text = with("goals: [[-23.0, 0.0, 15.0]]", "goals: [[-25.0, 0.0, 15.0]]", text);
+    const LoadResult r = loadScenarioText(text, "scenarios/case4_inspect_cage.yaml");
+    ASSERT_EQ(r.errors.size(), 2u) << r.errorText();
+    EXPECT_EQ(r.errors[0].key, "vehicles[0].start");
+    EXPECT_EQ(r.errors[0].line, lineOf(text, "start: [25.0"));
+    EXPECT_THAT(r.errors[0].message, HasSubstr("[25, 0, 0] violates the net clearance"));
+    EXPECT_THAT(r.errors[0].message, HasSubstr("net wall"));
+    EXPECT_EQ(r.errors[1].key, "vehicles[0].goals[0]");
+    EXPECT_THAT(r.errors[1].message, HasSubstr("[-25, 0, 15] violates the net clearance"));
+}
+
+} // namespace auvplan::mission

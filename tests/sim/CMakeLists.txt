@@ -1,0 +1,8 @@
+auvplan_add_test_suite(test_sim
+  SOURCES
+    DeterminismTest.cpp
+    FaultInjectionTest.cpp
+    InspectionTest.cpp
+    MissionTest.cpp
+  LIBS auvplan_sim auvplan_report auvplan_planners auvplan_baselines auvplan_campaign)
+add_dependencies(test_sim auvplan)

@@ -1,0 +1,272 @@
+// Scenario tests: the six case studies of the thesis flown end to end, waypoint routes, and
+// determinism. Every verdict comes from the independent safety check.
+#include "sim/Mission.h"
+
+#include "scenario/ScenarioLoader.h"
+
+#include <gtest/gtest.h>
+
+#include <cmath>
+#include <set>
+
+namespace auvplan::mission
+{
+namespace
+{
+Scenario load(const std::string &relative)
+{
+    const LoadResult r = loadScenarioFile(std::string(AUVPLAN_SOURCE_DIR) + "/" + relative);
+    EXPECT_TRUE(r.ok()) << r.errorText();
+    return *r.scenario;
+}
+
+/// Runs without wall-clock deadlines: the verdict must not depend on machine load.
+MissionOptions deterministic()
+{
+    MissionOptions o;
+    o.deterministic = true;
+    return o;
+}
+
+/// Every goal reached, no collision, clearance positive; returns the result for more checks.
+MissionResult expectMissionSucceeds(const std::string &relative)
+{
+    const Scenario scenario = load(relative);
+    MissionResult result = runMission(scenario, deterministic());
+    EXPECT_TRUE(result.success) << relative << ": " << result.failure;
+    for (std::size_t i = 0; i < result.vehicles.size(); ++i)
+    {
+        const VehicleOutcome &v = result.vehicles[i];
+        EXPECT_EQ(v.goalsReached, v.goals.size()) << v.name;
+        EXPECT_FALSE(v.collided) << v.name << ": " << v.collisionDetail;
+        EXPECT_GT(v.minClearance, 0.0) << v.name << ": " << v.minClearanceWhat;
+        EXPECT_GT(v.pathLength, 0.0);
+        if (v.trajectory.empty())
+        {
+            ADD_FAILURE() << v.name << ": empty trajectory";
+            continue;
+        }
+        EXPECT_EQ(v.trajectory.front().position, scenario.vehicles[i].start);
+        EXPECT_DOUBLE_EQ(v.trajectory.front().time, 0.0);
+        for (std::size_t k = 1; k < v.trajectory.size(); ++k)
+            EXPECT_LE(v.trajectory[k].time - v.trajectory[k - 1].time, 0.05 + 1e-9);
+    }
+    return result;
+}
+
+void expectEveryPointObserved(const MissionResult &result, std::size_t pois)
+{
+    std::vector<int> seen;
+    for (const VehicleOutcome &v : result.vehicles)
+        seen.insert(seen.end(), v.poisObserved.begin(), v.poisObserved.end());
+    std::sort(seen.begin(), seen.end());
+    seen.erase(std::unique(seen.begin(), seen.end()), seen.end());
+    EXPECT_EQ(seen.size(), pois);
+}
+} // namespace
+
+TEST(Mission, CaseStudy1ClutteredEnvironment)
+{
+    expectMissionSucceeds("scenarios/case1_cluttered.yaml");
+}
+
+TEST(Mission, CaseStudy2TwoVehiclesNeverMeet)
+{
+    const MissionResult result = expectMissionSucceeds("scenarios/case2_multi_robot.yaml");
+    ASSERT_EQ(result.vehicles.size(), 2u);
+    // The straight routes cross: without coordination they would meet mid-way.
+    for (const VehicleOutcome &v : result.vehicles)
+        EXPECT_GE(v.minClearance, 0.0);
+    // Independently: the closest approach of the two vehicles, sample by sample.
+    const auto &a = result.vehicles[0].trajectory;
+    const auto &b = result.vehicles[1].trajectory;
+    double closest = 1e9;
+    for (std::size_t k = 0; k < std::min(a.size(), b.size()); ++k)
+        closest = std::min(closest, (a[k].position - b[k].position).norm());
+    EXPECT_GT(closest, result.vehicles[0].radius + result.vehicles[1].radius);
+}
+
+TEST(Mission, CaseStudy3NarrowPassage)
+{
+    const MissionResult result = expectMissionSucceeds("scenarios/case3_narrow_passage.yaml");
+    // It went through the passage: at x = 5 it was inside the 1.4 m tunnel.
+    bool inside = false;
+    for (const auto &s : result.vehicles[0].trajectory)
+        if (std::abs(s.position.x() - 5.0) < 0.05)
+            inside = std::abs(s.position.y()) < 0.7 && s.position.z() > 0.13 && s.position.z() < 1.53;
+    EXPECT_TRUE(inside);
+}
+
+TEST(Mission, CaseStudy4InspectFishCage)
+{
+    const MissionResult result = expectMissionSucceeds("scenarios/case4_inspect_cage.yaml");
+    expectEveryPointObserved(result, 5);
+}
+
+TEST(Mission, CaseStudy5InspectFishCageWithObstacles)
+{
+    const MissionResult result = expectMissionSucceeds("scenarios/case5_inspect_cage_obstacles.yaml");
+    expectEveryPointObserved(result, 3);
+}
+
+TEST(Mission, CaseStudy6MovingObstaclesAndPointsOfInterest)
+{
+    const MissionResult result = expectMissionSucceeds("scenarios/case6_obstacle_rich.yaml");
+    expectEveryPointObserved(result, 2);
+    EXPECT_EQ(result.vehicles[0].goals.size(), 3u);
+}
+
+TEST(Mission, DefaultMission)
+{
+    const LoadResult r = loadScenarioFile(std::string(AUVPLAN_SOURCE_DIR) + "/scenarios/default_inspection.yaml");
+    ASSERT_TRUE(r.ok());
+    const MissionResult result = runMission(*r.scenario, deterministic());
+    EXPECT_TRUE(result.success) << result.failure;
+    expectEveryPointObserved(result, r.scenario->world->pointsOfInterest().size());
+}
+
+TEST(Mission, WaypointRouteIsFlown)
+{
+    const Scenario scenario = load("tests/data/case1_waypoints.yaml");
+    const MissionResult result = runMission(scenario, deterministic());
+    ASSERT_TRUE(result.success) << result.failure;
+    // The global path is the given route: start, the four points, the goal (resampled).
+    const auto &route = result.vehicles[0].routes.at(0).waypoints;
+    for (const Vec3 &w : scenario.vehicles[0].waypoints[0])
+    {
+        double nearest = 1e9;
+        for (const Vec3 &p : route)
+            nearest = std::min(nearest, (p - w).norm());
+        EXPECT_LT(nearest, 1e-9);
+        // ... and the vehicle went near each of them.
+        double flown = 1e9;
+        for (const auto &s : result.vehicles[0].trajectory)
+            flown = std::min(flown, (s.position - w).norm());
+        EXPECT_LT(flown, 2.5); // the NMPC shortens the corners of the route
+    }
+}
+
+TEST(Mission, WaypointRouteWithTwoLegs)
+{
+    const MissionResult result = runMission(load("tests/data/case6_waypoints.yaml"), deterministic());
+    EXPECT_TRUE(result.success) << result.failure;
+    ASSERT_EQ(result.vehicles[0].routes.size(), 2u);
+    EXPECT_EQ(result.vehicles[0].goalsReached, 2u);
+}
+
+TEST(Mission, ACollidingRouteFailsTheGoalWithTheReason)
+{
+    Scenario scenario = load("tests/data/case6_waypoints.yaml");
+    scenario.vehicles[0].waypoints[1].clear(); // leg 2 straight through o_0 and o_1
+    const MissionResult result = runMission(scenario, deterministic());
+    EXPECT_FALSE(result.success);
+    EXPECT_EQ(result.vehicles[0].goalsReached, 1u);
+    EXPECT_NE(result.vehicles[0].goals[1].reason.find("static obstacle"), std::string::npos)
+        << result.vehicles[0].goals[1].reason;
+    EXPECT_FALSE(result.vehicles[0].collided);
+}
+
+TEST(Mission, SameSeedSameTrajectory)
+{
+    const Scenario scenario = load("scenarios/case1_cluttered.yaml");
+    MissionOptions options = deterministic();
+    options.seed = 42;
+    const MissionResult a = runMission(scenario, options);
+    const MissionResult b = runMission(scenario, options);
+    ASSERT_EQ(a.vehicles[0].trajectory.size(), b.vehicles[0].trajectory.size());
+    for (std::size_t k = 0; k < a.vehicles[0].trajectory.size(); ++k)
+        ASSERT_EQ(a.vehicles[0].trajectory[k].position, b.vehicles[0].trajectory[k].position) << k;
+    EXPECT_EQ(a.seed, 42u);
+}
+
+TEST(Mission, UnknownPlannerIsReportedNotRun)
+{
+    MissionOptions options;
+    options.globalPlanner = "NoSuchPlanner";
+    const MissionResult result = runMission(load("scenarios/case1_cluttered.yaml"), options);
+    EXPECT_FALSE(result.success);
+    EXPECT_NE(result.failure.find("NoSuchPlanner"), std::string::npos);
+    options.globalPlanner.clear();
+    options.localPlanner = "nope";
+    EXPECT_NE(runMission(load("scenarios/case1_cluttered.yaml"), options).failure.find("unknown local planner"),
+              std::string::npos);
+}
+
+TEST(Mission, TimeLimitEndsTheRunWithAReason)
+{
+    Scenario scenario = load("scenarios/case1_cluttered.yaml");
+    scenario.limits.timeS = 5.0;
+    const MissionResult result = runMission(scenario, deterministic());
+    EXPECT_FALSE(result.success);
+    EXPECT_NEAR(result.simulatedTime, 5.0, 1e-9);
+    EXPECT_NE(result.vehicles[0].goals[0].reason.find("time limit"), std::string::npos);
+    EXPECT_NE(result.failure.find("time limit"), std::string::npos);
+}
+
+TEST(Mission, LegTimeLimitFailsTheLegAndGoesOn)
+{
+    Scenario scenario = load("scenarios/case6_obstacle_rich.yaml");
+    scenario.limits.legTimeS = 8.0; // leg 1 needs about 19 s
+    const MissionResult result = runMission(scenario, deterministic());
+    EXPECT_FALSE(result.success);
+    const auto &goals = result.vehicles[0].goals;
+    ASSERT_EQ(goals.size(), 3u);
+    EXPECT_FALSE(goals[0].reached);
+    EXPECT_NE(goals[0].reason.find("leg time limit (8 s)"), std::string::npos) << goals[0].reason;
+    EXPECT_NEAR(goals[0].time, 8.0, 0.06);
+    EXPECT_FALSE(result.vehicles[0].collided);
+}
+
+// Random scenarios where a vehicle was hit once: after its last goal by a moving obstacle
+// (random_95, random_530: the parked vehicle did not plan any more; it now keeps station and
+// gets out of the way), and by a faster fish school whose turns the constant-velocity
+// prediction misses (random_650: plans that only just cleared the prediction were accepted;
+// now half the moving-obstacle margin is required); and where a goal was missed because
+// active perception held the vehicle near a point it could not observe (random_61, random_645)
+// or fallbacks had left it inside the safety margin with no plan accepted (random_585).
+class CampaignRegression : public ::testing::TestWithParam<const char *>
+{
+};
+
+TEST_P(CampaignRegression, NoCollision)
+{
+    const MissionResult result = runMission(load(std::string("tests/data/regression/") + GetParam()), deterministic());
+    for (const VehicleOutcome &v : result.vehicles)
+    {
+        EXPECT_FALSE(v.collided) << v.name << ": " << v.collisionDetail;
+        EXPECT_EQ(v.goalsReached, v.goals.size()) << v.name;
+    }
+}
+
+INSTANTIATE_TEST_SUITE_P(Seeds, CampaignRegression,
+                         ::testing::Values("random_95.yaml", "random_530.yaml", "random_650.yaml", "random_61.yaml",
+                                           "random_585.yaml", "random_645.yaml"));
+
+/// Route inspection in random scenarios: every point of interest that has a free viewpoint is
+/// observed (random_2035: viewpoint detours shorter than the horizon; random_16: points on the
+/// net bottom, nearer the net than the vehicle may go at the nominal viewpoint distance;
+/// random_181 and random_63: a viewpoint just before the goal, which was reached first).
+class InspectionRegression : public ::testing::TestWithParam<const char *>
+{
+};
+
+TEST_P(InspectionRegression, EveryPointWithAViewpointIsObserved)
+{
+    const Scenario scenario = load(std::string("tests/data/regression/") + GetParam());
+    ASSERT_EQ(scenario.planner.inspection, Inspection::Route);
+    const MissionResult result = runMission(scenario, deterministic());
+    EXPECT_TRUE(result.success) << result.failure;
+    EXPECT_TRUE(result.unreachablePois.empty());
+    std::set<int> observed;
+    for (const VehicleOutcome &v : result.vehicles)
+    {
+        EXPECT_FALSE(v.collided) << v.name << ": " << v.collisionDetail;
+        observed.insert(v.poisObserved.begin(), v.poisObserved.end());
+    }
+    EXPECT_EQ(observed.size(), scenario.world->pointsOfInterest().size());
+}
+
+INSTANTIATE_TEST_SUITE_P(Seeds, InspectionRegression,
+                         ::testing::Values("random_16.yaml", "random_2035.yaml", "random_181.yaml", "random_63.yaml"));
+
+} // namespace auvplan::mission
