@@ -120,12 +120,13 @@ int runCommand(const RunArguments &args)
     {
         if (quiet)
             return;
-        if (e.type == "goal_reached" || e.type == "goal_failed" || e.type == "replan" || e.type == "poi_observed" ||
-            e.type == "poi_unreachable")
+        using mission::EventType;
+        if (e.type == EventType::GoalReached || e.type == EventType::GoalFailed || e.type == EventType::Replan ||
+            e.type == EventType::PoiObserved || e.type == EventType::PoiUnreachable)
         {
             display.clear();
-            fmt::print(stderr, "[{:7.2f} s] {}{}: {}\n", e.time, e.vehicle.empty() ? "" : e.vehicle + " ", e.type,
-                       e.detail);
+            fmt::print(stderr, "[{:7.2f} s] {}{}: {}\n", e.time, e.vehicle.empty() ? "" : e.vehicle + " ",
+                       toString(e.type), e.detail);
         }
     };
     if (!args.quiet)

@@ -52,8 +52,10 @@ int main(int argc, char **argv)
     mission::MissionOptions options;
     options.onEvent = [](const mission::MissionEvent &e)
     {
-        if (e.type == "goal_reached" || e.type == "poi_observed" || e.type == "goal_failed")
-            std::printf("[%6.2f s] %s %s: %s\n", e.time, e.vehicle.c_str(), e.type.c_str(), e.detail.c_str());
+        using mission::EventType;
+        if (e.type == EventType::GoalReached || e.type == EventType::PoiObserved || e.type == EventType::GoalFailed)
+            std::printf("[%6.2f s] %s %s: %s\n", e.time, e.vehicle.c_str(), mission::toString(e.type),
+                        e.detail.c_str());
     };
     const mission::MissionResult result = mission::runMission(scenario, options);
     if (const std::string error = mission::writeRunFiles(result, scenario, out); !error.empty())

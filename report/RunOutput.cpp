@@ -78,7 +78,10 @@ json summaryJson(const MissionResult &result, const Scenario &scenario, const st
         {
             json goal = {{"goal", point(g.goal)}, {"reached", g.reached}, {"time_s", rounded(g.time, 1e-3)}};
             if (!g.reached)
-                goal["reason"] = g.reason;
+            {
+                goal["reason"] = g.detail;
+                goal["reason_code"] = toString(g.reason);
+            }
             goals.push_back(goal);
         }
         allPlanning.insert(allPlanning.end(), v.planningMs.begin(), v.planningMs.end());
@@ -130,6 +133,8 @@ json summaryJson(const MissionResult &result, const Scenario &scenario, const st
                                result.globalPlanner)}};
     if (!result.failure.empty())
         summary["failure"] = result.failure;
+    if (result.failureReason != FailureReason::None)
+        summary["failure_reason"] = toString(result.failureReason);
     return summary;
 }
 
@@ -181,7 +186,10 @@ std::string writeRunFiles(const MissionResult &result, const Scenario &scenario,
     }
     std::string events;
     for (const MissionEvent &e : result.events)
-        events += json({{"t", rounded(e.time, 1e-3)}, {"vehicle", e.vehicle}, {"type", e.type}, {"detail", e.detail}})
+        events += json({{"t", rounded(e.time, 1e-3)},
+                        {"vehicle", e.vehicle},
+                        {"type", toString(e.type)},
+                        {"detail", e.detail}})
                       .dump() +
                   "\n";
 

@@ -81,7 +81,7 @@ public:
             options_.localPlanner.empty() ? scenario_.planner.local.algorithm : options_.localPlanner;
         if (const std::string why = options_.validate(); !why.empty())
         {
-            result_.failure = "invalid mission options: " + why;
+            fail(FailureReason::InvalidInput, "invalid mission options: " + why);
             return std::move(result_);
         }
         if (!createVehicles())
@@ -92,7 +92,7 @@ public:
             planners::globalPlanners().capabilities(result_.globalPlanner).has(Capability::FollowsViaPoints));
         result_.unreachablePois = inspection.unreachable;
         for (const int k : inspection.unreachable)
-            event(0.0, "", "poi_unreachable", fmt::format("point of interest {} has no free viewpoint", k));
+            event(0.0, "", EventType::PoiUnreachable, fmt::format("point of interest {} has no free viewpoint", k));
         inspection_ = inspection;
 
         for (VehicleRun &v : vehicles_)
@@ -131,11 +131,12 @@ public:
             for (std::size_t g = v.leg; g < v.outcome.goals.size() && !v.done; ++g)
             {
                 GoalOutcome &goal = v.outcome.goals[g];
-                if (!goal.reached && goal.reason.empty())
+                if (!goal.reached && goal.reason == FailureReason::None)
                 {
-                    goal.reason = fmt::format("mission time limit ({:g} s) reached", limit);
+                    goal.reason = FailureReason::TimeLimit;
+                    goal.detail = fmt::format("mission time limit ({:g} s) reached", limit);
                     goal.time = t;
-                    event(t, v.outcome.name, "goal_failed", fmt::format("goal {}: {}", g, goal.reason));
+                    event(t, v.outcome.name, EventType::GoalFailed, fmt::format("goal {}: {}", g, goal.detail));
                 }
             }
             if (!v.done)
@@ -170,19 +171,20 @@ public:
                 o.pathLength += (o.trajectory[k].position - o.trajectory[k - 1].position).norm();
             std::sort(o.poisObserved.begin(), o.poisObserved.end());
             const bool ok = !o.collided && o.motion.ok() && o.goalsReached == o.goals.size();
-            if (!ok && result_.failure.empty())
+            if (!ok && result_.failureReason == FailureReason::None)
             {
                 if (o.collided)
-                    result_.failure = fmt::format("{} collided: {}", o.name, o.collisionDetail);
+                    fail(FailureReason::Collision, fmt::format("{} collided: {}", o.name, o.collisionDetail));
                 else if (!o.motion.ok())
-                    result_.failure = fmt::format("{} failed the motion check: {}", o.name, o.motion.firstViolation);
+                    fail(FailureReason::MotionCheck,
+                         fmt::format("{} failed the motion check: {}", o.name, o.motion.firstViolation));
                 else
                 {
                     for (const GoalOutcome &g : o.goals)
                         if (!g.reached)
                         {
-                            result_.failure =
-                                fmt::format("{} did not reach goal {}: {}", o.name, formatPoint(g.goal), g.reason);
+                            fail(g.reason == FailureReason::None ? FailureReason::Unexplained : g.reason,
+                                 fmt::format("{} did not reach goal {}: {}", o.name, formatPoint(g.goal), g.detail));
                             break;
                         }
                 }
@@ -206,19 +208,19 @@ private:
             v.outcome.name = v.spec->name;
             v.outcome.radius = v.spec->radius;
             for (const Vec3 &g : v.spec->goals)
-                v.outcome.goals.push_back({g, false, 0.0, ""});
+                v.outcome.goals.push_back({g, false, 0.0, FailureReason::None, ""});
             std::string error;
             v.globalPlanner = planners::globalPlanners().create(result_.globalPlanner, scenario_.world, &error);
             if (!v.globalPlanner)
             {
-                result_.failure = error;
+                fail(FailureReason::InvalidInput, error);
                 return false;
             }
             v.settings = localSettingsFor(scenario_, *v.spec);
             v.settings.deterministic = options_.deterministic;
             if (const std::string why = v.settings.validate(); !why.empty())
             {
-                result_.failure = "invalid local planner settings: " + why;
+                fail(FailureReason::InvalidInput, "invalid local planner settings: " + why);
                 return false;
             }
             v.localPlanner =
@@ -227,7 +229,7 @@ private:
                     : planners::localPlanners().create(result_.localPlanner, scenario_.world, v.settings, &error);
             if (!v.localPlanner)
             {
-                result_.failure = error.empty() ? "the local planner factory made no planner" : error;
+                fail(FailureReason::InvalidInput, error.empty() ? "the local planner factory made no planner" : error);
                 return false;
             }
             vehicles_.push_back(std::move(v));
@@ -235,7 +237,7 @@ private:
         return true;
     }
 
-    void event(double t, const std::string &vehicle, const std::string &type, const std::string &detail)
+    void event(double t, const std::string &vehicle, EventType type, const std::string &detail)
     {
         MissionEvent e{t, vehicle, type, detail};
         if (options_.onEvent)
@@ -294,7 +296,7 @@ private:
     }
 
     /// A global path from the vehicle through the leg's remaining viewpoints to its goal.
-    bool planLegRoute(VehicleRun &v, double t, const char *why)
+    bool planLegRoute(VehicleRun &v, double t, EventType why)
     {
         const Vec3 goal = v.spec->goals[v.leg];
         std::vector<Vec3> route{v.position};
@@ -308,7 +310,7 @@ private:
             const global::PlanResult r = planSegment(v, v.position, goal, via, scenario_.planner.global.timeLimitS);
             if (!r.usable())
                 return failGoal(
-                    v, t,
+                    v, t, FailureReason::GlobalPlanningFailed,
                     fmt::format("global planner {}: {}: {}", result_.globalPlanner, toString(r.status), r.message));
             route = r.waypoints;
         }
@@ -323,7 +325,7 @@ private:
                 const global::PlanResult r = planSegment(v, route.back(), view.position, {}, share);
                 if (!r.usable())
                 {
-                    event(t, v.outcome.name, "viewpoint_skipped",
+                    event(t, v.outcome.name, EventType::ViewpointSkipped,
                           fmt::format("point of interest {}: {}: {}", view.poi, toString(r.status), r.message));
                     continue;
                 }
@@ -334,7 +336,7 @@ private:
             const global::PlanResult r = planSegment(v, route.back(), goal, {}, share);
             if (!r.usable())
                 return failGoal(
-                    v, t,
+                    v, t, FailureReason::GlobalPlanningFailed,
                     fmt::format("global planner {}: {}: {}", result_.globalPlanner, toString(r.status), r.message));
             route.insert(route.end(), r.waypoints.begin() + 1, r.waypoints.end());
         }
@@ -352,12 +354,20 @@ private:
         return true;
     }
 
-    bool failGoal(VehicleRun &v, double t, const std::string &reason)
+    /// The run failed: the reason and its words, together.
+    void fail(FailureReason reason, std::string detail)
+    {
+        result_.failureReason = reason;
+        result_.failure = std::move(detail);
+    }
+
+    bool failGoal(VehicleRun &v, double t, FailureReason reason, const std::string &detail)
     {
         GoalOutcome &goal = v.outcome.goals[v.leg];
         goal.reason = reason;
+        goal.detail = detail;
         goal.time = t;
-        event(t, v.outcome.name, "goal_failed", fmt::format("goal {}: {}", v.leg, reason));
+        event(t, v.outcome.name, EventType::GoalFailed, fmt::format("goal {}: {}", v.leg, detail));
         // Go on with the next goal from where the vehicle is.
         ++v.leg;
         startLeg(v, t);
@@ -381,7 +391,7 @@ private:
         v.legStartTime = t;
         v.skippedPois.clear();
         v.legViewpoints = inspection_.legs[v.index][v.leg].viewpoints;
-        planLegRoute(v, t, "global_plan");
+        planLegRoute(v, t, EventType::GlobalPlan);
     }
 
     local::LocalPlanRequest requestAt(const VehicleRun &v, double t) const
@@ -469,7 +479,7 @@ private:
         if (r.isFallback())
         {
             ++v.outcome.fallbacks;
-            event(t, v.outcome.name, "fallback", fmt::format("{}: {}", local::toString(r.status), r.reason));
+            event(t, v.outcome.name, EventType::Fallback, fmt::format("{}: {}", local::toString(r.status), r.reason));
         }
         std::set<int> predicted;
         for (const auto &c : r.predictedCollisions)
@@ -483,14 +493,14 @@ private:
                             ? fmt::format("vehicle {}",
                                           vehicles_[static_cast<std::size_t>(id - kVehicleIdBase)].outcome.name)
                             : fmt::format("moving obstacle {}", id));
-            event(t, v.outcome.name, "predicted_collision", fmt::format("with {}", ids));
+            event(t, v.outcome.name, EventType::PredictedCollision, fmt::format("with {}", ids));
         }
         v.lastPredicted = predicted;
         if (r.perceptionTarget != v.lastPerception)
         {
             if (r.perceptionTarget)
                 event(
-                    t, v.outcome.name, "perception",
+                    t, v.outcome.name, EventType::Perception,
                     fmt::format("pulled towards point of interest {} ({:.2f} m away)", *r.perceptionTarget,
                                 (v.position - world_.pointsOfInterest()[static_cast<std::size_t>(*r.perceptionTarget)])
                                     .norm()));
@@ -519,23 +529,24 @@ private:
                                                  [&](const Viewpoint &view)
                                                  { return view.poi == *r.perceptionTarget; }),
                                   v.legViewpoints.end());
-            event(t, v.outcome.name, "poi_skipped",
+            event(t, v.outcome.name, EventType::PoiSkipped,
                   fmt::format("point of interest {}: no progress while pulled towards it; given up on this leg",
                               *r.perceptionTarget));
             ++v.outcome.globalReplans;
-            planLegRoute(v, t, "replan");
+            planLegRoute(v, t, EventType::Replan);
             return;
         }
         if (r.stuck)
         {
             if (v.replansThisLeg >= kMaxGlobalReplans)
             {
-                failGoal(v, t, fmt::format("stuck: no progress after {} global replans", kMaxGlobalReplans));
+                failGoal(v, t, FailureReason::Stuck,
+                         fmt::format("stuck: no progress after {} global replans", kMaxGlobalReplans));
                 return;
             }
             ++v.replansThisLeg;
             ++v.outcome.globalReplans;
-            planLegRoute(v, t, "replan");
+            planLegRoute(v, t, EventType::Replan);
         }
     }
 
@@ -594,7 +605,8 @@ private:
             return;
         if (scenario_.limits.legTimeS && t - v.legStartTime > *scenario_.limits.legTimeS + 1e-9)
         {
-            failGoal(v, t, fmt::format("leg time limit ({:g} s) reached", *scenario_.limits.legTimeS));
+            failGoal(v, t, FailureReason::LegTimeLimit,
+                     fmt::format("leg time limit ({:g} s) reached", *scenario_.limits.legTimeS));
             return;
         }
         if ((v.position - v.spec->goals[v.leg]).norm() <= scenario_.limits.goalTolerance)
@@ -602,7 +614,7 @@ private:
             GoalOutcome &goal = v.outcome.goals[v.leg];
             goal.reached = true;
             goal.time = t;
-            event(t, v.outcome.name, "goal_reached", fmt::format("goal {} {}", v.leg, formatPoint(goal.goal)));
+            event(t, v.outcome.name, EventType::GoalReached, fmt::format("goal {} {}", v.leg, formatPoint(goal.goal)));
             ++v.leg;
             if (v.leg >= v.spec->goals.size())
                 v.outcome.duration = t;
@@ -625,7 +637,7 @@ private:
                 {
                     v.outcome.poisObserved.push_back(id);
                     if (observed_.insert(id).second)
-                        event(t, v.outcome.name, "poi_observed",
+                        event(t, v.outcome.name, EventType::PoiObserved,
                               fmt::format("point of interest {} {} at {:.2f} m", k, formatPoint(pois[k]),
                                           (v.position - pois[k]).norm()));
                 }
@@ -667,6 +679,36 @@ local::LocalPlannerSettings localSettingsFor(const Scenario &scenario, const Veh
     if (scenario.planner.local.solverTimeFraction)
         s.solverTimeFraction = *scenario.planner.local.solverTimeFraction;
     return s;
+}
+
+const char *toString(EventType type)
+{
+    switch (type)
+    {
+    case EventType::GlobalPlan:
+        return "global_plan";
+    case EventType::Replan:
+        return "replan";
+    case EventType::ViewpointSkipped:
+        return "viewpoint_skipped";
+    case EventType::PoiUnreachable:
+        return "poi_unreachable";
+    case EventType::PoiSkipped:
+        return "poi_skipped";
+    case EventType::PoiObserved:
+        return "poi_observed";
+    case EventType::Perception:
+        return "perception";
+    case EventType::Fallback:
+        return "fallback";
+    case EventType::PredictedCollision:
+        return "predicted_collision";
+    case EventType::GoalReached:
+        return "goal_reached";
+    case EventType::GoalFailed:
+        return "goal_failed";
+    }
+    return "unknown";
 }
 
 MissionResult runMission(const Scenario &scenario, const MissionOptions &options)

@@ -18,6 +18,7 @@
 #include "global/LegPlanning.h"
 #include "local/LocalPlanner.h"
 #include "scenario/Scenario.h"
+#include "sim/FailureReason.h"
 #include "verify/SafetyCheck.h"
 
 #include <cstdint>
@@ -29,13 +30,31 @@
 
 namespace auvplan::mission
 {
+/** @brief What kind of thing happened (events.jsonl "type", as toString() writes it). */
+enum class EventType
+{
+    GlobalPlan,         ///< "global_plan": a leg's first global route
+    Replan,             ///< "replan": a new global route after the vehicle got stuck
+    ViewpointSkipped,   ///< "viewpoint_skipped": no route to an inspection viewpoint
+    PoiUnreachable,     ///< "poi_unreachable": a point of interest has no free viewpoint
+    PoiSkipped,         ///< "poi_skipped": a point of interest given up on this leg
+    PoiObserved,        ///< "poi_observed"
+    Perception,         ///< "perception": the path pulled towards a point of interest
+    Fallback,           ///< "fallback": the local planner's fallback chain was used
+    PredictedCollision, ///< "predicted_collision"
+    GoalReached,        ///< "goal_reached"
+    GoalFailed,         ///< "goal_failed"
+};
+
+/** @brief "global_plan", "replan", ... */
+const char *toString(EventType type);
+
 /** @brief Something that happened during a run (written to events.jsonl). */
 struct MissionEvent
 {
     double time{0.0};
     std::string vehicle;
-    std::string
-        type; ///< global_plan, replan, fallback, predicted_collision, poi_observed, goal_reached, goal_failed, ...
+    EventType type{EventType::GlobalPlan};
     std::string detail;
 };
 
@@ -93,13 +112,14 @@ struct LegRoute
     std::vector<Vec3> waypoints;
 };
 
-/** @brief How one goal ended. */
+/** @brief How one goal ended: typed where it happened, with the words for people. */
 struct GoalOutcome
 {
     Vec3 goal{Vec3::Zero()};
     bool reached{false};
-    double time{0.0};   ///< when reached, or when it failed
-    std::string reason; ///< why it failed (empty when reached)
+    double time{0.0};                          ///< when reached, or when it failed
+    FailureReason reason{FailureReason::None}; ///< why it failed (None when reached, or not yet decided)
+    std::string detail;                        ///< the same in words, e.g. "leg time limit (30 s) reached"
 };
 
 /** @brief The independent check of the executed motion (SafetyCheck's MotionLimits). */
@@ -158,7 +178,8 @@ struct MissionResult
     std::string localPlanner;
     double simulatedTime{0.0};
     double wallTime{0.0};
-    std::string failure; ///< why it failed, in one line (empty on success)
+    FailureReason failureReason{FailureReason::None}; ///< why it failed (None on success)
+    std::string failure;                              ///< the same in one line (empty on success)
 };
 
 /**

@@ -78,6 +78,15 @@ TEST(RunOutput, FilesFollowTheContract)
     for (const char *key : {"p50", "p95", "max"})
         EXPECT_TRUE(summary["planning_ms"][key].is_number()) << key;
     EXPECT_NE(summary["failure"].get<std::string>().find("time limit"), std::string::npos);
+    // The reasons are typed where they happen and written as codes beside the words.
+    EXPECT_EQ(result.failureReason, FailureReason::TimeLimit);
+    EXPECT_EQ(summary["failure_reason"], "time_limit");
+    for (const auto &v : summary["vehicles"])
+    {
+        ASSERT_EQ(v["goals"].size(), 1u);
+        EXPECT_EQ(v["goals"][0]["reason_code"], "time_limit");
+        EXPECT_NE(v["goals"][0]["reason"].get<std::string>().find("mission time limit (6 s)"), std::string::npos);
+    }
 
     // Every event is one JSON object per line.
     std::istringstream events(read(dir / "events.jsonl"));
@@ -87,6 +96,7 @@ TEST(RunOutput, FilesFollowTheContract)
     {
         const auto e = nlohmann::json::parse(line);
         EXPECT_TRUE(e.contains("t") && e.contains("type") && e.contains("vehicle"));
+        EXPECT_NE(e["type"], "unknown");
         ++count;
     }
     EXPECT_GE(count, 2); // a global plan per vehicle at least

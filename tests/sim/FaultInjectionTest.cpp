@@ -193,7 +193,7 @@ std::vector<SolverStatus> everyStatus()
     return all;
 }
 
-int countEvents(const MissionResult &r, const std::string &type, const std::string &part = "")
+int countEvents(const MissionResult &r, EventType type, const std::string &part = "")
 {
     int n = 0;
     for (const MissionEvent &e : r.events)
@@ -217,7 +217,9 @@ void expectSafeAndExplained(const MissionResult &r)
         {
             if (!g.reached)
             {
-                EXPECT_NE(classifyGoalFailure(g.reason), FailureReason::Unexplained) << g.reason;
+                EXPECT_NE(g.reason, FailureReason::None) << g.detail;
+                EXPECT_NE(g.reason, FailureReason::Unexplained) << g.detail;
+                EXPECT_FALSE(g.detail.empty()) << toString(g.reason);
             }
         }
     }
@@ -244,15 +246,16 @@ TEST(FaultInjection, EverySolverStatusDuringAMissionIsSurvived)
         EXPECT_EQ(r.vehicles[0].goalsReached, 1u) << r.failure;
         EXPECT_GT(r.vehicles[0].solverCalls, 0);
         EXPECT_GT(r.vehicles[0].fallbacks, 0);
-        EXPECT_GT(countEvents(r, "fallback"), 0);
+        EXPECT_GT(countEvents(r, EventType::Fallback), 0);
         if (!local::isConverged(status))
         {
-            EXPECT_GT(countEvents(r, "fallback", std::string("solver: ") + local::toString(status)), 0);
+            EXPECT_GT(countEvents(r, EventType::Fallback, std::string("solver: ") + local::toString(status)), 0);
         }
         else
         {
             // A "success" with the wrong point: rejected by the checks, not believed.
-            EXPECT_GT(countEvents(r, "fallback", "rejected") + countEvents(r, "fallback", "violates"), 0);
+            EXPECT_GT(countEvents(r, EventType::Fallback, "rejected") + countEvents(r, EventType::Fallback, "violates"),
+                      0);
         }
     }
 }
@@ -288,7 +291,7 @@ TEST(FaultInjection, IntermittentFailuresStillReachTheGoal)
         runMission(corridor(), withSolver([failures] { return std::make_unique<FlakyIpopt>(failures, 3); }));
     expectSafeAndExplained(r);
     EXPECT_TRUE(r.success) << r.failure;
-    EXPECT_GT(countEvents(r, "fallback", "solver: "), 0);
+    EXPECT_GT(countEvents(r, EventType::Fallback, "solver: "), 0);
     // The planner is not left degraded: optimal cycles keep coming between the failures.
     EXPECT_GT(r.vehicles[0].cycleStatuses.count("optimal"), 0u);
 }
@@ -309,7 +312,7 @@ TEST(FaultInjection, NaNInEvaluationsDuringAMission)
                                                            }));
         expectSafeAndExplained(r);
         EXPECT_EQ(r.vehicles[0].goalsReached, 1u) << r.failure;
-        EXPECT_GT(countEvents(r, "fallback", "solver: "), 0);
+        EXPECT_GT(countEvents(r, EventType::Fallback, "solver: "), 0);
     }
 }
 
@@ -321,7 +324,7 @@ TEST(FaultInjection, WallTimeLimitDuringAMission)
     MissionResult r = runMission(tiny, withSolver([] { return std::make_unique<SleepingSolver>(); }, false));
     expectSafeAndExplained(r);
     EXPECT_EQ(r.vehicles[0].goalsReached, 1u) << r.failure;
-    EXPECT_GT(countEvents(r, "fallback", "solver: wall time exceeded"), 0);
+    EXPECT_GT(countEvents(r, EventType::Fallback, "solver: wall time exceeded"), 0);
 
     // Ipopt itself under a 2 ms deadline (1 % of the 0.2 s cycle): some solves end on the
     // deadline, whatever this machine's speed; the mission stays safe.
@@ -465,7 +468,7 @@ limits: {time_s: 120}
     EXPECT_LT(v.minClearance, 0.0);
     EXPECT_NE(v.collisionDetail.find("moving obstacle 0"), std::string::npos) << v.collisionDetail;
     EXPECT_FALSE(r.success);
-    EXPECT_EQ(classifyRunFailure(r.failure), FailureReason::Collision) << r.failure;
+    EXPECT_EQ(r.failureReason, FailureReason::Collision) << r.failure;
     for (const TrajectorySample &s : v.trajectory)
         ASSERT_TRUE(s.position.allFinite());
     EXPECT_EQ(v.goalsReached, 1u); // once the obstacle is gone, the mission goes on
@@ -552,7 +555,7 @@ TEST(FaultInjection, APlanThatDoesNotStartAtTheVehicleIsRefused)
         EXPECT_GE(v.fallbacks, *misplans);
         const int refused = static_cast<int>(std::count_if(r.events.begin(), r.events.end(),
                                                            [](const MissionEvent &e) {
-                                                               return e.type == "fallback" &&
+                                                               return e.type == EventType::Fallback &&
                                                                       e.detail.find("refused") != std::string::npos;
                                                            }));
         EXPECT_EQ(refused, *misplans);

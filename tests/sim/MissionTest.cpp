@@ -161,8 +161,9 @@ TEST(Mission, ACollidingRouteFailsTheGoalWithTheReason)
     const MissionResult result = runMission(scenario, deterministic());
     EXPECT_FALSE(result.success);
     EXPECT_EQ(result.vehicles[0].goalsReached, 1u);
-    EXPECT_NE(result.vehicles[0].goals[1].reason.find("static obstacle"), std::string::npos)
-        << result.vehicles[0].goals[1].reason;
+    EXPECT_NE(result.vehicles[0].goals[1].detail.find("static obstacle"), std::string::npos)
+        << result.vehicles[0].goals[1].detail;
+    EXPECT_EQ(result.vehicles[0].goals[1].reason, FailureReason::GlobalPlanningFailed);
     EXPECT_FALSE(result.vehicles[0].collided);
 }
 
@@ -199,7 +200,8 @@ TEST(Mission, TimeLimitEndsTheRunWithAReason)
     const MissionResult result = runMission(scenario, deterministic());
     EXPECT_FALSE(result.success);
     EXPECT_NEAR(result.simulatedTime, 5.0, 1e-9);
-    EXPECT_NE(result.vehicles[0].goals[0].reason.find("time limit"), std::string::npos);
+    EXPECT_NE(result.vehicles[0].goals[0].detail.find("time limit"), std::string::npos);
+    EXPECT_EQ(result.vehicles[0].goals[0].reason, FailureReason::TimeLimit);
     EXPECT_NE(result.failure.find("time limit"), std::string::npos);
 }
 
@@ -212,7 +214,8 @@ TEST(Mission, LegTimeLimitFailsTheLegAndGoesOn)
     const auto &goals = result.vehicles[0].goals;
     ASSERT_EQ(goals.size(), 3u);
     EXPECT_FALSE(goals[0].reached);
-    EXPECT_NE(goals[0].reason.find("leg time limit (8 s)"), std::string::npos) << goals[0].reason;
+    EXPECT_NE(goals[0].detail.find("leg time limit (8 s)"), std::string::npos) << goals[0].detail;
+    EXPECT_EQ(goals[0].reason, FailureReason::LegTimeLimit);
     EXPECT_NEAR(goals[0].time, 8.0, 0.06);
     EXPECT_FALSE(result.vehicles[0].collided);
 }
