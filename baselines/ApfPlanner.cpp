@@ -90,12 +90,11 @@ Vec3 ApfPlanner::force(const Vec3 &p, double progress, double t, const LocalPlan
     return f;
 }
 
-LocalPlanResult ApfPlanner::plan(const LocalPlanRequest &request)
+LocalPlanResult ApfPlanner::solve(const LocalPlanRequest &request)
 {
     const auto started = std::chrono::steady_clock::now();
     const LocalPlannerSettings &s = settings_;
     LocalPlanResult result;
-    result.solverStatus = SolverStatus::ClosedForm; // no NLP
     if (reference_.empty())
         setReference({request.position});
     progress_ = advanceProgress(request.position, reference_, progress_, s.step);
@@ -129,7 +128,6 @@ LocalPlanResult ApfPlanner::plan(const LocalPlanRequest &request)
         path.push_back(next);
         p = next;
     }
-    result.intervals = static_cast<int>(path.size()) - 1;
     const auto finish = [&](LocalPlanStatus status, Path chosen, std::string reason = {})
     {
         result.status = status;
@@ -142,19 +140,16 @@ LocalPlanResult ApfPlanner::plan(const LocalPlanRequest &request)
     {
         const PlanCheckResult check = checkPlan(*world_, path, request, s);
         if (check.ok())
-            return finish(LocalPlanStatus::Optimal, path);
+            return finish(LocalPlanStatus::Planned, path);
         result.reason = "potential-field path rejected: " + check.reason;
     }
     else
     {
         result.reason = "local minimum of the potential field";
     }
-    if (checkPlan(*world_, hold, request, s).ok())
-        return finish(LocalPlanStatus::Hold, hold, result.reason);
-    if (const auto evade = evadePath(*world_, request, s))
-        return finish(checkPlan(*world_, *evade, request, s).ok() ? LocalPlanStatus::Evade : LocalPlanStatus::Failed,
-                      *evade, result.reason);
-    return finish(LocalPlanStatus::Failed, hold, result.reason + "; no statically free motion");
+    std::string reason = result.reason;
+    auto [status, fallback] = holdOrEvade(request, reason);
+    return finish(status, std::move(fallback), std::move(reason));
 }
 
 } // namespace auvplan::baselines

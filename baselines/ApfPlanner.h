@@ -46,10 +46,12 @@ public:
 
     std::string name() const override { return "apf"; }
     void setReference(const Path &reference) override;
-    LocalPlanResult plan(const LocalPlanRequest &request) override;
 
     /** @brief The field's force (negative gradient of U) at @p p for predictions at time @p t. */
     Vec3 force(const Vec3 &p, double progress, double t, const LocalPlanRequest &request) const;
+
+protected:
+    LocalPlanResult solve(const LocalPlanRequest &request) override;
 
 private:
     ApfOptions options_;

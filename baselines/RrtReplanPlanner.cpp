@@ -26,7 +26,7 @@ void RrtReplanPlanner::setReference(const local::Path &reference)
     progressMonitor_.reset();
 }
 
-local::LocalPlanResult RrtReplanPlanner::plan(const local::LocalPlanRequest &request)
+local::LocalPlanResult RrtReplanPlanner::solve(const local::LocalPlanRequest &request)
 {
     using local::LocalPlanStatus;
     const auto started = std::chrono::steady_clock::now();
@@ -86,12 +86,8 @@ local::LocalPlanResult RrtReplanPlanner::plan(const local::LocalPlanRequest &req
         if (r.usable())
         {
             const local::PlanCheckResult check = local::checkPlan(*world_, r.waypoints, request, s);
-            result.intervals = static_cast<int>(r.waypoints.size()) - 1;
             if (check.ok())
-            {
-                result.solverStatus = local::SolverStatus::Solved;
-                return finish(LocalPlanStatus::Optimal, r.waypoints);
-            }
+                return finish(LocalPlanStatus::Planned, r.waypoints);
             result.reason = "RRT* path rejected: " + check.reason;
         }
         else
@@ -103,13 +99,8 @@ local::LocalPlanResult RrtReplanPlanner::plan(const local::LocalPlanRequest &req
     {
         result.reason = error;
     }
-    if (local::checkPlan(*world_, hold, request, s).ok())
-        return finish(LocalPlanStatus::Hold, hold);
-    if (const auto evade = local::evadePath(*world_, request, s))
-        return finish(local::checkPlan(*world_, *evade, request, s).ok() ? LocalPlanStatus::Evade
-                                                                         : LocalPlanStatus::Failed,
-                      *evade);
-    return finish(LocalPlanStatus::Failed, hold);
+    auto [status, path] = holdOrEvade(request, result.reason);
+    return finish(status, std::move(path));
 }
 
 void registerBuiltinPlanners(local::LocalPlannerRegistry &registry, const global::PlannerRegistry &globalPlanners)

@@ -27,7 +27,9 @@ public:
 
     std::string name() const override { return "rrt_replan"; }
     void setReference(const local::Path &reference) override;
-    local::LocalPlanResult plan(const local::LocalPlanRequest &request) override;
+
+protected:
+    local::LocalPlanResult solve(const local::LocalPlanRequest &request) override;
 
 private:
     const global::PlannerRegistry &globalPlanners_;

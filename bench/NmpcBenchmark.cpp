@@ -193,13 +193,13 @@ std::vector<NmpcBenchmarkRow> runNmpcBenchmark(const NmpcBenchmarkOptions &optio
                 request.position = x;
                 auto started = Clock::now();
                 const local::LocalPlanResult result = planner.plan(request);
-                ours.add(millisecondsSince(started), result.iterations, result.intervals, !result.isFallback(),
-                         result.solves > 0);
+                ours.add(millisecondsSince(started), result.iterations, planner.lastCycle().intervals,
+                         !result.isFallback(), result.solves > 0);
 
                 started = Clock::now();
                 const local::LocalPlanResult other = shadow.plan(request);
-                oursDefault.add(millisecondsSince(started), other.iterations, other.intervals, !other.isFallback(),
-                                other.solves > 0);
+                oursDefault.add(millisecondsSince(started), other.iterations, shadow.lastCycle().intervals,
+                                !other.isFallback(), other.solves > 0);
 
                 // The same cycle's problem, the thesis's way, on both option sets.
                 const auto &context = planner.lastContext();

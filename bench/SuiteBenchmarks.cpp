@@ -143,8 +143,8 @@ std::vector<ScalingRow> runScalingBenchmark(const std::vector<int> &sizes, int m
             }
             const local::LocalPlanResult r = planner.plan(request);
             ms.push_back(1000.0 * r.planningTimeS);
-            inNlp += r.obstaclesConsidered;
-            constraints += r.constraints;
+            inNlp += planner.lastCycle().obstaclesConsidered;
+            constraints += planner.lastCycle().constraints;
             const local::Polyline line(r.path);
             for (int k = 1; k <= 4; ++k)
             {

@@ -8,6 +8,7 @@ add_library(auvplan_local
   LocalPlanner.cpp
   NmpcPlanner.cpp
   NloptSolver.cpp
+  NlpSolver.cpp
   NmpcProblem.cpp
   Path.cpp
   PathResolution.cpp

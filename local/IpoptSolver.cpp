@@ -152,125 +152,53 @@ private:
     double objective_{0.0};
 };
 
-SolverStatus fromIpopt(Ipopt::ApplicationReturnStatus status)
+/// Ipopt's return status: the solver-neutral class and Ipopt's own name.
+std::pair<SolverStatus, const char *> fromIpopt(Ipopt::ApplicationReturnStatus status)
 {
     switch (status)
     {
     case Ipopt::Solve_Succeeded:
-        return SolverStatus::Solved;
+        return {SolverStatus::Converged, "Solve_Succeeded"};
     case Ipopt::Solved_To_Acceptable_Level:
-        return SolverStatus::SolvedToAcceptableLevel;
-    case Ipopt::Infeasible_Problem_Detected:
-        return SolverStatus::InfeasibleProblemDetected;
-    case Ipopt::Search_Direction_Becomes_Too_Small:
-        return SolverStatus::SearchDirectionTooSmall;
-    case Ipopt::Diverging_Iterates:
-        return SolverStatus::DivergingIterates;
-    case Ipopt::User_Requested_Stop:
-        return SolverStatus::UserRequestedStop;
+        return {SolverStatus::Converged, "Solved_To_Acceptable_Level"};
     case Ipopt::Feasible_Point_Found:
-        return SolverStatus::FeasiblePointFound;
+        return {SolverStatus::Feasible, "Feasible_Point_Found"};
+    case Ipopt::Infeasible_Problem_Detected:
+        return {SolverStatus::Infeasible, "Infeasible_Problem_Detected"};
+    case Ipopt::Search_Direction_Becomes_Too_Small:
+        return {SolverStatus::NoConvergence, "Search_Direction_Becomes_Too_Small"};
+    case Ipopt::Diverging_Iterates:
+        return {SolverStatus::NoConvergence, "Diverging_Iterates"};
     case Ipopt::Maximum_Iterations_Exceeded:
-        return SolverStatus::MaximumIterationsExceeded;
+        return {SolverStatus::NoConvergence, "Maximum_Iterations_Exceeded"};
     case Ipopt::Restoration_Failed:
-        return SolverStatus::RestorationFailed;
+        return {SolverStatus::NoConvergence, "Restoration_Failed"};
     case Ipopt::Error_In_Step_Computation:
-        return SolverStatus::ErrorInStepComputation;
+        return {SolverStatus::NoConvergence, "Error_In_Step_Computation"};
     case Ipopt::Maximum_CpuTime_Exceeded:
-        return SolverStatus::MaximumCpuTimeExceeded;
+        return {SolverStatus::Timeout, "Maximum_CpuTime_Exceeded"};
+    case Ipopt::User_Requested_Stop:
+        return {SolverStatus::Failure, "User_Requested_Stop"}; // Timeout when it was auvplan's deadline
     case Ipopt::Not_Enough_Degrees_Of_Freedom:
-        return SolverStatus::NotEnoughDegreesOfFreedom;
+        return {SolverStatus::InvalidInput, "Not_Enough_Degrees_Of_Freedom"};
     case Ipopt::Invalid_Problem_Definition:
-        return SolverStatus::InvalidProblemDefinition;
+        return {SolverStatus::InvalidInput, "Invalid_Problem_Definition"};
     case Ipopt::Invalid_Option:
-        return SolverStatus::InvalidOption;
+        return {SolverStatus::InvalidInput, "Invalid_Option"};
     case Ipopt::Invalid_Number_Detected:
-        return SolverStatus::InvalidNumberDetected;
+        return {SolverStatus::Failure, "Invalid_Number_Detected"};
     case Ipopt::Unrecoverable_Exception:
-        return SolverStatus::UnrecoverableException;
+        return {SolverStatus::Failure, "Unrecoverable_Exception"};
     case Ipopt::NonIpopt_Exception_Thrown:
-        return SolverStatus::NonIpoptExceptionThrown;
+        return {SolverStatus::Failure, "NonIpopt_Exception_Thrown"};
     case Ipopt::Insufficient_Memory:
-        return SolverStatus::InsufficientMemory;
+        return {SolverStatus::Failure, "Insufficient_Memory"};
     case Ipopt::Internal_Error:
-        return SolverStatus::InternalError;
+        return {SolverStatus::Failure, "Internal_Error"};
     }
-    return SolverStatus::InternalError;
+    return {SolverStatus::Failure, "unknown Ipopt status"};
 }
 } // namespace
-
-const char *toString(SolverStatus status)
-{
-    switch (status)
-    {
-    case SolverStatus::Solved:
-        return "solved";
-    case SolverStatus::SolvedToAcceptableLevel:
-        return "solved to acceptable level";
-    case SolverStatus::InfeasibleProblemDetected:
-        return "infeasible problem detected";
-    case SolverStatus::SearchDirectionTooSmall:
-        return "search direction becomes too small";
-    case SolverStatus::DivergingIterates:
-        return "diverging iterates";
-    case SolverStatus::UserRequestedStop:
-        return "user requested stop";
-    case SolverStatus::FeasiblePointFound:
-        return "feasible point found";
-    case SolverStatus::MaximumIterationsExceeded:
-        return "maximum iterations exceeded";
-    case SolverStatus::RestorationFailed:
-        return "restoration failed";
-    case SolverStatus::ErrorInStepComputation:
-        return "error in step computation";
-    case SolverStatus::MaximumCpuTimeExceeded:
-        return "maximum CPU time exceeded";
-    case SolverStatus::NotEnoughDegreesOfFreedom:
-        return "not enough degrees of freedom";
-    case SolverStatus::InvalidProblemDefinition:
-        return "invalid problem definition";
-    case SolverStatus::InvalidOption:
-        return "invalid option";
-    case SolverStatus::InvalidNumberDetected:
-        return "invalid number detected";
-    case SolverStatus::UnrecoverableException:
-        return "unrecoverable exception";
-    case SolverStatus::NonIpoptExceptionThrown:
-        return "non-Ipopt exception thrown";
-    case SolverStatus::InsufficientMemory:
-        return "insufficient memory";
-    case SolverStatus::InternalError:
-        return "internal error";
-    case SolverStatus::WallTimeExceeded:
-        return "wall time exceeded";
-    case SolverStatus::ClosedForm:
-        return "closed form";
-    case SolverStatus::InvalidInput:
-        return "invalid input";
-    }
-    return "unknown";
-}
-
-bool isConverged(SolverStatus status)
-{
-    return status == SolverStatus::Solved || status == SolverStatus::SolvedToAcceptableLevel ||
-           status == SolverStatus::FeasiblePointFound || status == SolverStatus::ClosedForm;
-}
-
-std::string SolveOptions::validate() const
-{
-    std::ostringstream why;
-    if (!(wallTimeLimitS > 0.0))
-        why << "wallTimeLimitS must be > 0; ";
-    if (maxIterations < 0)
-        why << "maxIterations must be >= 0; ";
-    if (!(tolerance > 0.0) || !(acceptableTolerance > 0.0))
-        why << "tolerances must be > 0; ";
-    std::string text = why.str();
-    if (text.size() >= 2)
-        text.resize(text.size() - 2);
-    return text;
-}
 
 struct IpoptSolver::Application
 {
@@ -295,23 +223,6 @@ IpoptSolver::IpoptSolver()
 }
 
 IpoptSolver::~IpoptSolver() = default;
-
-std::optional<SolveReport> rejectInvalidInput(const NmpcProblem &problem, const SolveOptions &options)
-{
-    std::string why = options.validate();
-    const char *what = "invalid solve options: ";
-    if (why.empty())
-    {
-        why = problem.spec().validate();
-        what = "invalid problem: ";
-    }
-    if (why.empty())
-        return std::nullopt;
-    SolveReport report;
-    report.status = SolverStatus::InvalidInput;
-    report.message = what + why;
-    return report;
-}
 
 SolveReport IpoptSolver::solve(const NmpcProblem &problem, const SolveOptions &options)
 {
@@ -360,7 +271,9 @@ SolveReport IpoptSolver::solve(const NmpcProblem &problem, const SolveOptions &o
             continue;
         if (!o.SetStringValue(key, value, true, true))
         {
-            report.status = SolverStatus::InvalidOption;
+            report.status = SolverStatus::InvalidInput;
+            report.backendStatus = "Invalid_Option";
+            report.backendCode = static_cast<int>(Ipopt::Invalid_Option);
             report.message = "ipopt does not accept option " + key + " = " + value;
             return report;
         }
@@ -381,9 +294,12 @@ SolveReport IpoptSolver::solve(const NmpcProblem &problem, const SolveOptions &o
         report.message = e.what();
     }
     report.wallTimeS = std::chrono::duration<double>(Clock::now() - started).count();
-    report.status = fromIpopt(status);
-    if (report.status == SolverStatus::UserRequestedStop && tnlp->deadlinePassed())
-        report.status = SolverStatus::WallTimeExceeded;
+    const auto [neutral, name] = fromIpopt(status);
+    report.status = neutral;
+    report.backendStatus = name;
+    report.backendCode = static_cast<int>(status);
+    if (status == Ipopt::User_Requested_Stop && tnlp->deadlinePassed())
+        report.status = SolverStatus::Timeout;
     if (Ipopt::SmartPtr<Ipopt::SolveStatistics> stats = app_->app->Statistics(); Ipopt::IsValid(stats))
         report.iterations = stats->IterationCount();
     report.x = tnlp->solution();

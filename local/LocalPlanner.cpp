@@ -1,6 +1,7 @@
 #include "local/LocalPlanner.h"
 
 #include "local/NmpcPlanner.h"
+#include "local/PlanCheck.h"
 
 #include <algorithm>
 #include <cmath>
@@ -45,6 +46,8 @@ const char *toString(LocalPlanStatus status)
     {
     case LocalPlanStatus::Optimal:
         return "optimal";
+    case LocalPlanStatus::Planned:
+        return "planned";
     case LocalPlanStatus::ClosedForm:
         return "closed form";
     case LocalPlanStatus::Feasible:
@@ -63,6 +66,49 @@ const char *toString(LocalPlanStatus status)
         return "failed";
     }
     return "unknown";
+}
+
+LocalPlanResult LocalPlanner::plan(const LocalPlanRequest &request)
+{
+    if (!request.position.allFinite() || !std::isfinite(request.time) ||
+        (request.heading && !request.heading->allFinite()))
+    {
+        LocalPlanResult refused;
+        refused.status = LocalPlanStatus::Failed;
+        refused.reason = "invalid request: the position, time and heading must be finite";
+        return refused; // no path: there is no vehicle position to hold at
+    }
+    LocalPlanResult result = solve(request);
+    std::string problem = planStartProblem(result.path, request.position);
+    if (problem.empty() && result.status != LocalPlanStatus::Failed)
+    {
+        if (const PlanCheckResult check = checkPlan(*world_, result.path, request, settings_); !check.ok())
+            problem = check.reason;
+    }
+    if (problem.empty())
+        return result;
+    result.reason += (result.reason.empty() ? "" : "; ") + std::string("refused the ") + toString(result.status) +
+                     " plan of " + name() + ": " + problem;
+    auto [status, path] = holdOrEvade(request, result.reason);
+    result.status = status;
+    result.path = std::move(path);
+    return result;
+}
+
+std::pair<LocalPlanStatus, Path> LocalPlanner::holdOrEvade(const LocalPlanRequest &request, std::string &reason) const
+{
+    const Path hold{request.position};
+    if (checkPlan(*world_, hold, request, settings_).ok())
+        return {LocalPlanStatus::Hold, hold};
+    if (const auto evade = evadePath(*world_, request, settings_))
+    {
+        const PlanCheckResult check = checkPlan(*world_, *evade, request, settings_);
+        if (!check.ok())
+            reason += "; no motion predicted safe: " + check.reason;
+        return {check.ok() ? LocalPlanStatus::Evade : LocalPlanStatus::Failed, *evade};
+    }
+    reason += "; no statically free motion";
+    return {LocalPlanStatus::Failed, hold};
 }
 
 void registerBuiltinPlanners(LocalPlannerRegistry &registry)

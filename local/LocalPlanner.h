@@ -14,7 +14,6 @@
 #include "environment/World.h"
 #include "local/ActivePerception.h"
 #include "local/CollisionPrediction.h"
-#include "local/NlpSolver.h"
 #include "local/Path.h"
 
 #include <algorithm>
@@ -23,6 +22,7 @@
 #include <memory>
 #include <optional>
 #include <string>
+#include <utility>
 #include <vector>
 
 namespace auvplan::local
@@ -67,6 +67,7 @@ struct LocalPlanRequest
 enum class LocalPlanStatus
 {
     Optimal,       ///< the solver's locally optimal path
+    Planned,       ///< the planner's own path, checked, without an optimality certificate (the baselines)
     ClosedForm,    ///< the straight path is feasible, hence optimal; no solver call
     Feasible,      ///< the solver stopped early (iterations, time) at a feasible, checked point
     PreviousPlan,  ///< fallback: the previous plan, shifted, still valid
@@ -84,24 +85,19 @@ const char *toString(LocalPlanStatus status);
 struct LocalPlanResult
 {
     LocalPlanStatus status{LocalPlanStatus::Failed};
-    SolverStatus solverStatus{SolverStatus::InvalidInput}; ///< of the first (main) solve
-    std::string reason;                                    ///< why a fallback was taken; empty for Optimal/ClosedForm
-    Path path;                                             ///< x_0 .. x_N; a single state means hold
+    std::string reason; ///< why a fallback was taken; empty for Optimal/ClosedForm
+    Path path;          ///< x_0 .. x_N; a single state means hold
     double planningTimeS{0.0};
-    int iterations{0};                                   ///< solver iterations, all solves of the cycle
-    int solves{0};                                       ///< solver calls this cycle
-    int intervals{0};                                    ///< n, after path resolution
-    int horizonExtension{0};                             ///< states added by horizon extension
-    int obstaclesConsidered{0};                          ///< obstacles in the NLP after culling
-    int constraints{0};                                  ///< NLP constraint rows
+    int iterations{0};                                   ///< iterations of the planner's solver or search, this cycle
+    int solves{0};                                       ///< solver (or search) calls this cycle
     std::vector<PredictedCollision> predictedCollisions; ///< what collision prediction found
     std::optional<int> perceptionTarget;                 ///< point of interest the path was pulled to
     bool stuck{false}; ///< no progress for stuckTime: the global path should be replanned
 
     bool isFallback() const
     {
-        return status != LocalPlanStatus::Optimal && status != LocalPlanStatus::ClosedForm &&
-               status != LocalPlanStatus::Feasible;
+        return status != LocalPlanStatus::Optimal && status != LocalPlanStatus::Planned &&
+               status != LocalPlanStatus::ClosedForm && status != LocalPlanStatus::Feasible;
     }
 };
 
@@ -132,7 +128,14 @@ private:
     double since_{0.0};
 };
 
-/** @brief The local planner interface. Not copyable. */
+/**
+ * @brief The local planner interface. Not copyable.
+ *
+ * plan() is not virtual: it checks the request, calls the planner's own solve(), and checks
+ * what comes back, so no planner can hand out an unchecked path: a path that does not start
+ * at the vehicle, or that fails checkPlan() (PlanCheck.h) while its status claims it is safe,
+ * is refused and replaced by the shared end of every fallback chain, holdOrEvade().
+ */
 class LocalPlanner
 {
 public:
@@ -150,13 +153,23 @@ public:
     /** @brief A new reference (the global path of a leg, start .. goal); forgets the previous plan. */
     virtual void setReference(const Path &reference) = 0;
 
-    /** @brief One cycle. */
-    virtual LocalPlanResult plan(const LocalPlanRequest &request) = 0;
+    /** @brief One cycle: solve(), checked (see the class comment). */
+    LocalPlanResult plan(const LocalPlanRequest &request);
 
     const LocalPlannerSettings &settings() const { return settings_; }
     const environment::WorldPtr &world() const { return world_; }
 
 protected:
+    /** @brief The planner's own cycle. Its path need not be safe when its status is Failed. */
+    virtual LocalPlanResult solve(const LocalPlanRequest &request) = 0;
+
+    /**
+     * @brief The shared end of every fallback chain: hold when holding is predicted safe, else
+     *        evade (Evade when the evasion passes the check, Failed when it is only statically
+     *        free), else Failed holding. Appends to @p reason why the last resorts fell short.
+     */
+    std::pair<LocalPlanStatus, Path> holdOrEvade(const LocalPlanRequest &request, std::string &reason) const;
+
     environment::WorldPtr world_;
     LocalPlannerSettings settings_;
 };

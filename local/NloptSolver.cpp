@@ -54,27 +54,35 @@ void constraints(unsigned m, double *result, unsigned n, const double *x, double
             gradient[i * n + j] = c->sign[i] * rowGradient[static_cast<std::size_t>(c->row[i]) * n + j];
 }
 
-SolverStatus fromNlopt(nlopt_result result)
+/// NLopt's result: the solver-neutral class and NLopt's own name.
+std::pair<SolverStatus, const char *> fromNlopt(nlopt_result result)
 {
     switch (result)
     {
     case NLOPT_SUCCESS:
+        return {SolverStatus::Converged, "NLOPT_SUCCESS"};
     case NLOPT_STOPVAL_REACHED:
+        return {SolverStatus::Converged, "NLOPT_STOPVAL_REACHED"};
     case NLOPT_FTOL_REACHED:
+        return {SolverStatus::Converged, "NLOPT_FTOL_REACHED"};
     case NLOPT_XTOL_REACHED:
-        return SolverStatus::Solved;
+        return {SolverStatus::Converged, "NLOPT_XTOL_REACHED"};
     case NLOPT_MAXEVAL_REACHED:
-        return SolverStatus::MaximumIterationsExceeded;
-    case NLOPT_MAXTIME_REACHED:
-        return SolverStatus::WallTimeExceeded;
+        return {SolverStatus::NoConvergence, "NLOPT_MAXEVAL_REACHED"};
     case NLOPT_ROUNDOFF_LIMITED:
-        return SolverStatus::SearchDirectionTooSmall;
+        return {SolverStatus::NoConvergence, "NLOPT_ROUNDOFF_LIMITED"};
+    case NLOPT_MAXTIME_REACHED:
+        return {SolverStatus::Timeout, "NLOPT_MAXTIME_REACHED"};
     case NLOPT_INVALID_ARGS:
-        return SolverStatus::InvalidProblemDefinition;
+        return {SolverStatus::InvalidInput, "NLOPT_INVALID_ARGS"};
     case NLOPT_OUT_OF_MEMORY:
-        return SolverStatus::InsufficientMemory;
+        return {SolverStatus::Failure, "NLOPT_OUT_OF_MEMORY"};
+    case NLOPT_FORCED_STOP:
+        return {SolverStatus::Failure, "NLOPT_FORCED_STOP"};
+    case NLOPT_FAILURE:
+        return {SolverStatus::Failure, "NLOPT_FAILURE"};
     default:
-        return SolverStatus::InternalError;
+        return {SolverStatus::Failure, "unknown NLopt result"};
     }
 }
 } // namespace
@@ -141,7 +149,10 @@ SolveReport NloptSolver::solve(const NmpcProblem &problem, const SolveOptions &o
     const nlopt_result result = nlopt_optimize(opt, x.data(), &value);
     nlopt_destroy(opt);
 
-    report.status = fromNlopt(result);
+    const auto [neutral, name] = fromNlopt(result);
+    report.status = neutral;
+    report.backendStatus = name;
+    report.backendCode = static_cast<int>(result);
     report.iterations = context.evaluations;
     report.objective = value;
     report.wallTimeS = std::chrono::duration<double>(std::chrono::steady_clock::now() - started).count();
@@ -154,13 +165,13 @@ SolveReport NloptSolver::solve(const NmpcProblem &problem, const SolveOptions &o
         report.maxViolation = problem.maxViolation(x.data());
         // SLSQP may claim success at an infeasible point: do not certify it.
         if (isConverged(report.status) && report.maxViolation > 1e-4)
-            report.status = SolverStatus::InfeasibleProblemDetected;
+            report.status = SolverStatus::Infeasible;
     }
     else
     {
-        report.status = SolverStatus::InvalidNumberDetected;
+        report.status = SolverStatus::Failure;
     }
-    report.message = std::string("nlopt slsqp: ") + toString(report.status);
+    report.message = std::string("nlopt slsqp: ") + toString(report.status) + " (" + report.backendStatus + ")";
     return report;
 }
 

@@ -3,9 +3,10 @@
  * @file NlpSolver.h
  * @brief The solver-side contract of the NMPC: solve an NmpcProblem, report a typed status.
  *
- * SolverStatus maps every Ipopt ApplicationReturnStatus one to one, plus the outcomes that
- * are auvplan's own (a wall-clock deadline, a closed-form solution that needed no solver).
- * IpoptSolver implements NlpSolver; tests substitute their own solvers to inject failures.
+ * SolverStatus is solver-neutral (seven outcomes); the backend's own status (Ipopt's
+ * ApplicationReturnStatus, NLopt's nlopt_result) is kept beside it, by name and code.
+ * IpoptSolver and NloptSolver implement NlpSolver; tests substitute their own solvers to
+ * inject failures.
  */
 
 #include "local/NmpcProblem.h"
@@ -17,36 +18,19 @@
 
 namespace auvplan::local
 {
-/** @brief How a solve ended. */
+/** @brief How a solve ended, whatever the backend (its own code is in SolveReport::backendStatus). */
 enum class SolverStatus
 {
-    // Ipopt's ApplicationReturnStatus, one to one:
-    Solved,                    ///< Solve_Succeeded
-    SolvedToAcceptableLevel,   ///< Solved_To_Acceptable_Level
-    InfeasibleProblemDetected, ///< Infeasible_Problem_Detected
-    SearchDirectionTooSmall,   ///< Search_Direction_Becomes_Too_Small
-    DivergingIterates,         ///< Diverging_Iterates
-    UserRequestedStop,         ///< User_Requested_Stop (not from auvplan's deadline)
-    FeasiblePointFound,        ///< Feasible_Point_Found
-    MaximumIterationsExceeded, ///< Maximum_Iterations_Exceeded
-    RestorationFailed,         ///< Restoration_Failed
-    ErrorInStepComputation,    ///< Error_In_Step_Computation
-    MaximumCpuTimeExceeded,    ///< Maximum_CpuTime_Exceeded
-    NotEnoughDegreesOfFreedom, ///< Not_Enough_Degrees_Of_Freedom
-    InvalidProblemDefinition,  ///< Invalid_Problem_Definition
-    InvalidOption,             ///< Invalid_Option
-    InvalidNumberDetected,     ///< Invalid_Number_Detected
-    UnrecoverableException,    ///< Unrecoverable_Exception
-    NonIpoptExceptionThrown,   ///< NonIpopt_Exception_Thrown
-    InsufficientMemory,        ///< Insufficient_Memory
-    InternalError,             ///< Internal_Error
-                               // auvplan's own:
-    WallTimeExceeded,          ///< the wall-clock deadline (below the cycle period) passed
-    ClosedForm,                ///< the unconstrained optimum is feasible: it is the solution, no solver needed
-    InvalidInput,              ///< the problem failed NmpcProblemSpec::validate()
+    Converged,     ///< a (locally) optimal point to the tolerance (or the acceptable tolerance)
+    Feasible,      ///< a feasible point certified, no optimality claimed (Ipopt: Feasible_Point_Found)
+    NoConvergence, ///< stopped without a certified point: iteration limit, too small steps, diverging, restoration
+    Infeasible,    ///< the backend detected (local) infeasibility
+    Timeout,       ///< the wall-clock deadline (SolveOptions::wallTimeLimitS) or the backend's CPU time limit passed
+    Failure,       ///< an error inside the backend: exceptions, memory, invalid numbers in the functions
+    InvalidInput,  ///< the problem or the options were refused (NmpcProblemSpec::validate, an unknown option)
 };
 
-/** @brief "solved", "infeasible problem detected", ... */
+/** @brief "converged", "feasible", "no convergence", "infeasible", "timeout", "failure", "invalid input". */
 const char *toString(SolverStatus status);
 
 /** @brief True when the status certifies a (locally) optimal or feasible point. */
@@ -77,7 +61,9 @@ struct SolveOptions
 struct SolveReport
 {
     SolverStatus status{SolverStatus::InvalidInput};
-    std::vector<double> x; ///< the final point (the last iterate when not converged)
+    std::string backendStatus; ///< the backend's own status, e.g. "Restoration_Failed", "NLOPT_MAXEVAL_REACHED"
+    int backendCode{0};        ///< and its numeric value (0 when the backend was not called)
+    std::vector<double> x;     ///< the final point (the last iterate when not converged)
     int iterations{0};
     double wallTimeS{0.0};
     double objective{0.0};

@@ -291,7 +291,7 @@ HorizonContext NmpcPlanner::prepareHorizon(const LocalPlanRequest &request, Loca
                            [&](const NlpObstacle &o) { return (p - o.center).norm() < o.keepOut + keep; });
     };
     const int extended = extendHorizon(initial, horizon, collides, maxIndex);
-    result.horizonExtension = extended - horizon;
+    cycle_.horizonExtension = extended - horizon;
     ctx.end = initial[static_cast<std::size_t>(extended)];
     ctx.baseIntervals = extended;
 
@@ -466,7 +466,8 @@ NmpcProblemSpec NmpcPlanner::buildProblem(const HorizonContext &ctx, const NmpcO
 }
 
 std::optional<Path> NmpcPlanner::solveHorizon(HorizonContext &ctx, const LocalPlanRequest &request,
-                                              const NmpcOptions &options, double deadlineS, LocalPlanResult &result)
+                                              const NmpcOptions &options, double deadlineS, LocalPlanResult &result,
+                                              NmpcCycle &cycle)
 {
     const LocalPlannerSettings &s = settings_;
     const auto started = Clock::now();
@@ -477,9 +478,9 @@ std::optional<Path> NmpcPlanner::solveHorizon(HorizonContext &ctx, const LocalPl
         const NmpcProblem problem(full);
         if (round == 0)
         {
-            result.intervals = problem.intervals();
-            result.constraints = problem.numConstraints();
-            result.obstaclesConsidered = static_cast<int>(full.obstacles.size());
+            cycle.intervals = problem.intervals();
+            cycle.constraints = problem.numConstraints();
+            cycle.obstaclesConsidered = static_cast<int>(full.obstacles.size());
             if (full.perception)
             {
                 for (const auto &poi : ctx.pointsOfInterest)
@@ -492,7 +493,7 @@ std::optional<Path> NmpcPlanner::solveHorizon(HorizonContext &ctx, const LocalPl
         if (problem.intervals() == 1)
         {
             candidate = Path{ctx.start, ctx.end};
-            result.solverStatus = SolverStatus::ClosedForm;
+            cycle.closedForm = true;
         }
         else if (options.closedForm && !full.perception)
         {
@@ -501,7 +502,7 @@ std::optional<Path> NmpcPlanner::solveHorizon(HorizonContext &ctx, const LocalPl
             if (problem.maxViolation(x.data()) <= kClosedFormTolerance)
             {
                 candidate = straight;
-                result.solverStatus = SolverStatus::ClosedForm;
+                cycle.closedForm = true;
             }
         }
         if (!candidate)
@@ -519,10 +520,13 @@ std::optional<Path> NmpcPlanner::solveHorizon(HorizonContext &ctx, const LocalPl
                 const SolveReport report = solver_->solve(subproblem, solve);
                 ++result.solves;
                 result.iterations += report.iterations;
-                result.solverStatus = report.status;
+                cycle.solverStatus = report.status;
+                cycle.backendStatus = report.backendStatus;
+                cycle.closedForm = false;
                 if (!report.hasFeasiblePoint(kFeasibleTolerance))
                 {
-                    result.reason = std::string("solver: ") + toString(report.status);
+                    result.reason = std::string("solver: ") + toString(report.status) +
+                                    (report.backendStatus.empty() ? "" : " (" + report.backendStatus + ")");
                     return std::nullopt;
                 }
                 candidate = subproblem.states(report.x.data());
@@ -585,11 +589,12 @@ void NmpcPlanner::remember(const LocalPlanResult &result)
     warmStartValid_ = !result.isFallback();
 }
 
-LocalPlanResult NmpcPlanner::plan(const LocalPlanRequest &request)
+LocalPlanResult NmpcPlanner::solve(const LocalPlanRequest &request)
 {
     const auto started = Clock::now();
     const LocalPlannerSettings &s = settings_;
     LocalPlanResult result;
+    cycle_ = NmpcCycle{};
     const auto finish = [&](LocalPlanStatus status, Path path)
     {
         result.status = status;
@@ -610,7 +615,7 @@ LocalPlanResult NmpcPlanner::plan(const LocalPlanRequest &request)
     {
         // At the end of the reference (the goal, or station keeping after the last one):
         // stay, unless something is predicted to come at the vehicle.
-        result.solverStatus = SolverStatus::ClosedForm;
+        cycle_.closedForm = true;
         const PlanCheckResult check = checkPlan(*world_, hold, request, s);
         if (check.ok())
             return finish(LocalPlanStatus::ClosedForm, hold);
@@ -644,16 +649,16 @@ LocalPlanResult NmpcPlanner::plan(const LocalPlanRequest &request)
     // Deterministic runs: no deadline that machine load could trip; iterations bound the work.
     const double unbounded = 3600.0;
     const double mainBudget = s.deterministic ? unbounded : s.solverTimeFraction * period;
-    std::optional<Path> candidate = solveHorizon(ctx, request, options_, mainBudget, result);
+    std::optional<Path> candidate = solveHorizon(ctx, request, options_, mainBudget, result, cycle_);
     if (candidate)
     {
         const PlanCheckResult check = checkPlan(*world_, *candidate, request, s);
         if (check.ok())
         {
             LocalPlanStatus status = LocalPlanStatus::Optimal;
-            if (result.solverStatus == SolverStatus::ClosedForm)
+            if (cycle_.closedForm)
                 status = LocalPlanStatus::ClosedForm;
-            else if (!isConverged(result.solverStatus))
+            else if (!cycle_.solverStatus || !isConverged(*cycle_.solverStatus))
                 status = LocalPlanStatus::Feasible;
             return finish(status, *candidate);
         }
@@ -679,8 +684,9 @@ LocalPlanResult NmpcPlanner::plan(const LocalPlanRequest &request)
         HorizonContext coldContext = ctx;
         coldContext.warm = false;
         LocalPlanResult coldResult;
+        NmpcCycle coldCycle;
         const double budget = s.deterministic ? unbounded : std::max(1e-3, 0.9 * period - secondsSince(started));
-        if (const auto coldPath = solveHorizon(coldContext, request, cold, budget, coldResult))
+        if (const auto coldPath = solveHorizon(coldContext, request, cold, budget, coldResult, coldCycle))
         {
             result.solves += coldResult.solves;
             result.iterations += coldResult.iterations;
@@ -712,17 +718,8 @@ LocalPlanResult NmpcPlanner::plan(const LocalPlanRequest &request)
         if (segment.size() >= 2 && checkPlan(*world_, segment, request, s).ok())
             return finish(LocalPlanStatus::GlobalSegment, segment);
     }
-    if (checkPlan(*world_, hold, request, s).ok())
-        return finish(LocalPlanStatus::Hold, hold);
-    if (const auto evade = evadePath(*world_, request, s))
-    {
-        const PlanCheckResult check = checkPlan(*world_, *evade, request, s);
-        if (!check.ok())
-            result.reason += "; no motion predicted safe: " + check.reason;
-        return finish(check.ok() ? LocalPlanStatus::Evade : LocalPlanStatus::Failed, *evade);
-    }
-    result.reason += "; no statically free motion";
-    return finish(LocalPlanStatus::Failed, hold);
+    auto [status, path] = holdOrEvade(request, result.reason);
+    return finish(status, std::move(path));
 }
 
 } // namespace auvplan::local

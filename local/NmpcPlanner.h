@@ -30,6 +30,7 @@
  */
 
 #include "local/LocalPlanner.h"
+#include "local/NlpSolver.h"
 #include "local/NmpcProblem.h"
 
 #include <memory>
@@ -85,6 +86,19 @@ struct HorizonContext
     std::vector<PointOfInterestTarget> pointsOfInterest;
 };
 
+/** @brief What the NMPC did inside its last cycle: its own diagnostics (benchmarks, tests),
+ *         not part of the local planner contract. */
+struct NmpcCycle
+{
+    std::optional<SolverStatus> solverStatus; ///< of the last solve of the main NLP; empty: no solver call
+    std::string backendStatus;                ///< the backend's own status of that solve
+    bool closedForm{false};                   ///< the straight path was feasible, hence optimal: no solver call
+    int intervals{0};                         ///< n, after path resolution
+    int horizonExtension{0};                  ///< states added by horizon extension
+    int obstaclesConsidered{0};               ///< obstacles in the NLP after culling
+    int constraints{0};                       ///< NLP constraint rows
+};
+
 /** @brief The NMPC local planner. */
 class NmpcPlanner final : public LocalPlanner
 {
@@ -96,11 +110,16 @@ public:
 
     std::string name() const override { return "nmpc"; }
     void setReference(const Path &reference) override;
-    LocalPlanResult plan(const LocalPlanRequest &request) override;
 
+protected:
+    LocalPlanResult solve(const LocalPlanRequest &request) override;
+
+public:
     const NmpcOptions &options() const { return options_; }
     /** @brief The context of the last cycle's main NLP (empty before the first solve). */
     const std::optional<HorizonContext> &lastContext() const { return lastContext_; }
+    /** @brief What the last cycle did inside (see NmpcCycle). */
+    const NmpcCycle &lastCycle() const { return cycle_; }
 
     /**
      * @brief The NLP a cycle with @p context would solve under @p options (warm start when
@@ -111,7 +130,8 @@ public:
 private:
     HorizonContext prepareHorizon(const LocalPlanRequest &request, LocalPlanResult &result);
     std::optional<Path> solveHorizon(HorizonContext &context, const LocalPlanRequest &request,
-                                     const NmpcOptions &options, double deadlineS, LocalPlanResult &result);
+                                     const NmpcOptions &options, double deadlineS, LocalPlanResult &result,
+                                     NmpcCycle &cycle);
     void remember(const LocalPlanResult &result);
 
     NmpcOptions options_;
@@ -122,6 +142,7 @@ private:
     std::optional<Path> previous_;
     bool warmStartValid_{false};
     std::optional<HorizonContext> lastContext_;
+    NmpcCycle cycle_;
 };
 
 } // namespace auvplan::local

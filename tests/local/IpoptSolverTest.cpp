@@ -54,7 +54,9 @@ TEST(IpoptSolver, UnconstrainedOptimumIsTheEvenlySpacedLine)
     const NmpcProblem problem(straightProblem(5));
     IpoptSolver solver;
     const SolveReport report = solver.solve(problem, untimed());
-    ASSERT_EQ(report.status, SolverStatus::Solved) << report.message;
+    ASSERT_EQ(report.status, SolverStatus::Converged) << report.message;
+    EXPECT_EQ(report.backendStatus, "Solve_Succeeded");
+    EXPECT_EQ(report.backendCode, 0);
     const auto states = problem.states(report.x.data());
     for (int i = 0; i <= 5; ++i)
         EXPECT_NEAR((states[static_cast<std::size_t>(i)] - Vec3(2.0 * i, 0, 2)).norm(), 0.0, 1e-4);
@@ -90,7 +92,7 @@ TEST(IpoptSolver, SolverOptionsOfOneSolveDoNotStayForTheNext)
     EXPECT_FALSE(isConverged(solver.solve(problem, maximise).status));
     // The same solver without it minimises again.
     const SolveReport plain = solver.solve(problem, untimed());
-    EXPECT_EQ(plain.status, SolverStatus::Solved) << plain.message;
+    EXPECT_EQ(plain.status, SolverStatus::Converged) << plain.message;
     EXPECT_NEAR(plain.objective, 5 * 4.0, 1e-3);
 }
 
@@ -101,16 +103,22 @@ TEST(IpoptSolver, EveryFailureHasItsOwnStatus)
 
     SolveOptions oneIteration = untimed();
     oneIteration.maxIterations = 1;
-    EXPECT_EQ(solver.solve(hard, oneIteration).status, SolverStatus::MaximumIterationsExceeded);
+    const SolveReport stopped = solver.solve(hard, oneIteration);
+    EXPECT_EQ(stopped.status, SolverStatus::NoConvergence);
+    EXPECT_EQ(stopped.backendStatus, "Maximum_Iterations_Exceeded");
+    EXPECT_EQ(stopped.backendCode, -1);
 
     SolveOptions noTime;
     noTime.wallTimeLimitS = 1e-9;
     const SolveReport timeout = solver.solve(hard, noTime);
-    EXPECT_EQ(timeout.status, SolverStatus::WallTimeExceeded) << timeout.message;
+    EXPECT_EQ(timeout.status, SolverStatus::Timeout) << timeout.message;
+    EXPECT_EQ(timeout.backendStatus, "User_Requested_Stop"); // auvplan's deadline stopped Ipopt
 
     SolveOptions badOption = untimed();
     badOption.solverOptions = {{"no_such_option", "1"}};
-    EXPECT_EQ(solver.solve(hard, badOption).status, SolverStatus::InvalidOption);
+    const SolveReport refused = solver.solve(hard, badOption);
+    EXPECT_EQ(refused.status, SolverStatus::InvalidInput);
+    EXPECT_EQ(refused.backendStatus, "Invalid_Option");
 
     SolveOptions invalid;
     invalid.wallTimeLimitS = -1;
@@ -152,9 +160,7 @@ TEST(IpoptSolver, InfeasibleProblemIsReportedNotSolved)
     options.maxIterations = 500;
     const SolveReport report = solver.solve(NmpcProblem(spec), options);
     EXPECT_FALSE(isConverged(report.status)) << toString(report.status);
-    EXPECT_TRUE(report.status == SolverStatus::InfeasibleProblemDetected ||
-                report.status == SolverStatus::RestorationFailed ||
-                report.status == SolverStatus::MaximumIterationsExceeded)
+    EXPECT_TRUE(report.status == SolverStatus::Infeasible || report.status == SolverStatus::NoConvergence)
         << toString(report.status) << " violation " << report.maxViolation;
     EXPECT_FALSE(report.hasFeasiblePoint());
 }
@@ -165,8 +171,10 @@ TEST(IpoptSolver, StatusNamesAreDistinct)
     for (int s = 0; s <= static_cast<int>(SolverStatus::InvalidInput); ++s)
         names.insert(toString(static_cast<SolverStatus>(s)));
     EXPECT_EQ(names.size(), static_cast<std::size_t>(SolverStatus::InvalidInput) + 1);
-    EXPECT_TRUE(isConverged(SolverStatus::ClosedForm));
-    EXPECT_FALSE(isConverged(SolverStatus::WallTimeExceeded));
+    EXPECT_TRUE(isConverged(SolverStatus::Converged));
+    EXPECT_TRUE(isConverged(SolverStatus::Feasible));
+    EXPECT_FALSE(isConverged(SolverStatus::Timeout));
+    EXPECT_FALSE(isConverged(SolverStatus::NoConvergence));
 }
 
 } // namespace auvplan::local

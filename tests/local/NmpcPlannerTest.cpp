@@ -153,7 +153,7 @@ public:
         if (failing_.count(call_++))
         {
             SolveReport r;
-            r.status = SolverStatus::RestorationFailed;
+            r.status = SolverStatus::NoConvergence;
             return r;
         }
         return ipopt_.solve(problem, options);
@@ -205,13 +205,15 @@ TEST(NmpcPlanner, ObstacleOnTheStraightPathIsAvoided)
     request.position = Vec3(0, 0, 3);
     const LocalPlanResult r = planner.plan(request);
     ASSERT_EQ(r.status, LocalPlanStatus::Optimal) << r.reason;
-    EXPECT_TRUE(isConverged(r.solverStatus));
+    ASSERT_TRUE(planner.lastCycle().solverStatus.has_value());
+    EXPECT_TRUE(isConverged(*planner.lastCycle().solverStatus));
+    EXPECT_FALSE(planner.lastCycle().backendStatus.empty());
     EXPECT_GE(r.solves, 1);
     const PlanCheckResult check = checkPlan(*world, r.path, request, s);
     EXPECT_TRUE(check.ok()) << check.reason;
     EXPECT_GE(check.staticClearance, s.safetyMargin - 1e-3);
     EXPECT_EQ(r.path.front(), request.position);
-    EXPECT_EQ(r.obstaclesConsidered, 1);
+    EXPECT_EQ(planner.lastCycle().obstaclesConsidered, 1);
 }
 
 TEST(NmpcPlanner, FreeWaterNeedsNoSolver)
@@ -237,7 +239,7 @@ TEST(NmpcPlanner, HorizonEndInsideAnObstacleIsExtended)
     LocalPlanRequest request;
     request.position = Vec3(0, 0, 3);
     const LocalPlanResult r = planner.plan(request);
-    EXPECT_GE(r.horizonExtension, 2);
+    EXPECT_GE(planner.lastCycle().horizonExtension, 2);
     ASSERT_TRUE(planner.lastContext());
     EXPECT_GT(world->clearance(planner.lastContext()->end, 0.5).clearance, 0.0);
     EXPECT_FALSE(r.isFallback()) << r.reason;
@@ -304,8 +306,8 @@ TEST(NmpcPlanner, CullingKeepsTheNlpIndependentOfWorldSize)
     b.setReference({Vec3(0, 0, 3), Vec3(20, 0, 3)});
     const LocalPlanResult ra = a.plan(request);
     const LocalPlanResult rb = b.plan(request);
-    EXPECT_EQ(ra.obstaclesConsidered, rb.obstaclesConsidered);
-    EXPECT_EQ(ra.constraints, rb.constraints);
+    EXPECT_EQ(a.lastCycle().obstaclesConsidered, b.lastCycle().obstaclesConsidered);
+    EXPECT_EQ(a.lastCycle().constraints, b.lastCycle().constraints);
     EXPECT_EQ(ra.path.size(), rb.path.size());
     // The thesis's formulation as written would put all 10,001 into the NLP.
     ASSERT_TRUE(b.lastContext());
@@ -319,8 +321,6 @@ TEST(NmpcPlanner, EverySolverFailureFallsBackWithoutCollision)
     for (int code = 0; code <= static_cast<int>(SolverStatus::InvalidInput); ++code)
     {
         const auto status = static_cast<SolverStatus>(code);
-        if (status == SolverStatus::ClosedForm)
-            continue;
         for (const bool returnGuess : {false, true})
         {
             auto solver = std::make_unique<ScriptedSolver>(status, returnGuess);
@@ -344,8 +344,7 @@ TEST(NmpcPlanner, HoldsWhenNothingElseIsSafeAndEvadesWhenHoldingIsNot)
     // Walled in: the only free motion is none.
     const auto world = worldWith({Box{Vec3(1, -10, 0), Vec3(2, 10, 10)}});
     LocalPlannerSettings s = testSettings();
-    NmpcPlanner planner(world, s, NmpcOptions{},
-                        std::make_unique<ScriptedSolver>(SolverStatus::RestorationFailed, false));
+    NmpcPlanner planner(world, s, NmpcOptions{}, std::make_unique<ScriptedSolver>(SolverStatus::NoConvergence, false));
     planner.setReference({Vec3(0, 0, 3), Vec3(0.2, 0, 3)});
     LocalPlanRequest request;
     request.position = Vec3(0, 0, 3);
@@ -359,7 +358,7 @@ TEST(NmpcPlanner, HoldsWhenNothingElseIsSafeAndEvadesWhenHoldingIsNot)
     threat.velocity = Vec3(1.5, 0, 0);
     request.movingObstacles = {threat};
     NmpcPlanner evading(worldWith({}), s, NmpcOptions{},
-                        std::make_unique<ScriptedSolver>(SolverStatus::RestorationFailed, false));
+                        std::make_unique<ScriptedSolver>(SolverStatus::NoConvergence, false));
     evading.setReference({Vec3(0, 0, 3), Vec3(0.1, 0, 3)});
     r = evading.plan(request);
     EXPECT_EQ(r.status, LocalPlanStatus::Evade) << r.reason;
@@ -436,6 +435,69 @@ TEST(NmpcPlanner, SettingsValidation)
     const std::string why = s.validate();
     EXPECT_NE(why.find("horizon"), std::string::npos);
     EXPECT_NE(why.find("speed"), std::string::npos);
+}
+
+} // namespace auvplan::local
+
+namespace auvplan::local
+{
+namespace
+{
+/// A planner that hands out whatever it is told, claiming it is optimal.
+class CarelessPlanner final : public LocalPlanner
+{
+public:
+    CarelessPlanner(environment::WorldPtr world, LocalPlannerSettings settings, Path path)
+      : LocalPlanner(std::move(world), std::move(settings))
+      , path_(std::move(path))
+    {
+    }
+    std::string name() const override { return "careless"; }
+    void setReference(const Path &) override {}
+
+protected:
+    LocalPlanResult solve(const LocalPlanRequest &) override
+    {
+        LocalPlanResult r;
+        r.status = LocalPlanStatus::Optimal;
+        r.path = path_;
+        return r;
+    }
+
+private:
+    Path path_;
+};
+} // namespace
+
+// plan() is not virtual: whatever a planner's solve() returns is checked before anyone sees it.
+TEST(LocalPlannerContract, NoPlannerCanHandOutAnUncheckedPath)
+{
+    const auto world = worldWith({Sphere{Vec3(5, 0, 3), 1.5}});
+    LocalPlanRequest request;
+    request.position = Vec3(0, 0, 3);
+
+    // Through the obstacle: refused, the vehicle holds (holding is safe here).
+    CarelessPlanner through(world, testSettings(), {Vec3(0, 0, 3), Vec3(5, 0, 3), Vec3(10, 0, 3)});
+    const LocalPlanResult r = through.plan(request);
+    EXPECT_EQ(r.status, LocalPlanStatus::Hold);
+    EXPECT_EQ(r.path, Path{request.position});
+    EXPECT_NE(r.reason.find("refused the optimal plan of careless"), std::string::npos) << r.reason;
+
+    // Not starting at the vehicle: refused too.
+    CarelessPlanner elsewhere(world, testSettings(), {Vec3(0, 2, 3), Vec3(1, 2, 3)});
+    EXPECT_EQ(elsewhere.plan(request).status, LocalPlanStatus::Hold);
+
+    // A free path is handed out as it is.
+    CarelessPlanner free(world, testSettings(), {Vec3(0, 0, 3), Vec3(0, -1, 3)});
+    const LocalPlanResult ok = free.plan(request);
+    EXPECT_EQ(ok.status, LocalPlanStatus::Optimal) << ok.reason;
+    EXPECT_TRUE(ok.reason.empty());
+
+    // A request without a finite position is refused before the planner runs.
+    request.position.x() = std::nan("");
+    const LocalPlanResult invalid = free.plan(request);
+    EXPECT_EQ(invalid.status, LocalPlanStatus::Failed);
+    EXPECT_TRUE(invalid.path.empty());
 }
 
 } // namespace auvplan::local

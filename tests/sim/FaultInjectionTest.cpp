@@ -177,7 +177,7 @@ public:
     {
         std::this_thread::sleep_for(std::chrono::duration<double>(options.wallTimeLimitS + 1e-3));
         SolveReport r;
-        r.status = SolverStatus::WallTimeExceeded;
+        r.status = SolverStatus::Timeout;
         r.wallTimeS = options.wallTimeLimitS + 1e-3;
         return r;
     }
@@ -188,8 +188,7 @@ std::vector<SolverStatus> everyStatus()
 {
     std::vector<SolverStatus> all;
     for (int code = 0; code <= static_cast<int>(SolverStatus::InvalidInput); ++code)
-        if (static_cast<SolverStatus>(code) != SolverStatus::ClosedForm)
-            all.push_back(static_cast<SolverStatus>(code));
+        all.push_back(static_cast<SolverStatus>(code));
     return all;
 }
 
@@ -264,7 +263,7 @@ TEST(FaultInjection, NaNClaimedFeasibleIsNeverFlown)
 {
     // A solver that returns NaN and claims it is feasible: the planner must not hand out NaN.
     const Scenario scenario = corridor();
-    for (const SolverStatus status : {SolverStatus::Solved, SolverStatus::MaximumIterationsExceeded})
+    for (const SolverStatus status : {SolverStatus::Converged, SolverStatus::NoConvergence})
     {
         SCOPED_TRACE(local::toString(status));
         const MissionResult r = runMission(scenario, withSolver(
@@ -324,7 +323,7 @@ TEST(FaultInjection, WallTimeLimitDuringAMission)
     MissionResult r = runMission(tiny, withSolver([] { return std::make_unique<SleepingSolver>(); }, false));
     expectSafeAndExplained(r);
     EXPECT_EQ(r.vehicles[0].goalsReached, 1u) << r.failure;
-    EXPECT_GT(countEvents(r, EventType::Fallback, "solver: wall time exceeded"), 0);
+    EXPECT_GT(countEvents(r, EventType::Fallback, "solver: timeout"), 0);
 
     // Ipopt itself under a 2 ms deadline (1 % of the 0.2 s cycle): some solves end on the
     // deadline, whatever this machine's speed; the mission stays safe.
@@ -496,7 +495,7 @@ public:
     }
     std::string name() const override { return "misbehaving"; }
     void setReference(const local::Path &reference) override { inner_.setReference(reference); }
-    local::LocalPlanResult plan(const local::LocalPlanRequest &request) override
+    local::LocalPlanResult solve(const local::LocalPlanRequest &request) override
     {
         local::LocalPlanResult r = inner_.plan(request);
         if (++calls_ % 3 != 0)
