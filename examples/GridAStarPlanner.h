@@ -61,24 +61,21 @@ public:
 
     std::string name() const override { return "gridAstar"; }
 
-    PlanResult plan(const PlanRequest &request, const StopCondition &stop) override
+protected:
+    /// The base's plan() has validated the request, and checks, times and names the result.
+    PlanResult solve(const PlanRequest &request, const StopCondition &stop) override
     {
         const auto started = std::chrono::steady_clock::now();
         const auto elapsed = [&]
         { return std::chrono::duration<double>(std::chrono::steady_clock::now() - started).count(); };
         PlanResult result;
-        result.planner = name();
-        result.seed = request.seed;
         const auto finish = [&](PlanStatus status, std::string message)
         {
             result.status = status;
             result.message = name() + ": " + std::move(message);
-            result.planningTimeS = elapsed();
             return result;
         };
 
-        if (const std::string problem = request.validate(); !problem.empty())
-            return finish(PlanStatus::InvalidRequest, problem);
         const global::PlanningClearance rule(world(), request.vehicleRadius, request.clearance);
         if (const std::string problem = rule.pointProblem(request.start, "start"); !problem.empty())
             return finish(PlanStatus::InvalidStart, problem);
@@ -216,16 +213,12 @@ public:
             from = to;
         }
 
-        std::vector<Vec3> waypoints = global::subdivide(pulled, request.step);
-        if (const std::string problem = checkPath(waypoints, request); !problem.empty())
-            return finish(PlanStatus::NoSolution, "the path fails the exact check: " + problem);
-        result.waypoints = std::move(waypoints);
+        result.waypoints = global::subdivide(pulled, request.step);
         result.length = global::pathLength(result.waypoints);
         return finish(PlanStatus::ExactSolution, "exact solution, " + global::formatNumber(result.length) + " m, " +
                                                      std::to_string(expansions) + " expansions on a " +
                                                      global::formatNumber(h) + " m grid");
     }
-    using GlobalPlanner::plan;
 
 private:
     static constexpr long kStart = -1;

@@ -74,6 +74,43 @@ StopCondition StopCondition::after(double seconds)
     return StopCondition([deadline] { return Clock::now() >= deadline; });
 }
 
+PlanResult GlobalPlanner::plan(const PlanRequest &request, const StopCondition &stop)
+{
+    const auto started = std::chrono::steady_clock::now();
+    PlanResult result;
+    if (const std::string problem = request.validate(); !problem.empty())
+    {
+        result.status = PlanStatus::InvalidRequest;
+        result.message = name() + ": " + problem;
+    }
+    else
+    {
+        result = solve(request, stop);
+    }
+    result.planner = name();
+    result.seed = request.seed;
+    const bool solution =
+        result.status == PlanStatus::ExactSolution || result.status == PlanStatus::ApproximateSolution;
+    if (solution)
+    {
+        PlanRequest checkedAs = request;
+        if (result.status == PlanStatus::ApproximateSolution && !result.waypoints.empty())
+            checkedAs.goal = result.waypoints.back();
+        if (const std::string problem = checkPath(result.waypoints, checkedAs); !problem.empty())
+        {
+            result.status = PlanStatus::NoSolution;
+            result.message = name() + ": the path fails the exact check, not returned: " + problem;
+        }
+    }
+    if (result.status != PlanStatus::ExactSolution && result.status != PlanStatus::ApproximateSolution)
+    {
+        result.waypoints.clear();
+        result.length = 0.0;
+    }
+    result.planningTimeS = std::chrono::duration<double>(std::chrono::steady_clock::now() - started).count();
+    return result;
+}
+
 std::string GlobalPlanner::checkPath(const std::vector<Vec3> &path, const PlanRequest &request) const
 {
     if (!world_)

@@ -4,9 +4,10 @@
  * @brief The global planner contract: turn a start and a goal into collision-free
  *        waypoints through the world. The local planner refines them later.
  *
- * Like ompl::base::Planner: one pure virtual plan() under a stop condition, a name, and a
- * typed status with the result. A planner never returns waypoints that fail the world's
- * exact segment check. Planners are not copyable; hold them in a std::unique_ptr.
+ * Like ompl::base::Planner: one pure virtual solve() under a stop condition, a name, and a
+ * typed status with the result. plan() is not virtual: it validates the request, calls
+ * solve(), and checks what comes back, so a planner never returns waypoints that fail the
+ * world's exact segment check. Planners are not copyable; hold them in a std::unique_ptr.
  */
 
 #include "environment/World.h"
@@ -105,7 +106,7 @@ private:
     std::function<bool()> shouldStop_;
 };
 
-/** @brief The global planner interface. Implement plan() and name(); register a factory. */
+/** @brief The global planner interface. Implement solve() and name(); register a factory. */
 class GlobalPlanner
 {
 public:
@@ -124,9 +125,13 @@ public:
      * @brief Plan from request.start to request.goal until a path is found (see
      *        PlanRequest::costThreshold), request.timeLimitS passes, or @p stop fires.
      *
-     * Implementations must check their output with checkPath() before returning it.
+     * A request that fails PlanRequest::validate() gets InvalidRequest without solve() being
+     * called. What solve() returns is checked: waypoints of an exact (approximate) solution
+     * that do not run from the start to the goal (to where they end) through free segments,
+     * by checkPath(), are not returned (NoSolution, saying why). Other statuses return no
+     * waypoints. The result carries the planner's name, the seed and the wall time.
      */
-    virtual PlanResult plan(const PlanRequest &request, const StopCondition &stop) = 0;
+    PlanResult plan(const PlanRequest &request, const StopCondition &stop);
 
     /** @brief plan() with only the request's time limit. */
     PlanResult plan(const PlanRequest &request) { return plan(request, StopCondition{}); }
@@ -134,6 +139,9 @@ public:
     const environment::WorldPtr &world() const { return world_; }
 
 protected:
+    /** @brief The planner's own work, for a valid request; see plan(). */
+    virtual PlanResult solve(const PlanRequest &request, const StopCondition &stop) = 0;
+
     /**
      * @brief The exact check every returned path passes: every segment free for a vehicle
      *        of the request's radius (no collision by the world's exact segment check).

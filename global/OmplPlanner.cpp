@@ -239,28 +239,17 @@ void OmplPlanner::setOptions(const OmplPlannerOptions &options)
     options_ = options;
 }
 
-PlanResult OmplPlanner::plan(const PlanRequest &request, const StopCondition &stop)
+PlanResult OmplPlanner::solve(const PlanRequest &request, const StopCondition &stop)
 {
     const Clock::time_point started = Clock::now();
     statistics_ = OmplPlanStatistics{};
     PlanResult result;
-    result.planner = name_;
-    result.seed = request.seed;
     const auto finish = [&](PlanStatus status, std::string message)
     {
         result.status = status;
         result.message = name_ + ": " + std::move(message);
-        if (status != PlanStatus::ExactSolution && status != PlanStatus::ApproximateSolution)
-        {
-            result.waypoints.clear();
-            result.length = 0.0;
-        }
-        result.planningTimeS = secondsSince(started);
         return result;
     };
-
-    if (const std::string problem = request.validate(); !problem.empty())
-        return finish(PlanStatus::InvalidRequest, problem);
     PlanningClearance rule(world(), request.vehicleRadius, request.clearance);
     rule.setMaxClimbAngle(request.maxClimbAngle);
     if (const std::string problem = rule.pointProblem(request.start, "start"); !problem.empty())
@@ -272,9 +261,7 @@ PlanResult OmplPlanner::plan(const PlanRequest &request, const StopCondition &st
         [&](std::vector<Vec3> waypoints, PlanStatus status, const PlanRequest &checkedAs, std::string message)
     {
         waypoints.front() = checkedAs.start;
-        waypoints.back() = checkedAs.goal;
-        if (const std::string problem = checkPath(waypoints, checkedAs); !problem.empty())
-            return finish(PlanStatus::NoSolution, "the processed path fails the exact check, not returned: " + problem);
+        waypoints.back() = checkedAs.goal; // plan() checks them (checkPath)
         result.waypoints = std::move(waypoints);
         result.length = pathLength(result.waypoints);
         return finish(status, std::move(message));

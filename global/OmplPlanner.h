@@ -108,15 +108,15 @@ public:
 
     std::string name() const override { return name_; }
 
-    PlanResult plan(const PlanRequest &request, const StopCondition &stop) override;
-    using GlobalPlanner::plan;
-
     const OmplPlannerOptions &options() const { return options_; }
     /** @brief @throws std::invalid_argument when @p options do not validate(). */
     void setOptions(const OmplPlannerOptions &options);
 
     /** @brief Diagnostics of the last plan(). */
     const OmplPlanStatistics &lastStatistics() const { return statistics_; }
+
+protected:
+    PlanResult solve(const PlanRequest &request, const StopCondition &stop) override;
 
 private:
     std::string name_;

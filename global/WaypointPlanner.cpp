@@ -7,22 +7,15 @@
 
 namespace auvplan::global
 {
-PlanResult WaypointPlanner::plan(const PlanRequest &request, const StopCondition & /*stop*/)
+PlanResult WaypointPlanner::solve(const PlanRequest &request, const StopCondition & /*stop*/)
 {
-    const auto started = std::chrono::steady_clock::now();
     PlanResult result;
-    result.planner = name();
-    result.seed = request.seed;
     const auto finish = [&](PlanStatus status, std::string message)
     {
         result.status = status;
         result.message = std::move(message);
-        result.planningTimeS = std::chrono::duration<double>(std::chrono::steady_clock::now() - started).count();
         return result;
     };
-
-    if (const std::string problem = request.validate(); !problem.empty())
-        return finish(PlanStatus::InvalidRequest, problem);
 
     // The route is the user's: it must be collision-free (margin 0); the requested clearance
     // is only reported.
@@ -67,9 +60,6 @@ PlanResult WaypointPlanner::plan(const PlanRequest &request, const StopCondition
         waypoints.push_back(request.goal); // start == goal: a zero-length leg
     waypoints.front() = request.start;
     waypoints.back() = request.goal;
-    if (const std::string problem = checkPath(waypoints, request); !problem.empty())
-        return finish(PlanStatus::NoSolution, "the resampled route fails the exact check: " + problem);
-
     result.waypoints = std::move(waypoints);
     result.length = pathLength(result.waypoints);
     std::string message = "route of " + std::to_string(route.size()) + " points, " + formatNumber(result.length) +

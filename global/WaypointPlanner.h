@@ -29,8 +29,8 @@ public:
 
     std::string name() const override { return kName; }
 
-    PlanResult plan(const PlanRequest &request, const StopCondition &stop) override;
-    using GlobalPlanner::plan;
+protected:
+    PlanResult solve(const PlanRequest &request, const StopCondition &stop) override;
 };
 
 } // namespace auvplan::global

@@ -24,7 +24,7 @@ class CheckingPlanner : public GlobalPlanner
 public:
     using GlobalPlanner::GlobalPlanner;
     std::string name() const override { return "checking"; }
-    PlanResult plan(const PlanRequest &, const StopCondition &) override { return {}; }
+    PlanResult solve(const PlanRequest &, const StopCondition &) override { return {}; }
     using GlobalPlanner::checkPath;
 };
 
@@ -177,6 +177,59 @@ TEST_F(CheckPathTest, ASinglePointPathIsCheckedAsAPoint)
     EXPECT_EQ(planner.checkPath({here.start}, here), "");
     here.start = here.goal = {10, 10, 5};
     EXPECT_THAT(planner.checkPath({here.start}, here), HasSubstr("collision"));
+}
+
+/// Returns whatever it is told, claiming an exact solution; counts its calls.
+class CarelessPlanner : public GlobalPlanner
+{
+public:
+    CarelessPlanner(environment::WorldPtr world, std::vector<Vec3> path)
+      : GlobalPlanner(std::move(world))
+      , path_(std::move(path))
+    {
+    }
+    std::string name() const override { return "careless"; }
+    int calls{0};
+
+protected:
+    PlanResult solve(const PlanRequest &, const StopCondition &) override
+    {
+        ++calls;
+        PlanResult r;
+        r.status = PlanStatus::ExactSolution;
+        r.message = "trust me";
+        r.waypoints = path_;
+        return r;
+    }
+
+private:
+    std::vector<Vec3> path_;
+};
+
+// plan() is not virtual: every planner's output passes the exact check, or is not returned.
+TEST(GlobalPlannerTest, PlanChecksWhatSolveReturnsAndRefusesInvalidRequests)
+{
+    const auto world = test::sphereWorld();
+    PlanRequest request;
+    request.start = {2, 2, 5};
+    request.goal = {18, 18, 5};
+
+    CarelessPlanner through(world, {request.start, Vec3(10, 10, 5), request.goal}); // through the sphere
+    const PlanResult refused = through.plan(request);
+    EXPECT_EQ(refused.status, PlanStatus::NoSolution);
+    EXPECT_TRUE(refused.waypoints.empty());
+    EXPECT_THAT(refused.message, HasSubstr("careless: the path fails the exact check, not returned"));
+    EXPECT_EQ(refused.planner, "careless");
+
+    CarelessPlanner short_(world, {request.start, Vec3(2, 4, 5)}); // does not end at the goal
+    EXPECT_EQ(short_.plan(request).status, PlanStatus::NoSolution);
+
+    request.vehicleRadius = -1.0;
+    CarelessPlanner never(world, {});
+    const PlanResult invalid = never.plan(request);
+    EXPECT_EQ(invalid.status, PlanStatus::InvalidRequest);
+    EXPECT_THAT(invalid.message, HasSubstr("vehicleRadius"));
+    EXPECT_EQ(never.calls, 0);
 }
 
 } // namespace
