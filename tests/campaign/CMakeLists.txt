@@ -1,5 +1,6 @@
 auvplan_add_test_suite(test_campaign
   SOURCES
+    CampaignEngineTest.cpp
     CampaignTest.cpp
     ScenarioGeneratorTest.cpp
   LIBS auvplan_campaign auvplan_planners)
