@@ -11,6 +11,16 @@ namespace auvplan::baselines
 {
 using environment::Vec3;
 
+namespace
+{
+/// Deterministic runs: RRT* iterations (termination-condition evaluations) per cycle, the work
+/// bound in place of the wall-clock share of the cycle period (the planner's convergence rule
+/// usually ends planning first).
+constexpr std::size_t kDeterministicIterations = 5000;
+/// Deterministic runs: the time limit, a safety net only.
+constexpr double kDeterministicTimeLimitS = 10.0;
+} // namespace
+
 RrtReplanPlanner::RrtReplanPlanner(environment::WorldPtr world, local::LocalPlannerSettings settings,
                                    const global::PlannerRegistry &globalPlanners, std::string globalPlanner)
   : local::LocalPlanner(std::move(world), std::move(settings))
@@ -79,9 +89,14 @@ local::LocalPlanResult RrtReplanPlanner::plan(const local::LocalPlanRequest &req
         plan.vehicleRadius = s.vehicleRadius;
         plan.clearance = s.safetyMargin;
         plan.step = s.step;
-        plan.timeLimitS = s.solverTimeFraction * s.cyclePeriod();
+        plan.timeLimitS = s.deterministic ? kDeterministicTimeLimitS : s.solverTimeFraction * s.cyclePeriod();
         plan.seed = 1 + cycle_++;
-        const global::PlanResult r = planner->plan(plan);
+        // Deterministic runs: iterations, not the clock, bound the work (LocalPlannerSettings).
+        std::size_t iterations = 0;
+        const global::StopCondition stop =
+            s.deterministic ? global::StopCondition([&iterations] { return ++iterations > kDeterministicIterations; })
+                            : global::StopCondition{};
+        const global::PlanResult r = planner->plan(plan, stop);
         result.solves = 1;
         if (r.usable())
         {

@@ -9,8 +9,9 @@
  * free), a world made of the static obstacles plus every moving obstacle as a sphere swept
  * over the commit time at its predicted velocity, and an OMPL RRT* plan (any registered
  * global planner, by name, from the registry it is given) within the solver's share of the
- * cycle period. It is a baseline, not part of local/, because it uses the global planners
- * (local/ does not depend on global/).
+ * cycle period (in deterministic mode within an iteration bound instead, so that no wall-clock
+ * deadline decides a plan). It is a baseline, not part of local/, because it uses the global
+ * planners (local/ does not depend on global/).
  */
 
 #include "global/PlannerRegistry.h"

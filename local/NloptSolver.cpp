@@ -86,6 +86,17 @@ SolveReport NloptSolver::solve(const NmpcProblem &problem, const SolveOptions &o
     SolveReport report;
     const auto started = std::chrono::steady_clock::now();
     const unsigned n = static_cast<unsigned>(problem.numVariables());
+    if (n == 0)
+    {
+        // One interval, both ends fixed: nothing to optimise (NLopt rejects the empty point as
+        // invalid arguments). The problem's only point is its solution, when it is feasible.
+        report.objective = problem.objective(nullptr);
+        report.maxViolation = problem.maxViolation(nullptr);
+        report.status = report.maxViolation > 1e-4 ? SolverStatus::InfeasibleProblemDetected : SolverStatus::Solved;
+        report.wallTimeS = std::chrono::duration<double>(std::chrono::steady_clock::now() - started).count();
+        report.message = std::string("nlopt slsqp: ") + toString(report.status);
+        return report;
+    }
     Context context;
     context.problem = &problem;
     std::vector<double> lower(static_cast<std::size_t>(problem.numConstraints()));

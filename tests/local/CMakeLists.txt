@@ -5,6 +5,7 @@ auvplan_add_test_suite(test_local
     HorizonExtensionTest.cpp
     InitialPathUpdateTest.cpp
     IpoptSolverTest.cpp
+    NloptSolverTest.cpp
     NmpcPlannerTest.cpp
     NmpcProblemTest.cpp
     PathResolutionTest.cpp
