@@ -1,6 +1,7 @@
 /**
  * @file RunSummary.cpp
- * @brief A run's summary.json into a campaign Row, failures classified.
+ * @brief A run's summary.json into a campaign Row, failures by the typed codes the run wrote
+ *        (goals[].reason_code, failure_reason); a failure without a known code is unexplained.
  */
 #include "campaign/RunSummary.h"
 
@@ -43,6 +44,12 @@ void readRunSummary(const fs::path &runDir, Row &row)
     }
     const std::string failure = summary.value("failure", "");
     row.detail = failure;
+    // The run typed its reasons where they happened; read the codes, never the words.
+    const auto code = [](const json &object, const char *key)
+    {
+        const std::string name = object.value(key, "");
+        return mission::failureReasonFromString(name).value_or(FailureReason::Unexplained);
+    };
     row.simulatedTime = summary.value("simulated_time_s", 0.0);
     row.goalsReached = 0;
     row.goalsTotal = 0;
@@ -83,8 +90,7 @@ void readRunSummary(const fs::path &runDir, Row &row)
                 continue;
             }
             allReached = false;
-            const std::string reason = g.value("reason", "");
-            fail(reason.empty() ? mission::classifyRunFailure(failure) : mission::classifyGoalFailure(reason));
+            fail(code(g, "reason_code"));
         }
         if (v.contains("motion_violation"))
             fail(FailureReason::MotionCheck);
@@ -102,7 +108,7 @@ void readRunSummary(const fs::path &runDir, Row &row)
     if (vehicles.empty())
         row.minClearance = std::numeric_limits<double>::quiet_NaN();
     if (!summary.value("success", false) && !first)
-        fail(failure.empty() ? FailureReason::Unexplained : mission::classifyRunFailure(failure));
+        fail(code(summary, "failure_reason"));
     row.reason = first.value_or(mission::toString(FailureReason::None));
     // Collisions come first: they are what a campaign must never see.
     if (row.collidedVehicles > 0)

@@ -19,9 +19,9 @@ namespace auvplan::campaign
  *        as the row's reason (a collision always first). A missing or unreadable summary is a
  *        "crash" of all row.goalsTotal goals.
  *
- * The classes come from the run's failure texts (mission::classifyGoalFailure for a goal's
- * reason, mission::classifyRunFailure for the run's one-line failure); a failure no class
- * recognises counts as "unexplained".
+ * The classes are the typed codes the run wrote (goals[].reason_code, failure_reason; see
+ * sim/FailureReason.h), never its words; a failure without a known code counts as
+ * "unexplained".
  */
 void readRunSummary(const std::filesystem::path &runDir, Row &row);
 

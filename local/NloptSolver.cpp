@@ -100,7 +100,8 @@ SolveReport NloptSolver::solve(const NmpcProblem &problem, const SolveOptions &o
         // invalid arguments). The problem's only point is its solution, when it is feasible.
         report.objective = problem.objective(nullptr);
         report.maxViolation = problem.maxViolation(nullptr);
-        report.status = report.maxViolation > 1e-4 ? SolverStatus::InfeasibleProblemDetected : SolverStatus::Solved;
+        report.status = report.maxViolation > 1e-4 ? SolverStatus::Infeasible : SolverStatus::Converged;
+        report.backendStatus = "not called (no free variables)";
         report.wallTimeS = std::chrono::duration<double>(std::chrono::steady_clock::now() - started).count();
         report.message = std::string("nlopt slsqp: ") + toString(report.status);
         return report;

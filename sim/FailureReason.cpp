@@ -21,15 +21,6 @@ constexpr std::array<std::pair<FailureReason, const char *>, 11> kNames{{
     {FailureReason::Unexplained, "unexplained"},
 }};
 
-bool startsWith(std::string_view text, std::string_view prefix)
-{
-    return text.substr(0, prefix.size()) == prefix;
-}
-
-bool contains(std::string_view text, std::string_view part)
-{
-    return text.find(part) != std::string_view::npos;
-}
 } // namespace
 
 const char *toString(FailureReason reason)
@@ -46,44 +37,6 @@ std::optional<FailureReason> failureReasonFromString(std::string_view name)
         if (name == text)
             return value;
     return std::nullopt;
-}
-
-FailureReason classifyGoalFailure(std::string_view reason)
-{
-    // The texts sim/Mission.cpp writes into GoalOutcome::reason.
-    if (reason.empty())
-        return FailureReason::Unexplained;
-    if (startsWith(reason, "mission time limit"))
-        return FailureReason::TimeLimit;
-    if (startsWith(reason, "leg time limit"))
-        return FailureReason::LegTimeLimit;
-    if (startsWith(reason, "stuck"))
-        return FailureReason::Stuck;
-    if (startsWith(reason, "global planner"))
-        return FailureReason::GlobalPlanningFailed;
-    return FailureReason::Unexplained;
-}
-
-FailureReason classifyRunFailure(std::string_view failure)
-{
-    // The texts of MissionResult::failure: "<vehicle> collided: ...", "<vehicle> did not reach
-    // goal [..]: <goal reason>", or why the run could not start.
-    if (failure.empty())
-        return FailureReason::None;
-    if (const auto at = failure.find(" did not reach goal "); at != std::string_view::npos)
-    {
-        const auto colon = failure.find("]: ", at);
-        if (colon != std::string_view::npos)
-            return classifyGoalFailure(failure.substr(colon + 3));
-        return FailureReason::Unexplained;
-    }
-    if (contains(failure, " collided: "))
-        return FailureReason::Collision;
-    if (contains(failure, " failed the motion check: "))
-        return FailureReason::MotionCheck;
-    if (startsWith(failure, "invalid ") || startsWith(failure, "unknown ") || contains(failure, "known planners"))
-        return FailureReason::InvalidInput;
-    return FailureReason::Unexplained;
 }
 
 } // namespace auvplan::mission

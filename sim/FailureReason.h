@@ -3,9 +3,10 @@
  * @file FailureReason.h
  * @brief Why a goal or a run failed, as a type: the classes campaign statistics count.
  *
- * The mission reports failures in words (GoalOutcome::reason, MissionResult::failure); these
- * functions map every reason the mission writes to one class, and anything else to
- * Unexplained, which a campaign reports as a defect (every miss must have a typed reason).
+ * Typed where it happens (GoalOutcome::reason, MissionResult::failureReason), with the words
+ * beside it (GoalOutcome::detail, MissionResult::failure); summary.json carries the code
+ * (goals[].reason_code, failure_reason), which is all a campaign reads. A failure without a
+ * known code is Unexplained, which a campaign reports as a defect.
  */
 
 #include <optional>
@@ -36,11 +37,5 @@ const char *toString(FailureReason reason);
 
 /** @brief The reason named @p name (as toString() writes it); nothing when unknown. */
 std::optional<FailureReason> failureReasonFromString(std::string_view name);
-
-/** @brief The class of a goal's failure text (GoalOutcome::reason, summary.json goals[].reason). */
-FailureReason classifyGoalFailure(std::string_view reason);
-
-/** @brief The class of a run's one-line failure (MissionResult::failure, summary.json failure). */
-FailureReason classifyRunFailure(std::string_view failure);
 
 } // namespace auvplan::mission

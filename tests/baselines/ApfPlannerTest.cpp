@@ -295,7 +295,7 @@ TEST(ApfPlanner, APathBeyondTheVehicleLimitsIsNotHandedOut)
     // Without the limit the same field path is fine.
     ApfPlanner unlimited(world, testSettings());
     unlimited.setReference({Vec3(0, 0, 3), Vec3(20, 0, 3)});
-    EXPECT_EQ(unlimited.plan(request).status, LocalPlanStatus::Optimal);
+    EXPECT_EQ(unlimited.plan(request).status, LocalPlanStatus::Planned);
 }
 
 TEST(ApfPlanner, ReportsStuckAfterStuckTimeWithoutProgress)

@@ -78,8 +78,7 @@ TEST(RrtReplanPlanner, PlansAroundAnObstacleWithClearance)
     const LocalPlannerSettings s = testSettings();
     RrtReplanPlanner planner(world, s, planners::globalPlanners());
     const LocalPlanResult r = planInFrontOfTheSphere(planner, *world);
-    ASSERT_EQ(r.status, LocalPlanStatus::Optimal) << r.reason;
-    EXPECT_EQ(r.solverStatus, local::SolverStatus::Solved);
+    ASSERT_EQ(r.status, LocalPlanStatus::Planned) << r.reason;
     EXPECT_EQ(r.solves, 1);
     test::expectContract(*world, r, requestAt(*world, 0.0, Vec3(4, 10, 5)), s, "in front of the sphere");
     EXPECT_TRUE(world->pathIsFree(r.path, s.vehicleRadius, acceptedClearance(s)));
@@ -109,7 +108,7 @@ TEST(RrtReplanPlanner, SameInputsGiveTheSamePath)
     RrtReplanPlanner b(world, s, planners::globalPlanners());
     const LocalPlanResult ra = planInFrontOfTheSphere(a, *world);
     const LocalPlanResult rb = planInFrontOfTheSphere(b, *world);
-    ASSERT_EQ(ra.status, LocalPlanStatus::Optimal) << ra.reason;
+    ASSERT_EQ(ra.status, LocalPlanStatus::Planned) << ra.reason;
     EXPECT_GT(maxOffset(ra.path), 1.0); // sampled, not the straight line
     EXPECT_EQ(ra.status, rb.status);
     EXPECT_EQ(ra.path, rb.path);
@@ -127,8 +126,8 @@ TEST(RrtReplanPlanner, DeterministicPlansDoNotDependOnTheCyclePeriod)
     RrtReplanPlanner quick(world, fast, planners::globalPlanners());
     const LocalPlanResult rs = planInFrontOfTheSphere(slow, *world);
     const LocalPlanResult rq = planInFrontOfTheSphere(quick, *world);
-    ASSERT_EQ(rs.status, LocalPlanStatus::Optimal) << rs.reason;
-    EXPECT_EQ(rq.status, LocalPlanStatus::Optimal) << rq.reason;
+    ASSERT_EQ(rs.status, LocalPlanStatus::Planned) << rs.reason;
+    EXPECT_EQ(rq.status, LocalPlanStatus::Planned) << rq.reason;
     EXPECT_EQ(rs.path, rq.path);
 }
 

@@ -383,12 +383,15 @@ Row rowOfRunSummary(const std::string &name, const json &summary)
     return row;
 }
 
-/// A goal of a run's summary.json, reached at @p time (or missed for @p reason).
-json goal(bool reached, double time, const std::string &reason = "")
+/// A goal of a run's summary.json, reached at @p time (or missed, with the typed @p code).
+json goal(bool reached, double time, const std::string &code = "")
 {
     json g = {{"reached", reached}, {"time_s", time}};
-    if (!reason.empty())
-        g["reason"] = reason;
+    if (!code.empty())
+    {
+        g["reason_code"] = code;
+        g["reason"] = "words for people: " + code;
+    }
     return g;
 }
 
@@ -428,14 +431,15 @@ TEST(RunSummary, ASuccessfulRunIsNoFailure)
     EXPECT_EQ(r.inspection, "route");
 }
 
-TEST(RunSummary, MissedGoalsAreClassifiedByTheirReasonOrTheRunsFailure)
+TEST(RunSummary, MissedGoalsAreClassifiedByTheirTypedCodesNeverByTheirWords)
 {
-    // The second goal has no reason (the run's failure says it), the third its own.
-    const json goals =
-        json::array({goal(true, 10.0), goal(false, 0.0), goal(false, 0.0, "stuck: no progress for 30 s")});
+    json stuckInWords = goal(false, 0.0, "time_limit");
+    stuckInWords["reason"] = "stuck: no progress after 8 global replans"; // the words do not decide
+    const json goals = json::array({goal(true, 10.0), stuckInWords, goal(false, 0.0, "stuck")});
     const Row r =
         rowOfRunSummary("missed", {{"success", false},
                                    {"failure", "auv1 did not reach goal [1]: mission time limit (600 s) reached"},
+                                   {"failure_reason", "time_limit"},
                                    {"vehicles", json::array({vehicle(goals)})}});
     EXPECT_EQ(r.goalsReached, 1);
     EXPECT_EQ(r.goalsTotal, 3);
@@ -443,11 +447,21 @@ TEST(RunSummary, MissedGoalsAreClassifiedByTheirReasonOrTheRunsFailure)
     EXPECT_EQ(r.reason, "time_limit"); // the first
     EXPECT_EQ(r.detail, "auv1 did not reach goal [1]: mission time limit (600 s) reached");
 
+    // A missed goal without a code, or with one nobody knows, is a defect to report.
     const Row unknown =
         rowOfRunSummary("unknown", {{"success", false},
-                                    {"vehicles", json::array({vehicle(json::array({goal(false, 0.0, "tea time")}))})}});
+                                    {"vehicles", json::array({vehicle(json::array({goal(false, 0.0, "tea_time")}))})}});
     EXPECT_EQ(unknown.reason, "unexplained");
-    // A failed run with no failure at all is a defect too.
+    const Row uncoded = rowOfRunSummary(
+        "uncoded", {{"success", false}, {"vehicles", json::array({vehicle(json::array({goal(false, 0.0)}))})}});
+    EXPECT_EQ(uncoded.reason, "unexplained");
+    // A run that could not start says so with its code; a failed run with none is a defect too.
+    EXPECT_EQ(rowOfRunSummary("refused", {{"success", false},
+                                          {"failure", "unknown local planner 'x'; known planners: apf, nmpc"},
+                                          {"failure_reason", "invalid"},
+                                          {"vehicles", json::array()}})
+                  .reason,
+              "invalid");
     EXPECT_EQ(rowOfRunSummary("silent", {{"success", false}, {"vehicles", json::array()}}).reason, "unexplained");
 }
 

@@ -337,31 +337,12 @@ TEST(ScenarioGenerator, GoalsAreReachableEvenInACrowdedCage)
     EXPECT_THROW(generateScenario(1, bad), std::invalid_argument);
 }
 
-TEST(FailureReason, EveryMissionReasonHasAClass)
+TEST(FailureReason, EveryReasonHasANameThatReadsBack)
 {
-    EXPECT_EQ(classifyGoalFailure("mission time limit (600 s) reached"), FailureReason::TimeLimit);
-    EXPECT_EQ(classifyGoalFailure("leg time limit (30 s) reached"), FailureReason::LegTimeLimit);
-    EXPECT_EQ(classifyGoalFailure("stuck: no progress after 8 global replans"), FailureReason::Stuck);
-    EXPECT_EQ(classifyGoalFailure("global planner RRTstar: timeout: no path found within the time limit of 1 s"),
-              FailureReason::GlobalPlanningFailed);
-    EXPECT_EQ(classifyGoalFailure(""), FailureReason::Unexplained);
-    EXPECT_EQ(classifyGoalFailure("the moon is in the way"), FailureReason::Unexplained);
-
-    EXPECT_EQ(classifyRunFailure(""), FailureReason::None);
-    EXPECT_EQ(classifyRunFailure("auv1 collided: static obstacle 2 at t = 3.2 s"), FailureReason::Collision);
-    EXPECT_EQ(
-        classifyRunFailure("auv2 did not reach goal [1.00, 2.00, 3.00]: stuck: no progress after 8 global replans"),
-        FailureReason::Stuck);
-    EXPECT_EQ(classifyRunFailure("auv1 did not reach goal [1.00, 2.00, 3.00]: mission time limit (60 s) reached"),
-              FailureReason::TimeLimit);
-    EXPECT_EQ(classifyRunFailure("invalid local planner settings: horizon must be >= 2"), FailureReason::InvalidInput);
-    EXPECT_EQ(classifyRunFailure("unknown local planner 'x'; known planners: nmpc"), FailureReason::InvalidInput);
-    EXPECT_EQ(classifyRunFailure("something new"), FailureReason::Unexplained);
-
     for (const FailureReason r :
          {FailureReason::None, FailureReason::TimeLimit, FailureReason::LegTimeLimit, FailureReason::Stuck,
-          FailureReason::GlobalPlanningFailed, FailureReason::Collision, FailureReason::InvalidInput,
-          FailureReason::Crash, FailureReason::RunTimeout, FailureReason::Unexplained})
+          FailureReason::GlobalPlanningFailed, FailureReason::Collision, FailureReason::MotionCheck,
+          FailureReason::InvalidInput, FailureReason::Crash, FailureReason::RunTimeout, FailureReason::Unexplained})
         EXPECT_EQ(failureReasonFromString(toString(r)), r) << toString(r);
     EXPECT_FALSE(failureReasonFromString("nonsense"));
 }

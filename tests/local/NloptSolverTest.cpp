@@ -73,7 +73,7 @@ TEST(NloptSolver, UnconstrainedOptimumIsTheEvenlySpacedLine)
     NloptSolver solver;
     EXPECT_EQ(solver.name(), "nlopt-slsqp");
     const SolveReport report = solver.solve(problem, untimed());
-    ASSERT_EQ(report.status, SolverStatus::Solved) << report.message;
+    ASSERT_EQ(report.status, SolverStatus::Converged) << report.message;
     ASSERT_EQ(report.x.size(), static_cast<std::size_t>(problem.numVariables()));
     const auto states = problem.states(report.x.data());
     for (int i = 0; i <= 5; ++i)
@@ -160,7 +160,8 @@ TEST(NloptSolver, TheIterationLimitIsHeldAndReported)
         SolveOptions options = untimed();
         options.maxIterations = limit;
         const SolveReport report = solver.solve(hard, options);
-        EXPECT_EQ(report.status, SolverStatus::MaximumIterationsExceeded) << limit << ": " << report.message;
+        EXPECT_EQ(report.status, SolverStatus::NoConvergence) << limit << ": " << report.message;
+        EXPECT_EQ(report.backendStatus, "NLOPT_MAXEVAL_REACHED");
         EXPECT_LE(report.iterations, limit);
         EXPECT_FALSE(isConverged(report.status));
         // The last iterate is returned, with its violation measured.
@@ -180,7 +181,7 @@ TEST(NloptSolver, TheDeadlineIsReported)
     SolveOptions noTime = untimed();
     noTime.wallTimeLimitS = 1e-9;
     const SolveReport report = solver.solve(hard, noTime);
-    EXPECT_EQ(report.status, SolverStatus::WallTimeExceeded) << report.message;
+    EXPECT_EQ(report.status, SolverStatus::Timeout) << report.message;
     EXPECT_FALSE(isConverged(report.status));
 }
 
@@ -212,7 +213,7 @@ TEST(NloptSolver, OneIntervalHasNothingToOptimiseAndIsSolved)
     IpoptSolver ipopt;
     const SolveReport a = slsqp.solve(problem, untimed());
     const SolveReport b = ipopt.solve(problem, untimed());
-    EXPECT_EQ(a.status, SolverStatus::Solved) << a.message;
+    EXPECT_EQ(a.status, SolverStatus::Converged) << a.message;
     EXPECT_EQ(a.status, b.status) << b.message;
     EXPECT_NEAR(a.objective, (problem.spec().end - problem.spec().start).squaredNorm(), 1e-12); // eq. (3)
     EXPECT_NEAR(a.objective, b.objective, 1e-9);
@@ -254,7 +255,8 @@ TEST(NloptSolver, TheNmpcPlansWithIt)
     request.position = Vec3(0, 0, 3);
     const LocalPlanResult r = planner.plan(request);
     EXPECT_EQ(r.status, LocalPlanStatus::Optimal) << r.reason;
-    EXPECT_TRUE(isConverged(r.solverStatus)) << toString(r.solverStatus);
+    ASSERT_TRUE(planner.lastCycle().solverStatus.has_value());
+    EXPECT_TRUE(isConverged(*planner.lastCycle().solverStatus)) << planner.lastCycle().backendStatus;
     EXPECT_GE(r.solves, 1);
     const PlanCheckResult check = checkPlan(*world, r.path, request, s);
     EXPECT_TRUE(check.ok()) << check.reason;
