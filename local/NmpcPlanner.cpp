@@ -13,6 +13,7 @@
 #include <cmath>
 #include <limits>
 #include <set>
+#include <stdexcept>
 #include <tuple>
 
 namespace auvplan::local
@@ -187,12 +188,44 @@ NmpcOptions NmpcOptions::thesis()
     return o;
 }
 
+std::string NmpcOptions::validate() const
+{
+    std::string why;
+    const auto complain = [&why](const std::string &what) { why += (why.empty() ? "" : "; ") + what; };
+    const auto atLeast = [&complain](const char *name, int value, int least)
+    {
+        if (value < least)
+            complain(fmt::format("{} must be >= {}, got {}", name, least, value));
+    };
+    atLeast("samplesPerSegment", samplesPerSegment, 2); // the state and the midpoint at least
+    atLeast("maxResolutionFactor", maxResolutionFactor, 1);
+    atLeast("maxExtensionFactor", maxExtensionFactor, 1);
+    atLeast("maxPredictionRounds", maxPredictionRounds, 0);
+    atLeast("maxLazyRounds", maxLazyRounds, 0);
+    const auto nonNegative = [&complain](const char *name, double value)
+    {
+        if (!(std::isfinite(value) && value >= 0.0))
+            complain(fmt::format("{} must be finite and >= 0, got {}", name, value));
+    };
+    nonNegative("segmentLengthFactor", segmentLengthFactor);
+    nonNegative("activationDistance", activationDistance);
+    nonNegative("perceptionReach", perceptionReach);
+    nonNegative("perceptionWeight", perceptionWeight);
+    if (!(viewpointStop >= 0.0 && viewpointStop <= 1.0))
+        complain(fmt::format("viewpointStop must be in [0, 1], got {}", viewpointStop));
+    if (const std::string problem = solve.validate(); !problem.empty())
+        complain("solve: " + problem);
+    return why;
+}
+
 NmpcPlanner::NmpcPlanner(environment::WorldPtr world, LocalPlannerSettings settings, NmpcOptions options,
                          std::unique_ptr<NlpSolver> solver)
   : LocalPlanner(std::move(world), std::move(settings))
   , options_(std::move(options))
   , solver_(solver ? std::move(solver) : std::make_unique<IpoptSolver>())
 {
+    if (const std::string problem = options_.validate(); !problem.empty())
+        throw std::invalid_argument("NmpcPlanner: invalid options: " + problem);
 }
 
 NmpcPlanner::~NmpcPlanner() = default;

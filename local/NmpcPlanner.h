@@ -68,6 +68,10 @@ struct NmpcOptions
     /** @brief The thesis's formulation as written: every obstacle at every state and
      *         midpoint, no segment bound, cold start, Ipopt's default options. */
     static NmpcOptions thesis();
+
+    /** @brief Empty when valid, else every problem ("samplesPerSegment must be >= 2, got 1; ..."),
+     *         the solve options' included. */
+    std::string validate() const;
 };
 
 /** @brief Everything a cycle's NLP is built from (kept for benchmarks and diagnostics). */
@@ -103,7 +107,8 @@ struct NmpcCycle
 class NmpcPlanner final : public LocalPlanner
 {
 public:
-    /** @brief @p solver defaults to an IpoptSolver. */
+    /** @brief @p solver defaults to an IpoptSolver.
+     *  @throws std::invalid_argument when @p options do not validate(). */
     NmpcPlanner(environment::WorldPtr world, LocalPlannerSettings settings, NmpcOptions options = {},
                 std::unique_ptr<NlpSolver> solver = nullptr);
     ~NmpcPlanner() override;

@@ -9,6 +9,7 @@ set_property(DIRECTORY APPEND PROPERTY CMAKE_CONFIGURE_DEPENDS ${_default_scenar
 
 add_library(auvplan_scenario
   ${CMAKE_CURRENT_BINARY_DIR}/DefaultScenario.cpp
+  Scenario.cpp
   ScenarioLoader.cpp
   ScenarioWriter.cpp)
 add_library(auvplan::scenario ALIAS auvplan_scenario)

@@ -6,6 +6,9 @@
  */
 
 #include "environment/World.h"
+#include "global/GlobalPlanner.h"
+#include "global/OmplPlanners.h"
+#include "local/LocalPlanner.h"
 
 #include <cstdint>
 #include <optional>
@@ -23,23 +26,28 @@ enum class Prediction
     KnownMotion,      ///< the true motion model (for comparison)
 };
 
-/** @brief `planner.global`: which global planner and how long it may run. */
+/** @brief `planner.global`: which global planner and how long it may run. Every default is
+ *         the planner request's own (global::PlanRequest), not written again here. */
 struct GlobalPlannerSpec
 {
-    std::string algorithm{"RRTstar"}; ///< a registered global planner name, or "waypoints"
-    double timeLimitS{1.0};           ///< planning time per leg
-    std::uint64_t seed{1};            ///< seed of the sampling planners
-    double clearance{0.2};            ///< extra clearance beyond the vehicle radius (auvplan extension)
+    std::string algorithm{global::kDefaultGlobalPlanner}; ///< a registered global planner name, or "waypoints"
+    double timeLimitS{global::PlanRequest{}.timeLimitS};  ///< planning time per leg
+    std::uint64_t seed{global::PlanRequest{}.seed};       ///< seed of the sampling planners
+    double clearance{global::PlanRequest{}.clearance};    ///< extra clearance beyond the vehicle radius
 };
 
-/** @brief `planner.local`: options of the local planner (auvplan extension). */
+/** @brief `planner.local`: options of the local planner (auvplan extension). A setting left
+ *         empty is the planner's own default (local::LocalPlannerSettings). */
 struct LocalPlannerSpec
 {
-    std::string algorithm{"nmpc"};            ///< a registered local planner name
-    double safetyMargin{0.05};                ///< clearance kept beyond the vehicle radius (m)
-    std::optional<double> maxTurnAngle;       ///< rad, between consecutive segments
-    std::optional<double> maxClimbAngle;      ///< rad, from the horizontal
-    std::optional<double> solverTimeFraction; ///< share of the cycle period Ipopt may use
+    std::string algorithm{"nmpc"};                                   ///< a registered local planner name
+    double safetyMargin{local::LocalPlannerSettings{}.safetyMargin}; ///< clearance kept beyond the vehicle radius (m)
+    std::optional<double> maxTurnAngle;                              ///< rad, between consecutive segments
+    std::optional<double> maxClimbAngle;                             ///< rad, from the horizontal
+    std::optional<double> solverTimeFraction;                        ///< share of the cycle period the solver may use
+    std::optional<double> commitTime;           ///< s a plan must be predicted free of moving obstacles
+    std::optional<double> stuckTime;            ///< s without progress before the vehicle counts as stuck
+    std::optional<double> movingObstacleMargin; ///< m of extra clearance to predicted moving obstacles
 };
 
 /** @brief How points of interest are inspected (`planner.inspection`, auvplan extension). */
@@ -52,10 +60,10 @@ enum class Inspection
 /** @brief `planner`: every key optional; defaults are the planner's (thesis values). */
 struct PlannerSpec
 {
-    int horizon{10};                 ///< N, states in the prediction horizon
-    double step{1.0};                ///< |k|, desired distance between path states
-    double rateHz{5.0};              ///< fz, replanning rate
-    double observationDistance{2.0}; ///< d_obsrv of the active-perception constraint
+    int horizon{local::LocalPlannerSettings{}.horizon};                            ///< N, states in the horizon
+    double step{local::LocalPlannerSettings{}.step};                               ///< |k|, distance between states
+    double rateHz{local::LocalPlannerSettings{}.rateHz};                           ///< fz, replanning rate
+    double observationDistance{local::LocalPlannerSettings{}.observationDistance}; ///< d_obsrv (active perception)
     Prediction prediction{Prediction::ConstantVelocity};
     Inspection inspection{Inspection::Route};
     GlobalPlannerSpec global;
@@ -96,5 +104,9 @@ struct Scenario
     Limits limits;
     std::optional<bool> expectSuccess;
 };
+
+/** @brief The local-planner settings a scenario's vehicle gets: the scenario's planner
+ *         settings, the vehicle's radius and speed, the planner's defaults for the rest. */
+local::LocalPlannerSettings localSettingsFor(const Scenario &scenario, const VehicleSpec &vehicle);
 
 } // namespace auvplan::mission

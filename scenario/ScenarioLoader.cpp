@@ -440,6 +440,15 @@ public:
 
         if (!check_.failed())
         {
+            // What every key allowed on its own must also make settings the planners accept.
+            const int plannerLine = Checker::keyLine(root, "planner", 1);
+            for (const VehicleSpec &v : scenario.vehicles)
+                if (const std::string why = localSettingsFor(scenario, v).validate(); !why.empty())
+                    check_.error(plannerLine, "planner",
+                                 fmt::format("the local planner settings of {} are invalid: {}", v.name, why));
+        }
+        if (!check_.failed())
+        {
             scenario.world = environment::World::create(std::move(world));
             checkPlacement(scenario);
         }
@@ -546,7 +555,8 @@ private:
         {
             const int lLine = Checker::keyLine(node, "local", line);
             if (check_.map(l, "planner.local", lLine,
-                           {"algorithm", "safety_margin", "max_turn_angle", "max_climb_angle", "solver_time_fraction"}))
+                           {"algorithm", "safety_margin", "max_turn_angle", "max_climb_angle", "solver_time_fraction",
+                            "commit_time", "stuck_time", "moving_obstacle_margin"}))
             {
                 if (const Node n = l["algorithm"]; n.IsDefined())
                 {
@@ -591,6 +601,13 @@ private:
                     else
                         planner.local.solverTimeFraction = v;
                 }
+                if (const Node n = l["commit_time"]; n.IsDefined())
+                    planner.local.commitTime = check_.number(n, "planner.local.commit_time", lLine, Rule::Positive);
+                if (const Node n = l["stuck_time"]; n.IsDefined())
+                    planner.local.stuckTime = check_.number(n, "planner.local.stuck_time", lLine, Rule::Positive);
+                if (const Node n = l["moving_obstacle_margin"]; n.IsDefined())
+                    planner.local.movingObstacleMargin =
+                        check_.number(n, "planner.local.moving_obstacle_margin", lLine, Rule::NonNegative);
             }
         }
     }

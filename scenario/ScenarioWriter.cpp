@@ -105,6 +105,12 @@ void writePlanner(Writer &w, const PlannerSpec &planner)
         w.entry("max_climb_angle", *planner.local.maxClimbAngle);
     if (planner.local.solverTimeFraction)
         w.entry("solver_time_fraction", *planner.local.solverTimeFraction);
+    if (planner.local.commitTime)
+        w.entry("commit_time", *planner.local.commitTime);
+    if (planner.local.stuckTime)
+        w.entry("stuck_time", *planner.local.stuckTime);
+    if (planner.local.movingObstacleMargin)
+        w.entry("moving_obstacle_margin", *planner.local.movingObstacleMargin);
     out << YAML::EndMap;
     out << YAML::EndMap;
 }

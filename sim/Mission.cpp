@@ -664,23 +664,6 @@ std::string MissionOptions::validate() const
     return "";
 }
 
-local::LocalPlannerSettings localSettingsFor(const Scenario &scenario, const VehicleSpec &vehicle)
-{
-    local::LocalPlannerSettings s;
-    s.horizon = scenario.planner.horizon;
-    s.step = scenario.planner.step;
-    s.rateHz = scenario.planner.rateHz;
-    s.observationDistance = scenario.planner.observationDistance;
-    s.vehicleRadius = vehicle.radius;
-    s.speed = vehicle.speed;
-    s.safetyMargin = scenario.planner.local.safetyMargin;
-    s.maxTurnAngle = scenario.planner.local.maxTurnAngle;
-    s.maxClimbAngle = scenario.planner.local.maxClimbAngle;
-    if (scenario.planner.local.solverTimeFraction)
-        s.solverTimeFraction = *scenario.planner.local.solverTimeFraction;
-    return s;
-}
-
 const char *toString(EventType type)
 {
     switch (type)

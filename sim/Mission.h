@@ -188,7 +188,4 @@ struct MissionResult
  */
 MissionResult runMission(const Scenario &scenario, const MissionOptions &options = {});
 
-/** @brief The local-planner settings a scenario's vehicle gets. */
-local::LocalPlannerSettings localSettingsFor(const Scenario &scenario, const VehicleSpec &vehicle);
-
 } // namespace auvplan::mission

@@ -501,3 +501,23 @@ TEST(LocalPlannerContract, NoPlannerCanHandOutAnUncheckedPath)
 }
 
 } // namespace auvplan::local
+
+namespace auvplan::local
+{
+TEST(NmpcOptions, ValidateNamesEveryProblemAndThePlannerRefusesThem)
+{
+    EXPECT_EQ(NmpcOptions{}.validate(), "");
+    EXPECT_EQ(NmpcOptions::thesis().validate(), "");
+    NmpcOptions bad;
+    bad.samplesPerSegment = 1;
+    bad.viewpointStop = 1.5;
+    bad.perceptionWeight = std::nan("");
+    bad.solve.maxIterations = -1;
+    const std::string why = bad.validate();
+    EXPECT_NE(why.find("samplesPerSegment must be >= 2, got 1"), std::string::npos) << why;
+    EXPECT_NE(why.find("viewpointStop must be in [0, 1], got 1.5"), std::string::npos) << why;
+    EXPECT_NE(why.find("perceptionWeight must be finite and >= 0"), std::string::npos) << why;
+    EXPECT_NE(why.find("solve: maxIterations must be >= 0"), std::string::npos) << why;
+    EXPECT_THROW(NmpcPlanner(worldWith({}), testSettings(), bad), std::invalid_argument);
+}
+} // namespace auvplan::local

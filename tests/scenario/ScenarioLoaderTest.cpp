@@ -2,6 +2,8 @@
 // input, and every shipped scenario.
 #include "scenario/ScenarioLoader.h"
 
+#include "scenario/ScenarioWriter.h"
+
 #include <gmock/gmock.h>
 #include <gtest/gtest.h>
 
@@ -455,4 +457,44 @@ TEST(ScenarioLoader, CaseStudyFourOriginalPositionsOnTheNetAreRefused)
     EXPECT_THAT(r.errors[1].message, HasSubstr("[-25, 0, 15] violates the net clearance"));
 }
 
+} // namespace auvplan::mission
+
+namespace auvplan::mission
+{
+// Every local planner setting can be set from a scenario; unset ones are the planner's own
+// defaults (written once, in local::LocalPlannerSettings).
+TEST(ScenarioLoader, EveryLocalPlannerSettingIsAKeyAndUnsetOnesAreThePlannersDefaults)
+{
+    const LoadResult plain = loadScenarioText(kValid, "x.yaml");
+    ASSERT_TRUE(plain.ok()) << plain.errorText();
+    const local::LocalPlannerSettings defaults;
+    const local::LocalPlannerSettings unset = localSettingsFor(*plain.scenario, plain.scenario->vehicles[0]);
+    EXPECT_EQ(unset.commitTime, defaults.commitTime);
+    EXPECT_EQ(unset.stuckTime, defaults.stuckTime);
+    EXPECT_EQ(unset.movingObstacleMargin, defaults.movingObstacleMargin);
+    EXPECT_EQ(unset.solverTimeFraction, defaults.solverTimeFraction);
+    EXPECT_EQ(PlannerSpec{}.horizon, defaults.horizon);
+    EXPECT_EQ(GlobalPlannerSpec{}.timeLimitS, global::PlanRequest{}.timeLimitS);
+
+    const std::string text =
+        with("  global: {algorithm: RRTstar, time_limit_s: 1.0, seed: 1}",
+             "  global: {algorithm: RRTstar, time_limit_s: 1.0, seed: 1}\n"
+             "  local: {commit_time: 3.5, stuck_time: 12, moving_obstacle_margin: 0.4, solver_time_fraction: 0.25}");
+    const LoadResult r = loadScenarioText(text, "x.yaml");
+    ASSERT_TRUE(r.ok()) << r.errorText();
+    const local::LocalPlannerSettings s = localSettingsFor(*r.scenario, r.scenario->vehicles[0]);
+    EXPECT_DOUBLE_EQ(s.commitTime, 3.5);
+    EXPECT_DOUBLE_EQ(s.stuckTime, 12.0);
+    EXPECT_DOUBLE_EQ(s.movingObstacleMargin, 0.4);
+    EXPECT_DOUBLE_EQ(s.solverTimeFraction, 0.25);
+    // ... and the writer keeps them.
+    const LoadResult again = loadScenarioText(writeScenarioText(*r.scenario), "again.yaml");
+    ASSERT_TRUE(again.ok()) << again.errorText();
+    EXPECT_DOUBLE_EQ(localSettingsFor(*again.scenario, again.scenario->vehicles[0]).stuckTime, 12.0);
+
+    const std::string bad = with("  global: {algorithm: RRTstar, time_limit_s: 1.0, seed: 1}",
+                                 "  global: {algorithm: RRTstar, time_limit_s: 1.0, seed: 1}\n"
+                                 "  local: {stuck_time: -1}");
+    expectSingleError(bad, lineOf(bad, "  local:"), "planner.local.stuck_time", "must be > 0");
+}
 } // namespace auvplan::mission

@@ -1,0 +1,25 @@
+#include "scenario/Scenario.h"
+
+namespace auvplan::mission
+{
+local::LocalPlannerSettings localSettingsFor(const Scenario &scenario, const VehicleSpec &vehicle)
+{
+    const PlannerSpec &p = scenario.planner;
+    local::LocalPlannerSettings s;
+    s.horizon = p.horizon;
+    s.step = p.step;
+    s.rateHz = p.rateHz;
+    s.observationDistance = p.observationDistance;
+    s.vehicleRadius = vehicle.radius;
+    s.speed = vehicle.speed;
+    s.safetyMargin = p.local.safetyMargin;
+    s.maxTurnAngle = p.local.maxTurnAngle;
+    s.maxClimbAngle = p.local.maxClimbAngle;
+    s.solverTimeFraction = p.local.solverTimeFraction.value_or(s.solverTimeFraction);
+    s.commitTime = p.local.commitTime.value_or(s.commitTime);
+    s.stuckTime = p.local.stuckTime.value_or(s.stuckTime);
+    s.movingObstacleMargin = p.local.movingObstacleMargin.value_or(s.movingObstacleMargin);
+    return s;
+}
+
+} // namespace auvplan::mission
