@@ -3,7 +3,9 @@
 add_library(auvplan_sim
   FailureReason.cpp
   Inspection.cpp
-  Mission.cpp)
+  Mission.cpp
+  Observer.cpp
+  VehicleModel.cpp)
 add_library(auvplan::sim ALIAS auvplan_sim)
 auvplan_layout(auvplan_sim PRIVATE common environment global local planners scenario verify sim)
 target_link_libraries(auvplan_sim

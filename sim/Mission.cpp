@@ -4,6 +4,8 @@
 #include "local/PlanCheck.h"
 #include "planners/Planners.h"
 #include "sim/Inspection.h"
+#include "sim/Observer.h"
+#include "sim/VehicleModel.h"
 #include "verify/SafetyCheck.h"
 
 #include <fmt/format.h>
@@ -22,8 +24,6 @@ namespace
 {
 using Clock = std::chrono::steady_clock;
 
-/// Identifiers of other vehicles among moving-obstacle estimates start here.
-constexpr int kVehicleIdBase = 100000;
 /// The global planner's time limit in deterministic runs (a safety net; convergence ends them).
 constexpr double kDeterministicGlobalLimitS = 10.0;
 /// Global replans per leg before the goal is given up.
@@ -44,10 +44,9 @@ struct VehicleRun
     local::LocalPlannerSettings settings;
     VehicleOutcome outcome;
 
-    Vec3 position{Vec3::Zero()};
-    Vec3 lastStep{Vec3::Zero()}; ///< movement of the last simulation step
-    local::Polyline plan;        ///< current local plan, flown from its start
-    double planProgress{0.0};    ///< arc length flown along it
+    std::unique_ptr<VehicleModel> vehicle; ///< the simulated vehicle, flying its current local plan
+    Vec3 position{Vec3::Zero()};           ///< the vehicle's position after the last step
+    Vec3 lastStep{Vec3::Zero()};           ///< movement of the last simulation step
     std::size_t leg{0};
     bool done{false};
     double nextPlanTime{0.0};
@@ -67,6 +66,8 @@ public:
       : scenario_(scenario)
       , options_(options)
       , world_(*scenario.world)
+      , observer_(std::make_unique<ExactObserver>(world_, options.simulationStep,
+                                                  scenario.planner.prediction == Prediction::KnownMotion))
     {
     }
 
@@ -205,6 +206,7 @@ private:
             v.spec = &scenario_.vehicles[i];
             v.index = i;
             v.position = v.spec->start;
+            v.vehicle = std::make_unique<KinematicVehicle>(v.spec->start, v.spec->speed);
             v.outcome.name = v.spec->name;
             v.outcome.radius = v.spec->radius;
             for (const Vec3 &g : v.spec->goals)
@@ -342,8 +344,7 @@ private:
         }
         v.localPlanner->setReference(route);
         v.outcome.routes.push_back({v.leg, v.replansThisLeg, t, route});
-        v.plan = local::Polyline(local::Path{v.position});
-        v.planProgress = 0.0;
+        v.vehicle->follow(local::Path{v.position});
         v.nextPlanTime = t;
         double length = 0.0;
         for (std::size_t k = 1; k < route.size(); ++k)
@@ -381,8 +382,7 @@ private:
             // Done: the vehicle keeps station where it is, and keeps planning while anything
             // moves, so that it can get out of the way of moving obstacles and other vehicles.
             v.done = true;
-            v.plan = local::Polyline(local::Path{v.position});
-            v.planProgress = 0.0;
+            v.vehicle->follow(local::Path{v.position});
             v.localPlanner->setReference({v.position});
             v.nextPlanTime = t;
             return;
@@ -401,41 +401,12 @@ private:
         request.position = v.position;
         if (v.lastStep.norm() > 1e-9)
             request.heading = v.lastStep.normalized();
-        const double dt = options_.simulationStep;
-        const auto &moving = world_.movingObstacles();
-        for (std::size_t j = 0; j < moving.size(); ++j)
-        {
-            // What the vehicle observes: the position now and, by finite differences, the velocity.
-            local::MovingObstacleEstimate e;
-            e.id = static_cast<int>(j);
-            e.radius = moving[j].radius;
-            e.position = moving[j].motion.position(t);
-            e.velocity = (e.position - moving[j].motion.position(t - dt)) / dt;
-            e.observedAt = t;
-            if (scenario_.planner.prediction == Prediction::KnownMotion)
-                e.knownMotion = &moving[j].motion;
-            request.movingObstacles.push_back(e);
-        }
+        // What the vehicle perceives of the moving world (the observer; the truth stays here).
+        std::vector<VehicleTruth> truth;
+        truth.reserve(vehicles_.size());
         for (const VehicleRun &other : vehicles_)
-        {
-            if (other.index == v.index)
-                continue;
-            local::MovingObstacleEstimate e;
-            e.id = kVehicleIdBase + static_cast<int>(other.index);
-            e.radius = other.spec->radius;
-            e.position = other.position;
-            // Finite differences over the last planner period of what was observed.
-            const auto &trajectory = other.outcome.trajectory;
-            const double window = v.settings.cyclePeriod();
-            std::size_t k = trajectory.size() - 1;
-            while (k > 0 && trajectory[k].time > t - window + 1e-9)
-                --k;
-            const double span = trajectory.back().time - trajectory[k].time;
-            e.velocity =
-                span > 1e-9 ? Vec3((trajectory.back().position - trajectory[k].position) / span) : Vec3::Zero();
-            e.observedAt = t;
-            request.movingObstacles.push_back(e);
-        }
+            truth.push_back({other.index, other.spec->radius, other.position, &other.outcome.trajectory});
+        request.movingObstacles = observer_->observe(v.index, t, truth, v.settings.cyclePeriod());
         // Route inspection: the leg's own points (and those nobody can route to); the thesis's
         // opportunistic inspection: every point not yet observed.
         const auto &pois = world_.pointsOfInterest();
@@ -471,8 +442,7 @@ private:
         v.outcome.plans.push_back({v.cycle, t, r.path, r.status, ms});
         ++v.cycle;
         ++v.outcome.cycles;
-        v.plan = local::Polyline(r.path);
-        v.planProgress = 0.0;
+        v.vehicle->follow(r.path);
         v.nextPlanTime += v.settings.cyclePeriod();
         if (v.nextPlanTime <= t)
             v.nextPlanTime = t + v.settings.cyclePeriod();
@@ -559,11 +529,8 @@ private:
     {
         r.reason = fmt::format("refused {} plan of {}: {}", local::toString(r.status), v.localPlanner->name(), why);
         const local::LocalPlannerSettings &s = v.settings;
-        if (v.plan.points().size() >= 2 && v.planProgress < v.plan.length())
         {
-            local::Path rest = v.plan.between(v.planProgress, v.plan.length());
-            if (!rest.empty())
-                rest.front() = v.position;
+            local::Path rest = v.vehicle->remainingPlan();
             if (rest.size() >= 2 && local::checkPlan(world_, rest, request, s).ok())
             {
                 r.status = local::LocalPlanStatus::PreviousPlan;
@@ -590,13 +557,9 @@ private:
 
     void move(VehicleRun &v, double dt)
     {
-        const Vec3 before = v.position;
-        if (v.plan.points().size() >= 2)
-        {
-            v.planProgress = std::min(v.plan.length(), v.planProgress + v.spec->speed * dt);
-            v.position = v.plan.pointAt(v.planProgress);
-        }
-        v.lastStep = v.position - before;
+        v.vehicle->step(dt);
+        v.position = v.vehicle->position();
+        v.lastStep = v.vehicle->lastStep();
     }
 
     void checkGoal(VehicleRun &v, double t)
@@ -650,6 +613,7 @@ private:
     const environment::World &world_;
     std::vector<VehicleRun> vehicles_;
     InspectionPlan inspection_;
+    std::unique_ptr<Observer> observer_; ///< what each vehicle perceives of the moving world
     std::set<int> observed_;
     MissionResult result_;
 };
