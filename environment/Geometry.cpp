@@ -2,6 +2,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <cstdio>
 #include <limits>
 
 namespace auvplan::environment
@@ -259,6 +260,32 @@ double cageBottomMargin(const Cage &cage, const Vec3 &p, double vehicleRadius)
 double boundsMargin(const Aabb &bounds, const Vec3 &p)
 {
     return std::min((p - bounds.min).minCoeff(), (bounds.max - p).minCoeff());
+}
+
+double pathLength(const std::vector<Vec3> &path)
+{
+    double length = 0.0;
+    for (std::size_t i = 0; i + 1 < path.size(); ++i)
+        length += (path[i + 1] - path[i]).norm();
+    return length;
+}
+
+std::string formatPoint(const Vec3 &p, int decimals)
+{
+    const auto number = [decimals](double value) -> std::string
+    {
+        if (std::isnan(value))
+            return "nan";
+        if (std::isinf(value))
+            return value > 0.0 ? "inf" : "-inf";
+        char buffer[64];
+        if (decimals < 0)
+            std::snprintf(buffer, sizeof buffer, "%g", value);
+        else
+            std::snprintf(buffer, sizeof buffer, "%.*f", decimals, value);
+        return buffer;
+    };
+    return "[" + number(p.x()) + ", " + number(p.y()) + ", " + number(p.z()) + "]";
 }
 
 } // namespace auvplan::environment

@@ -11,7 +11,9 @@
 #include <Eigen/Core>
 
 #include <array>
+#include <string>
 #include <variant>
+#include <vector>
 
 namespace auvplan::environment
 {
@@ -122,5 +124,12 @@ double cageBottomMargin(const Cage &cage, const Vec3 &p, double vehicleRadius);
 
 /** @brief Signed distance from @p p to the faces of @p bounds (negative outside). */
 double boundsMargin(const Aabb &bounds, const Vec3 &p);
+
+/** @brief Sum of the segment lengths of a polyline (0 for fewer than two points). */
+double pathLength(const std::vector<Vec3> &path);
+
+/** @brief "[1.000, 2.000, 3.000]" with @p decimals after the point ("nan", "inf" as such);
+ *         @p decimals < 0: the shortest form a person would write, "[1, 2.5, 3]" (%g). */
+std::string formatPoint(const Vec3 &p, int decimals = 3);
 
 } // namespace auvplan::environment

@@ -17,7 +17,6 @@ add_library(auvplan_global
   PlanningClearance.cpp
   PlannerRegistry.cpp
   WaypointPlanner.cpp
-  LegPlanning.cpp
   OmplRandomSession.cpp
   OmplProblem.cpp
   OmplPlanner.cpp

@@ -43,11 +43,6 @@ void appendSubdivided(std::vector<Vec3> &out, const Vec3 &a, const Vec3 &b, doub
 }
 } // namespace
 
-std::string formatPoint(const Vec3 &p)
-{
-    return "[" + formatNumber(p.x()) + ", " + formatNumber(p.y()) + ", " + formatNumber(p.z()) + "]";
-}
-
 std::string formatNumber(double value)
 {
     if (std::isnan(value))
@@ -57,14 +52,6 @@ std::string formatNumber(double value)
     char buffer[64];
     std::snprintf(buffer, sizeof buffer, "%.3f", value);
     return buffer;
-}
-
-double pathLength(const std::vector<Vec3> &path)
-{
-    double length = 0.0;
-    for (std::size_t i = 0; i + 1 < path.size(); ++i)
-        length += (path[i + 1] - path[i]).norm();
-    return length;
 }
 
 std::vector<Vec3> removeDuplicatePoints(const std::vector<Vec3> &path, double tolerance)

@@ -18,14 +18,12 @@ using environment::Vec3;
 /** @brief True when the straight segment [a, b] may be flown (the planner's exact motion check). */
 using SegmentCheck = std::function<bool(const Vec3 &a, const Vec3 &b)>;
 
-/** @brief "[1.000, 2.000, 3.000]". */
-std::string formatPoint(const Vec3 &p);
+using environment::formatPoint; ///< "[1.000, 2.000, 3.000]" (environment/Geometry.h)
 
 /** @brief A number with three decimals ("0.130"); "inf" and "nan" as such. */
 std::string formatNumber(double value);
 
-/** @brief Sum of the segment lengths. */
-double pathLength(const std::vector<Vec3> &path);
+using environment::pathLength; ///< sum of the segment lengths (environment/Geometry.h)
 
 /** @brief The path without consecutive duplicate points (closer than @p tolerance). */
 std::vector<Vec3> removeDuplicatePoints(const std::vector<Vec3> &path, double tolerance = 1e-9);

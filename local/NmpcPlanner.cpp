@@ -133,16 +133,6 @@ double secondsSince(Clock::time_point start)
     return std::chrono::duration<double>(Clock::now() - start).count();
 }
 
-Path straightLine(const Vec3 &a, const Vec3 &b, int intervals)
-{
-    Path path;
-    path.reserve(static_cast<std::size_t>(intervals + 1));
-    for (int i = 0; i <= intervals; ++i)
-        path.push_back(a + (b - a) * (static_cast<double>(i) / intervals));
-    path.back() = b;
-    return path;
-}
-
 /// Surface distance of a static shape from a point.
 double surfaceDistance(const environment::StaticShape &shape, const Vec3 &p)
 {
@@ -363,7 +353,7 @@ NmpcProblemSpec NmpcPlanner::buildProblem(const HorizonContext &ctx, const NmpcO
     spec.intervals = std::max(1, ctx.intervals);
     const int n = spec.intervals;
     spec.initialGuess =
-        options.warmStart && ctx.warm ? resolveAlong(ctx.route, n) : straightLine(ctx.start, ctx.end, n);
+        options.warmStart && ctx.warm ? resolveAlong(ctx.route, n) : straightPath(ctx.start, ctx.end, n);
 
     const bool bounded = options.segmentLengthFactor > 0.0;
     const double L = options.segmentLengthFactor * s.step;
@@ -530,7 +520,7 @@ std::optional<Path> NmpcPlanner::solveHorizon(HorizonContext &ctx, const LocalPl
         }
         else if (options.closedForm && !full.perception)
         {
-            const Path straight = straightLine(ctx.start, ctx.end, problem.intervals());
+            const Path straight = straightPath(ctx.start, ctx.end, problem.intervals());
             const std::vector<double> x = problem.variablesFor(straight);
             if (problem.maxViolation(x.data()) <= kClosedFormTolerance)
             {

@@ -7,14 +7,6 @@
 
 namespace auvplan::local
 {
-double pathLength(const Path &path)
-{
-    double length = 0.0;
-    for (std::size_t i = 0; i + 1 < path.size(); ++i)
-        length += (path[i + 1] - path[i]).norm();
-    return length;
-}
-
 Polyline::Polyline(Path points)
   : points_(std::move(points))
 {

@@ -16,8 +16,7 @@ using environment::Vec3;
 /** @brief A sequence of states. */
 using Path = std::vector<Vec3>;
 
-/** @brief Total length of a path. */
-double pathLength(const Path &path);
+using environment::pathLength; ///< total length of a path (environment/Geometry.h)
 
 /** @brief A polyline with its cumulative arc length; immutable. */
 class Polyline

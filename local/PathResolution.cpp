@@ -13,13 +13,16 @@ int resolutionIntervals(const Path &previousOptimal, double step)
 
 Path pathResolution(const Vec3 &horizonStart, const Vec3 &horizonEnd, const Path &previousOptimal, double step)
 {
-    const int n = resolutionIntervals(previousOptimal, step);
-    const Vec3 k = (horizonEnd - horizonStart) / n; // eq. (13)
+    return straightPath(horizonStart, horizonEnd, resolutionIntervals(previousOptimal, step)); // k: eq. (13)
+}
+
+Path straightPath(const Vec3 &from, const Vec3 &to, int intervals)
+{
     Path path;
-    path.reserve(static_cast<std::size_t>(n + 1));
-    for (int i = 0; i <= n; ++i)
-        path.push_back(horizonStart + i * k);
-    path.back() = horizonEnd;
+    path.reserve(static_cast<std::size_t>(intervals + 1));
+    for (int i = 0; i <= intervals; ++i)
+        path.push_back(from + (to - from) * (static_cast<double>(i) / intervals));
+    path.back() = to;
     return path;
 }
 

@@ -22,6 +22,10 @@ int resolutionIntervals(const Path &previousOptimal, double step);
  */
 Path pathResolution(const Vec3 &horizonStart, const Vec3 &horizonEnd, const Path &previousOptimal, double step);
 
+/** @brief @p intervals + 1 states equally spaced on the straight line from @p from to @p to
+ *         (both exact): Algorithm 2's initial path once n is chosen; the NMPC's cold start. */
+Path straightPath(const Vec3 &from, const Vec3 &to, int intervals);
+
 /**
  * @brief The warm-start counterpart of Algorithm 2: @p intervals + 1 states equally spaced
  *        along @p route (the previous locally optimal path from the vehicle, joined to the new

@@ -150,7 +150,7 @@ std::string writeRunFiles(const MissionResult &result, const Scenario &scenario,
     std::string trajectory = "vehicle,t,x,y,z\n";
     std::string plans = "vehicle,cycle,t,index,x,y,z\n";
     std::string cycles = "vehicle,cycle,t,planning_ms,status\n";
-    std::string global = std::string(global::kGlobalPathCsvHeader) + "\n";
+    std::string global = "vehicle,leg,index,x,y,z\n";
     std::string replans = "vehicle,leg,replan,t,index,x,y,z\n";
     // trajectory.csv in time order, vehicles in scenario order at each time.
     std::size_t longest = 0;

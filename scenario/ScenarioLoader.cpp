@@ -57,11 +57,11 @@ enum class Rule
     NonNegative,
 };
 
+/// "[0, 1.5, 2]": points as the user wrote them.
 std::string formatPoint(const Vec3 &p)
 {
-    return fmt::format("[{:g}, {:g}, {:g}]", p.x(), p.y(), p.z());
+    return environment::formatPoint(p, -1);
 }
-
 const char *typeName(const Node &node)
 {
     switch (node.Type())

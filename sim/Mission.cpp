@@ -29,11 +29,11 @@ constexpr double kDeterministicGlobalLimitS = 10.0;
 /// Global replans per leg before the goal is given up.
 constexpr int kMaxGlobalReplans = 8;
 
+/// "[1.00, 2.00, 3.00]" (two decimals in events and failures).
 std::string formatPoint(const Vec3 &p)
 {
-    return fmt::format("[{:.2f}, {:.2f}, {:.2f}]", p.x(), p.y(), p.z());
+    return environment::formatPoint(p, 2);
 }
-
 /// One vehicle during the run.
 struct VehicleRun
 {

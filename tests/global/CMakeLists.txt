@@ -7,6 +7,5 @@ auvplan_add_test_suite(test_global
     PlannerRegistryTest.cpp
     OmplProblemTest.cpp
     OmplPlannerTest.cpp
-    LegPlanningTest.cpp
     WaypointPlannerTest.cpp
   LIBS auvplan_global auvplan_planners auvplan_scenario)
