@@ -22,6 +22,7 @@
 #include <mutex>
 #include <optional>
 #include <stdexcept>
+#include <utility>
 
 namespace auvplan::global
 {
@@ -191,6 +192,129 @@ bool everySegmentFree(const std::vector<Vec3> &points, const PlanningClearance &
 }
 
 /// Shortens and smooths @p path; every change goes through the exact motion validator.
+/// Start, goal (within kGoalThreshold) and the path-length objective; its cost threshold is
+/// the request's, or any cost for a planner that does not optimise (its first solution).
+ob::ProblemDefinitionPtr problemFor(const ob::SpaceInformationPtr &si, const PlanRequest &request, bool optimizing)
+{
+    auto pdef = std::make_shared<ob::ProblemDefinition>(si);
+    ob::ScopedState<> start(si->getStateSpace());
+    ob::ScopedState<> goal(si->getStateSpace());
+    setState(start.get(), request.start);
+    setState(goal.get(), request.goal);
+    pdef->setStartAndGoalStates(start, goal, kGoalThreshold);
+    auto objective = std::make_shared<ob::PathLengthOptimizationObjective>(si);
+    if (request.costThreshold)
+        objective->setCostThreshold(ob::Cost(*request.costThreshold));
+    else if (!optimizing)
+        objective->setCostThreshold(ob::Cost(std::numeric_limits<double>::infinity()));
+    // else: the default threshold is never met; the convergence monitor ends planning.
+    pdef->setOptimizationObjective(objective);
+    return pdef;
+}
+
+/// The termination condition of one OMPL solve: the time limit, the caller's stop condition,
+/// and convergence of the solution cost (polled from the planner's best-cost property where
+/// it has one, as well as reported by the intermediate-solution callback). Records what fired
+/// first. Everything it refers to must outlive the solve.
+class Termination
+{
+public:
+    Termination(Clock::time_point deadline, const StopCondition &stop, std::function<std::string()> bestCost,
+                SolutionMonitor &monitor, std::atomic<std::size_t> &iterations)
+      : deadline_(deadline)
+      , stop_(stop)
+      , bestCost_(std::move(bestCost))
+      , monitor_(monitor)
+      , iterations_(iterations)
+    {
+    }
+
+    ob::PlannerTerminationCondition condition()
+    {
+        return ob::PlannerTerminationCondition([this] { return shouldStop(); });
+    }
+
+    StopReason reason() const { return static_cast<StopReason>(reason_.load()); }
+
+private:
+    bool shouldStop()
+    {
+        const std::size_t iteration = ++iterations_;
+        if (Clock::now() >= deadline_)
+            return fire(StopReason::TimeLimit);
+        {
+            std::lock_guard<std::mutex> lock(stopMutex_);
+            if (stop_())
+                return fire(StopReason::StopCondition);
+        }
+        if (bestCost_ && iteration % kBestCostPollPeriod == 0)
+        {
+            const double cost = std::strtod(bestCost_().c_str(), nullptr);
+            if (std::isfinite(cost))
+                monitor_.report(cost);
+        }
+        if (monitor_.done(iteration))
+            return fire(StopReason::Converged);
+        return false;
+    }
+
+    bool fire(StopReason reason)
+    {
+        int none = static_cast<int>(StopReason::None);
+        reason_.compare_exchange_strong(none, static_cast<int>(reason));
+        return true;
+    }
+
+    Clock::time_point deadline_;
+    const StopCondition &stop_;
+    std::function<std::string()> bestCost_;
+    SolutionMonitor &monitor_;
+    std::atomic<std::size_t> &iterations_;
+    std::mutex stopMutex_; ///< the caller's condition may not be thread-safe; some planners run threads
+    std::atomic<int> reason_{static_cast<int>(StopReason::None)};
+};
+
+/// When planning stops: at the request's cost threshold, at the first solution (a planner that
+/// does not optimise), or when the cost converges.
+SolutionMonitor::Rule stopRuleFor(const PlanRequest &request, bool optimizing, const OmplPlannerOptions &options)
+{
+    SolutionMonitor::Rule rule;
+    if (request.costThreshold)
+        rule.targetCost = *request.costThreshold;
+    else if (!optimizing)
+        rule.targetCost = std::numeric_limits<double>::infinity();
+    else
+        rule.convergence = options.stopOnConvergence;
+    rule.lowerBound = (request.goal - request.start).norm();
+    rule.tolerance = options.convergenceTolerance;
+    rule.stallIterations = options.stallIterations;
+    return rule;
+}
+
+/// The status and words for an OMPL outcome that has no path to post-process; nothing for
+/// an exact or approximate solution.
+std::optional<std::pair<PlanStatus, std::string>> unsolved(const ob::PlannerStatus &status, bool stoppedFromOutside,
+                                                           const std::string &limitText, const std::string &omplSays,
+                                                           const PlanRequest &request)
+{
+    switch (static_cast<ob::PlannerStatus::StatusType>(status))
+    {
+    case ob::PlannerStatus::EXACT_SOLUTION:
+    case ob::PlannerStatus::APPROXIMATE_SOLUTION:
+        return std::nullopt;
+    case ob::PlannerStatus::TIMEOUT:
+        if (stoppedFromOutside)
+            return std::pair{PlanStatus::Timeout, "no path found " + limitText + omplSays};
+        return std::pair{PlanStatus::NoSolution, "the planner ended without a path" + omplSays};
+    case ob::PlannerStatus::INVALID_START:
+        return std::pair{PlanStatus::InvalidStart, "OMPL rejects the start " + formatPoint(request.start) + omplSays};
+    case ob::PlannerStatus::INVALID_GOAL:
+        return std::pair{PlanStatus::InvalidGoal, "OMPL rejects the goal " + formatPoint(request.goal) + omplSays};
+    default: // UNKNOWN, UNRECOGNIZED_GOAL_TYPE, CRASH, ABORT
+        return std::pair{PlanStatus::NoSolution, "no path" + omplSays};
+    }
+}
+
 og::PathGeometric simplifyPath(const ob::SpaceInformationPtr &si, const og::PathGeometric &path, bool smooth)
 {
     og::PathGeometric work(path);
@@ -204,6 +328,24 @@ og::PathGeometric simplifyPath(const ob::SpaceInformationPtr &si, const og::Path
     if (smooth)
         simplifier.smoothBSpline(work, kSmoothingSteps, work.length() / 100.0);
     return work;
+}
+
+/// The solution's points, simplified (and smoothed) when the options ask and the result still
+/// runs between the same ends through free segments; @p kept says whether it was used.
+std::vector<Vec3> simplified(const ob::SpaceInformationPtr &si, const og::PathGeometric &solution,
+                             const PlanningClearance &rule, const OmplPlannerOptions &options, bool &kept)
+{
+    std::vector<Vec3> points = toPoints(solution);
+    if (!options.simplify || solution.getStateCount() <= 2)
+        return points;
+    std::vector<Vec3> shorter = toPoints(simplifyPath(si, solution, options.smooth));
+    if (shorter.size() >= 2 && shorter.front() == points.front() && shorter.back() == points.back() &&
+        everySegmentFree(shorter, rule))
+    {
+        kept = true;
+        return shorter;
+    }
+    return points;
 }
 } // namespace
 
@@ -283,38 +425,15 @@ PlanResult OmplPlanner::solve(const PlanRequest &request, const StopCondition &s
         OmplRandomSession session(request.seed);
         const ob::SpaceInformationPtr si = makeSpaceInformation(rule, [&session] { return session.samplerSeed(); });
 
-        auto pdef = std::make_shared<ob::ProblemDefinition>(si);
-        ob::ScopedState<> start(si->getStateSpace());
-        ob::ScopedState<> goal(si->getStateSpace());
-        setState(start.get(), request.start);
-        setState(goal.get(), request.goal);
-        pdef->setStartAndGoalStates(start, goal, kGoalThreshold);
-
         const ob::PlannerPtr planner = allocator_(si);
         if (!planner)
             return finish(PlanStatus::NoSolution, "the OMPL planner allocator returned no planner");
         statistics_.optimizing = planner->getSpecs().optimizingPaths;
         statistics_.multithreaded = planner->getSpecs().multithreaded;
-
-        auto objective = std::make_shared<ob::PathLengthOptimizationObjective>(si);
-        if (request.costThreshold)
-            objective->setCostThreshold(ob::Cost(*request.costThreshold));
-        else if (!statistics_.optimizing)
-            objective->setCostThreshold(ob::Cost(std::numeric_limits<double>::infinity()));
-        // else: the default threshold is never met; the convergence monitor ends planning.
-        pdef->setOptimizationObjective(objective);
+        const ob::ProblemDefinitionPtr pdef = problemFor(si, request, statistics_.optimizing);
 
         std::atomic<std::size_t> iterations{0};
-        SolutionMonitor::Rule stopRule;
-        if (request.costThreshold)
-            stopRule.targetCost = *request.costThreshold;
-        else if (!statistics_.optimizing)
-            stopRule.targetCost = std::numeric_limits<double>::infinity();
-        else
-            stopRule.convergence = options_.stopOnConvergence;
-        stopRule.lowerBound = (request.goal - request.start).norm();
-        stopRule.tolerance = options_.convergenceTolerance;
-        stopRule.stallIterations = options_.stallIterations;
+        const SolutionMonitor::Rule stopRule = stopRuleFor(request, statistics_.optimizing, options_);
         SolutionMonitor monitor(stopRule, iterations);
         pdef->setIntermediateSolutionCallback([&monitor](const ob::Planner *, const std::vector<const ob::State *> &,
                                                          const ob::Cost cost) { monitor.report(cost.value()); });
@@ -325,45 +444,15 @@ PlanResult OmplPlanner::solve(const PlanRequest &request, const StopCondition &s
         planner->setProblemDefinition(pdef);
         planner->setup();
 
-        const Clock::time_point deadline = deadlineAfter(started, request.timeLimitS);
-        std::atomic<int> stopReason{static_cast<int>(StopReason::None)};
-        std::mutex stopMutex; // the caller's condition may not be thread-safe; some planners run threads
-        const auto fire = [&stopReason](StopReason reason)
-        {
-            int none = static_cast<int>(StopReason::None);
-            stopReason.compare_exchange_strong(none, static_cast<int>(reason));
-            return true;
-        };
-        const ob::PlannerTerminationCondition ptc(
-            [&]() -> bool
-            {
-                const std::size_t iteration = ++iterations;
-                if (Clock::now() >= deadline)
-                    return fire(StopReason::TimeLimit);
-                {
-                    std::lock_guard<std::mutex> lock(stopMutex);
-                    if (stop())
-                        return fire(StopReason::StopCondition);
-                }
-                if (bestCost && iteration % kBestCostPollPeriod == 0)
-                {
-                    const double cost = std::strtod(bestCost().c_str(), nullptr);
-                    if (std::isfinite(cost))
-                        monitor.report(cost);
-                }
-                if (monitor.done(iteration))
-                    return fire(StopReason::Converged);
-                return false;
-            });
-
+        Termination termination(deadlineAfter(started, request.timeLimitS), stop, bestCost, monitor, iterations);
         monitor.start();
         const Clock::time_point solveStarted = Clock::now();
-        const ob::PlannerStatus status = planner->solve(ptc);
+        const ob::PlannerStatus status = planner->solve(termination.condition());
         statistics_.solveTimeS = secondsSince(solveStarted);
         statistics_.omplStatus = status.asString();
         statistics_.iterations = iterations.load();
         statistics_.progress = monitor.progress();
-        const auto reason = static_cast<StopReason>(stopReason.load());
+        const StopReason reason = termination.reason();
         statistics_.stopReason = describe(reason);
         if (reason == StopReason::Converged && stopRule.targetCost)
             statistics_.stopReason = std::isinf(*stopRule.targetCost) ? "first solution" : "cost threshold met";
@@ -383,22 +472,8 @@ PlanResult OmplPlanner::solve(const PlanRequest &request, const StopCondition &s
                        : std::string("before the stop condition fired");
         };
 
-        switch (static_cast<ob::PlannerStatus::StatusType>(status))
-        {
-        case ob::PlannerStatus::EXACT_SOLUTION:
-        case ob::PlannerStatus::APPROXIMATE_SOLUTION:
-            break;
-        case ob::PlannerStatus::TIMEOUT:
-            if (stoppedFromOutside)
-                return finish(PlanStatus::Timeout, "no path found " + limitText() + omplSays);
-            return finish(PlanStatus::NoSolution, "the planner ended without a path" + omplSays);
-        case ob::PlannerStatus::INVALID_START:
-            return finish(PlanStatus::InvalidStart, "OMPL rejects the start " + formatPoint(request.start) + omplSays);
-        case ob::PlannerStatus::INVALID_GOAL:
-            return finish(PlanStatus::InvalidGoal, "OMPL rejects the goal " + formatPoint(request.goal) + omplSays);
-        default: // UNKNOWN, UNRECOGNIZED_GOAL_TYPE, CRASH, ABORT
-            return finish(PlanStatus::NoSolution, "no path" + omplSays);
-        }
+        if (const auto failed = unsolved(status, stoppedFromOutside, limitText(), omplSays, request))
+            return finish(failed->first, failed->second);
 
         const bool exact = status == ob::PlannerStatus::EXACT_SOLUTION;
         const auto solution = std::dynamic_pointer_cast<og::PathGeometric>(pdef->getSolutionPath());
@@ -425,17 +500,7 @@ PlanResult OmplPlanner::solve(const PlanRequest &request, const StopCondition &s
         }
 
         const Clock::time_point simplifyStarted = Clock::now();
-        std::vector<Vec3> points = toPoints(*solution);
-        if (options_.simplify && solution->getStateCount() > 2)
-        {
-            std::vector<Vec3> simplified = toPoints(simplifyPath(si, *solution, options_.smooth));
-            if (simplified.size() >= 2 && simplified.front() == points.front() && simplified.back() == points.back() &&
-                everySegmentFree(simplified, rule))
-            {
-                points = std::move(simplified);
-                statistics_.simplificationKept = true;
-            }
-        }
+        std::vector<Vec3> points = simplified(si, *solution, rule, options_, statistics_.simplificationKept);
         PlanRequest checkedAs = request;
         if (exact)
             points.back() = request.goal; // within kGoalThreshold of it
