@@ -6,6 +6,7 @@ add_library(auvplan_local
   InitialPathUpdate.cpp
   IpoptSolver.cpp
   LocalPlanner.cpp
+  NmpcConstraints.cpp
   NmpcPlanner.cpp
   NloptSolver.cpp
   NlpSolver.cpp

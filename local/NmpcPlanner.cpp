@@ -3,6 +3,7 @@
 #include "local/HorizonExtension.h"
 #include "local/InitialPathUpdate.h"
 #include "local/IpoptSolver.h"
+#include "local/NmpcConstraints.h"
 #include "local/PathResolution.h"
 #include "local/PlanCheck.h"
 
@@ -30,10 +31,6 @@ constexpr double kFeasibleTolerance = 1e-6;
 constexpr double kAcceptedViolation = 1e-4;
 /// Predicted collision points closer than this to an existing one are the same conflict (m).
 constexpr double kSameConflictDistance = 0.5;
-/// The turn limit holds for consecutive segments at least this fraction of the nominal length.
-constexpr double kTurnSpacing = 0.8;
-/// A relaxed keep-out stays this far inside the current distance (m).
-constexpr double kRelaxation = 1e-3;
 
 /// Distance of a clearance term from its bound at @p states (negative: violated).
 double termSlack(const NmpcProblemSpec &spec, const ClearanceTerm &term, const Path &states)
@@ -97,14 +94,6 @@ int addViolated(const NmpcProblemSpec &full, const Path &at, double activation, 
     return added;
 }
 
-/// The chord allowance L/(2m) of the clearance samples (0 without a segment bound).
-double chordAllowance(const NmpcOptions &options, const LocalPlannerSettings &settings)
-{
-    if (!options.chordMargin || options.segmentLengthFactor <= 0.0)
-        return 0.0;
-    return options.segmentLengthFactor * settings.step / (2.0 * std::max(1, options.samplesPerSegment));
-}
-
 /// A short move straight up the clearance gradient, out of the safety margin it is in.
 std::optional<Path> escapePath(const environment::World &world, const Vec3 &x, double radius, double target,
                                double maxLength)
@@ -131,12 +120,6 @@ std::optional<Path> escapePath(const environment::World &world, const Vec3 &x, d
 double secondsSince(Clock::time_point start)
 {
     return std::chrono::duration<double>(Clock::now() - start).count();
-}
-
-/// Surface distance of a static shape from a point.
-double surfaceDistance(const environment::StaticShape &shape, const Vec3 &p)
-{
-    return environment::signedDistance(shape, p);
 }
 
 /// The moving obstacles that can come near the horizon region during the plan.
@@ -355,127 +338,12 @@ NmpcProblemSpec NmpcPlanner::buildProblem(const HorizonContext &ctx, const NmpcO
     spec.initialGuess =
         options.warmStart && ctx.warm ? resolveAlong(ctx.route, n) : straightPath(ctx.start, ctx.end, n);
 
-    const bool bounded = options.segmentLengthFactor > 0.0;
-    const double L = options.segmentLengthFactor * s.step;
-    const int m = std::max(1, options.samplesPerSegment);
-    const double chord = chordAllowance(options, s);
-    const double keep = s.vehicleRadius + s.safetyMargin + chord;
-    const double total = bounded ? n * L : std::numeric_limits<double>::infinity();
-    const bool cull = options.cullObstacles && bounded;
-    const bool perSample = options.perSampleCulling && bounded;
-    if (bounded)
-        spec.maxSegmentLength = L;
-
-    // Adds obstacle o (surface distance function dist) with its clearance samples.
-    const auto addObstacle = [&](NlpObstacle o, double surfaceKeep, const auto &dist)
-    {
-        const double d0 = dist(ctx.start);
-        const double dN = dist(ctx.end);
-        if (cull && d0 + dN >= total + 2.0 * surfaceKeep)
-            return; // no path of n segments <= L can come within surfaceKeep
-        // Already closer than the keep-out at a fixed end: keep what there is (never below it).
-        const double effective = std::min({surfaceKeep, d0 - kRelaxation, dN - kRelaxation});
-        const double extra = effective - surfaceKeep; // <= 0
-        o.keepOut += extra;
-        const int index = static_cast<int>(spec.obstacles.size());
-        bool any = false;
-        for (int i = 0; i < n; ++i)
-        {
-            for (int a = 0; a < m; ++a)
-            {
-                if (i == 0 && a == 0)
-                    continue; // x_0 is fixed
-                const double alpha = static_cast<double>(a) / m;
-                const double position = i + alpha;
-                if (perSample && (d0 >= position * L + effective || dN >= (n - position) * L + effective))
-                    continue;
-                spec.clearanceTerms.push_back({index, i, alpha});
-                any = true;
-            }
-        }
-        if (any)
-            spec.obstacles.push_back(o);
-    };
-
-    std::vector<int> candidates;
-    if (cull)
-    {
-        const Vec3 middle = 0.5 * (ctx.start + ctx.end);
-        const environment::Aabb region{middle.array() - (0.5 * total + keep), middle.array() + (0.5 * total + keep)};
-        world.staticObstaclesNear(region, candidates);
-    }
-    else
-    {
-        candidates.resize(world.obstacles().size());
-        for (std::size_t j = 0; j < candidates.size(); ++j)
-            candidates[j] = static_cast<int>(j);
-    }
-    for (const int j : candidates)
-    {
-        const environment::StaticShape &shape = world.obstacles()[static_cast<std::size_t>(j)];
-        NlpObstacle o;
-        o.source = j;
-        if (const auto *sphere = std::get_if<environment::Sphere>(&shape))
-        {
-            o.shape = NlpObstacle::Shape::Sphere;
-            o.center = sphere->center;
-            o.keepOut = sphere->radius + keep;
-        }
-        else
-        {
-            const auto &box = std::get<environment::Box>(shape);
-            o.shape = NlpObstacle::Shape::Box;
-            o.min = box.min;
-            o.max = box.max;
-            o.keepOut = keep;
-        }
-        addObstacle(o, keep, [&shape](const Vec3 &p) { return surfaceDistance(shape, p); });
-    }
-    for (const NlpObstacle &predicted : ctx.predicted)
-    {
-        NlpObstacle o = predicted;
-        const double obstacleRadius = predicted.keepOut; // its radius plus the moving margin
-        o.keepOut = obstacleRadius + keep;
-        addObstacle(o, keep, [&](const Vec3 &p) { return (p - predicted.center).norm() - obstacleRadius; });
-    }
-
-    // Bounds (the centre stays inside) and the net bottom as variable bounds; the net wall.
-    spec.hasStateBounds = true;
-    spec.stateBounds = world.bounds();
-    if (const auto &cage = world.cage())
-    {
-        const double bottom = cage->depth - s.vehicleRadius - cage->netClearance - s.safetyMargin;
-        spec.stateBounds.max.z() =
-            std::min(spec.stateBounds.max.z(), std::max(bottom, std::max(ctx.start.z(), ctx.end.z())));
-        const auto radial = [&](const Vec3 &p)
-        { return std::hypot(p.x() - cage->center.x(), p.y() - cage->center.y()); };
-        const double wall = cage->radius - s.vehicleRadius - cage->netClearance - s.safetyMargin;
-        const double rc = std::max({wall, radial(ctx.start) + kRelaxation, radial(ctx.end) + kRelaxation});
-        const Vec3 middle = 0.5 * (ctx.start + ctx.end);
-        if (!cull || radial(middle) + 0.5 * total >= rc)
-        {
-            spec.cageCenter = cage->center;
-            spec.cageMaxRadius = rc;
-        }
-    }
-    for (int k = 0; k < 3; ++k)
-        spec.stateBounds.max[k] = std::max(spec.stateBounds.max[k], spec.stateBounds.min[k]);
-
-    // Vehicle limits.
-    if (s.maxTurnAngle)
-    {
-        const double l = std::max(1e-6, pathLength(spec.initialGuess) / n);
-        // With every segment at least lmin long the second-difference bound limits the angle
-        // exactly (NmpcProblem.h); lmin leaves the segments room around the nominal l.
-        const double lmin = kTurnSpacing * l;
-        spec.maxSecondDifference = 2.0 * (1.0 - std::cos(*s.maxTurnAngle)) * lmin * lmin;
-        spec.minSegmentLength = lmin;
-        spec.nominalSegmentLength = l;
-        if (ctx.heading && ctx.heading->norm() > 0.5)
-            spec.initialDirection = ctx.heading->normalized();
-    }
-    if (s.maxClimbAngle)
-        spec.maxClimbTangent = std::tan(*s.maxClimbAngle);
+    const CullingRule rule = cullingRuleFor(options, s, n);
+    if (rule.bounded)
+        spec.maxSegmentLength = rule.segmentLength;
+    addObstacleTerms(spec, ctx, world, rule);
+    addWorldLimits(spec, ctx, world, s, rule);
+    addVehicleLimits(spec, ctx, s);
 
     // Active perception (eq. 7).
     PerceptionSettings perception;

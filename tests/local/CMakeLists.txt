@@ -7,6 +7,7 @@ auvplan_add_test_suite(test_local
     IpoptSolverTest.cpp
     NloptSolverTest.cpp
     NmpcPlannerTest.cpp
+    NmpcConstraintsTest.cpp
     NmpcProblemTest.cpp
     PathResolutionTest.cpp
   LIBS auvplan_local auvplan_planners auvplan_scenario)

@@ -1,0 +1,162 @@
+#include "local/NmpcConstraints.h"
+
+#include <algorithm>
+#include <cmath>
+#include <limits>
+#include <vector>
+
+namespace auvplan::local
+{
+namespace
+{
+/// The turn limit holds for consecutive segments at least this fraction of the nominal length.
+constexpr double kTurnSpacing = 0.8;
+/// A relaxed keep-out stays this far inside the current distance (m).
+constexpr double kRelaxation = 1e-3;
+} // namespace
+
+double chordAllowance(const NmpcOptions &options, const LocalPlannerSettings &settings)
+{
+    if (!options.chordMargin || options.segmentLengthFactor <= 0.0)
+        return 0.0;
+    return options.segmentLengthFactor * settings.step / (2.0 * std::max(1, options.samplesPerSegment));
+}
+
+CullingRule cullingRuleFor(const NmpcOptions &options, const LocalPlannerSettings &s, int intervals)
+{
+    CullingRule rule;
+    rule.bounded = options.segmentLengthFactor > 0.0;
+    rule.segmentLength = options.segmentLengthFactor * s.step;
+    rule.samples = std::max(1, options.samplesPerSegment);
+    rule.keep = s.vehicleRadius + s.safetyMargin + chordAllowance(options, s);
+    rule.total = rule.bounded ? intervals * rule.segmentLength : std::numeric_limits<double>::infinity();
+    rule.cull = options.cullObstacles && rule.bounded;
+    rule.perSample = options.perSampleCulling && rule.bounded;
+    return rule;
+}
+
+void addObstacleTerms(NmpcProblemSpec &spec, const HorizonContext &ctx, const environment::World &world,
+                      const CullingRule &rule)
+{
+    const int n = spec.intervals;
+    // Adds obstacle o (surface distance function dist) with its clearance samples.
+    const auto addObstacle = [&](NlpObstacle o, double surfaceKeep, const auto &dist)
+    {
+        const double d0 = dist(ctx.start);
+        const double dN = dist(ctx.end);
+        if (rule.cull && d0 + dN >= rule.total + 2.0 * surfaceKeep)
+            return; // no path of n segments <= L can come within surfaceKeep
+        // Already closer than the keep-out at a fixed end: keep what there is (never below it).
+        const double effective = std::min({surfaceKeep, d0 - kRelaxation, dN - kRelaxation});
+        const double extra = effective - surfaceKeep; // <= 0
+        o.keepOut += extra;
+        const int index = static_cast<int>(spec.obstacles.size());
+        bool any = false;
+        for (int i = 0; i < n; ++i)
+        {
+            for (int a = 0; a < rule.samples; ++a)
+            {
+                if (i == 0 && a == 0)
+                    continue; // x_0 is fixed
+                const double alpha = static_cast<double>(a) / rule.samples;
+                const double position = i + alpha;
+                if (rule.perSample && (d0 >= position * rule.segmentLength + effective ||
+                                       dN >= (n - position) * rule.segmentLength + effective))
+                    continue;
+                spec.clearanceTerms.push_back({index, i, alpha});
+                any = true;
+            }
+        }
+        if (any)
+            spec.obstacles.push_back(o);
+    };
+
+    std::vector<int> candidates;
+    if (rule.cull)
+    {
+        const Vec3 middle = 0.5 * (ctx.start + ctx.end);
+        const environment::Aabb region{middle.array() - (0.5 * rule.total + rule.keep),
+                                       middle.array() + (0.5 * rule.total + rule.keep)};
+        world.staticObstaclesNear(region, candidates);
+    }
+    else
+    {
+        candidates.resize(world.obstacles().size());
+        for (std::size_t j = 0; j < candidates.size(); ++j)
+            candidates[j] = static_cast<int>(j);
+    }
+    for (const int j : candidates)
+    {
+        const environment::StaticShape &shape = world.obstacles()[static_cast<std::size_t>(j)];
+        NlpObstacle o;
+        o.source = j;
+        if (const auto *sphere = std::get_if<environment::Sphere>(&shape))
+        {
+            o.shape = NlpObstacle::Shape::Sphere;
+            o.center = sphere->center;
+            o.keepOut = sphere->radius + rule.keep;
+        }
+        else
+        {
+            const auto &box = std::get<environment::Box>(shape);
+            o.shape = NlpObstacle::Shape::Box;
+            o.min = box.min;
+            o.max = box.max;
+            o.keepOut = rule.keep;
+        }
+        addObstacle(o, rule.keep, [&shape](const Vec3 &p) { return environment::signedDistance(shape, p); });
+    }
+    for (const NlpObstacle &predicted : ctx.predicted)
+    {
+        NlpObstacle o = predicted;
+        const double obstacleRadius = predicted.keepOut; // its radius plus the moving margin
+        o.keepOut = obstacleRadius + rule.keep;
+        addObstacle(o, rule.keep, [&](const Vec3 &p) { return (p - predicted.center).norm() - obstacleRadius; });
+    }
+}
+
+void addWorldLimits(NmpcProblemSpec &spec, const HorizonContext &ctx, const environment::World &world,
+                    const LocalPlannerSettings &s, const CullingRule &rule)
+{
+    // Bounds (the centre stays inside) and the net bottom as variable bounds; the net wall.
+    spec.hasStateBounds = true;
+    spec.stateBounds = world.bounds();
+    if (const auto &cage = world.cage())
+    {
+        const double bottom = cage->depth - s.vehicleRadius - cage->netClearance - s.safetyMargin;
+        spec.stateBounds.max.z() =
+            std::min(spec.stateBounds.max.z(), std::max(bottom, std::max(ctx.start.z(), ctx.end.z())));
+        const auto radial = [&](const Vec3 &p)
+        { return std::hypot(p.x() - cage->center.x(), p.y() - cage->center.y()); };
+        const double wall = cage->radius - s.vehicleRadius - cage->netClearance - s.safetyMargin;
+        const double rc = std::max({wall, radial(ctx.start) + kRelaxation, radial(ctx.end) + kRelaxation});
+        const Vec3 middle = 0.5 * (ctx.start + ctx.end);
+        if (!rule.cull || radial(middle) + 0.5 * rule.total >= rc)
+        {
+            spec.cageCenter = cage->center;
+            spec.cageMaxRadius = rc;
+        }
+    }
+    for (int k = 0; k < 3; ++k)
+        spec.stateBounds.max[k] = std::max(spec.stateBounds.max[k], spec.stateBounds.min[k]);
+}
+
+void addVehicleLimits(NmpcProblemSpec &spec, const HorizonContext &ctx, const LocalPlannerSettings &s)
+{
+    if (s.maxTurnAngle)
+    {
+        const double l = std::max(1e-6, pathLength(spec.initialGuess) / spec.intervals);
+        // With every segment at least lmin long the second-difference bound limits the angle
+        // exactly (NmpcProblem.h); lmin leaves the segments room around the nominal l.
+        const double lmin = kTurnSpacing * l;
+        spec.maxSecondDifference = 2.0 * (1.0 - std::cos(*s.maxTurnAngle)) * lmin * lmin;
+        spec.minSegmentLength = lmin;
+        spec.nominalSegmentLength = l;
+        if (ctx.heading && ctx.heading->norm() > 0.5)
+            spec.initialDirection = ctx.heading->normalized();
+    }
+    if (s.maxClimbAngle)
+        spec.maxClimbTangent = std::tan(*s.maxClimbAngle);
+}
+
+} // namespace auvplan::local

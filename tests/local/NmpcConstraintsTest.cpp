@@ -1,0 +1,122 @@
+// The NMPC's constraints from the world: culling is sound (no obstacle or sample a path of
+// bounded segments could reach is left out), and what is left out is really out of reach.
+#include "local/NmpcConstraints.h"
+
+#include <gtest/gtest.h>
+
+#include <algorithm>
+#include <random>
+#include <variant>
+
+namespace auvplan::local
+{
+namespace
+{
+using environment::Sphere;
+
+TEST(NmpcConstraints, CullingNeverLeavesOutAnObstacleABoundedPathCanReach)
+{
+    std::mt19937 rng(20261215); // seeded: a failure replays
+    std::uniform_real_distribution<double> u(0.0, 1.0);
+    environment::WorldDescription d;
+    d.bounds = {{-40, -40, 0}, {40, 40, 30}};
+    for (int j = 0; j < 400; ++j) // far and near
+        d.obstacles.emplace_back(Sphere{Vec3(-35 + 70 * u(rng), -35 + 70 * u(rng), 2 + 26 * u(rng)), 0.3 + u(rng)});
+    for (int j = 0; j < 40; ++j) // around the horizon, some within reach of its paths
+        d.obstacles.emplace_back(Sphere{Vec3(-2 + 12 * u(rng), -4 + 8 * u(rng), 12 + 6 * u(rng)), 0.2 + 0.3 * u(rng)});
+    const auto world = environment::World::create(d);
+
+    LocalPlannerSettings settings;
+    NmpcOptions options; // segment bound, culling and per-sample culling on
+    HorizonContext ctx;
+    ctx.start = Vec3(0, 0, 15);
+    ctx.end = Vec3(8, 2, 15);
+    ctx.intervals = 10;
+    NmpcProblemSpec spec;
+    spec.start = ctx.start;
+    spec.end = ctx.end;
+    spec.intervals = ctx.intervals;
+    const CullingRule rule = cullingRuleFor(options, settings, spec.intervals);
+    ASSERT_TRUE(rule.cull && rule.perSample);
+    addObstacleTerms(spec, ctx, *world, rule);
+    ASSERT_GT(spec.obstacles.size(), 0u);
+    ASSERT_LT(spec.obstacles.size(), world->obstacles().size()); // it does cull
+
+    // Random paths x_0 .. x_n with every segment <= L: a state within the keep-out of an
+    // obstacle means that obstacle (and a term at that state) is in the NLP.
+    const double L = rule.segmentLength;
+    int reached = 0;
+    for (int trial = 0; trial < 2000; ++trial)
+    {
+        Path path{ctx.start};
+        for (int i = 1; i < spec.intervals; ++i)
+        {
+            // Any step <= L that can still get to x_N in the remaining steps.
+            const int left = spec.intervals - i;
+            for (int attempt = 0; attempt < 50; ++attempt)
+            {
+                const Vec3 step = Vec3(u(rng) - 0.5, u(rng) - 0.5, u(rng) - 0.5).normalized() * L * u(rng);
+                const Vec3 next = path.back() + step;
+                if ((ctx.end - next).norm() <= left * L)
+                {
+                    path.push_back(next);
+                    break;
+                }
+            }
+            if (static_cast<int>(path.size()) != i + 1)
+                path.push_back(path.back() + (ctx.end - path.back()) / (left + 1));
+        }
+        path.push_back(ctx.end);
+        for (std::size_t i = 1; i + 1 < path.size(); ++i)
+        {
+            for (std::size_t j = 0; j < world->obstacles().size(); ++j)
+            {
+                const double gap = environment::signedDistance(world->obstacles()[j], path[i]);
+                const auto in = std::find_if(spec.obstacles.begin(), spec.obstacles.end(),
+                                             [j](const NlpObstacle &o) { return o.source == static_cast<int>(j); });
+                if (in == spec.obstacles.end())
+                {
+                    // Culled: no bounded path may come within the full keep-out.
+                    ASSERT_GE(gap, rule.keep) << "culled obstacle " << j << " reached at state " << i;
+                    continue;
+                }
+                // In the NLP, with its keep-out (relaxed when an end already was closer).
+                const double keep = in->keepOut - std::get<Sphere>(world->obstacles()[j]).radius;
+                if (gap >= keep)
+                    continue;
+                ++reached;
+                const int index = static_cast<int>(in - spec.obstacles.begin());
+                const bool term =
+                    std::any_of(spec.clearanceTerms.begin(), spec.clearanceTerms.end(),
+                                [&](const ClearanceTerm &t)
+                                { return t.obstacle == index && t.segment == static_cast<int>(i) && t.alpha == 0.0; });
+                ASSERT_TRUE(term) << "no term for obstacle " << j << " at state " << i << " (gap " << gap
+                                  << " < keep-out " << keep << ")";
+            }
+        }
+    }
+    EXPECT_GT(reached, 0) << "the random paths never came near an obstacle: the test proves nothing";
+}
+
+TEST(NmpcConstraints, WithoutASegmentBoundNothingIsCulled)
+{
+    environment::WorldDescription d;
+    d.bounds = {{-40, -40, 0}, {40, 40, 30}};
+    d.obstacles.emplace_back(Sphere{Vec3(35, 35, 25), 1.0});
+    const auto world = environment::World::create(d);
+    NmpcOptions thesis = NmpcOptions::thesis();
+    HorizonContext ctx;
+    ctx.start = Vec3(0, 0, 15);
+    ctx.end = Vec3(8, 2, 15);
+    NmpcProblemSpec spec;
+    spec.start = ctx.start;
+    spec.end = ctx.end;
+    spec.intervals = 10;
+    const CullingRule rule = cullingRuleFor(thesis, LocalPlannerSettings{}, spec.intervals);
+    EXPECT_FALSE(rule.cull);
+    addObstacleTerms(spec, ctx, *world, rule);
+    ASSERT_EQ(spec.obstacles.size(), 1u);                 // 50 m away, still in the NLP (the thesis as written)
+    EXPECT_EQ(spec.clearanceTerms.size(), 10u * 2u - 1u); // states and midpoints, x_0 fixed
+}
+} // namespace
+} // namespace auvplan::local
