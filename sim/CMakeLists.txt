@@ -5,6 +5,7 @@ add_library(auvplan_sim
   Inspection.cpp
   Mission.cpp
   Observer.cpp
+  Scoring.cpp
   VehicleModel.cpp)
 add_library(auvplan::sim ALIAS auvplan_sim)
 auvplan_layout(auvplan_sim PRIVATE common environment global local planners scenario verify sim)

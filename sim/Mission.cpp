@@ -5,6 +5,7 @@
 #include "planners/Planners.h"
 #include "sim/Inspection.h"
 #include "sim/Observer.h"
+#include "sim/Scoring.h"
 #include "sim/VehicleModel.h"
 #include "verify/SafetyCheck.h"
 
@@ -143,56 +144,16 @@ public:
             if (!v.done)
                 v.outcome.duration = t;
         }
-        // The independent check, against the true world and the other vehicles.
+        // The independent check, against the true world and the other vehicles, then the verdict.
         std::vector<VehicleTrack> tracks;
         for (const VehicleRun &v : vehicles_)
-        {
-            MotionLimits limits;
-            limits.speed = v.spec->speed;
-            limits.maxTurnAngle = scenario_.planner.local.maxTurnAngle;
-            limits.maxClimbAngle = scenario_.planner.local.maxClimbAngle;
-            tracks.push_back({v.outcome.name, v.spec->radius, &v.outcome.trajectory, limits});
-        }
+            tracks.push_back(
+                {v.outcome.name, v.spec->radius, &v.outcome.trajectory, motionLimitsFor(scenario_, *v.spec)});
         const std::vector<SafetyReport> safety = checkTrajectories(world_, tracks, options_.safetySubStep);
-        result_.success = true;
-        for (std::size_t i = 0; i < vehicles_.size(); ++i)
-        {
-            VehicleOutcome &o = vehicles_[i].outcome;
-            o.collided = safety[i].collided;
-            o.minClearance = safety[i].minClearance;
-            o.minClearanceWhat = safety[i].minClearanceWhat;
-            o.collisionDetail = safety[i].firstCollision;
-            o.motion = {
-                safety[i].maxStep,        safety[i].maxTurnAngle,    safety[i].maxClimbAngle,       safety[i].jumps,
-                safety[i].turnViolations, safety[i].climbViolations, safety[i].firstMotionViolation};
-            o.goalsReached = static_cast<std::size_t>(
-                std::count_if(o.goals.begin(), o.goals.end(), [](const GoalOutcome &g) { return g.reached; }));
-            o.pathLength = 0.0;
-            for (std::size_t k = 1; k < o.trajectory.size(); ++k)
-                o.pathLength += (o.trajectory[k].position - o.trajectory[k - 1].position).norm();
-            std::sort(o.poisObserved.begin(), o.poisObserved.end());
-            const bool ok = !o.collided && o.motion.ok() && o.goalsReached == o.goals.size();
-            if (!ok && result_.failureReason == FailureReason::None)
-            {
-                if (o.collided)
-                    fail(FailureReason::Collision, fmt::format("{} collided: {}", o.name, o.collisionDetail));
-                else if (!o.motion.ok())
-                    fail(FailureReason::MotionCheck,
-                         fmt::format("{} failed the motion check: {}", o.name, o.motion.firstViolation));
-                else
-                {
-                    for (const GoalOutcome &g : o.goals)
-                        if (!g.reached)
-                        {
-                            fail(g.reason == FailureReason::None ? FailureReason::Unexplained : g.reason,
-                                 fmt::format("{} did not reach goal {}: {}", o.name, formatPoint(g.goal), g.detail));
-                            break;
-                        }
-                }
-            }
-            result_.success = result_.success && ok;
-            result_.vehicles.push_back(std::move(o));
-        }
+        std::vector<VehicleOutcome> outcomes;
+        for (VehicleRun &v : vehicles_)
+            outcomes.push_back(std::move(v.outcome));
+        scoreRun(result_, std::move(outcomes), safety);
         result_.wallTime = std::chrono::duration<double>(Clock::now() - started).count();
         return std::move(result_);
     }

@@ -2,6 +2,7 @@
 // observer (what it perceives of the moving world), with today's kinematic vehicle and exact
 // perception as their first implementations.
 #include "sim/Observer.h"
+#include "sim/Scoring.h"
 #include "sim/VehicleModel.h"
 
 #include <gtest/gtest.h>
@@ -68,6 +69,57 @@ TEST(ExactObserver, SeesEveryObstacleAndEveryOtherVehicleAsTheyAre)
     const ExactObserver knowing(*world, 0.05, true);
     EXPECT_EQ(knowing.observe(1, 0.2, vehicles, 0.2)[0].knownMotion, &world->movingObstacles()[0].motion);
     EXPECT_EQ(knowing.observe(1, 0.2, vehicles, 0.2)[1].id, kVehicleIdBase + 0);
+}
+TEST(Scoring, TheFirstFailureIsTypedCollisionsBeforeMotionBeforeGoals)
+{
+    const auto outcome = [](const std::string &name, bool reached)
+    {
+        VehicleOutcome o;
+        o.name = name;
+        GoalOutcome g;
+        g.goal = Vec3(1, 2, 3);
+        g.reached = reached;
+        if (!reached)
+        {
+            g.reason = FailureReason::Stuck;
+            g.detail = "stuck: no progress after 8 global replans";
+        }
+        o.goals.push_back(g);
+        o.trajectory = {{0.0, Vec3(0, 0, 0)}, {1.0, Vec3(3, 4, 0)}};
+        return o;
+    };
+    SafetyReport clean;
+    clean.minClearance = 1.0;
+    SafetyReport hit = clean;
+    hit.collided = true;
+    hit.firstCollision = "static obstacle 0 at t = 0.50 s";
+    SafetyReport jumped = clean;
+    jumped.jumps = 1;
+    jumped.firstMotionViolation = "a jump at t = 0.50 s";
+
+    MissionResult ok;
+    scoreRun(ok, {outcome("a", true), outcome("b", true)}, {clean, clean});
+    EXPECT_TRUE(ok.success);
+    EXPECT_EQ(ok.failureReason, FailureReason::None);
+    ASSERT_EQ(ok.vehicles.size(), 2u);
+    EXPECT_DOUBLE_EQ(ok.vehicles[0].pathLength, 5.0);
+    EXPECT_EQ(ok.vehicles[0].goalsReached, 1u);
+
+    MissionResult stuck;
+    scoreRun(stuck, {outcome("a", false), outcome("b", true)}, {clean, jumped});
+    EXPECT_FALSE(stuck.success);
+    EXPECT_EQ(stuck.failureReason, FailureReason::Stuck); // vehicle order: a's goal comes first
+    EXPECT_EQ(stuck.failure, "a did not reach goal [1.00, 2.00, 3.00]: stuck: no progress after 8 global replans");
+
+    MissionResult collided;
+    scoreRun(collided, {outcome("a", true), outcome("b", false)}, {hit, clean});
+    EXPECT_EQ(collided.failureReason, FailureReason::Collision);
+    EXPECT_EQ(collided.failure, "a collided: static obstacle 0 at t = 0.50 s");
+
+    MissionResult motion;
+    scoreRun(motion, {outcome("a", false)}, {jumped}); // a jump outranks the goal it missed
+    EXPECT_EQ(motion.failureReason, FailureReason::MotionCheck);
+    EXPECT_EQ(motion.failure, "a failed the motion check: a jump at t = 0.50 s");
 }
 } // namespace
 } // namespace auvplan::mission

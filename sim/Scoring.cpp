@@ -1,0 +1,67 @@
+#include "sim/Scoring.h"
+
+#include <fmt/format.h>
+
+#include <algorithm>
+
+namespace auvplan::mission
+{
+MotionLimits motionLimitsFor(const Scenario &scenario, const VehicleSpec &vehicle)
+{
+    MotionLimits limits;
+    limits.speed = vehicle.speed;
+    limits.maxTurnAngle = scenario.planner.local.maxTurnAngle;
+    limits.maxClimbAngle = scenario.planner.local.maxClimbAngle;
+    return limits;
+}
+
+void scoreRun(MissionResult &result, std::vector<VehicleOutcome> vehicles, const std::vector<SafetyReport> &safety)
+{
+    const auto fail = [&result](FailureReason reason, std::string detail)
+    {
+        result.failureReason = reason;
+        result.failure = std::move(detail);
+    };
+    result.success = true;
+    for (std::size_t i = 0; i < vehicles.size(); ++i)
+    {
+        VehicleOutcome &o = vehicles[i];
+        const SafetyReport &check = safety[i];
+        o.collided = check.collided;
+        o.minClearance = check.minClearance;
+        o.minClearanceWhat = check.minClearanceWhat;
+        o.collisionDetail = check.firstCollision;
+        o.motion = {check.maxStep,        check.maxTurnAngle,    check.maxClimbAngle,       check.jumps,
+                    check.turnViolations, check.climbViolations, check.firstMotionViolation};
+        o.goalsReached = static_cast<std::size_t>(
+            std::count_if(o.goals.begin(), o.goals.end(), [](const GoalOutcome &g) { return g.reached; }));
+        o.pathLength = 0.0;
+        for (std::size_t k = 1; k < o.trajectory.size(); ++k)
+            o.pathLength += (o.trajectory[k].position - o.trajectory[k - 1].position).norm();
+        std::sort(o.poisObserved.begin(), o.poisObserved.end());
+        const bool ok = !o.collided && o.motion.ok() && o.goalsReached == o.goals.size();
+        if (!ok && result.failureReason == FailureReason::None)
+        {
+            if (o.collided)
+                fail(FailureReason::Collision, fmt::format("{} collided: {}", o.name, o.collisionDetail));
+            else if (!o.motion.ok())
+                fail(FailureReason::MotionCheck,
+                     fmt::format("{} failed the motion check: {}", o.name, o.motion.firstViolation));
+            else
+            {
+                for (const GoalOutcome &g : o.goals)
+                    if (!g.reached)
+                    {
+                        fail(g.reason == FailureReason::None ? FailureReason::Unexplained : g.reason,
+                             fmt::format("{} did not reach goal {}: {}", o.name, environment::formatPoint(g.goal, 2),
+                                         g.detail));
+                        break;
+                    }
+            }
+        }
+        result.success = result.success && ok;
+        result.vehicles.push_back(std::move(o));
+    }
+}
+
+} // namespace auvplan::mission
