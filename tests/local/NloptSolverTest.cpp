@@ -201,6 +201,13 @@ TEST(NloptSolver, InvalidInputIsRejectedBeforeSolving)
     const SolveReport badProblem = solver.solve(NmpcProblem(broken), untimed());
     EXPECT_EQ(badProblem.status, SolverStatus::InvalidInput);
     EXPECT_FALSE(badProblem.hasFeasiblePoint());
+
+    // Options by name are Ipopt's: SLSQP refuses them instead of ignoring them.
+    SolveOptions named = untimed();
+    named.solverOptions = {{"mu_init", "0.1"}};
+    const SolveReport refused = solver.solve(hard, named);
+    EXPECT_EQ(refused.status, SolverStatus::InvalidInput);
+    EXPECT_NE(refused.message.find("mu_init"), std::string::npos) << refused.message;
 }
 
 TEST(NloptSolver, OneIntervalHasNothingToOptimiseAndIsSolved)
