@@ -42,33 +42,41 @@ std::vector<Sphere> caseStudyOneObstacles()
     return spheres;
 }
 
-/// Ipopt's own defaults, also when a solve is a warm start (auvplan's warm start changes
-/// mu_init, bound_push and bound_frac; the solver options put them back).
-local::SolveOptions ipoptDefaults()
+/// The options of a row: those of each solve and those of the Ipopt backend.
+struct OptionSet
 {
-    local::SolveOptions o;
-    o.tolerance = 1e-8;
-    o.acceptableTolerance = 1e-6;
-    o.maxIterations = 3000;
-    o.adaptiveBarrier = false;
-    o.lightweightLinearAlgebra = false;
-    o.solverOptions = {{"mu_init", "0.1"}, {"bound_push", "0.01"}, {"bound_frac", "0.01"}};
+    local::SolveOptions solve;
+    local::IpoptOptions ipopt;
+};
+
+/// Ipopt's own defaults, also when a solve is a warm start (auvplan's warm start changes
+/// mu_init, bound_push and bound_frac; the named options put them back).
+OptionSet ipoptDefaults()
+{
+    OptionSet o;
+    o.solve.tolerance = 1e-8;
+    o.solve.acceptableTolerance = 1e-6;
+    o.solve.maxIterations = 3000;
+    o.ipopt = local::IpoptOptions::ipoptDefaults();
+    o.ipopt.named = {{"mu_init", "0.1"}, {"bound_push", "0.01"}, {"bound_frac", "0.01"}};
     return o;
 }
 
-std::string describe(const local::SolveOptions &o)
+std::string describe(const OptionSet &set)
 {
+    const local::SolveOptions &o = set.solve;
+    const local::IpoptOptions &ip = set.ipopt;
     std::string text =
         fmt::format("Ipopt tol {:g}, acceptable_tol {:g}, acceptable_iter {}, acceptable_constr_viol_tol "
                     "{:g}, max_soc {}, constr_mult_init_max {:g}, mumps_pivot_order {}, "
                     "min_refinement_steps {}, mu_strategy {}, max_iter {}",
-                    o.tolerance, o.acceptableTolerance, o.lightweightLinearAlgebra ? 1 : 15,
-                    o.lightweightLinearAlgebra ? 1e-6 : 1e-2, o.lightweightLinearAlgebra ? 0 : 4,
-                    o.lightweightLinearAlgebra ? 0.0 : 1000.0, o.lightweightLinearAlgebra ? "0 (AMD)" : "7 (auto)",
-                    o.lightweightLinearAlgebra ? 0 : 1, o.adaptiveBarrier ? "adaptive" : "monotone", o.maxIterations);
-    if (o.solverOptions.empty())
+                    o.tolerance, o.acceptableTolerance, ip.lightweightLinearAlgebra ? 1 : 15,
+                    ip.lightweightLinearAlgebra ? 1e-6 : 1e-2, ip.lightweightLinearAlgebra ? 0 : 4,
+                    ip.lightweightLinearAlgebra ? 0.0 : 1000.0, ip.lightweightLinearAlgebra ? "0 (AMD)" : "7 (auto)",
+                    ip.lightweightLinearAlgebra ? 0 : 1, ip.adaptiveBarrier ? "adaptive" : "monotone", o.maxIterations);
+    if (ip.named.empty())
         text += ", mu_init 0.1 (cold) / 1e-3 (warm start), bound_push and bound_frac 1e-2 (cold) / 1e-6 (warm)";
-    for (const auto &[key, value] : o.solverOptions)
+    for (const auto &[key, value] : ip.named)
         text += fmt::format(", {} {}", key, value);
     return text;
 }
@@ -135,8 +143,8 @@ std::vector<NmpcBenchmarkRow> runNmpcBenchmark(const NmpcBenchmarkOptions &optio
                                                const std::function<void(const NmpcBenchmarkRow &)> &progress)
 {
     const std::vector<Sphere> all = caseStudyOneObstacles();
-    const local::SolveOptions auvplanOptions = local::NmpcOptions{}.solve;
-    const local::SolveOptions defaultOptions = ipoptDefaults();
+    const OptionSet auvplanOptions{local::NmpcOptions{}.solve, local::NmpcOptions{}.ipopt};
+    const OptionSet defaultOptions = ipoptDefaults();
     std::vector<NmpcBenchmarkRow> rows;
     const auto emit = [&rows, &progress](NmpcBenchmarkRow row)
     {
@@ -159,17 +167,19 @@ std::vector<NmpcBenchmarkRow> runNmpcBenchmark(const NmpcBenchmarkOptions &optio
             local::NmpcPlanner planner(world, settings);
             planner.setReference({kStart, kGoal});
             local::NmpcOptions onDefaults;
-            onDefaults.solve = defaultOptions;
+            onDefaults.solve = defaultOptions.solve;
+            onDefaults.ipopt = defaultOptions.ipopt;
             local::NmpcPlanner shadow(world, settings, onDefaults);
             shadow.setReference({kStart, kGoal});
 
             const local::NmpcOptions thesis = local::NmpcOptions::thesis();
-            local::SolveOptions seedDefault = defaultOptions;
-            seedDefault.solverOptions.clear(); // the seed always starts cold: Ipopt's defaults as they are
-            seedDefault.wallTimeLimitS = 60.0;
-            local::SolveOptions seedTuned = auvplanOptions;
-            seedTuned.wallTimeLimitS = 60.0;
-            local::IpoptSolver seedSolver;
+            OptionSet seedDefault = defaultOptions;
+            seedDefault.ipopt.named.clear(); // the seed always starts cold: Ipopt's defaults as they are
+            seedDefault.solve.wallTimeLimitS = 60.0;
+            OptionSet seedTuned = auvplanOptions;
+            seedTuned.solve.wallTimeLimitS = 60.0;
+            local::IpoptSolver seedDefaultSolver(seedDefault.ipopt);
+            local::IpoptSolver seedTunedSolver(seedTuned.ipopt);
             local::NloptSolver slsqp;
             // The thesis's formulation is slow at long horizons (SLSQP, being dense, very):
             // those rows time a sample of the cycles, the same cycles for both option sets.
@@ -208,7 +218,7 @@ std::vector<NmpcBenchmarkRow> runNmpcBenchmark(const NmpcBenchmarkOptions &optio
                     started = Clock::now();
                     {
                         const local::NmpcProblem problem(planner.buildProblem(*context, thesis));
-                        const local::SolveReport report = seedSolver.solve(problem, seedDefault);
+                        const local::SolveReport report = seedDefaultSolver.solve(problem, seedDefault.solve);
                         const bool ok = report.hasFeasiblePoint() && pathOk(problem.states(report.x.data()));
                         seedOnDefault.add(millisecondsSince(started), report.iterations, problem.intervals(), ok, true);
                     }
@@ -224,7 +234,7 @@ std::vector<NmpcBenchmarkRow> runNmpcBenchmark(const NmpcBenchmarkOptions &optio
                             seedOnOurs.add(millisecondsSince(started), 0, problem.intervals(), pathOk(straight), false);
                         else
                         {
-                            const local::SolveReport report = seedSolver.solve(problem, seedTuned);
+                            const local::SolveReport report = seedTunedSolver.solve(problem, seedTuned.solve);
                             const bool ok = report.hasFeasiblePoint() && pathOk(problem.states(report.x.data()));
                             seedOnOurs.add(millisecondsSince(started), report.iterations, problem.intervals(), ok,
                                            true);

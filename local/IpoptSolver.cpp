@@ -208,18 +208,27 @@ struct IpoptSolver::Application
     Ipopt::OptionsList baseline;
 };
 
-IpoptSolver::IpoptSolver()
-  : app_(std::make_unique<Application>())
+IpoptOptions IpoptOptions::ipoptDefaults()
+{
+    IpoptOptions o;
+    o.adaptiveBarrier = false;
+    o.lightweightLinearAlgebra = false;
+    return o;
+}
+
+IpoptSolver::IpoptSolver(IpoptOptions options)
+  : options_(std::move(options))
+  , app_(std::make_unique<Application>())
 {
     app_->app = IpoptApplicationFactory();
-    Ipopt::OptionsList &options = *app_->app->Options();
-    options.SetStringValue("sb", "yes"); // no banner
-    options.SetIntegerValue("print_level", 0);
-    options.SetStringValue("print_user_options", "no");
-    options.SetStringValue("hessian_approximation", "exact");
-    options.SetStringValue("linear_solver", "mumps");
+    Ipopt::OptionsList &list = *app_->app->Options();
+    list.SetStringValue("sb", "yes"); // no banner
+    list.SetIntegerValue("print_level", 0);
+    list.SetStringValue("print_user_options", "no");
+    list.SetStringValue("hessian_approximation", "exact");
+    list.SetStringValue("linear_solver", "mumps");
     app_->app->Initialize(""); // no ipopt.opt from the working directory
-    app_->baseline = options;
+    app_->baseline = list;
 }
 
 IpoptSolver::~IpoptSolver() = default;
@@ -236,14 +245,14 @@ SolveReport IpoptSolver::solve(const NmpcProblem &problem, const SolveOptions &o
     o.SetNumericValue("acceptable_tol", options.acceptableTolerance);
     // Lightweight: stop at the first iterate that is feasible to 1e-6 and optimal to the
     // acceptable tolerance, and no second-order corrections (each costs a MUMPS solve).
-    o.SetIntegerValue("acceptable_iter", options.lightweightLinearAlgebra ? 1 : 15);
-    o.SetNumericValue("acceptable_constr_viol_tol", options.lightweightLinearAlgebra ? 1e-6 : 1e-2);
-    o.SetIntegerValue("max_soc", options.lightweightLinearAlgebra ? 0 : 4);
+    o.SetIntegerValue("acceptable_iter", options_.lightweightLinearAlgebra ? 1 : 15);
+    o.SetNumericValue("acceptable_constr_viol_tol", options_.lightweightLinearAlgebra ? 1e-6 : 1e-2);
+    o.SetIntegerValue("max_soc", options_.lightweightLinearAlgebra ? 0 : 4);
     o.SetNumericValue("max_cpu_time", std::max(1e-3, 2.0 * options.wallTimeLimitS));
-    o.SetStringValue("mu_strategy", options.adaptiveBarrier ? "adaptive" : "monotone");
-    o.SetNumericValue("constr_mult_init_max", options.lightweightLinearAlgebra ? 0.0 : 1000.0);
-    o.SetIntegerValue("mumps_pivot_order", options.lightweightLinearAlgebra ? 0 : 7);
-    o.SetIntegerValue("min_refinement_steps", options.lightweightLinearAlgebra ? 0 : 1);
+    o.SetStringValue("mu_strategy", options_.adaptiveBarrier ? "adaptive" : "monotone");
+    o.SetNumericValue("constr_mult_init_max", options_.lightweightLinearAlgebra ? 0.0 : 1000.0);
+    o.SetIntegerValue("mumps_pivot_order", options_.lightweightLinearAlgebra ? 0 : 7);
+    o.SetIntegerValue("min_refinement_steps", options_.lightweightLinearAlgebra ? 0 : 1);
     if (options.warmStart)
     {
         // A previous solution: start close to the central path with a small barrier and
@@ -259,7 +268,7 @@ SolveReport IpoptSolver::solve(const NmpcProblem &problem, const SolveOptions &o
         o.SetNumericValue("bound_frac", 1e-2);
     }
 
-    for (const auto &[key, value] : options.solverOptions)
+    for (const auto &[key, value] : options_.named)
     {
         char *end = nullptr;
         const long integer = std::strtol(value.c_str(), &end, 10);

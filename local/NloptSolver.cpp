@@ -92,14 +92,7 @@ SolveReport NloptSolver::solve(const NmpcProblem &problem, const SolveOptions &o
     if (auto rejected = rejectInvalidInput(problem, options))
         return *rejected;
     SolveReport report;
-    if (!options.solverOptions.empty())
-    {
-        // SLSQP has no options by name: refuse them rather than ignore them.
-        report.status = SolverStatus::InvalidInput;
-        report.backendStatus = "not called";
-        report.message = "nlopt slsqp takes no solver options by name, got " + options.solverOptions.front().first;
-        return report;
-    }
+
     const auto started = std::chrono::steady_clock::now();
     const unsigned n = static_cast<unsigned>(problem.numVariables());
     if (n == 0)

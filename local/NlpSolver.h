@@ -43,16 +43,7 @@ struct SolveOptions
     int maxIterations{100};
     double tolerance{1e-4}; ///< Ipopt tol (a path accurate to 0.1 mm is plenty)
     double acceptableTolerance{1e-2};
-    bool adaptiveBarrier{false}; ///< mu_strategy adaptive (else monotone, Ipopt's default)
-    /** Skip the least-squares multiplier estimate, AMD ordering, no forced iterative
-        refinement, no second-order corrections, and stop at the first acceptable iterate
-        (feasible to 1e-6): for these small banded systems MUMPS's fixed cost per call
-        dominates (about 180k instructions each in MUMPS 5.5), so fewer calls is faster
-        (measured with callgrind: docs/profile.md, scripts/profile-nmpc.sh). */
-    bool lightweightLinearAlgebra{true};
-    bool warmStart{false}; ///< the initial point is a previous solution: start with a small barrier
-    /** Further solver options by name, applied last (Ipopt: integer, numeric or string options). */
-    std::vector<std::pair<std::string, std::string>> solverOptions;
+    bool warmStart{false}; ///< the initial point is a previous solution (the backend starts close to it)
     /** @brief Empty when valid. */
     std::string validate() const;
 };

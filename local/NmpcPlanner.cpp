@@ -154,8 +154,7 @@ NmpcOptions NmpcOptions::thesis()
     o.solve.tolerance = 1e-8; // Ipopt's defaults
     o.solve.acceptableTolerance = 1e-6;
     o.solve.maxIterations = 3000;
-    o.solve.adaptiveBarrier = false;
-    o.solve.lightweightLinearAlgebra = false;
+    o.ipopt = IpoptOptions::ipoptDefaults();
     o.lazyConstraints = false;
     o.viewpointStop = 0.0;
     return o;
@@ -195,7 +194,7 @@ NmpcPlanner::NmpcPlanner(environment::WorldPtr world, LocalPlannerSettings setti
                          std::unique_ptr<NlpSolver> solver)
   : LocalPlanner(std::move(world), std::move(settings))
   , options_(std::move(options))
-  , solver_(solver ? std::move(solver) : std::make_unique<IpoptSolver>())
+  , solver_(solver ? std::move(solver) : std::make_unique<IpoptSolver>(options_.ipopt))
 {
     if (const std::string problem = options_.validate(); !problem.empty())
         throw std::invalid_argument("NmpcPlanner: invalid options: " + problem);

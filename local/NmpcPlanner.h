@@ -29,6 +29,7 @@
  * segment at >= safety.
  */
 
+#include "local/IpoptSolver.h"
 #include "local/LocalPlanner.h"
 #include "local/NlpSolver.h"
 #include "local/NmpcProblem.h"
@@ -64,6 +65,7 @@ struct NmpcOptions
     /// the viewpoint's detour, and the goal is reached first).
     double viewpointStop{0.9};
     SolveOptions solve; ///< wallTimeLimitS is set per cycle from the settings
+    IpoptOptions ipopt; ///< the options of the default backend (an IpoptSolver; ignored when one is given)
 
     /** @brief The thesis's formulation as written: every obstacle at every state and
      *         midpoint, no segment bound, cold start, Ipopt's default options. */

@@ -41,7 +41,7 @@ analysis, factorisation, solve and clean-up alike) costs about
 twice the numerical factorisation; factorisation and triangular solves together are under a
 third of a solve; BLAS is about 1 %, and auvplan's own function, gradient, Jacobian and Hessian
 evaluations well under 1 %. Fewer MUMPS calls per solve is therefore what makes a solve cheaper:
-that is why auvplan's option set (\`SolveOptions::lightweightLinearAlgebra\`: AMD ordering, no
+that is why auvplan's option set (\`IpoptOptions::lightweightLinearAlgebra\`: AMD ordering, no
 forced iterative refinement, no second-order corrections, stop at the first acceptable
 iterate) pays, and why a solver that factors the banded KKT system itself would (issue 18).
 TAIL

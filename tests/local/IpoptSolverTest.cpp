@@ -81,19 +81,31 @@ TEST(IpoptSolver, AvoidsAnObstacleOnTheStraightPath)
     EXPECT_GT(states[5].y(), 1.0);
 }
 
-TEST(IpoptSolver, SolverOptionsOfOneSolveDoNotStayForTheNext)
+TEST(IpoptSolver, BackendOptionsBelongToTheBackendAndSolveOptionsToTheirSolve)
 {
-    IpoptSolver solver;
     const NmpcProblem problem(straightProblem(5));
-    // An option no SolveOptions field sets: a negative objective scaling makes Ipopt maximise
-    // the path length, which does not converge.
-    SolveOptions maximise = untimed();
-    maximise.solverOptions = {{"obj_scaling_factor", "-1"}};
-    EXPECT_FALSE(isConverged(solver.solve(problem, maximise).status));
-    // The same solver without it minimises again.
-    const SolveReport plain = solver.solve(problem, untimed());
-    EXPECT_EQ(plain.status, SolverStatus::Converged) << plain.message;
-    EXPECT_NEAR(plain.objective, 5 * 4.0, 1e-3);
+    // An option only Ipopt has: a negative objective scaling makes it maximise the path
+    // length, which does not converge, in every solve of that backend.
+    IpoptOptions maximising;
+    maximising.named = {{"obj_scaling_factor", "-1"}};
+    IpoptSolver odd(maximising);
+    EXPECT_FALSE(isConverged(odd.solve(problem, untimed()).status));
+    EXPECT_FALSE(isConverged(odd.solve(problem, untimed()).status));
+    // Another backend is not affected.
+    IpoptSolver plain;
+    const SolveReport report = plain.solve(problem, untimed());
+    EXPECT_EQ(report.status, SolverStatus::Converged) << report.message;
+    EXPECT_NEAR(report.objective, 5 * 4.0, 1e-3);
+    // A solve's own options apply to that solve only: one iteration, then as many as it needs.
+    const NmpcProblem hard(obstacleOnTheLine());
+    SolveOptions once = untimed();
+    once.maxIterations = 1;
+    EXPECT_EQ(plain.solve(hard, once).status, SolverStatus::NoConvergence);
+    EXPECT_EQ(plain.solve(hard, untimed()).status, SolverStatus::Converged);
+    // The derivative checker's options do not stay either.
+    EXPECT_GE(plain.derivativeCheckErrors(hard), 0);
+    const SolveReport after = plain.solve(hard, untimed());
+    EXPECT_EQ(after.status, SolverStatus::Converged) << after.message;
 }
 
 TEST(IpoptSolver, EveryFailureHasItsOwnStatus)
@@ -114,9 +126,9 @@ TEST(IpoptSolver, EveryFailureHasItsOwnStatus)
     EXPECT_EQ(timeout.status, SolverStatus::Timeout) << timeout.message;
     EXPECT_EQ(timeout.backendStatus, "User_Requested_Stop"); // auvplan's deadline stopped Ipopt
 
-    SolveOptions badOption = untimed();
-    badOption.solverOptions = {{"no_such_option", "1"}};
-    const SolveReport refused = solver.solve(hard, badOption);
+    IpoptOptions badOption;
+    badOption.named = {{"no_such_option", "1"}};
+    const SolveReport refused = IpoptSolver(badOption).solve(hard, untimed());
     EXPECT_EQ(refused.status, SolverStatus::InvalidInput);
     EXPECT_EQ(refused.backendStatus, "Invalid_Option");
 

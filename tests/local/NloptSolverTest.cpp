@@ -135,11 +135,12 @@ TEST(NloptSolver, FindsTheOptimumIpoptFinds)
     spec.stateBounds = {Vec3(-1, 0, 1.9), Vec3(11, 3, 2.1)};
     const NmpcProblem problem(spec);
     NloptSolver slsqp;
-    IpoptSolver ipopt;
+    IpoptOptions full;
+    full.lightweightLinearAlgebra = false; // Ipopt would stop at its first acceptable iterate
+    IpoptSolver ipopt(full);
     SolveOptions tight = untimed();
     tight.tolerance = 1e-6;
     tight.acceptableTolerance = 1e-6;
-    tight.lightweightLinearAlgebra = false; // Ipopt would stop at its first acceptable iterate
     const SolveReport a = slsqp.solve(problem, tight);
     const SolveReport b = ipopt.solve(problem, tight);
     ASSERT_TRUE(isConverged(a.status)) << a.message;
@@ -201,13 +202,6 @@ TEST(NloptSolver, InvalidInputIsRejectedBeforeSolving)
     const SolveReport badProblem = solver.solve(NmpcProblem(broken), untimed());
     EXPECT_EQ(badProblem.status, SolverStatus::InvalidInput);
     EXPECT_FALSE(badProblem.hasFeasiblePoint());
-
-    // Options by name are Ipopt's: SLSQP refuses them instead of ignoring them.
-    SolveOptions named = untimed();
-    named.solverOptions = {{"mu_init", "0.1"}};
-    const SolveReport refused = solver.solve(hard, named);
-    EXPECT_EQ(refused.status, SolverStatus::InvalidInput);
-    EXPECT_NE(refused.message.find("mu_init"), std::string::npos) << refused.message;
 }
 
 TEST(NloptSolver, OneIntervalHasNothingToOptimiseAndIsSolved)
