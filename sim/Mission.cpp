@@ -388,6 +388,7 @@ private:
         return request;
     }
 
+    /// One cycle of the local planner: plan, record, tell, and react when the vehicle is stuck.
     void planCycle(VehicleRun &v, double t)
     {
         const local::LocalPlanRequest request = requestAt(v, t);
@@ -395,6 +396,30 @@ private:
         // Any planner's plan, a user's own included, must start where the vehicle is.
         if (const std::string why = local::planStartProblem(r.path, v.position); !why.empty())
             fallBackFromRefusedPlan(v, request, why, r);
+        const double ms = recordCycle(v, t, r);
+        reportCycle(v, t, r);
+        if (v.done)
+            return; // station keeping: no progress to show, no replanning
+        if (options_.onProgress)
+        {
+            MissionProgress p;
+            p.time = t;
+            p.vehicle = v.outcome.name;
+            p.leg = v.leg;
+            p.legs = v.spec->goals.size();
+            p.distanceToGoal = (v.position - v.spec->goals[v.leg]).norm();
+            p.planningMs = ms;
+            p.status = local::toString(r.status);
+            options_.onProgress(p);
+        }
+        if (r.stuck)
+            reactToStuck(v, t, r);
+    }
+
+    /// The cycle's plan goes to the vehicle and into the outcome; the next cycle is scheduled.
+    /// Returns the planning time (ms).
+    double recordCycle(VehicleRun &v, double t, const local::LocalPlanResult &r)
+    {
         const double ms = 1000.0 * r.planningTimeS;
         v.outcome.planningMs.push_back(ms);
         ++v.outcome.cycleStatuses[local::toString(r.status)];
@@ -408,10 +433,15 @@ private:
         if (v.nextPlanTime <= t)
             v.nextPlanTime = t + v.settings.cyclePeriod();
         if (r.isFallback())
-        {
             ++v.outcome.fallbacks;
+        return ms;
+    }
+
+    /// The cycle's events: a fallback, newly predicted collisions, a new perception target.
+    void reportCycle(VehicleRun &v, double t, const local::LocalPlanResult &r)
+    {
+        if (r.isFallback())
             event(t, v.outcome.name, EventType::Fallback, fmt::format("{}: {}", local::toString(r.status), r.reason));
-        }
         std::set<int> predicted;
         for (const auto &c : r.predictedCollisions)
             predicted.insert(c.obstacleId);
@@ -437,21 +467,13 @@ private:
                                     .norm()));
             v.lastPerception = r.perceptionTarget;
         }
-        if (v.done)
-            return; // station keeping: no progress to show, no replanning
-        if (options_.onProgress)
-        {
-            MissionProgress p;
-            p.time = t;
-            p.vehicle = v.outcome.name;
-            p.leg = v.leg;
-            p.legs = v.spec->goals.size();
-            p.distanceToGoal = (v.position - v.spec->goals[v.leg]).norm();
-            p.planningMs = ms;
-            p.status = local::toString(r.status);
-            options_.onProgress(p);
-        }
-        if (r.stuck && r.perceptionTarget)
+    }
+
+    /// A stuck vehicle gives up the point of interest it is pulled to, or gets a new global
+    /// route, or, after kMaxGlobalReplans of them, fails the goal.
+    void reactToStuck(VehicleRun &v, double t, const local::LocalPlanResult &r)
+    {
+        if (r.perceptionTarget)
         {
             // Active perception holds the vehicle where it cannot observe the point: give the
             // point up for this leg rather than the goal.
@@ -467,18 +489,15 @@ private:
             planLegRoute(v, t, EventType::Replan);
             return;
         }
-        if (r.stuck)
+        if (v.replansThisLeg >= kMaxGlobalReplans)
         {
-            if (v.replansThisLeg >= kMaxGlobalReplans)
-            {
-                failGoal(v, t, FailureReason::Stuck,
-                         fmt::format("stuck: no progress after {} global replans", kMaxGlobalReplans));
-                return;
-            }
-            ++v.replansThisLeg;
-            ++v.outcome.globalReplans;
-            planLegRoute(v, t, EventType::Replan);
+            failGoal(v, t, FailureReason::Stuck,
+                     fmt::format("stuck: no progress after {} global replans", kMaxGlobalReplans));
+            return;
         }
+        ++v.replansThisLeg;
+        ++v.outcome.globalReplans;
+        planLegRoute(v, t, EventType::Replan);
     }
 
     /**
