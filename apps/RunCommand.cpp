@@ -107,6 +107,22 @@ int runCommand(const RunArguments &args)
                    planners::localPlanners().unknownNameMessage(args.localPlanner));
         return kExitInvalidInput;
     }
+    // The scenario's planner options must fit the planners that run (an override included).
+    const auto optionsFit =
+        [](const char *flag, const char *key, const std::string &name, const std::vector<OptionProblem> &problems)
+    {
+        for (const OptionProblem &p : problems)
+            fmt::print(stderr, "auvplan run: {} {}: {}.{}: {}\n", flag, name, key, p.key, p.message);
+        return problems.empty();
+    };
+    if (!args.globalPlanner.empty() &&
+        !optionsFit("--global-planner", "planner.global.options", args.globalPlanner,
+                    planners::globalPlanners().optionProblems(args.globalPlanner, scenario.planner.global.options)))
+        return kExitInvalidInput;
+    if (!args.localPlanner.empty() &&
+        !optionsFit("--local-planner", "planner.local.options", args.localPlanner,
+                    planners::localPlanners().optionProblems(args.localPlanner, scenario.planner.local.options)))
+        return kExitInvalidInput;
     const std::string out = args.out.empty() ? "out/" + scenario.name : args.out;
 
     ProgressDisplay display(!args.quiet);

@@ -6,6 +6,7 @@
 #include <algorithm>
 #include <chrono>
 #include <cmath>
+#include <limits>
 
 namespace auvplan::baselines
 {
@@ -22,6 +23,22 @@ double repulsion(double eta, double d, double d0)
     return eta * (1.0 / clamped - 1.0 / d0) / (clamped * clamped);
 }
 } // namespace
+
+ApfOptions ApfOptions::read(const PlannerOptions &given, std::vector<OptionProblem> *problems)
+{
+    ApfOptions o;
+    OptionReader r(given);
+    const double inf = std::numeric_limits<double>::infinity();
+    r.number("attraction", o.attraction, 1e-9, inf);
+    r.number("repulsion", o.repulsion, 0.0, inf);
+    r.number("influence", o.influence, 1e-9, inf);
+    r.number("lookahead", o.lookahead, 1e-9, inf);
+    r.number("minimum_force", o.minimumForce, 0.0, inf);
+    std::vector<OptionProblem> found = r.finish();
+    if (problems)
+        *problems = std::move(found);
+    return o;
+}
 
 ApfPlanner::ApfPlanner(environment::WorldPtr world, LocalPlannerSettings settings, ApfOptions options)
   : LocalPlanner(std::move(world), std::move(settings))

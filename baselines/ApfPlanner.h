@@ -37,6 +37,10 @@ struct ApfOptions
     double influence{2.5};     ///< d_0, m of clearance beyond which obstacles do not repel
     double lookahead{3.0};     ///< m along the global path to the carrot point
     double minimumForce{1e-3}; ///< below this the field is at a local minimum
+
+    /** @brief The defaults with @p given applied (`planner.local.options` of "apf": attraction,
+     *         repulsion, influence, lookahead, minimum_force); @p problems receives what is wrong. */
+    static ApfOptions read(const PlannerOptions &given, std::vector<OptionProblem> *problems = nullptr);
 };
 
 class ApfPlanner final : public LocalPlanner

@@ -123,8 +123,14 @@ void registerBuiltinPlanners(local::LocalPlannerRegistry &registry, const global
     registry.add(
         "apf",
         [](const environment::WorldPtr &world, const local::LocalPlannerSettings &settings)
-        { return std::make_unique<ApfPlanner>(world, settings); },
-        "artificial potential field (baseline)");
+        { return std::make_unique<ApfPlanner>(world, settings, ApfOptions::read(settings.options)); },
+        "artificial potential field (baseline)", Capabilities{},
+        [](const PlannerOptions &options)
+        {
+            std::vector<OptionProblem> problems;
+            ApfOptions::read(options, &problems);
+            return problems;
+        });
     registry.add(
         "rrt_replan",
         [&globalPlanners](const environment::WorldPtr &world, const local::LocalPlannerSettings &settings)

@@ -10,8 +10,11 @@
  * point: planners/Planners.h.
  */
 
+#include "common/PlannerOptions.h"
+
 #include <algorithm>
 #include <cctype>
+#include <functional>
 #include <map>
 #include <mutex>
 #include <stdexcept>
@@ -67,6 +70,8 @@ public:
         std::string description;
         Factory factory;
         Capabilities capabilities;
+        /** Checks the planner's own options (PlannerOptions.h); empty: it takes none. */
+        std::function<std::vector<OptionProblem>(const PlannerOptions &)> checkOptions;
     };
 
     /** @brief An empty registry; @p kind names its planners in messages ("global planner"). */
@@ -82,7 +87,8 @@ public:
      * @throws std::invalid_argument when the name is empty or taken, or the factory is empty.
      */
     void add(const std::string &name, Factory factory, const std::string &description = {},
-             Capabilities capabilities = {})
+             Capabilities capabilities = {},
+             std::function<std::vector<OptionProblem>(const PlannerOptions &)> checkOptions = {})
     {
         if (name.empty())
             throw std::invalid_argument("Registry::add: the " + kind_ + " name must not be empty");
@@ -91,7 +97,26 @@ public:
         std::lock_guard<std::mutex> lock(mutex_);
         if (entries_.count(name) != 0)
             throw std::invalid_argument("Registry::add: a " + kind_ + " named '" + name + "' is already registered");
-        entries_.emplace(name, Entry{name, description, std::move(factory), capabilities});
+        entries_.emplace(name, Entry{name, description, std::move(factory), capabilities, std::move(checkOptions)});
+    }
+
+    /** @brief What is wrong with @p options for planner @p name (which must be registered): its
+     *         own check, or, for a planner that takes no options, every key given. */
+    std::vector<OptionProblem> optionProblems(const std::string &name, const PlannerOptions &options) const
+    {
+        std::function<std::vector<OptionProblem>(const PlannerOptions &)> check;
+        {
+            std::lock_guard<std::mutex> lock(mutex_);
+            const auto found = entries_.find(name);
+            if (found != entries_.end())
+                check = found->second.checkOptions;
+        }
+        if (check)
+            return check(options);
+        std::vector<OptionProblem> problems;
+        for (const auto &[key, value] : options)
+            problems.push_back({key, "unknown option: " + kind_ + " '" + name + "' takes none"});
+        return problems;
     }
 
     /** @brief True when @p name is registered (exact, case-sensitive). */

@@ -10,6 +10,7 @@
  * world's exact segment check. Planners are not copyable; hold them in a std::unique_ptr.
  */
 
+#include "common/PlannerOptions.h"
 #include "environment/World.h"
 
 #include <chrono>
@@ -120,6 +121,11 @@ public:
 
     /** @brief The registered name ("RRTstar", "waypoints", ...). */
     virtual std::string name() const = 0;
+
+    /** @brief Applies the planner's own options (`planner.global.options`), which the registry
+     *         has checked (Registry::optionProblems); a planner without options ignores none
+     *         because the registry refuses any for it. */
+    virtual void configure(const PlannerOptions & /*options*/) {}
 
     /**
      * @brief Plan from request.start to request.goal until a path is found (see

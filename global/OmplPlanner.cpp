@@ -349,6 +349,25 @@ std::vector<Vec3> simplified(const ob::SpaceInformationPtr &si, const og::PathGe
 }
 } // namespace
 
+OmplPlannerOptions OmplPlannerOptions::read(const PlannerOptions &given, std::vector<OptionProblem> *problems)
+{
+    OmplPlannerOptions o;
+    OptionReader r(given);
+    r.boolean("try_straight_line", o.tryStraightLine);
+    r.boolean("simplify", o.simplify);
+    r.boolean("smooth", o.smooth);
+    r.boolean("stop_on_convergence", o.stopOnConvergence);
+    r.number("convergence_tolerance", o.convergenceTolerance, 0.0, 0.999999);
+    int stall = static_cast<int>(o.stallIterations);
+    r.integer("stall_iterations", stall, 1);
+    o.stallIterations = static_cast<std::size_t>(stall);
+    r.boolean("approximate_solutions", o.approximateSolutions);
+    std::vector<OptionProblem> found = r.finish();
+    if (problems)
+        *problems = std::move(found);
+    return o;
+}
+
 std::string OmplPlannerOptions::validate() const
 {
     if (!(std::isfinite(convergenceTolerance) && convergenceTolerance >= 0.0 && convergenceTolerance < 1.0))

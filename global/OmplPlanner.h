@@ -28,6 +28,7 @@
  * and is the same type as ompl::base::PlannerAllocator.
  */
 
+#include "common/PlannerOptions.h"
 #include "global/GlobalPlanner.h"
 
 #include <cstddef>
@@ -71,6 +72,11 @@ struct OmplPlannerOptions
 
     /** @brief Empty when the options are well formed, else what is wrong. */
     std::string validate() const;
+
+    /** @brief The defaults with @p given applied (`planner.global.options` of an OMPL planner:
+     *         try_straight_line, simplify, smooth, stop_on_convergence, convergence_tolerance,
+     *         stall_iterations, approximate_solutions); @p problems receives what is wrong. */
+    static OmplPlannerOptions read(const PlannerOptions &given, std::vector<OptionProblem> *problems = nullptr);
 };
 
 /** @brief One solution the planner reported while planning (raw, before simplification). */
@@ -111,6 +117,8 @@ public:
     const OmplPlannerOptions &options() const { return options_; }
     /** @brief @throws std::invalid_argument when @p options do not validate(). */
     void setOptions(const OmplPlannerOptions &options);
+    /** @brief setOptions(OmplPlannerOptions::read(options)): the defaults with @p options applied. */
+    void configure(const PlannerOptions &options) override { setOptions(OmplPlannerOptions::read(options)); }
 
     /** @brief Diagnostics of the last plan(). */
     const OmplPlanStatistics &lastStatistics() const { return statistics_; }

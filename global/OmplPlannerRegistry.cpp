@@ -16,7 +16,13 @@ void addOmpl(const std::string &name, ompl::base::PlannerAllocator allocator, co
         [name, allocator = std::move(allocator), options](const environment::WorldPtr &world)
         { return std::make_unique<OmplPlanner>(world, name, allocator, options); },
         description.empty() ? "OMPL planner (user allocator)" : description,
-        optimising ? Capability::Sampling | Capability::Optimising : Capability::Sampling);
+        optimising ? Capability::Sampling | Capability::Optimising : Capability::Sampling,
+        [](const PlannerOptions &given)
+        {
+            std::vector<OptionProblem> problems;
+            OmplPlannerOptions::read(given, &problems);
+            return problems;
+        });
 }
 
 } // namespace auvplan::global

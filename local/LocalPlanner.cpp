@@ -116,8 +116,14 @@ void registerBuiltinPlanners(LocalPlannerRegistry &registry)
     registry.add(
         "nmpc",
         [](const environment::WorldPtr &world, const LocalPlannerSettings &settings)
-        { return std::make_unique<NmpcPlanner>(world, settings); },
-        "NMPC of the thesis on Ipopt (default)", Capability::Optimising);
+        { return std::make_unique<NmpcPlanner>(world, settings, NmpcOptions::read(settings.options)); },
+        "NMPC of the thesis on Ipopt (default)", Capability::Optimising,
+        [](const PlannerOptions &options)
+        {
+            std::vector<OptionProblem> problems;
+            NmpcOptions::read(options, &problems);
+            return problems;
+        });
 }
 
 } // namespace auvplan::local

@@ -47,6 +47,9 @@ struct LocalPlannerSettings
         the same plans on any machine under any load. For replay, tests and profiling; a real
         vehicle wants the deadline. */
     bool deterministic{false};
+    /** The planner's own options (`planner.local.options`), read by the planner itself
+        (NmpcOptions::read, ApfOptions::read); the registry checks them (Registry::optionProblems). */
+    PlannerOptions options;
 
     double cyclePeriod() const { return 1.0 / rateHz; }
     /** @brief Empty when valid, else what is wrong. */

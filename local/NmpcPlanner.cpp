@@ -160,6 +160,42 @@ NmpcOptions NmpcOptions::thesis()
     return o;
 }
 
+NmpcOptions NmpcOptions::read(const PlannerOptions &given, std::vector<OptionProblem> *problems)
+{
+    NmpcOptions o;
+    OptionReader r(given);
+    const double inf = std::numeric_limits<double>::infinity();
+    r.integer("samples_per_segment", o.samplesPerSegment, 2);
+    r.number("segment_length_factor", o.segmentLengthFactor, 0.0, inf);
+    r.integer("max_resolution_factor", o.maxResolutionFactor, 1);
+    r.integer("max_extension_factor", o.maxExtensionFactor, 1);
+    r.integer("max_prediction_rounds", o.maxPredictionRounds, 0);
+    r.boolean("cull_obstacles", o.cullObstacles);
+    r.boolean("per_sample_culling", o.perSampleCulling);
+    r.boolean("chord_margin", o.chordMargin);
+    r.boolean("warm_start", o.warmStart);
+    r.boolean("closed_form", o.closedForm);
+    r.boolean("fallbacks", o.fallbacks);
+    r.boolean("lazy_constraints", o.lazyConstraints);
+    r.number("activation_distance", o.activationDistance, 0.0, inf);
+    r.integer("max_lazy_rounds", o.maxLazyRounds, 0);
+    r.number("perception_reach", o.perceptionReach, 0.0, inf);
+    r.number("perception_weight", o.perceptionWeight, 0.0, inf);
+    r.number("viewpoint_stop", o.viewpointStop, 0.0, 1.0);
+    r.integer("max_iterations", o.solve.maxIterations, 0);
+    r.number("tolerance", o.solve.tolerance, 1e-14, inf);
+    r.number("acceptable_tolerance", o.solve.acceptableTolerance, 1e-14, inf);
+    r.boolean("adaptive_barrier", o.ipopt.adaptiveBarrier);
+    r.boolean("lightweight_linear_algebra", o.ipopt.lightweightLinearAlgebra);
+    std::vector<OptionProblem> found = r.finish();
+    if (found.empty())
+        if (const std::string why = o.validate(); !why.empty())
+            found.push_back({"", why});
+    if (problems)
+        *problems = std::move(found);
+    return o;
+}
+
 std::string NmpcOptions::validate() const
 {
     std::string why;

@@ -71,6 +71,15 @@ struct NmpcOptions
      *         midpoint, no segment bound, cold start, Ipopt's default options. */
     static NmpcOptions thesis();
 
+    /**
+     * @brief The defaults with @p given applied: `planner.local.options` of "nmpc", keys in
+     *        snake case (samples_per_segment, segment_length_factor, ..., max_iterations,
+     *        tolerance, acceptable_tolerance, adaptive_barrier, lightweight_linear_algebra;
+     *        docs/scenario-format.md lists them). @p problems (if given) receives what is wrong;
+     *        a wrong value leaves the default.
+     */
+    static NmpcOptions read(const PlannerOptions &given, std::vector<OptionProblem> *problems = nullptr);
+
     /** @brief Empty when valid, else every problem ("samplesPerSegment must be >= 2, got 1; ..."),
      *         the solve options' included. */
     std::string validate() const;

@@ -19,6 +19,7 @@ local::LocalPlannerSettings localSettingsFor(const Scenario &scenario, const Veh
     s.commitTime = p.local.commitTime.value_or(s.commitTime);
     s.stuckTime = p.local.stuckTime.value_or(s.stuckTime);
     s.movingObstacleMargin = p.local.movingObstacleMargin.value_or(s.movingObstacleMargin);
+    s.options = p.local.options;
     return s;
 }
 

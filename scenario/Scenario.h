@@ -34,6 +34,7 @@ struct GlobalPlannerSpec
     double timeLimitS{global::PlanRequest{}.timeLimitS};  ///< planning time per leg
     std::uint64_t seed{global::PlanRequest{}.seed};       ///< seed of the sampling planners
     double clearance{global::PlanRequest{}.clearance};    ///< extra clearance beyond the vehicle radius
+    PlannerOptions options; ///< `planner.global.options`: the planner's own (OmplPlannerOptions::read)
 };
 
 /** @brief `planner.local`: options of the local planner (auvplan extension). A setting left
@@ -48,6 +49,7 @@ struct LocalPlannerSpec
     std::optional<double> commitTime;           ///< s a plan must be predicted free of moving obstacles
     std::optional<double> stuckTime;            ///< s without progress before the vehicle counts as stuck
     std::optional<double> movingObstacleMargin; ///< m of extra clearance to predicted moving obstacles
+    PlannerOptions options; ///< `planner.local.options`: the planner's own (NmpcOptions::read, ApfOptions::read)
 };
 
 /** @brief How points of interest are inspected (`planner.inspection`, auvplan extension). */

@@ -522,7 +522,7 @@ private:
         if (const Node g = node["global"]; g.IsDefined())
         {
             const int gLine = Checker::keyLine(node, "global", line);
-            if (check_.map(g, "planner.global", gLine, {"algorithm", "time_limit_s", "seed", "clearance"}))
+            if (check_.map(g, "planner.global", gLine, {"algorithm", "time_limit_s", "seed", "clearance", "options"}))
             {
                 if (const Node n = g["algorithm"]; n.IsDefined())
                 {
@@ -549,6 +549,11 @@ private:
                 if (const Node n = g["clearance"]; n.IsDefined())
                     planner.global.clearance = check_.number(n, "planner.global.clearance", gLine, Rule::NonNegative)
                                                    .value_or(planner.global.clearance);
+                if (const Node n = g["options"]; n.IsDefined())
+                    planner.global.options = parsePlannerOptions(
+                        n, Checker::keyLine(g, "options", gLine), "planner.global.options",
+                        [&](const PlannerOptions &o)
+                        { return planners::globalPlanners().optionProblems(planner.global.algorithm, o); });
             }
         }
         if (const Node l = node["local"]; l.IsDefined())
@@ -556,7 +561,7 @@ private:
             const int lLine = Checker::keyLine(node, "local", line);
             if (check_.map(l, "planner.local", lLine,
                            {"algorithm", "safety_margin", "max_turn_angle", "max_climb_angle", "solver_time_fraction",
-                            "commit_time", "stuck_time", "moving_obstacle_margin"}))
+                            "commit_time", "stuck_time", "moving_obstacle_margin", "options"}))
             {
                 if (const Node n = l["algorithm"]; n.IsDefined())
                 {
@@ -608,8 +613,43 @@ private:
                 if (const Node n = l["moving_obstacle_margin"]; n.IsDefined())
                     planner.local.movingObstacleMargin =
                         check_.number(n, "planner.local.moving_obstacle_margin", lLine, Rule::NonNegative);
+                if (const Node n = l["options"]; n.IsDefined())
+                    planner.local.options = parsePlannerOptions(
+                        n, Checker::keyLine(l, "options", lLine), "planner.local.options",
+                        [&](const PlannerOptions &o)
+                        { return planners::localPlanners().optionProblems(planner.local.algorithm, o); });
             }
         }
+    }
+
+    /// `planner.local.options`, `planner.global.options`: scalars by name, checked by the
+    /// planner the algorithm key names (@p problemsOf), each problem at its key's line.
+    PlannerOptions
+    parsePlannerOptions(const Node &node, int line, const std::string &key,
+                        const std::function<std::vector<OptionProblem>(const PlannerOptions &)> &problemsOf)
+    {
+        PlannerOptions options;
+        if (!node.IsMap())
+        {
+            check_.error(Checker::lineOf(node, line), key, "must be a mapping of option names to values");
+            return options;
+        }
+        std::map<std::string, int> lines;
+        for (const auto &entry : node)
+        {
+            const std::string name = entry.first.Scalar();
+            const int at = Checker::lineOf(entry.first, line);
+            if (!entry.second.IsScalar())
+            {
+                check_.error(at, key + "." + name, "must be a number, true or false");
+                continue;
+            }
+            options[name] = entry.second.Scalar();
+            lines[name] = at;
+        }
+        for (const OptionProblem &p : problemsOf(options))
+            check_.error(p.key.empty() ? line : lines[p.key], p.key.empty() ? key : key + "." + p.key, p.message);
+        return options;
     }
 
     void parseLimits(const Node &node, int line, Limits &limits)

@@ -95,6 +95,13 @@ void writePlanner(Writer &w, const PlannerSpec &planner)
     w.entry("time_limit_s", planner.global.timeLimitS);
     out << YAML::Key << "seed" << YAML::Value << std::to_string(planner.global.seed);
     w.entry("clearance", planner.global.clearance);
+    if (!planner.global.options.empty())
+    {
+        out << YAML::Key << "options" << YAML::Value << YAML::Flow << YAML::BeginMap;
+        for (const auto &[name, value] : planner.global.options)
+            out << YAML::Key << name << YAML::Value << value;
+        out << YAML::EndMap;
+    }
     out << YAML::EndMap;
     out << YAML::Key << "local" << YAML::Value << YAML::Flow << YAML::BeginMap;
     w.entry("algorithm", planner.local.algorithm);
@@ -111,6 +118,13 @@ void writePlanner(Writer &w, const PlannerSpec &planner)
         w.entry("stuck_time", *planner.local.stuckTime);
     if (planner.local.movingObstacleMargin)
         w.entry("moving_obstacle_margin", *planner.local.movingObstacleMargin);
+    if (!planner.local.options.empty())
+    {
+        out << YAML::Key << "options" << YAML::Value << YAML::Flow << YAML::BeginMap;
+        for (const auto &[name, value] : planner.local.options)
+            out << YAML::Key << name << YAML::Value << value;
+        out << YAML::EndMap;
+    }
     out << YAML::EndMap;
     out << YAML::EndMap;
 }

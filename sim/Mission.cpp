@@ -179,12 +179,35 @@ private:
                 fail(FailureReason::InvalidInput, error);
                 return false;
             }
+            const PlannerOptions &globalOptions = scenario_.planner.global.options;
+            if (const auto problems = planners::globalPlanners().optionProblems(result_.globalPlanner, globalOptions);
+                !problems.empty())
+            {
+                fail(FailureReason::InvalidInput,
+                     fmt::format("invalid options for global planner {}: {}: {}", result_.globalPlanner,
+                                 problems.front().key, problems.front().message));
+                return false;
+            }
+            if (!globalOptions.empty()) // else the planner keeps the options it was registered with
+                v.globalPlanner->configure(globalOptions);
             v.settings = localSettingsFor(scenario_, *v.spec);
             v.settings.deterministic = options_.deterministic;
             if (const std::string why = v.settings.validate(); !why.empty())
             {
                 fail(FailureReason::InvalidInput, "invalid local planner settings: " + why);
                 return false;
+            }
+            if (!options_.localPlannerFactory)
+            {
+                const auto problems =
+                    planners::localPlanners().optionProblems(result_.localPlanner, v.settings.options);
+                if (!problems.empty())
+                {
+                    fail(FailureReason::InvalidInput,
+                         fmt::format("invalid options for local planner {}: {}: {}", result_.localPlanner,
+                                     problems.front().key, problems.front().message));
+                    return false;
+                }
             }
             v.localPlanner =
                 options_.localPlannerFactory

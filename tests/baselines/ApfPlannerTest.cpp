@@ -356,4 +356,19 @@ TEST(ApfPlanner, ClutteredCaseStudyIsFlownWithinThePlanChecks)
     EXPECT_GE(flight.minStaticClearance, acceptedClearance(s));
 }
 
+TEST(ApfPlanner, OptionsAreReadFromTheScenarioAndChecked)
+{
+    std::vector<OptionProblem> problems;
+    const ApfOptions o = ApfOptions::read({{"lookahead", "4.5"}, {"repulsion", "3"}}, &problems);
+    EXPECT_TRUE(problems.empty());
+    EXPECT_DOUBLE_EQ(o.lookahead, 4.5);
+    EXPECT_DOUBLE_EQ(o.repulsion, 3.0);
+    EXPECT_DOUBLE_EQ(o.attraction, ApfOptions{}.attraction);
+    ApfOptions::read({{"lookahead", "0"}, {"pull", "1"}}, &problems);
+    ASSERT_EQ(problems.size(), 2u);
+    EXPECT_EQ(problems[0].key, "lookahead");
+    EXPECT_EQ(problems[1].key, "pull");
+    EXPECT_TRUE(planners::localPlanners().optionProblems("apf", {{"influence", "3"}}).empty());
+}
+
 } // namespace auvplan::baselines

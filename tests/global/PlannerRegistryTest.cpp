@@ -179,5 +179,24 @@ TEST(PlannerRegistryTest, TheLocalPlannersComeFromTheSameCompositionPointWithThe
     EXPECT_EQ(planner->name(), "rrt_replan");
 }
 
+TEST(PlannerRegistryTest, OmplOptionsAreReadCheckedAndApplied)
+{
+    std::vector<OptionProblem> problems;
+    const OmplPlannerOptions o =
+        OmplPlannerOptions::read({{"simplify", "false"}, {"convergence_tolerance", "0.05"}}, &problems);
+    EXPECT_TRUE(problems.empty());
+    EXPECT_FALSE(o.simplify);
+    EXPECT_DOUBLE_EQ(o.convergenceTolerance, 0.05);
+    EXPECT_EQ(planners::globalPlanners().optionProblems("RRTstar", {{"simplfy", "false"}}).size(), 1u);
+    EXPECT_TRUE(planners::globalPlanners().optionProblems("RRTstar", {{"smooth", "false"}}).empty());
+
+    const auto planner = planners::globalPlanners().create("RRTstar", test::sphereWorld());
+    planner->configure({{"try_straight_line", "false"}});
+    const auto *ompl = dynamic_cast<const OmplPlanner *>(planner.get());
+    ASSERT_NE(ompl, nullptr);
+    EXPECT_FALSE(ompl->options().tryStraightLine);
+    EXPECT_TRUE(ompl->options().simplify); // the rest are the defaults
+}
+
 } // namespace
 } // namespace auvplan::global

@@ -521,3 +521,43 @@ TEST(NmpcOptions, ValidateNamesEveryProblemAndThePlannerRefusesThem)
     EXPECT_THROW(NmpcPlanner(worldWith({}), testSettings(), bad), std::invalid_argument);
 }
 } // namespace auvplan::local
+
+namespace auvplan::local
+{
+TEST(NmpcOptions, ReadAppliesTheGivenOptionsAndNamesWhatIsWrong)
+{
+    std::vector<OptionProblem> problems;
+    const NmpcOptions o = NmpcOptions::read({{"samples_per_segment", "3"},
+                                             {"cull_obstacles", "false"},
+                                             {"viewpoint_stop", "0.5"},
+                                             {"max_iterations", "40"},
+                                             {"lightweight_linear_algebra", "false"}},
+                                            &problems);
+    EXPECT_TRUE(problems.empty());
+    EXPECT_EQ(o.samplesPerSegment, 3);
+    EXPECT_FALSE(o.cullObstacles);
+    EXPECT_DOUBLE_EQ(o.viewpointStop, 0.5);
+    EXPECT_EQ(o.solve.maxIterations, 40);
+    EXPECT_FALSE(o.ipopt.lightweightLinearAlgebra);
+    EXPECT_EQ(NmpcOptions::read({}).samplesPerSegment, NmpcOptions{}.samplesPerSegment);
+
+    const NmpcOptions bad = NmpcOptions::read({{"viewpoint_stop", "2"}, {"warm_start", "yes"}}, &problems);
+    ASSERT_EQ(problems.size(), 2u);
+    EXPECT_EQ(problems[0].key, "warm_start"); // in the order they are read
+    EXPECT_EQ(problems[1].key, "viewpoint_stop");
+    EXPECT_DOUBLE_EQ(bad.viewpointStop, NmpcOptions{}.viewpointStop); // a wrong value leaves the default
+
+    // The registered planner reads them: three samples per segment make more clearance rows.
+    const auto world = worldWith({Sphere{Vec3(5, 0.2, 3), 1.0}});
+    LocalPlannerSettings s = testSettings();
+    LocalPlanRequest request;
+    request.position = Vec3(0, 0, 3);
+    NmpcPlanner plain(world, s);
+    plain.setReference({Vec3(0, 0, 3), Vec3(20, 0, 3)});
+    plain.plan(request);
+    NmpcPlanner denser(world, s, NmpcOptions::read({{"samples_per_segment", "8"}}));
+    denser.setReference({Vec3(0, 0, 3), Vec3(20, 0, 3)});
+    denser.plan(request);
+    EXPECT_GT(denser.lastCycle().constraints, plain.lastCycle().constraints);
+}
+} // namespace auvplan::local

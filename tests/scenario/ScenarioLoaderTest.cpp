@@ -498,3 +498,64 @@ TEST(ScenarioLoader, EveryLocalPlannerSettingIsAKeyAndUnsetOnesAreThePlannersDef
     expectSingleError(bad, lineOf(bad, "  local:"), "planner.local.stuck_time", "must be > 0");
 }
 } // namespace auvplan::mission
+
+namespace auvplan::mission
+{
+// A planner's own options come from planner.local.options, checked by that planner, each
+// problem at its key's line.
+TEST(ScenarioLoader, LocalPlannerOptionsAreThePlannersOwnAndCheckedByIt)
+{
+    const std::string given = "  global: {algorithm: RRTstar, time_limit_s: 1.0, seed: 1}";
+    const std::string text = with(given, given + "\n  local:\n    algorithm: nmpc\n    options:\n"
+                                                 "      samples_per_segment: 3\n      warm_start: false\n");
+    const LoadResult r = loadScenarioText(text, "x.yaml");
+    ASSERT_TRUE(r.ok()) << r.errorText();
+    const local::LocalPlannerSettings s = localSettingsFor(*r.scenario, r.scenario->vehicles[0]);
+    EXPECT_EQ(s.options, (PlannerOptions{{"samples_per_segment", "3"}, {"warm_start", "false"}}));
+    const LoadResult again = loadScenarioText(writeScenarioText(*r.scenario), "again.yaml");
+    ASSERT_TRUE(again.ok()) << again.errorText();
+    EXPECT_EQ(again.scenario->planner.local.options, r.scenario->planner.local.options);
+
+    const std::string bad = with(given, given + "\n  local:\n    algorithm: nmpc\n    options:\n"
+                                                "      samples_per_segment: 1\n      warm_strat: false\n");
+    const LoadResult refused = loadScenarioText(bad, "scenarios/x.yaml");
+    ASSERT_EQ(refused.errors.size(), 2u) << refused.errorText();
+    EXPECT_EQ(refused.errors[0].key, "planner.local.options.samples_per_segment");
+    EXPECT_EQ(refused.errors[0].line, lineOf(bad, "samples_per_segment"));
+    EXPECT_THAT(refused.errors[0].message, HasSubstr("must be >= 2, got 1"));
+    EXPECT_EQ(refused.errors[1].key, "planner.local.options.warm_strat");
+    EXPECT_EQ(refused.errors[1].line, lineOf(bad, "warm_strat"));
+    EXPECT_THAT(refused.errors[1].message, HasSubstr("unknown option; known: "));
+    EXPECT_THAT(refused.errors[1].message, HasSubstr("warm_start"));
+
+    // A planner that takes no options says so.
+    const std::string none = with(given, given + "\n  local: {algorithm: rrt_replan, options: {speed_up: true}}");
+    const LoadResult noOptions = loadScenarioText(none, "x.yaml");
+    ASSERT_EQ(noOptions.errors.size(), 1u) << noOptions.errorText();
+    EXPECT_THAT(noOptions.errors[0].message, HasSubstr("'rrt_replan' takes none"));
+}
+} // namespace auvplan::mission
+
+namespace auvplan::mission
+{
+TEST(ScenarioLoader, GlobalPlannerOptionsAreThePlannersOwnAndCheckedByIt)
+{
+    const std::string given = "  global: {algorithm: RRTstar, time_limit_s: 1.0, seed: 1}";
+    const std::string text =
+        with(given, "  global: {algorithm: RRTstar, time_limit_s: 1.0, seed: 1, options: {simplify: false}}");
+    const LoadResult r = loadScenarioText(text, "x.yaml");
+    ASSERT_TRUE(r.ok()) << r.errorText();
+    EXPECT_EQ(r.scenario->planner.global.options, (PlannerOptions{{"simplify", "false"}}));
+    const LoadResult again = loadScenarioText(writeScenarioText(*r.scenario), "again.yaml");
+    ASSERT_TRUE(again.ok()) << again.errorText();
+    EXPECT_EQ(again.scenario->planner.global.options, r.scenario->planner.global.options);
+
+    const std::string bad =
+        with(given, "  global: {algorithm: RRTstar, time_limit_s: 1.0, seed: 1, options: {stall_iterations: 0}}");
+    expectSingleError(bad, lineOf(bad, "stall_iterations"), "planner.global.options.stall_iterations", "must be >= 1");
+    const std::string waypoints =
+        with(given, "  global: {algorithm: waypoints, time_limit_s: 1.0, seed: 1, options: {simplify: false}}");
+    expectSingleError(waypoints, lineOf(waypoints, "simplify"), "planner.global.options.simplify",
+                      "'waypoints' takes none");
+}
+} // namespace auvplan::mission
