@@ -7,6 +7,8 @@
 #include <chrono>
 #include <cmath>
 #include <limits>
+#include <stdexcept>
+#include <string>
 
 namespace auvplan::baselines
 {
@@ -35,15 +37,36 @@ ApfOptions ApfOptions::read(const PlannerOptions &given, std::vector<OptionProbl
     r.number("lookahead", o.lookahead, 1e-9, inf);
     r.number("minimum_force", o.minimumForce, 0.0, inf);
     std::vector<OptionProblem> found = r.finish();
+    if (found.empty())
+        if (const std::string why = o.validate(); !why.empty())
+            found.push_back({"", why});
     if (problems)
         *problems = std::move(found);
     return o;
+}
+
+std::string ApfOptions::validate() const
+{
+    std::string why;
+    const auto check = [&why](bool ok, const char *what)
+    {
+        if (!ok)
+            why += (why.empty() ? "" : "; ") + std::string(what);
+    };
+    check(std::isfinite(attraction) && attraction > 0.0, "attraction must be finite and > 0");
+    check(std::isfinite(repulsion) && repulsion >= 0.0, "repulsion must be finite and >= 0");
+    check(std::isfinite(influence) && influence > 0.0, "influence must be finite and > 0");
+    check(std::isfinite(lookahead) && lookahead > 0.0, "lookahead must be finite and > 0");
+    check(std::isfinite(minimumForce) && minimumForce >= 0.0, "minimumForce must be finite and >= 0");
+    return why;
 }
 
 ApfPlanner::ApfPlanner(environment::WorldPtr world, LocalPlannerSettings settings, ApfOptions options)
   : LocalPlanner(std::move(world), std::move(settings))
   , options_(options)
 {
+    if (const std::string problem = options_.validate(); !problem.empty())
+        throw std::invalid_argument("ApfPlanner: invalid options: " + problem);
 }
 
 void ApfPlanner::setReference(const Path &reference)

@@ -38,6 +38,9 @@ struct ApfOptions
     double lookahead{3.0};     ///< m along the global path to the carrot point
     double minimumForce{1e-3}; ///< below this the field is at a local minimum
 
+    /** @brief Empty when valid, else what is wrong. */
+    std::string validate() const;
+
     /** @brief The defaults with @p given applied (`planner.local.options` of "apf": attraction,
      *         repulsion, influence, lookahead, minimum_force); @p problems receives what is wrong. */
     static ApfOptions read(const PlannerOptions &given, std::vector<OptionProblem> *problems = nullptr);

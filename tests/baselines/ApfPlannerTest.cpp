@@ -369,6 +369,11 @@ TEST(ApfPlanner, OptionsAreReadFromTheScenarioAndChecked)
     EXPECT_EQ(problems[0].key, "lookahead");
     EXPECT_EQ(problems[1].key, "pull");
     EXPECT_TRUE(planners::localPlanners().optionProblems("apf", {{"influence", "3"}}).empty());
+
+    ApfOptions bad;
+    bad.lookahead = -1.0;
+    EXPECT_NE(bad.validate().find("lookahead"), std::string::npos);
+    EXPECT_THROW(ApfPlanner(global::test::sphereWorld(), testSettings(), bad), std::invalid_argument);
 }
 
 } // namespace auvplan::baselines
