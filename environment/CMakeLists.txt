@@ -1,6 +1,7 @@
 # auvplan::environment: the world model and its collision queries (FCL broad phase).
 add_library(auvplan_environment
   Geometry.cpp
+  Current.cpp
   MotionModel.cpp
   World.cpp)
 add_library(auvplan::environment ALIAS auvplan_environment)

@@ -1,5 +1,6 @@
 auvplan_add_test_suite(test_environment
   SOURCES
+    CurrentTest.cpp
     GeometryTest.cpp
     MotionModelTest.cpp
     WorldTest.cpp
