@@ -17,6 +17,7 @@
  * A World is immutable once built and safe to query from several threads.
  */
 
+#include "environment/Current.h"
 #include "environment/Geometry.h"
 #include "environment/MotionModel.h"
 
@@ -84,6 +85,9 @@ struct WorldDescription
     std::vector<StaticShape> obstacles;
     std::vector<MovingObstacle> movingObstacles;
     std::vector<Vec3> pointsOfInterest;
+    /** `world.current` (Current.h); absent: still water. It acts on dynamic vehicle models
+        through the velocity relative to the water; a kinematic vehicle flies its plan exactly. */
+    std::optional<CurrentSpec> current;
 };
 
 class World;

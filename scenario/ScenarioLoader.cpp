@@ -667,8 +667,11 @@ private:
 
     void parseWorld(const Node &node, int line, WorldDescription &world)
     {
-        if (!check_.map(node, "world", line, {"bounds", "cage", "obstacles", "moving_obstacles", "points_of_interest"}))
+        if (!check_.map(node, "world", line,
+                        {"bounds", "cage", "obstacles", "moving_obstacles", "points_of_interest", "current"}))
             return;
+        if (const Node c = node["current"]; c.IsDefined())
+            parseCurrent(c, Checker::keyLine(node, "current", line), world);
         if (const auto b = check_.required(node, "world", "bounds", line))
         {
             const int bLine = Checker::keyLine(node, "bounds", line);
@@ -712,6 +715,97 @@ private:
                     world.pointsOfInterest.push_back(*p);
             }
         }
+    }
+
+    /// `world.current`: the contract's keys, plus gauss_markov.seed (default 1).
+    void parseCurrent(const Node &node, int line, WorldDescription &world)
+    {
+        const std::string key = "world.current";
+        if (!check_.map(node, key, line, {"velocity", "profile", "tidal", "gauss_markov"}))
+            return;
+        environment::CurrentSpec spec;
+        bool ok = true;
+        if (const auto v = check_.required(node, key, "velocity", line))
+        {
+            if (const auto velocity = check_.vec3(*v, key + ".velocity", line))
+                spec.velocity = *velocity;
+            else
+                ok = false;
+        }
+        else
+            ok = false;
+        if (const Node rows = node["profile"]; rows.IsDefined())
+        {
+            const int pLine = Checker::keyLine(node, "profile", line);
+            if (check_.sequence(rows, key + ".profile", pLine))
+            {
+                for (std::size_t i = 0; i < rows.size(); ++i)
+                {
+                    const std::string rk = fmt::format("{}.profile[{}]", key, i);
+                    const auto row = check_.numbers(rows[i], rk, pLine, 2);
+                    if (!row)
+                    {
+                        ok = false;
+                        continue;
+                    }
+                    const double depth = (*row)[0], factor = (*row)[1];
+                    if (depth < 0.0 || factor < 0.0)
+                    {
+                        check_.error(Checker::lineOf(rows[i], pLine), rk, "depth and factor must be >= 0");
+                        ok = false;
+                    }
+                    else if (!spec.profile.empty() && !(depth > spec.profile.back().first))
+                    {
+                        check_.error(Checker::lineOf(rows[i], pLine), rk, "depths must increase from row to row");
+                        ok = false;
+                    }
+                    else
+                        spec.profile.emplace_back(depth, factor);
+                }
+            }
+        }
+        if (const Node t = node["tidal"]; t.IsDefined())
+        {
+            const int tLine = Checker::keyLine(node, "tidal", line);
+            if (check_.map(t, key + ".tidal", tLine, {"amplitude", "period_s", "phase"}))
+            {
+                environment::TidalVariation tidal;
+                if (const auto a = check_.required(t, key + ".tidal", "amplitude", tLine))
+                    tidal.amplitude =
+                        check_.number(*a, key + ".tidal.amplitude", tLine, Rule::NonNegative).value_or(tidal.amplitude);
+                if (const Node n = t["period_s"]; n.IsDefined())
+                    tidal.periodS =
+                        check_.number(n, key + ".tidal.period_s", tLine, Rule::Positive).value_or(tidal.periodS);
+                if (const Node n = t["phase"]; n.IsDefined())
+                    tidal.phase = check_.number(n, key + ".tidal.phase", tLine).value_or(tidal.phase);
+                spec.tidal = tidal;
+            }
+        }
+        if (const Node g = node["gauss_markov"]; g.IsDefined())
+        {
+            const int gLine = Checker::keyLine(node, "gauss_markov", line);
+            if (check_.map(g, key + ".gauss_markov", gLine, {"sigma", "tau_s", "seed"}))
+            {
+                environment::GaussMarkovVariation gm;
+                if (const auto s = check_.required(g, key + ".gauss_markov", "sigma", gLine))
+                    gm.sigma =
+                        check_.number(*s, key + ".gauss_markov.sigma", gLine, Rule::NonNegative).value_or(gm.sigma);
+                if (const Node n = g["tau_s"]; n.IsDefined())
+                    gm.tauS = check_.number(n, key + ".gauss_markov.tau_s", gLine, Rule::Positive).value_or(gm.tauS);
+                if (const Node n = g["seed"]; n.IsDefined())
+                {
+                    if (const auto v = check_.integer(n, key + ".gauss_markov.seed", gLine, 0))
+                        gm.seed = static_cast<std::uint64_t>(*v);
+                }
+                spec.gaussMarkov = gm;
+            }
+        }
+        if (!ok)
+            return;
+        if (const std::string why = spec.validate(); !why.empty())
+            check_.error(line, key, why); // what only the whole says (a tide on still water)
+        else
+            world.current = spec;
     }
 
     void parseCage(const Node &c, int line, WorldDescription &world)

@@ -231,6 +231,40 @@ void writeWorld(Writer &w, const environment::World &world, const ScenarioCommen
         }
         out << YAML::EndSeq;
     }
+    if (const auto &current = world.description().current)
+    {
+        out << YAML::Key << "current" << YAML::Value << YAML::BeginMap;
+        w.entry("velocity", current->velocity);
+        if (!current->profile.empty())
+        {
+            out << YAML::Key << "profile" << YAML::Value << YAML::Flow << YAML::BeginSeq;
+            for (const auto &[depth, factor] : current->profile)
+            {
+                out << YAML::Flow << YAML::BeginSeq;
+                w.number(depth);
+                w.number(factor);
+                out << YAML::EndSeq;
+            }
+            out << YAML::EndSeq;
+        }
+        if (current->tidal)
+        {
+            out << YAML::Key << "tidal" << YAML::Value << YAML::Flow << YAML::BeginMap;
+            w.entry("amplitude", current->tidal->amplitude);
+            w.entry("period_s", current->tidal->periodS);
+            w.entry("phase", current->tidal->phase);
+            out << YAML::EndMap;
+        }
+        if (current->gaussMarkov)
+        {
+            out << YAML::Key << "gauss_markov" << YAML::Value << YAML::Flow << YAML::BeginMap;
+            w.entry("sigma", current->gaussMarkov->sigma);
+            w.entry("tau_s", current->gaussMarkov->tauS);
+            out << YAML::Key << "seed" << YAML::Value << std::to_string(current->gaussMarkov->seed);
+            out << YAML::EndMap;
+        }
+        out << YAML::EndMap;
+    }
     if (!world.pointsOfInterest().empty())
     {
         out << YAML::Key << "points_of_interest" << YAML::Value << YAML::BeginSeq;

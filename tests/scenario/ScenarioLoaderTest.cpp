@@ -559,3 +559,45 @@ TEST(ScenarioLoader, GlobalPlannerOptionsAreThePlannersOwnAndCheckedByIt)
                       "'waypoints' takes none");
 }
 } // namespace auvplan::mission
+
+namespace auvplan::mission
+{
+// world.current as the contract writes it (issue 14); every key checked with file:line: key.
+TEST(ScenarioLoader, TheCurrentOfTheContractLoadsAndRoundTrips)
+{
+    const std::string world = "world:\n  bounds: {min: [-1, -8, 0], max: [30, 8, 8]}\n";
+    const std::string current = "world:\n  current:\n    velocity: [0.25, 0.05, 0.0]\n"
+                                "    profile: [[0, 1.0], [10, 0.8], [30, 0.5]]\n"
+                                "    tidal: {amplitude: 0.1, period_s: 44712, phase: 0.0}\n"
+                                "    gauss_markov: {sigma: 0.05, tau_s: 60}\n"
+                                "  bounds: {min: [-1, -8, 0], max: [30, 8, 8]}\n";
+    const std::string text = with(world, current);
+    const LoadResult r = loadScenarioText(text, "x.yaml");
+    ASSERT_TRUE(r.ok()) << r.errorText();
+    const auto &spec = r.scenario->world->description().current;
+    ASSERT_TRUE(spec.has_value());
+    EXPECT_EQ(spec->velocity, Vec3(0.25, 0.05, 0.0));
+    ASSERT_EQ(spec->profile.size(), 3u);
+    EXPECT_DOUBLE_EQ(spec->profile[1].second, 0.8);
+    ASSERT_TRUE(spec->tidal && spec->gaussMarkov);
+    EXPECT_DOUBLE_EQ(spec->tidal->periodS, 44712.0);
+    EXPECT_DOUBLE_EQ(spec->gaussMarkov->tauS, 60.0);
+    EXPECT_EQ(spec->gaussMarkov->seed, 1u); // the documented default
+    const LoadResult again = loadScenarioText(writeScenarioText(*r.scenario), "again.yaml");
+    ASSERT_TRUE(again.ok()) << again.errorText();
+    const auto &back = again.scenario->world->description().current;
+    ASSERT_TRUE(back.has_value());
+    EXPECT_EQ(back->profile, spec->profile);
+    EXPECT_DOUBLE_EQ(back->gaussMarkov->sigma, 0.05);
+    EXPECT_FALSE(loadScenarioText(kValid, "x.yaml").scenario->world->description().current.has_value());
+
+    const std::string unordered = with("[10, 0.8], [30, 0.5]", "[30, 0.8], [10, 0.5]", text);
+    expectSingleError(unordered, lineOf(unordered, "profile"), "world.current.profile[2]", "depths must increase");
+    const std::string negative = with("sigma: 0.05", "sigma: -0.05", text);
+    expectSingleError(negative, lineOf(negative, "gauss_markov"), "world.current.gauss_markov.sigma", "must be >= 0");
+    const std::string typo = with("tau_s: 60", "tau: 60", text);
+    expectSingleError(typo, lineOf(typo, "gauss_markov"), "world.current.gauss_markov.tau", "");
+    const std::string still = with("velocity: [0.25, 0.05, 0.0]", "velocity: [0, 0, 0]", text);
+    expectSingleError(still, lineOf(still, "current:"), "world.current", "needs a non-zero velocity");
+}
+} // namespace auvplan::mission
