@@ -36,12 +36,7 @@ ApfOptions ApfOptions::read(const PlannerOptions &given, std::vector<OptionProbl
     r.number("influence", o.influence, 1e-9, inf);
     r.number("lookahead", o.lookahead, 1e-9, inf);
     r.number("minimum_force", o.minimumForce, 0.0, inf);
-    std::vector<OptionProblem> found = r.finish();
-    if (found.empty())
-        if (const std::string why = o.validate(); !why.empty())
-            found.push_back({"", why});
-    if (problems)
-        *problems = std::move(found);
+    r.finish(problems, o.validate());
     return o;
 }
 

@@ -124,13 +124,7 @@ void registerBuiltinPlanners(local::LocalPlannerRegistry &registry, const global
         "apf",
         [](const environment::WorldPtr &world, const local::LocalPlannerSettings &settings)
         { return std::make_unique<ApfPlanner>(world, settings, ApfOptions::read(settings.options)); },
-        "artificial potential field (baseline)", Capabilities{},
-        [](const PlannerOptions &options)
-        {
-            std::vector<OptionProblem> problems;
-            ApfOptions::read(options, &problems);
-            return problems;
-        });
+        "artificial potential field (baseline)", Capabilities{}, optionProblemsOf<ApfOptions>);
     registry.add(
         "rrt_replan",
         [&globalPlanners](const environment::WorldPtr &world, const local::LocalPlannerSettings &settings)

@@ -12,6 +12,7 @@
 #include <map>
 #include <set>
 #include <string>
+#include <utility>
 #include <vector>
 
 namespace auvplan
@@ -81,6 +82,18 @@ public:
             problem(key, "must be true or false, got '" + *text + "'");
     }
 
+    /** @brief Every problem found, every key nobody read ("unknown option; known: ..."),
+     *         and, when the keys alone were fine, @p wholeProblem (the options struct's own
+     *         validate(), for what only the values together say), into @p out when given. */
+    void finish(std::vector<OptionProblem> *out, const std::string &wholeProblem = {})
+    {
+        std::vector<OptionProblem> found = finish();
+        if (found.empty() && !wholeProblem.empty())
+            found.push_back({"", wholeProblem});
+        if (out)
+            *out = std::move(found);
+    }
+
     /** @brief Every problem found, and every key nobody read ("unknown option; known: ..."). */
     std::vector<OptionProblem> finish()
     {
@@ -118,5 +131,14 @@ private:
     std::set<std::string> asked_;
     std::vector<OptionProblem> problems_;
 };
+
+/** @brief The registry's check for a planner whose options struct @p Options has
+ *         `static Options read(const PlannerOptions &, std::vector<OptionProblem> *)`. */
+template <class Options> std::vector<OptionProblem> optionProblemsOf(const PlannerOptions &given)
+{
+    std::vector<OptionProblem> problems;
+    Options::read(given, &problems);
+    return problems;
+}
 
 } // namespace auvplan

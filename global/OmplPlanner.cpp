@@ -362,12 +362,7 @@ OmplPlannerOptions OmplPlannerOptions::read(const PlannerOptions &given, std::ve
     r.integer("stall_iterations", stall, 1);
     o.stallIterations = static_cast<std::size_t>(stall);
     r.boolean("approximate_solutions", o.approximateSolutions);
-    std::vector<OptionProblem> found = r.finish();
-    if (found.empty())
-        if (const std::string why = o.validate(); !why.empty())
-            found.push_back({"", why});
-    if (problems)
-        *problems = std::move(found);
+    r.finish(problems, o.validate());
     return o;
 }
 

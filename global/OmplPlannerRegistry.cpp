@@ -17,12 +17,7 @@ void addOmpl(const std::string &name, ompl::base::PlannerAllocator allocator, co
         { return std::make_unique<OmplPlanner>(world, name, allocator, options); },
         description.empty() ? "OMPL planner (user allocator)" : description,
         optimising ? Capability::Sampling | Capability::Optimising : Capability::Sampling,
-        [](const PlannerOptions &given)
-        {
-            std::vector<OptionProblem> problems;
-            OmplPlannerOptions::read(given, &problems);
-            return problems;
-        });
+        optionProblemsOf<OmplPlannerOptions>);
 }
 
 } // namespace auvplan::global

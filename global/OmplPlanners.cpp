@@ -106,12 +106,7 @@ void registerOmplPlanners(PlannerRegistry &registry)
             [name = info.name, allocator = info.allocator](const environment::WorldPtr &world)
             { return std::make_unique<OmplPlanner>(world, name, allocator); },
             info.description, info.optimising ? Capability::Sampling | Capability::Optimising : Capability::Sampling,
-            [](const PlannerOptions &options)
-            {
-                std::vector<OptionProblem> problems;
-                OmplPlannerOptions::read(options, &problems);
-                return problems;
-            });
+            optionProblemsOf<OmplPlannerOptions>);
     }
 }
 

@@ -117,13 +117,7 @@ void registerBuiltinPlanners(LocalPlannerRegistry &registry)
         "nmpc",
         [](const environment::WorldPtr &world, const LocalPlannerSettings &settings)
         { return std::make_unique<NmpcPlanner>(world, settings, NmpcOptions::read(settings.options)); },
-        "NMPC of the thesis on Ipopt (default)", Capability::Optimising,
-        [](const PlannerOptions &options)
-        {
-            std::vector<OptionProblem> problems;
-            NmpcOptions::read(options, &problems);
-            return problems;
-        });
+        "NMPC of the thesis on Ipopt (default)", Capability::Optimising, optionProblemsOf<NmpcOptions>);
 }
 
 } // namespace auvplan::local

@@ -187,12 +187,7 @@ NmpcOptions NmpcOptions::read(const PlannerOptions &given, std::vector<OptionPro
     r.number("acceptable_tolerance", o.solve.acceptableTolerance, 1e-14, inf);
     r.boolean("adaptive_barrier", o.ipopt.adaptiveBarrier);
     r.boolean("lightweight_linear_algebra", o.ipopt.lightweightLinearAlgebra);
-    std::vector<OptionProblem> found = r.finish();
-    if (found.empty())
-        if (const std::string why = o.validate(); !why.empty())
-            found.push_back({"", why});
-    if (problems)
-        *problems = std::move(found);
+    r.finish(problems, o.validate());
     return o;
 }
 

@@ -58,6 +58,17 @@ public:
             out_ << value;
     }
 
+    /// `options: {name: value, ...}` when there are any (as the user wrote the values).
+    void options(const PlannerOptions &given)
+    {
+        if (given.empty())
+            return;
+        out_ << YAML::Key << "options" << YAML::Value << YAML::Flow << YAML::BeginMap;
+        for (const auto &[name, value] : given)
+            out_ << YAML::Key << name << YAML::Value << value;
+        out_ << YAML::EndMap;
+    }
+
     void comment(const std::vector<std::string> &comments, std::size_t index)
     {
         if (index < comments.size() && !comments[index].empty())
@@ -95,13 +106,7 @@ void writePlanner(Writer &w, const PlannerSpec &planner)
     w.entry("time_limit_s", planner.global.timeLimitS);
     out << YAML::Key << "seed" << YAML::Value << std::to_string(planner.global.seed);
     w.entry("clearance", planner.global.clearance);
-    if (!planner.global.options.empty())
-    {
-        out << YAML::Key << "options" << YAML::Value << YAML::Flow << YAML::BeginMap;
-        for (const auto &[name, value] : planner.global.options)
-            out << YAML::Key << name << YAML::Value << value;
-        out << YAML::EndMap;
-    }
+    w.options(planner.global.options);
     out << YAML::EndMap;
     out << YAML::Key << "local" << YAML::Value << YAML::Flow << YAML::BeginMap;
     w.entry("algorithm", planner.local.algorithm);
@@ -118,13 +123,7 @@ void writePlanner(Writer &w, const PlannerSpec &planner)
         w.entry("stuck_time", *planner.local.stuckTime);
     if (planner.local.movingObstacleMargin)
         w.entry("moving_obstacle_margin", *planner.local.movingObstacleMargin);
-    if (!planner.local.options.empty())
-    {
-        out << YAML::Key << "options" << YAML::Value << YAML::Flow << YAML::BeginMap;
-        for (const auto &[name, value] : planner.local.options)
-            out << YAML::Key << name << YAML::Value << value;
-        out << YAML::EndMap;
-    }
+    w.options(planner.local.options);
     out << YAML::EndMap;
     out << YAML::EndMap;
 }

@@ -7,6 +7,7 @@
 #include "local/IpoptSolver.h"
 #include "local/NmpcPlanner.h"
 #include "local/PlanCheck.h"
+#include "tests/local/NlpTestProblems.h"
 
 #include <gtest/gtest.h>
 
@@ -27,35 +28,8 @@ SolveOptions untimed()
     return options;
 }
 
-NmpcProblemSpec straightProblem(int intervals)
-{
-    NmpcProblemSpec spec;
-    spec.start = Vec3(0, 0, 2);
-    spec.end = Vec3(10, 0, 2);
-    spec.intervals = intervals;
-    for (int i = 0; i <= intervals; ++i)
-        spec.initialGuess.push_back(spec.start + (spec.end - spec.start) * (double(i) / intervals) +
-                                    Vec3(0, 0.3 * (i % 2), 0));
-    return spec;
-}
-
-/// A sphere right on the straight line, sampled at the states and the segment midpoints.
-NmpcProblemSpec obstacleOnTheLine()
-{
-    NmpcProblemSpec spec = straightProblem(10);
-    NlpObstacle o;
-    o.center = Vec3(5, 0.05, 2);
-    o.keepOut = 1.5;
-    spec.obstacles = {o};
-    for (int i = 0; i < spec.intervals; ++i)
-        for (const double a : {0.0, 0.5})
-            if (i > 0 || a > 0)
-                spec.clearanceTerms.push_back({0, i, a});
-    // Start off the line so the solver knows which side to take.
-    for (std::size_t i = 1; i + 1 < spec.initialGuess.size(); ++i)
-        spec.initialGuess[i].y() = 0.5;
-    return spec;
-}
+using test::obstacleOnTheLine;
+using test::straightProblem;
 
 /// Smallest distance of the states and segment midpoints of @p states from @p center.
 double closestApproach(const std::vector<Vec3> &states, const Vec3 &center)
