@@ -31,9 +31,23 @@ double Actuators::maxSurgeForce() const
     const VehicleParameters &p = parameters_;
     if (!p.fullyActuated())
         return p.propeller.maxThrust;
-    // Push along +x as far as the common scale allows.
+    return maxAlong(0, 1.0);
+}
+
+double Actuators::maxForce(int axis) const
+{
+    const VehicleParameters &p = parameters_;
+    if (!p.fullyActuated())
+        return axis == 0 ? p.propeller.maxThrust : 0.0;
+    return std::min(maxAlong(axis, 1.0), maxAlong(axis, -1.0));
+}
+
+double Actuators::maxAlong(int axis, double sign) const
+{
+    const VehicleParameters &p = parameters_;
+    // Push along the axis as far as the common scale allows.
     Vector6 unit = Vector6::Zero();
-    unit(0) = 1.0;
+    unit(axis) = sign;
     const Eigen::VectorXd f = pseudoInverse_ * unit;
     double scale = std::numeric_limits<double>::infinity();
     for (Eigen::Index i = 0; i < f.size(); ++i)

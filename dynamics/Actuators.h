@@ -36,7 +36,13 @@ public:
     /** @brief The largest surge force the actuators give (N). */
     double maxSurgeForce() const;
 
+    /** @brief The largest force along body axis @p axis (0 surge, 1 sway, 2 heave) the actuators
+     *         give in both directions, alone (the smaller of + and -, N; a finned vehicle: its
+     *         propeller's thrust in surge, 0 in sway and heave). */
+    double maxForce(int axis) const;
+
 private:
+    double maxAlong(int axis, double sign) const; // thrusters: the largest force along +-axis alone
     static double diskPower(double thrust, double inflow, double rho, double area);
 
     const VehicleParameters &parameters_;

@@ -5,6 +5,7 @@ add_library(auvplan_dynamics
   Actuators.cpp
   RigidBodyDynamics.cpp
   TrackingController.cpp
+  TranslationalModel.cpp
   VehicleParameters.cpp)
 add_library(auvplan::dynamics ALIAS auvplan_dynamics)
 auvplan_layout(auvplan_dynamics PRIVATE dynamics)

@@ -1,8 +1,11 @@
 #include "local/NmpcProblem.h"
 
+#include <Eigen/Core>
+
 #include <algorithm>
 #include <cmath>
 #include <sstream>
+#include <unsupported/Eigen/AutoDiff>
 
 namespace auvplan::local
 {
@@ -13,6 +16,46 @@ constexpr double kInfinity = 2e19;
 
 /// Entries of a 3 x 3 diagonal block kept (lower triangle), row-major.
 constexpr std::array<std::pair<int, int>, 6> kLowerTriangle{{{0, 0}, {1, 0}, {1, 1}, {2, 0}, {2, 1}, {2, 2}}};
+
+/**
+ * @brief f(x), and when asked its gradient and Hessian by forward-mode automatic
+ *        differentiation (Eigen's AutoDiffScalar; nested, forward over forward, for the
+ *        Hessian). @p f is generic in the scalar type: f(Eigen::Matrix<T, N, 1>) -> T.
+ */
+template <int N, class F>
+double differentiate(const F &f, const Eigen::Matrix<double, N, 1> &x, Eigen::Matrix<double, N, 1> *gradient,
+                     Eigen::Matrix<double, N, N> *hessian)
+{
+    using Vector = Eigen::Matrix<double, N, 1>;
+    using Inner = Eigen::AutoDiffScalar<Vector>;
+    if (hessian)
+    {
+        using Outer = Eigen::AutoDiffScalar<Eigen::Matrix<Inner, N, 1>>;
+        Eigen::Matrix<Outer, N, 1> v;
+        for (int j = 0; j < N; ++j)
+        {
+            v(j).value() = Inner(x(j), N, j);
+            for (int k = 0; k < N; ++k)
+                v(j).derivatives()(k) = Inner(j == k ? 1.0 : 0.0, Vector::Zero());
+        }
+        const Outer y = f(v);
+        if (gradient)
+            *gradient = y.value().derivatives();
+        for (int j = 0; j < N; ++j)
+            hessian->row(j) = y.derivatives()(j).derivatives().transpose();
+        return y.value().value();
+    }
+    if (gradient)
+    {
+        Eigen::Matrix<Inner, N, 1> v;
+        for (int j = 0; j < N; ++j)
+            v(j) = Inner(x(j), N, j);
+        const Inner y = f(v);
+        *gradient = y.derivatives();
+        return y.value();
+    }
+    return f(x);
+}
 } // namespace
 
 std::string NmpcProblemSpec::validate() const
@@ -45,6 +88,13 @@ std::string NmpcProblemSpec::validate() const
         why << "perception.state must be in [1, " << intervals - 1 << "], got " << perception->state << "; ";
     if (maxSegmentLength && !(*maxSegmentLength > 0.0))
         why << "maxSegmentLength must be > 0; ";
+    if (dynamic)
+    {
+        if (const std::string problem = dynamic->validate(); !problem.empty())
+            why << "dynamic: " << problem << "; ";
+        if (!(minSegmentLength && *minSegmentLength > 0.0))
+            why << "the dynamic formulation needs minSegmentLength > 0; ";
+    }
     std::string text = why.str();
     if (text.size() >= 2)
         text.resize(text.size() - 2);
@@ -56,7 +106,7 @@ NmpcProblem::NmpcProblem(NmpcProblemSpec spec)
 {
     numFree_ = std::max(0, spec_.intervals - 1);
     numVariables_ = 3 * numFree_ + (spec_.perception ? 1 : 0);
-    bandwidth_ = spec_.maxSecondDifference ? 2 : 1;
+    bandwidth_ = spec_.maxSecondDifference || spec_.dynamic ? 2 : 1;
     buildRows();
     buildSparsity();
 }
@@ -173,6 +223,29 @@ void NmpcProblem::buildRows()
             row.lower = 0.0;
             row.upper = kInfinity;
             addRow(row);
+        }
+    }
+    if (spec_.dynamic)
+    {
+        const DynamicTerms &d = *spec_.dynamic;
+        for (int i = 0; i < n; ++i)
+        {
+            Row water;
+            water.kind = RowKind::WaterSpeed;
+            water.count = 2;
+            water.state = {i + 1, i, 0};
+            water.weight = {1.0, -1.0, 0.0};
+            water.lower = -kInfinity;
+            water.upper = d.maxWaterSpeed * d.maxWaterSpeed;
+            addRow(water);
+            Row thrust;
+            thrust.kind = RowKind::Thrust;
+            thrust.count = 3;
+            thrust.state = {i - 1, i, i + 1}; // s_{-1} is not a variable (first: unused)
+            thrust.first = i == 0;
+            thrust.lower = -kInfinity;
+            thrust.upper = thrust.first ? std::max(d.maxThrustUse, d.firstThrustUse) : d.maxThrustUse;
+            addRow(thrust);
         }
     }
     if (spec_.perception)
@@ -423,6 +496,13 @@ double NmpcProblem::phi(const Row &row, const Vec3 &p, Vec3 *gradient, Eigen::Ma
             *hessian = Eigen::Vector3d(2.0 * t2, 2.0 * t2, -2.0).asDiagonal();
         return t2 * (p.x() * p.x() + p.y() * p.y()) - p.z() * p.z();
     }
+    case RowKind::WaterSpeed:
+    {
+        const DynamicTerms &terms = *spec_.dynamic;
+        return differentiate<3>([&terms](const auto &d) { return terms.waterSpeedSquared(d); }, p, gradient, hessian);
+    }
+    case RowKind::Thrust:
+        return 0.0; // stacked: thrustPhi
     case RowKind::PerceptionNear:
     case RowKind::PerceptionFar:
     {
@@ -437,11 +517,34 @@ double NmpcProblem::phi(const Row &row, const Vec3 &p, Vec3 *gradient, Eigen::Ma
     return 0.0;
 }
 
+double NmpcProblem::thrustPhi(const Row &row, const double *x, Eigen::Matrix<double, 9, 1> *gradient,
+                              Eigen::Matrix<double, 9, 9> *hessian) const
+{
+    Eigen::Matrix<double, 9, 1> stacked;
+    for (int m = 0; m < 3; ++m)
+        stacked.segment<3>(3 * m) = state(x, row.state[static_cast<std::size_t>(m)]);
+    const DynamicTerms &terms = *spec_.dynamic;
+    const bool first = row.first;
+    const auto use = [&terms, first](const auto &v)
+    {
+        using Scalar = typename std::decay_t<decltype(v)>::Scalar;
+        using V3 = Eigen::Matrix<Scalar, 3, 1>;
+        return terms.thrustUse(first, V3(v.template segment<3>(0)), V3(v.template segment<3>(3)),
+                               V3(v.template segment<3>(6)));
+    };
+    return differentiate<9>(use, stacked, gradient, hessian);
+}
+
 void NmpcProblem::constraints(const double *x, double *g) const
 {
     for (std::size_t r = 0; r < rows_.size(); ++r)
     {
         const Row &row = rows_[r];
+        if (row.kind == RowKind::Thrust)
+        {
+            g[r] = thrustPhi(row, x, nullptr, nullptr);
+            continue;
+        }
         g[r] = phi(row, samplePoint(row, x), nullptr, nullptr);
         if (row.slack)
             g[r] -= x[3 * numFree_];
@@ -459,6 +562,20 @@ void NmpcProblem::jacobianValues(const double *x, double *values) const
     std::size_t k = 0;
     for (const Row &row : rows_)
     {
+        if (row.kind == RowKind::Thrust)
+        {
+            Eigen::Matrix<double, 9, 1> stacked;
+            thrustPhi(row, x, &stacked, nullptr);
+            for (int m = 0; m < row.count; ++m)
+            {
+                const int s = row.state[static_cast<std::size_t>(m)];
+                if (s < 1 || s >= spec_.intervals)
+                    continue;
+                for (int c = 0; c < 3; ++c)
+                    values[k++] = stacked[3 * m + c];
+            }
+            continue;
+        }
         Vec3 gradient;
         phi(row, samplePoint(row, x), &gradient, nullptr);
         for (int m = 0; m < row.count; ++m)
@@ -505,6 +622,25 @@ void NmpcProblem::hessianValues(const double *x, double objectiveFactor, const d
         if (lambda[r] == 0.0)
             continue;
         const Row &row = rows_[r];
+        if (row.kind == RowKind::Thrust)
+        {
+            Eigen::Matrix<double, 9, 9> h;
+            thrustPhi(row, x, nullptr, &h);
+            for (int m = 0; m < row.count; ++m)
+            {
+                const int sm = row.state[static_cast<std::size_t>(m)];
+                if (sm < 1 || sm >= spec_.intervals)
+                    continue;
+                for (int l = 0; l <= m; ++l) // states ascend in the row: l <= m is sl <= sm
+                {
+                    const int sl = row.state[static_cast<std::size_t>(l)];
+                    if (sl < 1 || sl >= spec_.intervals)
+                        continue;
+                    addBlockLower(values, sm - 1, sl - 1, lambda[r] * h.block<3, 3>(3 * m, 3 * l));
+                }
+            }
+            continue;
+        }
         Eigen::Matrix3d h;
         phi(row, samplePoint(row, x), nullptr, &h);
         for (int m = 0; m < row.count; ++m)
@@ -542,5 +678,25 @@ double NmpcProblem::maxViolation(const double *x) const
     for (std::size_t v = 0; v < lower.size(); ++v)
         worst = std::max({worst, lower[v] - x[v], x[v] - upper[v]});
     return worst;
+}
+} // namespace auvplan::local
+
+namespace auvplan::local
+{
+std::string DynamicTerms::validate() const
+{
+    std::string why = model.validate();
+    const auto complain = [&why](const std::string &what) { why += (why.empty() ? "" : "; ") + what; };
+    if (!(std::isfinite(groundSpeed) && groundSpeed > 0.0))
+        complain("groundSpeed must be > 0");
+    if (!current.allFinite() || !initialWaterVelocity.allFinite())
+        complain("current and initialWaterVelocity must be finite");
+    if (!(std::isfinite(maxWaterSpeed) && maxWaterSpeed > 0.0))
+        complain("maxWaterSpeed must be > 0");
+    if (!(maxThrustUse > 0.0 && maxThrustUse <= 1.0))
+        complain("maxThrustUse must be in (0, 1]");
+    if (!std::isfinite(firstThrustUse))
+        complain("firstThrustUse must be finite");
+    return why;
 }
 } // namespace auvplan::local

@@ -20,6 +20,7 @@
  *              tan^2(phi) |d_xy|^2 - d_z^2 >= 0       climb/dive limit on d = s_{i+1} - s_i (optional)
  *              ||s_k - x_poi||^2 >= (r_robot + m)^2   active perception, lower part of eq. 7
  *              ||s_k - x_poi||^2 - sigma <= (r_robot + d_obsrv)^2, sigma >= 0   upper part, soft
+ *              |w_i|^2 <= U^2, thrustUse_i <= share     the dynamic formulation (NmpcDynamics.h)
  *
  * The turn limit bounds the second difference: for consecutive segments of equal length l
  * meeting at angle theta, ||d_i - d_{i-1}||^2 = 2 l^2 (1 - cos theta), so T = 2 l^2 (1 - cos
@@ -36,6 +37,7 @@
  */
 
 #include "environment/Geometry.h"
+#include "local/NmpcDynamics.h"
 
 #include <array>
 #include <optional>
@@ -106,6 +108,9 @@ struct NmpcProblemSpec
 
     std::optional<PerceptionTerm> perception;
 
+    /// The dynamic formulation (planner.local.model: dynamic); needs minSegmentLength > 0.
+    std::optional<DynamicTerms> dynamic;
+
     /** @brief Empty when consistent, else what is wrong. */
     std::string validate() const;
 };
@@ -125,6 +130,8 @@ public:
         Climb,
         PerceptionNear,
         PerceptionFar,
+        WaterSpeed, ///< dynamic: |w_i|^2 <= U^2
+        Thrust,     ///< dynamic: the thrust the reduced model needs at a corner
     };
 
     explicit NmpcProblem(NmpcProblemSpec spec);
@@ -174,11 +181,15 @@ private:
         double lower{0.0};
         double upper{0.0};
         bool slack{false}; ///< g = phi(p) - sigma
+        bool first{false}; ///< Thrust at s_0 (w_{-1} is the vehicle's own)
     };
 
     Vec3 state(const double *x, int i) const;
     Vec3 samplePoint(const Row &row, const double *x) const;
     double phi(const Row &row, const Vec3 &p, Vec3 *gradient, Eigen::Matrix3d *hessian) const;
+    /// A Thrust row: value, and gradient / Hessian over the stacked states (before, at, after).
+    double thrustPhi(const Row &row, const double *x, Eigen::Matrix<double, 9, 1> *gradient,
+                     Eigen::Matrix<double, 9, 9> *hessian) const;
     void addRow(Row row);
     void buildRows();
     void buildSparsity();

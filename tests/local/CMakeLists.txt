@@ -8,6 +8,7 @@ auvplan_add_test_suite(test_local
     NloptSolverTest.cpp
     NmpcPlannerTest.cpp
     NmpcConstraintsTest.cpp
+    NmpcDynamicsTest.cpp
     NmpcProblemTest.cpp
     PathResolutionTest.cpp
   LIBS auvplan_local auvplan_planners auvplan_scenario)

@@ -2,6 +2,7 @@
 // sparsity, bounds.
 #include "local/NmpcProblem.h"
 
+#include "dynamics/VehicleParameters.h"
 #include "local/IpoptSolver.h"
 
 #include <gtest/gtest.h>
@@ -61,6 +62,24 @@ NmpcProblemSpec everyRowKind()
     p.minDistance = 0.6;
     p.maxDistance = 2.1;
     spec.perception = p;
+    return spec;
+}
+
+/// everyRowKind() with the dynamic formulation's rows for @p vehicle in a current across the path
+/// and the vehicle moving (the first thrust row with a velocity of its own).
+NmpcProblemSpec withDynamics(const dynamics::VehicleParameters &vehicle)
+{
+    NmpcProblemSpec spec = everyRowKind();
+    spec.minSegmentLength = 0.3;
+    DynamicTerms d;
+    d.model = dynamics::translationalModel(vehicle);
+    d.groundSpeed = 0.4;
+    d.current = Vec3(0.1, -0.25, 0.02);
+    d.initialWaterVelocity = Vec3(0.3, 0.2, -0.05);
+    d.maxWaterSpeed = 0.8;
+    d.maxThrustUse = 0.7;
+    d.firstThrustUse = 0.9;
+    spec.dynamic = d;
     return spec;
 }
 
@@ -134,9 +153,8 @@ TEST(NmpcProblem, ObjectiveIsSumOfSquaredSegmentLengths)
     EXPECT_EQ(problem.numConstraints(), 0);
 }
 
-TEST(NmpcProblem, DerivativesMatchFiniteDifferences)
+void expectDerivativesMatchFiniteDifferences(const NmpcProblem &problem)
 {
-    const NmpcProblem problem(everyRowKind());
     const int n = problem.numVariables();
     const int m = problem.numConstraints();
     std::mt19937 rng(12);
@@ -220,11 +238,37 @@ TEST(NmpcProblem, DerivativesMatchFiniteDifferences)
     }
 }
 
+TEST(NmpcProblem, DerivativesMatchFiniteDifferences)
+{
+    expectDerivativesMatchFiniteDifferences(NmpcProblem(everyRowKind()));
+}
+
+// The dynamic formulation's rows (water speed, thrust through the reduced model; automatic
+// differentiation) for a fully actuated vehicle and a finned one.
+TEST(NmpcProblem, DynamicDerivativesMatchFiniteDifferences)
+{
+    for (const auto &vehicle : {dynamics::blueRov2Heavy(), dynamics::remus100()})
+    {
+        SCOPED_TRACE(vehicle.name);
+        const NmpcProblem problem(withDynamics(vehicle));
+        int water = 0, thrust = 0;
+        for (int r = 0; r < problem.numConstraints(); ++r)
+        {
+            water += problem.rowKind(r) == NmpcProblem::RowKind::WaterSpeed;
+            thrust += problem.rowKind(r) == NmpcProblem::RowKind::Thrust;
+        }
+        EXPECT_EQ(water, problem.intervals()); // one per segment
+        EXPECT_EQ(thrust, problem.intervals());
+        expectDerivativesMatchFiniteDifferences(problem);
+    }
+}
+
 TEST(NmpcProblem, IpoptDerivativeCheckerFindsNoErrors)
 {
-    const NmpcProblem problem(everyRowKind());
     IpoptSolver solver;
-    EXPECT_EQ(solver.derivativeCheckErrors(problem), 0);
+    EXPECT_EQ(solver.derivativeCheckErrors(NmpcProblem(everyRowKind())), 0);
+    EXPECT_EQ(solver.derivativeCheckErrors(NmpcProblem(withDynamics(dynamics::blueRov2Heavy()))), 0);
+    EXPECT_EQ(solver.derivativeCheckErrors(NmpcProblem(withDynamics(dynamics::remus100()))), 0);
 }
 
 TEST(NmpcProblem, ViolationAndVariableRoundTrip)

@@ -1,0 +1,108 @@
+#pragma once
+/**
+ * @file NmpcDynamics.h
+ * @brief The dynamic formulation's terms (`planner.local.model: dynamic`): what the NLP adds to
+ *        the thesis's when it knows the vehicle's dynamics and the current it estimates.
+ *
+ * The plan is flown at one ground speed v along it (chosen each cycle so the vehicle can hold
+ * it in the current, NmpcPlanner), so segment i = s_{i+1} - s_i = d_i takes |d_i| / v and the
+ * vehicle moves through the water at
+ *
+ *   w_i = v d_i / |d_i| - c                   (c: the current it estimates, NED)
+ *
+ * Two rows per segment, on the states the thesis's NLP already has (the Hessian stays banded):
+ *  - water speed: |w_i|^2 <= U^2, U what it can hold through the water (a share of it);
+ *  - thrust: the force of the reduced model (dynamics/TranslationalModel.h) for the
+ *    acceleration a_i = (w_i - w_{i-1}) / tau_i between segment midpoints,
+ *    tau_i = (|d_{i-1}| + |d_i|) / (2 v), with w_{-1} the vehicle's water velocity now and
+ *    tau_0 = |d_0| / (2 v), and the damping at the interval's middle (w_{i-1} + w_i) / 2 (the
+ *    velocity goes from one to the other between the midpoints; the midpoint rule):
+ *    thrustUse(F_i, (w_{i-1} + w_i) / 2) <= a share of the
+ *    limit (the rest is the tracking controller's, for what the model leaves out). The first
+ *    row is relaxed to what the initial guess needs when that is more (the vehicle may be
+ *    moving in a way no plan can undo at once; never below the share).
+ * Both are smooth where |d_i| > 0; the minimum segment length keeps them so.
+ *
+ * Exact first and second derivatives by forward-mode automatic differentiation (Eigen's
+ * AutoDiffScalar, nested for the Hessian) of these templates: the formulas are the single
+ * source, nothing is differentiated by hand.
+ */
+
+#include "dynamics/TranslationalModel.h"
+#include "environment/Geometry.h"
+
+#include <cmath>
+
+namespace auvplan::local
+{
+using environment::Vec3;
+
+/** @brief What the dynamic formulation knows in one cycle. */
+struct DynamicTerms
+{
+    dynamics::TranslationalModel model;
+    double groundSpeed{0.5};                 ///< v, m/s over ground along the plan
+    Vec3 current{Vec3::Zero()};              ///< c, NED m/s, estimated, constant over the horizon
+    Vec3 initialWaterVelocity{Vec3::Zero()}; ///< w_{-1}: over ground now, less c
+    double maxWaterSpeed{0.0};               ///< U
+    double maxThrustUse{0.7};                ///< share of the thrust limit the plan may use
+    double firstThrustUse{0.7};              ///< the first row's bound (>= maxThrustUse)
+
+    /** @brief w for segment @p d (any scalar type). */
+    template <class T> Eigen::Matrix<T, 3, 1> waterVelocity(const Eigen::Matrix<T, 3, 1> &d) const
+    {
+        using std::sqrt;
+        const T length = sqrt(d.squaredNorm() + T(1e-12));
+        return d * (T(groundSpeed) / length) - current.cast<T>();
+    }
+
+    /** @brief |w|^2 of segment @p d. */
+    template <class T> T waterSpeedSquared(const Eigen::Matrix<T, 3, 1> &d) const
+    {
+        return waterVelocity(d).squaredNorm();
+    }
+
+    /** @brief thrustUse at the corner s_i of the states @p before (s_{i-1}), @p at (s_i), @p after
+     *         (s_{i+1}); @p first: i = 0, w_{-1} = initialWaterVelocity and @p before unused. */
+    template <class T>
+    T thrustUse(bool first, const Eigen::Matrix<T, 3, 1> &before, const Eigen::Matrix<T, 3, 1> &at,
+                const Eigen::Matrix<T, 3, 1> &after) const
+    {
+        using std::sqrt;
+        const Eigen::Matrix<T, 3, 1> dNext = after - at;
+        const T lNext = sqrt(dNext.squaredNorm() + T(1e-12));
+        const Eigen::Matrix<T, 3, 1> wNext = waterVelocity(dNext);
+        Eigen::Matrix<T, 3, 1> wPrevious;
+        T tau;
+        if (first)
+        {
+            wPrevious = initialWaterVelocity.cast<T>();
+            tau = lNext / T(2.0 * groundSpeed);
+        }
+        else
+        {
+            const Eigen::Matrix<T, 3, 1> dPrevious = at - before;
+            wPrevious = waterVelocity(dPrevious);
+            tau = (sqrt(dPrevious.squaredNorm() + T(1e-12)) + lNext) / T(2.0 * groundSpeed);
+        }
+        const Eigen::Matrix<T, 3, 1> acceleration = (wNext - wPrevious) / tau;
+        const Eigen::Matrix<T, 3, 1> wMiddle = T(0.5) * (wPrevious + wNext);
+        return model.thrustUse(model.force(acceleration, wMiddle), wMiddle);
+    }
+
+    /** @brief The force (NED, N) the reduced model needs at corner i of @p path (diagnostics). */
+    Vec3 force(bool first, const Vec3 &before, const Vec3 &at, const Vec3 &after) const
+    {
+        const Vec3 dNext = after - at;
+        const Vec3 wNext = waterVelocity(dNext);
+        const Vec3 wPrevious = first ? initialWaterVelocity : waterVelocity(Vec3(at - before));
+        const double tau =
+            first ? dNext.norm() / (2.0 * groundSpeed) : ((at - before).norm() + dNext.norm()) / (2.0 * groundSpeed);
+        return model.force(Vec3((wNext - wPrevious) / tau), Vec3(0.5 * (wPrevious + wNext)));
+    }
+
+    /** @brief Empty when usable, else why. */
+    std::string validate() const;
+};
+
+} // namespace auvplan::local
