@@ -4,6 +4,6 @@ add_library(auvplan_baselines
   ApfPlanner.cpp
   RrtReplanPlanner.cpp)
 add_library(auvplan::baselines ALIAS auvplan_baselines)
-auvplan_layout(auvplan_baselines PRIVATE common environment global local baselines)
+auvplan_layout(auvplan_baselines PRIVATE common environment dynamics global local baselines)
 target_link_libraries(auvplan_baselines
   PUBLIC auvplan_environment auvplan_global auvplan_local)

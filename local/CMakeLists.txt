@@ -15,7 +15,7 @@ add_library(auvplan_local
   PathResolution.cpp
   PlanCheck.cpp)
 add_library(auvplan::local ALIAS auvplan_local)
-auvplan_layout(auvplan_local PRIVATE common environment local)
+auvplan_layout(auvplan_local PRIVATE common environment dynamics local)
 target_link_libraries(auvplan_local
-  PUBLIC auvplan_environment
+  PUBLIC auvplan_environment auvplan_dynamics
   PRIVATE auvplan_ipopt NLopt::nlopt fmt::fmt)

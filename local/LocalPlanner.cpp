@@ -34,10 +34,22 @@ std::string LocalPlannerSettings::validate() const
         why << "maxTurnAngle must be in (0, pi]; ";
     if (maxClimbAngle && !(*maxClimbAngle > 0.0 && *maxClimbAngle <= M_PI / 2))
         why << "maxClimbAngle must be in (0, pi/2]; ";
+    if (model == PlanningModel::Dynamic)
+    {
+        if (!dynamics)
+            why << "the dynamic model needs the vehicle's reduced model (dynamics); ";
+        else if (const std::string problem = dynamics->validate(); !problem.empty())
+            why << "dynamics: " << problem << "; ";
+    }
     std::string text = why.str();
     if (text.size() >= 2)
         text.resize(text.size() - 2);
     return text;
+}
+
+const char *toString(PlanningModel model)
+{
+    return model == PlanningModel::Dynamic ? "dynamic" : "kinematic";
 }
 
 const char *toString(LocalPlanStatus status)
@@ -79,10 +91,15 @@ LocalPlanResult LocalPlanner::plan(const LocalPlanRequest &request)
         return refused; // no path: there is no vehicle position to hold at
     }
     LocalPlanResult result = solve(request);
+    if (!(result.speed > 0.0))
+        result.speed = settings_.speed;
     std::string problem = planStartProblem(result.path, request.position);
     if (problem.empty() && result.status != LocalPlanStatus::Failed)
     {
-        if (const PlanCheckResult check = checkPlan(*world_, result.path, request, settings_); !check.ok())
+        // Checked at the speed it is to be flown at.
+        LocalPlannerSettings flown = settings_;
+        flown.speed = result.speed;
+        if (const PlanCheckResult check = checkPlan(*world_, result.path, request, flown); !check.ok())
             problem = check.reason;
     }
     if (problem.empty())

@@ -11,6 +11,7 @@
  */
 
 #include "common/Registry.h"
+#include "dynamics/TranslationalModel.h"
 #include "environment/World.h"
 #include "local/ActivePerception.h"
 #include "local/CollisionPrediction.h"
@@ -27,6 +28,16 @@
 
 namespace auvplan::local
 {
+/** @brief What the local planner assumes of the vehicle (`planner.local.model`). */
+enum class PlanningModel
+{
+    Kinematic, ///< the thesis: the vehicle flies any plan exactly at the cruise speed
+    Dynamic,   ///< the vehicle's dynamics and the current it estimates (NmpcDynamics.h)
+};
+
+/** @brief "kinematic", "dynamic". */
+const char *toString(PlanningModel model);
+
 /** @brief Settings every local planner shares. Aggregate with defaults; validate() explains. */
 struct LocalPlannerSettings
 {
@@ -35,7 +46,7 @@ struct LocalPlannerSettings
     double rateHz{5.0};                  ///< fz, replanning rate
     double observationDistance{2.0};     ///< d_obsrv
     double vehicleRadius{0.5};           ///< r_robot
-    double speed{1.0};                   ///< cruise speed along the plan (m/s)
+    double speed{1.0};                   ///< cruise speed along the plan (m/s over ground)
     double safetyMargin{0.05};           ///< clearance kept beyond the vehicle radius (m)
     double movingObstacleMargin{0.3};    ///< extra clearance to predicted moving obstacles (m)
     double commitTime{2.0};              ///< a plan must be predicted free of moving obstacles this long (s)
@@ -47,6 +58,9 @@ struct LocalPlannerSettings
         the same plans on any machine under any load. For replay, tests and profiling; a real
         vehicle wants the deadline. */
     bool deterministic{false};
+    PlanningModel model{PlanningModel::Kinematic};
+    /** The reduced model of the vehicle (PlanningModel::Dynamic needs it). */
+    std::optional<dynamics::TranslationalModel> dynamics;
     /** The planner's own options (`planner.local.options`), read by the planner itself
         (NmpcOptions::read, ApfOptions::read); the registry checks them (Registry::optionProblems). */
     PlannerOptions options;
@@ -64,6 +78,8 @@ struct LocalPlanRequest
     std::optional<Vec3> heading;                         ///< unit direction of travel, when moving
     std::vector<MovingObstacleEstimate> movingObstacles; ///< what the vehicle perceives
     std::vector<PointOfInterestTarget> pointsOfInterest; ///< not yet observed
+    std::optional<Vec3> velocity;                        ///< over ground, NED (m/s), as the vehicle measures it
+    Vec3 current{Vec3::Zero()};                          ///< the current the vehicle estimates (NED, m/s)
 };
 
 /** @brief How a cycle's path came about (the fallback chain, in order). */
@@ -90,6 +106,7 @@ struct LocalPlanResult
     LocalPlanStatus status{LocalPlanStatus::Failed};
     std::string reason; ///< why a fallback was taken; empty for Optimal/ClosedForm
     Path path;          ///< x_0 .. x_N; a single state means hold
+    double speed{0.0};  ///< m/s over ground to fly it at (0: the settings' speed)
     double planningTimeS{0.0};
     int iterations{0};                                   ///< iterations of the planner's solver or search, this cycle
     int solves{0};                                       ///< solver (or search) calls this cycle

@@ -159,4 +159,27 @@ void addVehicleLimits(NmpcProblemSpec &spec, const HorizonContext &ctx, const Lo
         spec.maxClimbTangent = std::tan(*s.maxClimbAngle);
 }
 
+void addDynamicTerms(NmpcProblemSpec &spec, const HorizonContext &ctx, const LocalPlannerSettings &s,
+                     const NmpcOptions &options)
+{
+    DynamicTerms d;
+    d.model = *s.dynamics;
+    d.groundSpeed = ctx.speed > 0.0 ? ctx.speed : s.speed;
+    d.current = ctx.current;
+    const Vec3 velocity =
+        ctx.velocity ? *ctx.velocity : (ctx.heading ? Vec3(d.groundSpeed * *ctx.heading) : Vec3(Vec3::Zero()));
+    d.initialWaterVelocity = velocity - ctx.current;
+    d.maxWaterSpeed = options.waterSpeedUse * d.model.maxWaterSpeed;
+    d.maxThrustUse = options.thrustUse;
+    if (!spec.minSegmentLength)
+        spec.minSegmentLength = 0.5 * std::max(1e-6, pathLength(spec.initialGuess) / spec.intervals);
+    // The first corner starts from the vehicle's own motion: never ask less of it than the
+    // initial guess needs (a disturbance may leave it moving in a way no plan undoes at once).
+    d.firstThrustUse = d.maxThrustUse;
+    if (spec.initialGuess.size() >= 2)
+        d.firstThrustUse = std::max(d.maxThrustUse, 1.001 * d.thrustUse(true, spec.initialGuess[0],
+                                                                        spec.initialGuess[0], spec.initialGuess[1]));
+    spec.dynamic = d;
+}
+
 } // namespace auvplan::local

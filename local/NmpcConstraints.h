@@ -54,4 +54,12 @@ void addWorldLimits(NmpcProblemSpec &spec, const HorizonContext &ctx, const envi
 /** @brief The turn limit (second differences with a minimum segment length) and the climb limit. */
 void addVehicleLimits(NmpcProblemSpec &spec, const HorizonContext &ctx, const LocalPlannerSettings &settings);
 
+/**
+ * @brief The dynamic formulation's rows (NmpcDynamics.h) for the vehicle's reduced model at the
+ *        context's ground speed, current and velocity; a minimum segment length (half the
+ *        nominal one) when the turn limit set none.
+ */
+void addDynamicTerms(NmpcProblemSpec &spec, const HorizonContext &ctx, const LocalPlannerSettings &settings,
+                     const NmpcOptions &options);
+
 } // namespace auvplan::local

@@ -182,6 +182,9 @@ NmpcOptions NmpcOptions::read(const PlannerOptions &given, std::vector<OptionPro
     r.number("perception_reach", o.perceptionReach, 0.0, inf);
     r.number("perception_weight", o.perceptionWeight, 0.0, inf);
     r.number("viewpoint_stop", o.viewpointStop, 0.0, 1.0);
+    r.number("thrust_use", o.thrustUse, 1e-3, 1.0);
+    r.number("water_speed_use", o.waterSpeedUse, 1e-3, 1.0);
+    r.number("tracking_margin", o.trackingMargin, 0.0, inf);
     r.integer("max_iterations", o.solve.maxIterations, 0);
     r.number("tolerance", o.solve.tolerance, 1e-14, inf);
     r.number("acceptable_tolerance", o.solve.acceptableTolerance, 1e-14, inf);
@@ -214,6 +217,11 @@ std::string NmpcOptions::validate() const
     nonNegative("activationDistance", activationDistance);
     nonNegative("perceptionReach", perceptionReach);
     nonNegative("perceptionWeight", perceptionWeight);
+    nonNegative("trackingMargin", trackingMargin);
+    if (!(thrustUse > 0.0 && thrustUse <= 1.0))
+        complain(fmt::format("thrustUse must be in (0, 1], got {}", thrustUse));
+    if (!(waterSpeedUse > 0.0 && waterSpeedUse <= 1.0))
+        complain(fmt::format("waterSpeedUse must be in (0, 1], got {}", waterSpeedUse));
     if (!(viewpointStop >= 0.0 && viewpointStop <= 1.0))
         complain(fmt::format("viewpointStop must be in [0, 1], got {}", viewpointStop));
     if (const std::string problem = solve.validate(); !problem.empty())
@@ -225,10 +233,49 @@ NmpcPlanner::NmpcPlanner(environment::WorldPtr world, LocalPlannerSettings setti
                          std::unique_ptr<NlpSolver> solver)
   : LocalPlanner(std::move(world), std::move(settings))
   , options_(std::move(options))
+  , cruiseSpeed_(settings_.speed)
   , solver_(solver ? std::move(solver) : std::make_unique<IpoptSolver>(options_.ipopt))
 {
     if (const std::string problem = options_.validate(); !problem.empty())
         throw std::invalid_argument("NmpcPlanner: invalid options: " + problem);
+    if (const std::string problem = settings_.validate(); !problem.empty())
+        throw std::invalid_argument("NmpcPlanner: invalid settings: " + problem);
+    if (settings_.model == PlanningModel::Dynamic)
+    {
+        // A vehicle with dynamics strays from its plans: keep that much more away.
+        settings_.safetyMargin += options_.trackingMargin;
+        settings_.movingObstacleMargin += options_.trackingMargin;
+    }
+}
+
+double NmpcPlanner::groundSpeedFor(const LocalPlanRequest &request) const
+{
+    if (settings_.model != PlanningModel::Dynamic || !settings_.dynamics)
+        return cruiseSpeed_;
+    const double hold = 0.95 * options_.waterSpeedUse * settings_.dynamics->maxWaterSpeed;
+    const Vec3 &c = request.current;
+    // The fastest v with |v u - c| <= hold along unit direction u (0 when there is none).
+    const auto fastest = [&](const Vec3 &u)
+    {
+        const double b = u.dot(c);
+        const double disc = b * b - c.squaredNorm() + hold * hold;
+        return disc < 0.0 ? 0.0 : std::max(0.0, b + std::sqrt(disc));
+    };
+    double speed = cruiseSpeed_;
+    const double reach = options_.maxExtensionFactor * settings_.horizon * settings_.step;
+    Path ahead{request.position};
+    if (!reference_.empty())
+    {
+        const Path rest = reference_.between(progress_, progress_ + reach);
+        ahead.insert(ahead.end(), rest.begin(), rest.end());
+    }
+    for (std::size_t i = 0; i + 1 < ahead.size(); ++i)
+    {
+        const Vec3 d = ahead[i + 1] - ahead[i];
+        if (d.norm() > 1e-6)
+            speed = std::min(speed, fastest(d.normalized()));
+    }
+    return std::max(speed, 0.1 * cruiseSpeed_);
 }
 
 NmpcPlanner::~NmpcPlanner() = default;
@@ -251,6 +298,9 @@ HorizonContext NmpcPlanner::prepareHorizon(const LocalPlanRequest &request, Loca
     ctx.start = request.position;
     ctx.heading = request.heading;
     ctx.pointsOfInterest = request.pointsOfInterest;
+    ctx.speed = s.speed;
+    ctx.velocity = request.velocity;
+    ctx.current = request.current;
 
     // Algorithm 1 along the global path.
     const Path initial = referencePathUpdate(request.position, reference_, progress_, s.step);
@@ -374,6 +424,8 @@ NmpcProblemSpec NmpcPlanner::buildProblem(const HorizonContext &ctx, const NmpcO
     addObstacleTerms(spec, ctx, world, rule);
     addWorldLimits(spec, ctx, world, s, rule);
     addVehicleLimits(spec, ctx, s);
+    if (s.model == PlanningModel::Dynamic && s.dynamics)
+        addDynamicTerms(spec, ctx, s, options);
 
     // Active perception (eq. 7).
     PerceptionSettings perception;
@@ -527,6 +579,10 @@ LocalPlanResult NmpcPlanner::solve(const LocalPlanRequest &request)
 
     if (reference_.empty())
         setReference({request.position});
+    // The dynamic model flies each plan at the ground speed the current allows; prediction,
+    // the checks and the vehicle all use it (LocalPlanResult::speed).
+    settings_.speed = groundSpeedFor(request);
+    result.speed = settings_.speed;
     HorizonContext ctx = prepareHorizon(request, result);
 
     result.stuck = progressMonitor_.update(progress_, request.time, s.stuckTime);

@@ -64,6 +64,13 @@ struct NmpcOptions
     /// otherwise end the leg with the point unobserved (the straight initial path cuts across
     /// the viewpoint's detour, and the goal is reached first).
     double viewpointStop{0.9};
+    /// Dynamic formulation (planner.local.model: dynamic): the share of the thrust limit a plan
+    /// may use (the rest is the tracking controller's) and of the speed through the water.
+    double thrustUse{0.7};
+    double waterSpeedUse{0.9};
+    /// Dynamic formulation: the clearance added to the safety margins (static and moving) for
+    /// what the vehicle strays from its plans (tracking error; m).
+    double trackingMargin{0.15};
     SolveOptions solve; ///< wallTimeLimitS is set per cycle from the settings
     IpoptOptions ipopt; ///< the options of the default backend (an IpoptSolver; ignored when one is given)
 
@@ -99,6 +106,9 @@ struct HorizonContext
     std::vector<NlpObstacle> predicted; ///< spheres from collision prediction
     std::optional<Vec3> heading;
     std::vector<PointOfInterestTarget> pointsOfInterest;
+    double speed{0.0};            ///< m/s over ground the plan is flown at (the dynamic model: per cycle)
+    std::optional<Vec3> velocity; ///< the vehicle's, over ground (dynamic model)
+    Vec3 current{Vec3::Zero()};   ///< the current it estimates (dynamic model)
 };
 
 /** @brief What the NMPC did inside its last cycle: its own diagnostics (benchmarks, tests),
@@ -143,6 +153,15 @@ public:
      */
     NmpcProblemSpec buildProblem(const HorizonContext &context, const NmpcOptions &options) const;
 
+    /**
+     * @brief The dynamic model's ground speed for a cycle at @p request: the cruise speed, or
+     *        less where the current the vehicle estimates would push its speed through the water
+     *        past waterSpeedUse of what it can hold on some segment of the global path within
+     *        the horizon's reach (with 5 % to spare for the NLP to turn; never below a tenth of
+     *        the cruise speed). The cruise speed for the kinematic model.
+     */
+    double groundSpeedFor(const LocalPlanRequest &request) const;
+
 private:
     HorizonContext prepareHorizon(const LocalPlanRequest &request, LocalPlanResult &result);
     std::optional<Path> solveHorizon(HorizonContext &context, const LocalPlanRequest &request,
@@ -151,6 +170,7 @@ private:
     void remember(const LocalPlanResult &result);
 
     NmpcOptions options_;
+    double cruiseSpeed_{1.0}; ///< settings' speed; settings_.speed is the cycle's
     std::unique_ptr<NlpSolver> solver_;
     Polyline reference_;
     double progress_{0.0};

@@ -1,6 +1,10 @@
 #include "scenario/Scenario.h"
 
 #include "dynamics/Actuators.h"
+#include "dynamics/TranslationalModel.h"
+
+#include <algorithm>
+#include <cmath>
 
 namespace auvplan::mission
 {
@@ -19,6 +23,15 @@ std::string publishedVehicleModels()
     return names;
 }
 
+std::optional<double> planningClimbAngle(const Scenario &scenario, const VehicleSpec &vehicle)
+{
+    const std::optional<double> limit = scenario.planner.local.maxClimbAngle;
+    if (!limit || vehicle.model.kinematic())
+        return limit;
+    constexpr double kMargin = 2.0 * M_PI / 180.0;
+    return std::max(0.5 * *limit, *limit - kMargin);
+}
+
 local::LocalPlannerSettings localSettingsFor(const Scenario &scenario, const VehicleSpec &vehicle)
 {
     const PlannerSpec &p = scenario.planner;
@@ -31,12 +44,16 @@ local::LocalPlannerSettings localSettingsFor(const Scenario &scenario, const Veh
     s.speed = vehicle.speed;
     s.safetyMargin = p.local.safetyMargin;
     s.maxTurnAngle = p.local.maxTurnAngle;
-    s.maxClimbAngle = p.local.maxClimbAngle;
+    s.maxClimbAngle = planningClimbAngle(scenario, vehicle);
     s.solverTimeFraction = p.local.solverTimeFraction.value_or(s.solverTimeFraction);
     s.commitTime = p.local.commitTime.value_or(s.commitTime);
     s.stuckTime = p.local.stuckTime.value_or(s.stuckTime);
     s.movingObstacleMargin = p.local.movingObstacleMargin.value_or(s.movingObstacleMargin);
     s.options = p.local.options;
+    s.model = p.local.model.value_or(vehicle.model.kinematic() ? local::PlanningModel::Kinematic
+                                                               : local::PlanningModel::Dynamic);
+    if (s.model == local::PlanningModel::Dynamic && vehicle.model.dynamics)
+        s.dynamics = dynamics::translationalModel(*vehicle.model.dynamics, vehicle.model.maxThrustSpeed);
     return s;
 }
 

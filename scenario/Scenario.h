@@ -50,6 +50,9 @@ struct LocalPlannerSpec
     std::optional<double> commitTime;           ///< s a plan must be predicted free of moving obstacles
     std::optional<double> stuckTime;            ///< s without progress before the vehicle counts as stuck
     std::optional<double> movingObstacleMargin; ///< m of extra clearance to predicted moving obstacles
+    /** `model`: what the planner assumes; none = dynamic for a vehicle with dynamics, kinematic
+        for a kinematic one (per vehicle). */
+    std::optional<local::PlanningModel> model;
     PlannerOptions options; ///< `planner.local.options`: the planner's own (NmpcOptions::read, ApfOptions::read)
 };
 
@@ -139,6 +142,14 @@ struct Scenario
     std::optional<bool> expectSuccess;
     std::optional<SensorSpec> sensors; ///< `sensors`; none: perfect perception and navigation
 };
+
+/**
+ * @brief The climb limit the planners of @p vehicle keep (rad): the scenario's
+ *        (planner.local.max_climb_angle), 2 degrees inside it for a vehicle with dynamics (its
+ *        climb over ground strays from the plan's by up to that: velocity loops, current
+ *        estimate; the motion check holds the scenario's own), never below half of it.
+ */
+std::optional<double> planningClimbAngle(const Scenario &scenario, const VehicleSpec &vehicle);
 
 /** @brief The local-planner settings a scenario's vehicle gets: the scenario's planner
  *         settings, the vehicle's radius and speed, the planner's defaults for the rest. */

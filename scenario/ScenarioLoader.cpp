@@ -448,9 +448,19 @@ public:
             // What every key allowed on its own must also make settings the planners accept.
             const int plannerLine = Checker::keyLine(root, "planner", 1);
             for (const VehicleSpec &v : scenario.vehicles)
+                if (scenario.planner.local.model == local::PlanningModel::Dynamic && v.model.kinematic())
+                    check_.error(localModelLine_, "planner.local.model",
+                                 fmt::format("dynamic needs a vehicle model with dynamics (vehicle.model); {} is "
+                                             "kinematic",
+                                             v.name));
+            for (const VehicleSpec &v : scenario.vehicles)
+            {
+                if (check_.failed())
+                    break;
                 if (const std::string why = localSettingsFor(scenario, v).validate(); !why.empty())
                     check_.error(plannerLine, "planner",
                                  fmt::format("the local planner settings of {} are invalid: {}", v.name, why));
+            }
         }
         if (!check_.failed())
         {
@@ -464,6 +474,7 @@ public:
     }
 
 private:
+    int localModelLine_{1}; ///< line of planner.local.model
     void parseVehicleDefaults(const Node &node, int line, VehicleDefaults &defaults)
     {
         if (!check_.map(node, "vehicle", line, {"radius", "speed", "model", "max_thrust_speed"}))
@@ -742,7 +753,7 @@ private:
             const int lLine = Checker::keyLine(node, "local", line);
             if (check_.map(l, "planner.local", lLine,
                            {"algorithm", "safety_margin", "max_turn_angle", "max_climb_angle", "solver_time_fraction",
-                            "commit_time", "stuck_time", "moving_obstacle_margin", "options"}))
+                            "commit_time", "stuck_time", "moving_obstacle_margin", "model", "options"}))
             {
                 if (const Node n = l["algorithm"]; n.IsDefined())
                 {
@@ -754,6 +765,20 @@ private:
                                          registry.unknownNameMessage(*v));
                         else
                             planner.local.algorithm = *v;
+                    }
+                }
+                if (const Node n = l["model"]; n.IsDefined())
+                {
+                    localModelLine_ = Checker::lineOf(n, lLine);
+                    if (const auto v = check_.string(n, "planner.local.model", lLine))
+                    {
+                        if (*v == "kinematic")
+                            planner.local.model = local::PlanningModel::Kinematic;
+                        else if (*v == "dynamic")
+                            planner.local.model = local::PlanningModel::Dynamic;
+                        else
+                            check_.error(localModelLine_, "planner.local.model",
+                                         fmt::format("\"{}\" is not a planning model (known: kinematic, dynamic)", *v));
                     }
                 }
                 if (const Node n = l["safety_margin"]; n.IsDefined())

@@ -123,6 +123,8 @@ void writePlanner(Writer &w, const PlannerSpec &planner)
         w.entry("stuck_time", *planner.local.stuckTime);
     if (planner.local.movingObstacleMargin)
         w.entry("moving_obstacle_margin", *planner.local.movingObstacleMargin);
+    if (planner.local.model)
+        w.entry("model", std::string(local::toString(*planner.local.model)));
     w.options(planner.local.options);
     out << YAML::EndMap;
     out << YAML::EndMap;

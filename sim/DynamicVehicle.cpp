@@ -27,9 +27,9 @@ DynamicVehicle::DynamicVehicle(dynamics::VehicleParameters parameters, const Vec
     last_.force = model_.dampingAndRestoring(state_.eta, dynamics::Vector6::Zero());
 }
 
-void DynamicVehicle::follow(const local::Path &plan)
+void DynamicVehicle::follow(const local::Path &plan, double speed)
 {
-    guidance_.follow(plan.empty() ? local::Path{believedPosition()} : plan, options_.cruiseSpeed);
+    guidance_.follow(plan.empty() ? local::Path{believedPosition()} : plan, speed > 0.0 ? speed : options_.cruiseSpeed);
 }
 
 Vec3 DynamicVehicle::trueCurrent(const Vec3 &p, double t) const
@@ -93,6 +93,12 @@ local::Path DynamicVehicle::remainingPlan() const
     if (!rest.empty())
         rest.front() = believedPosition();
     return rest;
+}
+
+std::optional<Vec3> DynamicVehicle::velocity() const
+{
+    // A DVL in bottom track and the attitude (IMU): both exact here.
+    return dynamics::bodyToNed(state_.eta(3), state_.eta(4), state_.eta(5)) * state_.nu.head<3>();
 }
 
 std::optional<VehicleState> DynamicVehicle::state() const

@@ -55,7 +55,7 @@ public:
                    const environment::CurrentField *current);
 
     std::string name() const override { return model_.parameters().name; }
-    void follow(const local::Path &plan) override;
+    void follow(const local::Path &plan, double speed) override;
     void step(double t, double dt, const Vec3 &navigationError) override;
     Vec3 position() const override { return state_.eta.head<3>(); }
     Vec3 believedPosition() const override { return position() + navigationError_; }
@@ -64,6 +64,7 @@ public:
     std::optional<VehicleState> state() const override;
     std::optional<double> energy() const override { return energy_; }
     std::optional<Vec3> currentEstimate() const override { return currentEstimate_; }
+    std::optional<Vec3> velocity() const override;
 
     /** @brief The true dynamic state (tests). */
     const dynamics::RigidBodyState &trueState() const { return state_; }

@@ -278,10 +278,10 @@ private:
         // LOS lookahead: a hover-capable vehicle looks 2 s ahead (it cuts corners by less than that),
         // a torpedo needs room to turn.
         o.lookahead = spec.model.dynamics->fullyActuated() ? std::max(0.5, 2.0 * spec.speed) : 6.0;
-        // The climb limit holds for the motion, not only the plan: guidance keeps half a degree
-        // inside it (never less steep than the plan's own segment).
+        // The climb limit holds for the motion, not only the plan: the planners keep 2 degrees
+        // inside it (planningClimbAngle), guidance 1 degree (never less steep than the plans).
         if (const auto climb = scenario_.planner.local.maxClimbAngle)
-            o.maxClimbAngle = std::max(0.5 * *climb, *climb - 0.5 * M_PI / 180.0);
+            o.maxClimbAngle = std::max(0.75 * *climb, *climb - 1.0 * M_PI / 180.0);
         try
         {
             v.vehicle =
@@ -342,7 +342,7 @@ private:
         r.vehicleRadius = v.spec->radius;
         r.clearance = scenario_.planner.global.clearance;
         r.step = scenario_.planner.step;
-        r.maxClimbAngle = scenario_.planner.local.maxClimbAngle;
+        r.maxClimbAngle = planningClimbAngle(scenario_, *v.spec);
         // Deterministic runs: no wall-clock limit may decide a plan; the planners stop on their
         // own rule (first solution or cost convergence), with a generous safety net.
         r.timeLimitS = options_.deterministic
@@ -435,7 +435,7 @@ private:
             return failGoal(v, t, FailureReason::CurrentTooStrong, tooStrong);
         v.localPlanner->setReference(route);
         v.outcome.routes.push_back({v.leg, v.replansThisLeg, t, route});
-        v.vehicle->follow(local::Path{v.believed});
+        v.vehicle->follow(local::Path{v.believed}, v.spec->speed);
         v.flown = local::Polyline(local::Path{v.believed});
         v.nextPlanTime = t;
         double length = 0.0;
@@ -514,7 +514,7 @@ private:
             // Done: the vehicle keeps station where it is, and keeps planning while anything
             // moves, so that it can get out of the way of moving obstacles and other vehicles.
             v.done = true;
-            v.vehicle->follow(local::Path{v.believed});
+            v.vehicle->follow(local::Path{v.believed}, v.spec->speed);
             v.flown = local::Polyline(local::Path{v.believed});
             v.localPlanner->setReference({v.believed});
             v.nextPlanTime = t;
@@ -534,6 +534,9 @@ private:
         request.position = v.believed;
         if (v.lastStep.norm() > 1e-9)
             request.heading = v.lastStep.normalized();
+        // A dynamic vehicle measures its velocity and estimates the current (the planner's dynamic model).
+        request.velocity = v.vehicle->velocity();
+        request.current = v.vehicle->currentEstimate().value_or(Vec3::Zero());
         // What the vehicle perceives of the moving world (the observer; the truth stays here).
         request.movingObstacles = observer_->observe(v.index, t, truth(), v.settings.cyclePeriod());
         // Route inspection: the leg's own points (and those nobody can route to); the thesis's
@@ -596,7 +599,7 @@ private:
         v.outcome.plans.push_back({v.cycle, t, r.path, r.status, ms});
         ++v.cycle;
         ++v.outcome.cycles;
-        v.vehicle->follow(r.path);
+        v.vehicle->follow(r.path, r.speed);
         v.flown = local::Polyline(r.path);
         v.nextPlanTime += v.settings.cyclePeriod();
         if (v.nextPlanTime <= t)

@@ -12,8 +12,10 @@ KinematicVehicle::KinematicVehicle(const Vec3 &start, double speed, const Vec3 &
 {
 }
 
-void KinematicVehicle::follow(const local::Path &plan)
+void KinematicVehicle::follow(const local::Path &plan, double speed)
 {
+    if (speed > 0.0)
+        speed_ = speed;
     plan_ = local::Polyline(plan);
     progress_ = 0.0;
 }

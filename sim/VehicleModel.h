@@ -52,8 +52,9 @@ public:
     /** @brief "kinematic", "bluerov2_heavy", ... */
     virtual std::string name() const = 0;
 
-    /** @brief From now on, fly @p plan from its start (a single state: hold there). */
-    virtual void follow(const local::Path &plan) = 0;
+    /** @brief From now on, fly @p plan from its start at @p speed over ground along it (m/s,
+     *         LocalPlanResult::speed; a single state: hold there). */
+    virtual void follow(const local::Path &plan, double speed) = 0;
 
     /** @brief Advance @p dt seconds from time @p t, believing itself @p navigationError off its
      *         true position (belief = truth + error) over the step. */
@@ -78,6 +79,9 @@ public:
     /** @brief Electrical energy spent so far (J; none for a kinematic vehicle). */
     virtual std::optional<double> energy() const { return std::nullopt; }
 
+    /** @brief Its velocity over ground in NED as it measures it (m/s; none for a kinematic vehicle). */
+    virtual std::optional<Vec3> velocity() const { return std::nullopt; }
+
     /** @brief The current the vehicle believes in (NED, m/s; none when it does not estimate one). */
     virtual std::optional<Vec3> currentEstimate() const { return std::nullopt; }
 };
@@ -90,7 +94,7 @@ public:
     KinematicVehicle(const Vec3 &start, double speed, const Vec3 &navigationError = Vec3::Zero());
 
     std::string name() const override { return "kinematic"; }
-    void follow(const local::Path &plan) override;
+    void follow(const local::Path &plan, double speed) override;
     void step(double t, double dt, const Vec3 &navigationError) override;
     Vec3 position() const override { return position_; }
     Vec3 believedPosition() const override { return position_ + navigationError_; }

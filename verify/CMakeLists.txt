@@ -3,7 +3,7 @@
 add_library(auvplan_verify
   SafetyCheck.cpp)
 add_library(auvplan::verify ALIAS auvplan_verify)
-auvplan_layout(auvplan_verify PRIVATE common environment local verify)
+auvplan_layout(auvplan_verify PRIVATE common environment dynamics local verify)
 target_link_libraries(auvplan_verify
   PUBLIC auvplan_environment
   PRIVATE auvplan_local fmt::fmt)

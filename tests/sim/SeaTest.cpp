@@ -184,7 +184,7 @@ TEST(DynamicVehicle, EstimatesTheCurrentItIsIn)
     options.estimator.noise = 0.02;
     options.estimator.seed = 11;
     DynamicVehicle vehicle(dynamics::blueRov2Heavy(), Vec3(0, 0, 5), options, &current);
-    vehicle.follow({Vec3(0, 0, 5)});
+    vehicle.follow({Vec3(0, 0, 5)}, 0.5);
     for (int k = 0; k < 1200; ++k) // 60 s
         vehicle.step(0.05 * k, 0.05, Vec3::Zero());
     ASSERT_TRUE(vehicle.currentEstimate());
@@ -202,7 +202,7 @@ TEST(DynamicVehicle, FliesItsPlanWhereItBelievesItIs)
     DynamicVehicle vehicle(dynamics::blueRov2Heavy(), Vec3(0, 0, 5), {}, nullptr);
     const Vec3 error(0.0, 0.4, 0.0);
     vehicle.step(0.0, 0.0, error);
-    vehicle.follow({vehicle.believedPosition(), Vec3(20, 0.4, 5)});
+    vehicle.follow({vehicle.believedPosition(), Vec3(20, 0.4, 5)}, 0.5);
     for (int k = 0; k < 1200; ++k)
         vehicle.step(0.05 * k, 0.05, error);
     EXPECT_NEAR(vehicle.believedPosition().y(), 0.4, 0.1);

@@ -19,7 +19,7 @@ TEST(KinematicVehicle, FliesThePlanExactlyAtItsSpeedAndHoldsAtItsEnd)
     EXPECT_EQ(vehicle.position(), Vec3(0, 0, 2));
     EXPECT_EQ(vehicle.lastStep(), Vec3::Zero());
 
-    vehicle.follow({Vec3(0, 0, 2), Vec3(2, 0, 2), Vec3(2, 2, 2)});
+    vehicle.follow({Vec3(0, 0, 2), Vec3(2, 0, 2), Vec3(2, 2, 2)}, 1.0);
     vehicle.step(0.0, 0.5, Vec3::Zero());
     EXPECT_TRUE(vehicle.position().isApprox(Vec3(0.5, 0, 2)));
     EXPECT_TRUE(vehicle.lastStep().isApprox(Vec3(0.5, 0, 0)));
@@ -33,7 +33,7 @@ TEST(KinematicVehicle, FliesThePlanExactlyAtItsSpeedAndHoldsAtItsEnd)
     EXPECT_TRUE(vehicle.position().isApprox(Vec3(2, 2, 2)));
     EXPECT_LT(vehicle.remainingPlan().size(), 2u);
 
-    vehicle.follow({vehicle.position()}); // a single state: hold
+    vehicle.follow({vehicle.position()}, 1.0); // a single state: hold
     vehicle.step(0.0, 1.0, Vec3::Zero());
     EXPECT_TRUE(vehicle.position().isApprox(Vec3(2, 2, 2)));
     EXPECT_EQ(vehicle.lastStep(), Vec3::Zero());
