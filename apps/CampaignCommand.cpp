@@ -95,6 +95,10 @@ void addCampaignCommand(CLI::App &app, int &exitCode)
         ->add_option("--sea-vehicle", o.seaVehicleModel,
                      "With --sea: every vehicle's model (default bluerov2_heavy; remus100)")
         ->check(CLI::IsMember({"bluerov2_heavy", "remus100"}));
+    command
+        ->add_option("--planning-model", o.planningModel,
+                     "With --sea: what the NMPC assumes, planner.local.model (default dynamic; kinematic: the thesis)")
+        ->check(CLI::IsMember({"kinematic", "dynamic"}));
     command->add_flag("--quiet", o.quiet, "No progress and no report");
     CLI::App *merge = command->add_subcommand("merge", "Combine the directories of campaign shards into one");
     merge->add_option("DIRS", args->mergeDirs, "Campaign directories (one per shard)")->required();

@@ -88,7 +88,8 @@ public:
         {
             const mission::GeneratorOptions g = generatorOptions();
             info_.command +=
-                fmt::format(" --sea --max-current {:g} --sea-vehicle {}", g.sea.maxCurrent, g.sea.vehicleModel);
+                fmt::format(" --sea --max-current {:g} --sea-vehicle {}{}", g.sea.maxCurrent, g.sea.vehicleModel,
+                            args.planningModel.empty() ? "" : " --planning-model " + args.planningModel);
             info_.sea = fmt::format("currents 0-{:g} m/s (profile {:g} %, tide {:g} %, Gauss-Markov {:g} %), {} at "
                                     "{:g}-{:g} m/s, sensors (range 10-30 m, noise 0-0.2 m, 2/5/10 Hz, navigation "
                                     "0-0.1 m)",
@@ -106,6 +107,10 @@ public:
             g.sea.maxCurrent = *args_.maxCurrent;
         if (!args_.seaVehicleModel.empty())
             g.sea.vehicleModel = args_.seaVehicleModel;
+        if (args_.planningModel == "kinematic")
+            g.sea.planningModel = local::PlanningModel::Kinematic;
+        else if (args_.planningModel == "dynamic")
+            g.sea.planningModel = local::PlanningModel::Dynamic;
         return g;
     }
 

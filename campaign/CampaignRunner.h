@@ -55,6 +55,7 @@ struct CampaignOptions
     bool sea{false};                       ///< scenarios in the sea (mission::SeaOptions' defaults)
     std::optional<double> maxCurrent;      ///< m/s, the sea's fastest surface current (default 0.5)
     std::string seaVehicleModel;           ///< the sea's vehicle model (default bluerov2_heavy)
+    std::string planningModel;             ///< with sea: planner.local.model (empty: the default, dynamic)
     bool quiet{false};                     ///< no progress and no failure lines on stderr
     double goalTarget{kDefaultGoalTarget}; ///< percent of goals to reach for TargetsMet
     std::string executable;                ///< the `auvplan` program each run executes; required

@@ -860,6 +860,8 @@ private:
         s.world = World::create(std::move(d));
         s.vehicles = vehicles_;
         s.planner = planner_;
+        if (options_.sea.enabled && options_.sea.planningModel)
+            s.planner.local.model = options_.sea.planningModel;
         s.limits = limits_;
 
         GeneratedScenario out;

@@ -61,6 +61,8 @@ struct SeaOptions
     double minSpeed{0.3};                       ///< m/s, cruise speeds uniform in [min, max]
     double maxSpeed{0.6};
     bool sensors{true}; ///< range 10-30 m, position noise 0-0.2 m, 2/5/10 Hz, navigation noise 0-0.1 m
+    /// planner.local.model of every scenario; none: the default (dynamic for these vehicles)
+    std::optional<local::PlanningModel> planningModel;
 };
 
 struct GeneratorOptions
