@@ -54,6 +54,15 @@ void DynamicVehicle::estimateCurrent(double t)
     if (e.noise > 0.0)
         measuredWater += e.noise * Vec3(n(random_), n(random_), n(random_));
     const Vec3 measured = r * (state_.nu.head<3>() - measuredWater);
+    // The filter starts from its first measurement (starting from still water, the estimate
+    // lagged the truth by seconds at the start, and the controller's feed-forward of the hull's
+    // Munk moment with it: a BlueROV2 Heavy starting in 0.46 m/s pitched 48 degrees).
+    if (!estimating_)
+    {
+        currentEstimate_ = measured;
+        estimating_ = true;
+        return;
+    }
     const double k = 1.0 - std::exp(-period / e.timeConstantS);
     currentEstimate_ += k * (measured - currentEstimate_);
 }
@@ -70,7 +79,19 @@ void DynamicVehicle::step(double t, double dt, const Vec3 &navigationError)
         estimateCurrent(now);
         dynamics::RigidBodyState believed = state_;
         believed.eta.head<3>() += navigationError_;
-        const dynamics::GuidanceCommand command = guidance_.command(believed.eta.head<3>(), state_.eta(5));
+        dynamics::GuidanceCommand command = guidance_.command(believed.eta.head<3>(), state_.eta(5));
+        if (options_.maxClimbAngle && command.velocity.head<2>().norm() > 1e-6)
+        {
+            // The climb limit holds for the motion over ground: ask for no more vertical speed
+            // than the horizontal speed the vehicle has now allows (a vehicle that is still
+            // turning or gathering way would otherwise rise at once and climb steeply; its
+            // thrusters give heave first). A little to get going.
+            constexpr double kStartingClimb = 0.02; // m/s
+            const Vec3 ground = dynamics::bodyToNed(state_.eta(3), state_.eta(4), state_.eta(5)) * state_.nu.head<3>();
+            const double cap = std::tan(*options_.maxClimbAngle) * ground.head<2>().norm() + kStartingClimb;
+            if (std::abs(command.velocity.z()) > cap)
+                command.velocity.z() = std::copysign(cap, command.velocity.z());
+        }
         const dynamics::Vector6 demand = controller_.force(command, believed, currentEstimate_);
         const Vec3 water = trueCurrent(position(), now);
         dynamics::Vector6 nuRelative = state_.nu;

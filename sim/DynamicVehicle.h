@@ -85,6 +85,7 @@ private:
     Vec3 navigationError_{Vec3::Zero()};
     Vec3 lastStep_{Vec3::Zero()};
     Vec3 currentEstimate_{Vec3::Zero()};
+    bool estimating_{false}; ///< the first DVL ping has set the estimate
     double time_{0.0};
     double nextPing_{0.0};
     double energy_{0.0};

@@ -596,7 +596,7 @@ private:
         ++v.outcome.cycleStatuses[local::toString(r.status)];
         v.outcome.solverCalls += r.solves;
         v.outcome.solverIterations += r.iterations;
-        v.outcome.plans.push_back({v.cycle, t, r.path, r.status, ms});
+        v.outcome.plans.push_back({v.cycle, t, r.path, r.status, ms, r.speed});
         ++v.cycle;
         ++v.outcome.cycles;
         v.vehicle->follow(r.path, r.speed);

@@ -104,6 +104,7 @@ struct PlanRecord
     local::Path path;
     local::LocalPlanStatus status{local::LocalPlanStatus::Failed};
     double planningMs{0.0};
+    double speed{0.0}; ///< m/s over ground it is flown at (LocalPlanResult::speed)
 };
 
 /** @brief The global route a leg follows: the global planner's waypoints (through the

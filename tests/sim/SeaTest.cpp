@@ -6,8 +6,10 @@
 #include "sim/Mission.h"
 #include "sim/Observer.h"
 
+#include <fmt/format.h>
 #include <gtest/gtest.h>
 
+#include <algorithm>
 #include <cmath>
 #include <vector>
 
@@ -195,6 +197,31 @@ TEST(DynamicVehicle, EstimatesTheCurrentItIsIn)
     EXPECT_GT(*vehicle.energy(), 0.0);
 }
 
+// The current estimate starts from the first DVL ping, not from still water: a vehicle that
+// starts in a strong current knows it at once (and stays level: with the estimate lagging, the
+// controller's feed-forward of the hull's Munk moment was off and a BlueROV2 Heavy pitched 48
+// degrees in 0.46 m/s, seed 100042 of the held-out sea campaign).
+TEST(DynamicVehicle, KnowsTheCurrentFromItsFirstPing)
+{
+    environment::CurrentSpec spec;
+    spec.velocity = Vec3(-0.12, -0.44, 0.0);
+    const environment::CurrentField current(spec);
+    DynamicVehicle vehicle(dynamics::blueRov2Heavy(), Vec3(0, 0, 20), {}, &current);
+    vehicle.follow({Vec3(0, 0, 20), Vec3(-10, 0, 13)}, 0.4);
+    double steepest = 0.0;
+    for (int k = 0; k < 200; ++k) // 10 s
+    {
+        vehicle.step(0.05 * k, 0.05, Vec3::Zero());
+        if (k == 0)
+        {
+            ASSERT_TRUE(vehicle.currentEstimate());
+            EXPECT_LT((*vehicle.currentEstimate() - spec.velocity).norm(), 0.01);
+        }
+        steepest = std::max({steepest, std::abs(vehicle.trueState().eta(3)), std::abs(vehicle.trueState().eta(4))});
+    }
+    EXPECT_LT(steepest, 0.1); // rad, roll and pitch held level
+}
+
 // A dynamic vehicle flies its plan in the frame of its belief: with its navigation off by e,
 // its true position is off the plan by -e.
 TEST(DynamicVehicle, FliesItsPlanWhereItBelievesItIs)
@@ -293,5 +320,70 @@ limits: {time_s: 120}
     EXPECT_FALSE(v.collided);
     EXPECT_STREQ(toString(FailureReason::CurrentTooStrong), "current_too_strong");
     EXPECT_EQ(failureReasonFromString("current_too_strong"), FailureReason::CurrentTooStrong);
+}
+
+// planner.local.model: dynamic against kinematic, the same vehicle into a current it can only
+// just stem: the dynamic model promises the ground speed the vehicle really makes (so its
+// collision prediction uses the times the vehicle takes), and the vehicle keeps to its plans;
+// the kinematic model promises its cruise speed, which the vehicle cannot make.
+TEST(DynamicPlanning, PlansTheGroundSpeedTheVehicleMakesInTheCurrent)
+{
+    const auto fly = [](const char *model)
+    {
+        const LoadResult loaded = loadScenarioText(fmt::format(R"(format: auvplan-scenario/1
+name: upstream
+vehicle: {{radius: 0.5, speed: 0.4, model: bluerov2_heavy}}
+planner: {{global: {{algorithm: waypoints}}, local: {{model: {}}}}}
+world:
+  bounds: {{min: [-20, -10, 0], max: [5, 10, 20]}}
+  current: {{velocity: [0.5, 0.0, 0.0]}}
+vehicles:
+  - name: auv
+    start: [0, 0, 5]
+    goals: [[-12, 0, 5]]
+limits: {{time_s: 400}}
+)",
+                                                               model),
+                                                   "upstream.yaml");
+        EXPECT_TRUE(loaded.ok()) << loaded.errorText();
+        MissionOptions options;
+        options.deterministic = true;
+        return runMission(*loaded.scenario, options);
+    };
+    const MissionResult dynamic = fly("dynamic");
+    const MissionResult kinematic = fly("kinematic");
+    ASSERT_EQ(dynamic.vehicles.size(), 1u);
+    ASSERT_EQ(kinematic.vehicles.size(), 1u);
+    const VehicleOutcome &d = dynamic.vehicles[0];
+    const VehicleOutcome &k = kinematic.vehicles[0];
+    ASSERT_TRUE(d.goals[0].reached) << d.goals[0].detail;
+    ASSERT_TRUE(k.goals[0].reached) << k.goals[0].detail;
+    // Through the water the BlueROV2 Heavy holds 0.73 m/s; the dynamic model plans within 90 %
+    // of it with 5 % to spare: 0.95 * 0.9 * 0.734 - 0.5 = 0.128 m/s over ground upstream.
+    std::vector<double> speeds;
+    for (const PlanRecord &p : d.plans)
+        if (p.time > 10.0 && p.path.size() >= 2)
+            speeds.push_back(p.speed);
+    ASSERT_FALSE(speeds.empty());
+    std::sort(speeds.begin(), speeds.end());
+    const double promised = speeds[speeds.size() / 2];
+    EXPECT_NEAR(promised, 0.128, 0.01);
+    // It makes that speed: the leg takes what the plans promised (12 m at the promised speed,
+    // give or take the start and the stop).
+    EXPECT_NEAR(d.goals[0].time, 12.0 / promised, 0.15 * 12.0 / promised);
+    // The kinematic model promises 0.4 m/s; the vehicle makes 0.73 - 0.5 = 0.23 m/s at most:
+    // the kinematic plans' times are 1.7 times too short.
+    for (const PlanRecord &p : k.plans)
+    {
+        if (p.path.size() >= 2)
+        {
+            EXPECT_DOUBLE_EQ(p.speed, 0.4);
+        }
+    }
+    EXPECT_GT(k.goals[0].time, 1.5 * 12.0 / 0.4);
+    // And the vehicle keeps to its dynamic plans (the stated tracking error, docs/benchmarks.md).
+    EXPECT_LT(d.trackingErrorRms, 0.1);
+    EXPECT_LT(d.trackingErrorMax, 0.3);
+    EXPECT_FALSE(d.collided);
 }
 } // namespace auvplan::mission
