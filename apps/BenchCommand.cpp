@@ -34,6 +34,9 @@ struct SuiteArguments
     int repetitions{3};
     int random{10};
     std::uint64_t seed{2026};
+    std::vector<std::string> models; ///< bench local: compare planning models instead of planners
+    double maxCurrent{0.5};
+    int horizon{0};
 };
 
 bool writeText(const std::string &path, const std::string &text)
@@ -116,8 +119,32 @@ int runScalingBench(const SuiteArguments &args)
     return writeText(args.markdown, table) ? kExitSuccess : kExitInvalidInput;
 }
 
+int runPlanningModelBench(const SuiteArguments &args)
+{
+    fmt::print(stderr, "auvplan bench local --models: {}\n", machineLine());
+    std::vector<std::string> files =
+        args.scenarios.empty()
+            ? std::vector<std::string>{std::string(AUVPLAN_SOURCE_DIR) + "/scenarios/default_inspection.yaml"}
+            : args.scenarios;
+    const int random = args.quick ? 0 : args.random;
+    const auto rows = bench::runPlanningModelBenchmark(
+        args.models, files, random, args.seed, args.maxCurrent, args.horizon,
+        [](const bench::PlanningModelRow &r)
+        {
+            fmt::print(stderr,
+                       "  {:28} {:17} {} goals {}/{} min clearance {:.3f} m tracking rms {:.3f} m p95 {:.2f} ms\n",
+                       r.scenario, r.model, r.success ? "ok    " : "FAILED", r.goalsReached, r.goalsTotal,
+                       r.minClearance, r.trackingRms, r.p95Ms);
+        });
+    const std::string table = bench::toMarkdown(rows);
+    fmt::print("{}", table);
+    return writeText(args.markdown, table) ? kExitSuccess : kExitInvalidInput;
+}
+
 int runLocalBench(const SuiteArguments &args)
 {
+    if (!args.models.empty())
+        return runPlanningModelBench(args);
     fmt::print(stderr, "auvplan bench local: {}\n", machineLine());
     std::vector<std::string> files = args.scenarios.empty() ? caseStudyFiles() : args.scenarios;
     if (args.quick)
@@ -186,6 +213,15 @@ void addBenchCommand(CLI::App &app, int &exitCode)
         c->add_option("--planners", args->planners, "Local planners by name")->delimiter(',');
         c->add_option("--random", args->random, "Random scenarios from the generator, besides the files (default 10)");
         c->add_option("--seed", args->seed, "Seed of the random scenarios (default 2026)");
+        c->add_option("--models", args->models,
+                      "Compare what the NMPC assumes instead: kinematic, kinematic+margin (the dynamic model's "
+                      "tracking margin alone), dynamic; on the default mission and --random sea scenarios")
+            ->delimiter(',')
+            ->check(CLI::IsMember({"kinematic", "kinematic+margin", "dynamic"}));
+        c->add_option("--max-current", args->maxCurrent, "With --models: the sea scenarios' fastest current (m/s)")
+            ->check(CLI::Range(0.0, 3.0));
+        c->add_option("--horizon", args->horizon, "With --models: N for every scenario (default: the scenario's)")
+            ->check(CLI::PositiveNumber);
         c->callback([args = args, &exitCode] { exitCode = runLocalBench(*args); });
     }
     {

@@ -243,6 +243,128 @@ std::vector<LocalPlannerRow> runLocalPlannerBenchmark(const std::vector<std::str
     return rows;
 }
 
+std::vector<PlanningModelRow> runPlanningModelBenchmark(const std::vector<std::string> &models,
+                                                        const std::vector<std::string> &scenarioFiles, int randomCount,
+                                                        std::uint64_t randomSeed, double maxCurrent, int horizon,
+                                                        const std::function<void(const PlanningModelRow &)> &progress)
+{
+    std::vector<mission::Scenario> scenarios;
+    for (const std::string &file : scenarioFiles)
+    {
+        const mission::LoadResult loaded = mission::loadScenarioFile(file);
+        if (loaded.ok())
+            scenarios.push_back(*loaded.scenario);
+    }
+    mission::GeneratorOptions sea;
+    sea.sea.enabled = true;
+    sea.sea.maxCurrent = maxCurrent;
+    for (int i = 0; i < randomCount; ++i)
+        scenarios.push_back(
+            mission::generateScenario(mission::campaignScenarioSeed(randomSeed, static_cast<std::size_t>(i)), sea)
+                .scenario);
+    std::vector<PlanningModelRow> rows;
+    for (mission::Scenario scenario : scenarios)
+    {
+        if (std::any_of(scenario.vehicles.begin(), scenario.vehicles.end(),
+                        [](const mission::VehicleSpec &v) { return v.model.kinematic(); }))
+            continue;
+        if (horizon > 0)
+            scenario.planner.horizon = horizon;
+        for (const std::string &model : models)
+        {
+            mission::Scenario flown = scenario;
+            flown.planner.local.model =
+                model == "dynamic" ? local::PlanningModel::Dynamic : local::PlanningModel::Kinematic;
+            if (model == "kinematic+margin")
+            {
+                // The dynamic model's tracking margin, without its dynamics (like-for-like).
+                const double margin = local::NmpcOptions{}.trackingMargin;
+                flown.planner.local.safetyMargin += margin;
+                flown.planner.local.movingObstacleMargin = flown.planner.local.movingObstacleMargin.value_or(
+                                                               local::LocalPlannerSettings{}.movingObstacleMargin) +
+                                                           margin;
+            }
+            mission::MissionOptions options;
+            options.deterministic = true;
+            const auto started = std::chrono::steady_clock::now();
+            const mission::MissionResult result = mission::runMission(flown, options);
+            const double wall = std::chrono::duration<double>(std::chrono::steady_clock::now() - started).count();
+            PlanningModelRow row;
+            row.scenario = scenario.name;
+            row.model = model;
+            row.horizon = flown.planner.horizon;
+            row.success = result.success;
+            row.failure = result.failure;
+            row.minClearance = std::numeric_limits<double>::infinity();
+            std::vector<double> ms;
+            for (const auto &v : result.vehicles)
+            {
+                row.goalsReached += static_cast<int>(v.goalsReached);
+                row.goalsTotal += static_cast<int>(v.goals.size());
+                row.collided = row.collided || v.collided;
+                row.minClearance = std::min(row.minClearance, v.minClearance);
+                row.trackingRms = std::max(row.trackingRms, v.trackingErrorRms);
+                row.trackingMax = std::max(row.trackingMax, v.trackingErrorMax);
+                row.missionTimeS = std::max(row.missionTimeS, v.duration);
+                row.energyJ += v.energyJ.value_or(0.0);
+                ms.insert(ms.end(), v.planningMs.begin(), v.planningMs.end());
+            }
+            const mission::Percentiles p = mission::percentiles(ms);
+            row.p50Ms = p.p50;
+            row.p95Ms = p.p95;
+            row.realTimeFactor = wall > 0.0 ? result.simulatedTime / wall : 0.0;
+            if (progress)
+                progress(row);
+            rows.push_back(row);
+        }
+    }
+    return rows;
+}
+
+std::string toMarkdown(const std::vector<PlanningModelRow> &rows)
+{
+    std::string out = "| scenario | N | model | success | goals | collided | min clearance m | tracking rms / max m | "
+                      "mission s | energy kJ | cycle p50 / p95 ms | real time | why it failed |\n"
+                      "|---|---|---|---|---|---|---|---|---|---|---|---|---|\n";
+    for (const PlanningModelRow &r : rows)
+        out += fmt::format("| {} | {} | {} | {} | {}/{} | {} | {:.3f} | {:.3f} / {:.3f} | {:.1f} | {:.1f} | {:.2f} / "
+                           "{:.2f} | {:.0f}x | {} |\n",
+                           r.scenario, r.horizon, r.model, r.success ? "yes" : "no", r.goalsReached, r.goalsTotal,
+                           r.collided ? "YES" : "no", r.minClearance, r.trackingRms, r.trackingMax, r.missionTimeS,
+                           r.energyJ / 1000.0, r.p50Ms, r.p95Ms, r.realTimeFactor, r.failure);
+    std::vector<std::string> models;
+    for (const auto &r : rows)
+        if (std::find(models.begin(), models.end(), r.model) == models.end())
+            models.push_back(r.model);
+    out += "\n| model | missions succeeded | goals reached | collisions | smallest clearance m | tracking rms, largest "
+           "m | mission s (total) | energy kJ (total) | cycle p95 ms, largest | real time, smallest |\n"
+           "|---|---|---|---|---|---|---|---|---|---|\n";
+    for (const auto &m : models)
+    {
+        int runs = 0, ok = 0, goals = 0, total = 0, collisions = 0;
+        double clearance = std::numeric_limits<double>::infinity(), rms = 0.0, time = 0.0, energy = 0.0, p95 = 0.0,
+               realTime = std::numeric_limits<double>::infinity();
+        for (const auto &r : rows)
+            if (r.model == m)
+            {
+                ++runs;
+                ok += r.success ? 1 : 0;
+                goals += r.goalsReached;
+                total += r.goalsTotal;
+                collisions += r.collided ? 1 : 0;
+                clearance = std::min(clearance, r.minClearance);
+                rms = std::max(rms, r.trackingRms);
+                time += r.missionTimeS;
+                energy += r.energyJ;
+                p95 = std::max(p95, r.p95Ms);
+                realTime = std::min(realTime, r.realTimeFactor);
+            }
+        out += fmt::format("| {} | {}/{} | {}/{} | {} | {:.3f} | {:.3f} | {:.0f} | {:.0f} | {:.2f} | {:.0f}x |\n", m,
+                           ok, runs, goals, total, collisions, clearance, rms, time, energy / 1000.0, p95, realTime);
+    }
+    return out;
+}
+
 std::string toMarkdown(const std::vector<LocalPlannerRow> &rows)
 {
     std::string out =

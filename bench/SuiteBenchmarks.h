@@ -66,6 +66,41 @@ runLocalPlannerBenchmark(const std::vector<std::string> &planners, const std::ve
                          const std::function<void(const LocalPlannerRow &)> &progress = {});
 std::string toMarkdown(const std::vector<LocalPlannerRow> &rows);
 
+// --- What the NMPC assumes: kinematic against dynamic -----------------------------------
+
+/** @brief One planning model on one scenario (the nmpc local planner). */
+struct PlanningModelRow
+{
+    std::string scenario;
+    std::string model; ///< "kinematic", "kinematic+margin" (the dynamic model's tracking margin added), "dynamic"
+    bool success{false};
+    int goalsReached{0};
+    int goalsTotal{0};
+    bool collided{false};
+    double minClearance{0.0}; ///< m, against the true world
+    double trackingRms{0.0};  ///< m, largest over the vehicles
+    double trackingMax{0.0};  ///< m
+    double missionTimeS{0.0}; ///< simulated
+    double energyJ{0.0};      ///< all vehicles
+    double p50Ms{0.0};        ///< per cycle
+    double p95Ms{0.0};
+    double realTimeFactor{0.0}; ///< simulated / wall, deterministic, in this process
+    int horizon{0};             ///< N
+    std::string failure;
+};
+
+/**
+ * @brief The nmpc local planner under each of @p models (kinematic, kinematic+margin, dynamic)
+ *        on the same scenarios: the files and @p randomCount generated sea scenarios (seeds from
+ *        @p randomSeed, current up to @p maxCurrent), with the horizon set to @p horizon when it
+ *        is > 0; deterministic, in this process. Scenarios with a kinematic vehicle are skipped.
+ */
+std::vector<PlanningModelRow>
+runPlanningModelBenchmark(const std::vector<std::string> &models, const std::vector<std::string> &scenarioFiles,
+                          int randomCount, std::uint64_t randomSeed, double maxCurrent, int horizon,
+                          const std::function<void(const PlanningModelRow &)> &progress = {});
+std::string toMarkdown(const std::vector<PlanningModelRow> &rows);
+
 // --- Whole missions ---------------------------------------------------------------------
 
 /** @brief One scenario flown by the `auvplan` binary in its own process. */
