@@ -157,6 +157,24 @@ TEST(BenchSmoke, LocalPlannersAreComparedOnTheSameMissions)
     }
 }
 
+// The planning models side by side on the default mission (in the sea): both fly it, the
+// summary has a row per model with its collisions and the dynamic model's cycle time.
+TEST(BenchSmoke, PlanningModelsAreComparedOnTheSameMission)
+{
+    const Outcome o = runAuvplan("bench local --models kinematic,dynamic --quick");
+    ASSERT_EQ(o.status, 0) << o.output;
+    for (const std::string model : {"kinematic", "dynamic"})
+    {
+        SCOPED_TRACE(model);
+        const auto summary = tableRows(o.output, model);
+        ASSERT_EQ(summary.size(), 1u) << o.output;
+        ASSERT_EQ(summary[0].size(), 10u);
+        EXPECT_EQ(summary[0][1], "1/1");          // missions succeeded
+        EXPECT_EQ(summary[0][3], "0");            // collisions
+        EXPECT_GT(std::stod(summary[0][8]), 0.0); // cycle p95 ms
+    }
+}
+
 TEST(BenchSmoke, MissionsRunFasterThanRealTime)
 {
     const Outcome o = runAuvplan("bench missions --quick");
