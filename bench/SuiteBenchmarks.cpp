@@ -188,13 +188,14 @@ std::string toMarkdown(const std::vector<ScalingRow> &rows)
     return out;
 }
 
-std::vector<LocalPlannerRow> runLocalPlannerBenchmark(const std::vector<std::string> &planners,
-                                                      const std::vector<std::string> &scenarioFiles, int randomCount,
-                                                      std::uint64_t randomSeed,
-                                                      const std::function<void(const LocalPlannerRow &)> &progress)
+namespace
+{
+/// The scenario files that load, then @p randomCount generated scenarios (seeds from @p randomSeed).
+std::vector<mission::Scenario> loadScenarios(const std::vector<std::string> &files, int randomCount,
+                                             std::uint64_t randomSeed, const mission::GeneratorOptions &generator)
 {
     std::vector<mission::Scenario> scenarios;
-    for (const std::string &file : scenarioFiles)
+    for (const std::string &file : files)
     {
         const mission::LoadResult loaded = mission::loadScenarioFile(file);
         if (loaded.ok())
@@ -202,7 +203,18 @@ std::vector<LocalPlannerRow> runLocalPlannerBenchmark(const std::vector<std::str
     }
     for (int i = 0; i < randomCount; ++i)
         scenarios.push_back(
-            mission::generateScenario(mission::campaignScenarioSeed(randomSeed, static_cast<std::size_t>(i))).scenario);
+            mission::generateScenario(mission::campaignScenarioSeed(randomSeed, static_cast<std::size_t>(i)), generator)
+                .scenario);
+    return scenarios;
+}
+} // namespace
+
+std::vector<LocalPlannerRow> runLocalPlannerBenchmark(const std::vector<std::string> &planners,
+                                                      const std::vector<std::string> &scenarioFiles, int randomCount,
+                                                      std::uint64_t randomSeed,
+                                                      const std::function<void(const LocalPlannerRow &)> &progress)
+{
+    const std::vector<mission::Scenario> scenarios = loadScenarios(scenarioFiles, randomCount, randomSeed, {});
     std::vector<LocalPlannerRow> rows;
     for (const mission::Scenario &scenario : scenarios)
     {
@@ -248,22 +260,11 @@ std::vector<PlanningModelRow> runPlanningModelBenchmark(const std::vector<std::s
                                                         std::uint64_t randomSeed, double maxCurrent, int horizon,
                                                         const std::function<void(const PlanningModelRow &)> &progress)
 {
-    std::vector<mission::Scenario> scenarios;
-    for (const std::string &file : scenarioFiles)
-    {
-        const mission::LoadResult loaded = mission::loadScenarioFile(file);
-        if (loaded.ok())
-            scenarios.push_back(*loaded.scenario);
-    }
     mission::GeneratorOptions sea;
     sea.sea.enabled = true;
     sea.sea.maxCurrent = maxCurrent;
-    for (int i = 0; i < randomCount; ++i)
-        scenarios.push_back(
-            mission::generateScenario(mission::campaignScenarioSeed(randomSeed, static_cast<std::size_t>(i)), sea)
-                .scenario);
     std::vector<PlanningModelRow> rows;
-    for (mission::Scenario scenario : scenarios)
+    for (mission::Scenario scenario : loadScenarios(scenarioFiles, randomCount, randomSeed, sea))
     {
         if (std::any_of(scenario.vehicles.begin(), scenario.vehicles.end(),
                         [](const mission::VehicleSpec &v) { return v.model.kinematic(); }))

@@ -62,11 +62,14 @@ struct DynamicTerms
         return waterVelocity(d).squaredNorm();
     }
 
-    /** @brief thrustUse at the corner s_i of the states @p before (s_{i-1}), @p at (s_i), @p after
-     *         (s_{i+1}); @p first: i = 0, w_{-1} = initialWaterVelocity and @p before unused. */
+    /** @brief The force (NED, N) the reduced model needs at the corner s_i of the states
+     *         @p before (s_{i-1}), @p at (s_i), @p after (s_{i+1}), and in @p middle the water
+     *         velocity its damping is taken at; @p first: i = 0, w_{-1} = initialWaterVelocity and
+     *         @p before unused. */
     template <class T>
-    T thrustUse(bool first, const Eigen::Matrix<T, 3, 1> &before, const Eigen::Matrix<T, 3, 1> &at,
-                const Eigen::Matrix<T, 3, 1> &after) const
+    Eigen::Matrix<T, 3, 1> cornerForce(bool first, const Eigen::Matrix<T, 3, 1> &before,
+                                       const Eigen::Matrix<T, 3, 1> &at, const Eigen::Matrix<T, 3, 1> &after,
+                                       Eigen::Matrix<T, 3, 1> &middle) const
     {
         using std::sqrt;
         const Eigen::Matrix<T, 3, 1> dNext = after - at;
@@ -85,20 +88,25 @@ struct DynamicTerms
             wPrevious = waterVelocity(dPrevious);
             tau = (sqrt(dPrevious.squaredNorm() + T(1e-12)) + lNext) / T(2.0 * groundSpeed);
         }
-        const Eigen::Matrix<T, 3, 1> acceleration = (wNext - wPrevious) / tau;
-        const Eigen::Matrix<T, 3, 1> wMiddle = T(0.5) * (wPrevious + wNext);
-        return model.thrustUse(model.force(acceleration, wMiddle), wMiddle);
+        middle = T(0.5) * (wPrevious + wNext);
+        return model.force(Eigen::Matrix<T, 3, 1>((wNext - wPrevious) / tau), middle);
     }
 
-    /** @brief The force (NED, N) the reduced model needs at corner i of @p path (diagnostics). */
+    /** @brief The share of its thrust limit the vehicle needs at that corner (the NLP's row). */
+    template <class T>
+    T thrustUse(bool first, const Eigen::Matrix<T, 3, 1> &before, const Eigen::Matrix<T, 3, 1> &at,
+                const Eigen::Matrix<T, 3, 1> &after) const
+    {
+        Eigen::Matrix<T, 3, 1> middle;
+        const Eigen::Matrix<T, 3, 1> f = cornerForce(first, before, at, after, middle);
+        return model.thrustUse(f, middle);
+    }
+
+    /** @brief The force (NED, N) at that corner (diagnostics, tests). */
     Vec3 force(bool first, const Vec3 &before, const Vec3 &at, const Vec3 &after) const
     {
-        const Vec3 dNext = after - at;
-        const Vec3 wNext = waterVelocity(dNext);
-        const Vec3 wPrevious = first ? initialWaterVelocity : waterVelocity(Vec3(at - before));
-        const double tau =
-            first ? dNext.norm() / (2.0 * groundSpeed) : ((at - before).norm() + dNext.norm()) / (2.0 * groundSpeed);
-        return model.force(Vec3((wNext - wPrevious) / tau), Vec3(0.5 * (wPrevious + wNext)));
+        Vec3 middle;
+        return cornerForce(first, before, at, after, middle);
     }
 
     /** @brief Empty when usable, else why. */
