@@ -170,6 +170,12 @@ void addDynamicTerms(NmpcProblemSpec &spec, const HorizonContext &ctx, const Loc
         ctx.velocity ? *ctx.velocity : (ctx.heading ? Vec3(d.groundSpeed * *ctx.heading) : Vec3(Vec3::Zero()));
     d.initialWaterVelocity = velocity - ctx.current;
     d.maxWaterSpeed = options.waterSpeedUse * d.model.maxWaterSpeed;
+    // In water the vehicle cannot hold (the current itself beyond that speed) no plan meets the
+    // rows: the cycle plans as the kinematic formulation does, at the ground speed chosen for it
+    // (its floor), and the vehicle makes what it can (the mission takes a vehicle with nothing
+    // left to fly to water it can hold).
+    if (ctx.current.norm() >= d.maxWaterSpeed)
+        return;
     d.maxThrustUse = options.thrustUse;
     if (!spec.minSegmentLength)
         spec.minSegmentLength = 0.5 * std::max(1e-6, pathLength(spec.initialGuess) / spec.intervals);

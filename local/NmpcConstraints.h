@@ -57,7 +57,8 @@ void addVehicleLimits(NmpcProblemSpec &spec, const HorizonContext &ctx, const Lo
 /**
  * @brief The dynamic formulation's rows (NmpcDynamics.h) for the vehicle's reduced model at the
  *        context's ground speed, current and velocity; a minimum segment length (half the
- *        nominal one) when the turn limit set none.
+ *        nominal one) when the turn limit set none. None when the current alone is beyond what
+ *        the rows allow through the water (no plan could meet them).
  */
 void addDynamicTerms(NmpcProblemSpec &spec, const HorizonContext &ctx, const LocalPlannerSettings &settings,
                      const NmpcOptions &options);

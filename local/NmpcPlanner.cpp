@@ -254,6 +254,11 @@ double NmpcPlanner::groundSpeedFor(const LocalPlanRequest &request) const
         return cruiseSpeed_;
     const double hold = 0.95 * options_.waterSpeedUse * settings_.dynamics->maxWaterSpeed;
     const Vec3 &c = request.current;
+    // In water it cannot hold no ground speed is kept in every direction: the plan is timed at the
+    // cruise speed, which a vehicle that thrusts along the vertical apart (a shelter's descent)
+    // still makes where the current does not push it.
+    if (c.norm() >= options_.waterSpeedUse * settings_.dynamics->maxWaterSpeed)
+        return cruiseSpeed_;
     // The fastest v with |v u - c| <= hold along unit direction u (0 when there is none).
     const auto fastest = [&](const Vec3 &u)
     {

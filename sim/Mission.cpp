@@ -30,6 +30,11 @@ using Clock = std::chrono::steady_clock;
 constexpr double kDeterministicGlobalLimitS = 10.0;
 /// Global replans per leg before the goal is given up.
 constexpr int kMaxGlobalReplans = 8;
+/// Share of the speed a vehicle can hold through the water that holding station may need: the
+/// rest is for gusts and the controller (the NMPC's water_speed_use default).
+constexpr double kShelterUse = 0.9;
+/// Depth step of the search for water a vehicle can hold its position in (m).
+constexpr double kShelterDepthStep = 0.5;
 
 /// "[1.00, 2.00, 3.00]" (two decimals in events and failures).
 std::string formatPoint(const Vec3 &p)
@@ -57,6 +62,9 @@ struct VehicleRun
     Vec3 lastStep{Vec3::Zero()}; ///< movement of the last simulation step
     std::size_t leg{0};
     bool done{false};
+    std::optional<Vec3> shelter; ///< water it can hold its position in, on its way there (done, not finished)
+    double shelterUntil{0.0};    ///< when it gives up getting there
+    double shelterRouted{0.0};   ///< when its route there was last planned
     double nextPlanTime{0.0};
     int cycle{0};
     int replansThisLeg{0};
@@ -130,14 +138,16 @@ public:
         const double dt = options_.simulationStep;
         const double limit = scenario_.limits.timeS;
         double t = 0.0;
-        const auto finished = [&]
-        { return std::all_of(vehicles_.begin(), vehicles_.end(), [](const VehicleRun &v) { return v.done; }); };
+        const auto finished = [&] {
+            return std::all_of(vehicles_.begin(), vehicles_.end(),
+                               [](const VehicleRun &v) { return v.done && !v.shelter; });
+        };
         const bool somethingMoves = !world_.movingObstacles().empty() || vehicles_.size() > 1;
         long step = 0;
         while (!finished() && t < limit - 1e-9)
         {
             for (VehicleRun &v : vehicles_)
-                if ((!v.done || somethingMoves) && t >= v.nextPlanTime - 1e-9)
+                if ((!v.done || v.shelter || somethingMoves) && t >= v.nextPlanTime - 1e-9)
                     planCycle(v, t);
             ++step;
             const double next = std::min(limit, step * dt);
@@ -487,6 +497,124 @@ private:
                            worst, formatPoint(where), where.z(), when, v.outcome.name, *v.holdSpeed);
     }
 
+    /// The strongest current forecast at @p p over [t, t + span], sampled every 30 s.
+    double worstForecast(const Vec3 &p, double t, double span) const
+    {
+        double worst = 0.0;
+        for (double s = 0.0; s <= span + 1e-9; s += 30.0)
+            worst = std::max(worst, current_->forecast(p, t + s).norm());
+        return worst;
+    }
+
+    /**
+     * A vehicle with nothing left to fly, in water it cannot hold its position in (the current
+     * forecast where it is, over the rest of the mission, above kShelterUse of what it can hold
+     * through the water), goes to water where it can: the nearest depth below or above it (the
+     * site's current model varies with depth and time, not across the cage) whose forecast stays
+     * within that, through a route of its global planner, flown by its local planner as usual.
+     * When no depth in reach is good enough, it goes to the depth with the weakest current and
+     * drifts there as slowly as it can (the event says so). Returns false when it stays.
+     */
+    bool goToShelter(VehicleRun &v, double t)
+    {
+        if (!v.holdSpeed || !current_)
+            return false;
+        const double span = std::max(0.0, scenario_.limits.timeS - t);
+        const double limit = kShelterUse * *v.holdSpeed;
+        const double here = worstForecast(v.believed, t, span);
+        if (here <= limit)
+            return false;
+        const environment::Aabb &bounds = world_.bounds();
+        const double r = v.spec->radius;
+        std::optional<Vec3> best;
+        double bestSpeed = std::numeric_limits<double>::infinity();
+        bool holdable = false;
+        for (double z = bounds.min.z() + r; z <= bounds.max.z() - r + 1e-9; z += kShelterDepthStep)
+        {
+            const Vec3 p(v.believed.x(), v.believed.y(), z);
+            if (world_.clearance(p, r).clearance < scenario_.planner.global.clearance)
+                continue;
+            const double speed = worstForecast(p, t, span);
+            const bool ok = speed <= limit;
+            const bool nearer = best && std::abs(z - v.believed.z()) < std::abs(best->z() - v.believed.z());
+            // The nearest holdable depth; until one is found, the weakest water.
+            if ((ok && (!holdable || nearer)) || (!holdable && !ok && speed < bestSpeed))
+            {
+                best = p;
+                bestSpeed = speed;
+                holdable = ok;
+            }
+        }
+        if (!best || (*best - v.believed).norm() < scenario_.limits.goalTolerance)
+        {
+            event(t, v.outcome.name, EventType::Shelter,
+                  fmt::format("current {:.2f} m/s at {:.1f} m exceeds what it can hold ({:.2f} m/s through the "
+                              "water) and no depth in reach is weaker: it holds as best it can",
+                              here, v.believed.z(), *v.holdSpeed));
+            return false;
+        }
+        if (const std::string why = routeToShelter(v, *best, t); !why.empty())
+        {
+            event(t, v.outcome.name, EventType::Shelter,
+                  fmt::format("current {:.2f} m/s at {:.1f} m exceeds what it can hold; no route to {}: {}", here,
+                              v.believed.z(), formatPoint(*best), why));
+            return false;
+        }
+        v.shelter = best;
+        // Time to get there at a tenth of the cruise speed, and a minute more.
+        v.shelterUntil = t + 60.0 + 10.0 * (*best - v.believed).norm() / v.spec->speed;
+        v.vehicle->follow(local::Path{v.believed}, v.spec->speed);
+        v.flown = local::Polyline(local::Path{v.believed});
+        v.nextPlanTime = t;
+        event(t, v.outcome.name, EventType::Shelter,
+              fmt::format("current {:.2f} m/s at {:.1f} m exceeds what it can hold ({:.2f} m/s through the water): "
+                          "going to {} ({:.1f} m deep, current {:.2f} m/s{})",
+                          here, v.believed.z(), *v.holdSpeed, formatPoint(*best), best->z(), bestSpeed,
+                          holdable ? "" : ", the weakest in reach: it will drift"));
+        return true;
+    }
+
+    /// The route of its global planner to @p target, as the local planner's reference; else why not.
+    std::string routeToShelter(VehicleRun &v, const Vec3 &target, double t)
+    {
+        const global::PlanResult route = planSegment(v, v.believed, target, {}, scenario_.planner.global.timeLimitS);
+        if (!route.usable())
+            return fmt::format("{}: {}", toString(route.status), route.message);
+        v.localPlanner->setReference(route.waypoints);
+        v.shelterRouted = t;
+        return "";
+    }
+
+    /**
+     * On the way to its shelter: arrived at its depth (it holds there), or out of time for it. In
+     * water it cannot hold the vehicle drifts off the route, and the shelter is a depth, not a
+     * place: every kShelterReroute s, a vehicle carried more than kShelterDrift m off it gets
+     * a new route from where it is to that depth.
+     */
+    void checkShelter(VehicleRun &v, double t)
+    {
+        constexpr double kShelterReroute = 5.0;
+        constexpr double kShelterDrift = 2.0;
+        const bool arrived = std::abs(v.believed.z() - v.shelter->z()) <= scenario_.limits.goalTolerance;
+        if (!arrived && t < v.shelterUntil)
+        {
+            const Vec3 below(v.believed.x(), v.believed.y(), v.shelter->z());
+            if (t >= v.shelterRouted + kShelterReroute && (below - *v.shelter).norm() > kShelterDrift &&
+                world_.clearance(below, v.spec->radius).clearance >= scenario_.planner.global.clearance &&
+                routeToShelter(v, below, t).empty())
+                v.shelter = below;
+            return;
+        }
+        event(t, v.outcome.name, EventType::Shelter,
+              arrived ? fmt::format("holding at {}", formatPoint(*v.shelter))
+                      : fmt::format("did not reach {} by t = {:.0f} s; holds where it is", formatPoint(*v.shelter),
+                                    v.shelterUntil));
+        // It holds at the shelter's depth, below or above where it is now.
+        const Vec3 below(v.believed.x(), v.believed.y(), v.shelter->z());
+        v.localPlanner->setReference(arrived ? local::Path{v.believed, below} : local::Path{v.believed});
+        v.shelter.reset();
+    }
+
     /// The run failed: the reason and its words, together.
     void fail(FailureReason reason, std::string detail)
     {
@@ -513,7 +641,10 @@ private:
         {
             // Done: the vehicle keeps station where it is, and keeps planning while anything
             // moves, so that it can get out of the way of moving obstacles and other vehicles.
+            // Where the current is more than it can hold, it first goes to water where it can.
             v.done = true;
+            if (goToShelter(v, t))
+                return;
             v.vehicle->follow(local::Path{v.believed}, v.spec->speed);
             v.flown = local::Polyline(local::Path{v.believed});
             v.localPlanner->setReference({v.believed});
@@ -719,6 +850,8 @@ private:
 
     void checkGoal(VehicleRun &v, double t)
     {
+        if (v.shelter)
+            checkShelter(v, t);
         if (v.done)
             return;
         if (scenario_.limits.legTimeS && t - v.legStartTime > *scenario_.limits.legTimeS + 1e-9)
@@ -810,6 +943,8 @@ const char *toString(EventType type)
         return "goal_reached";
     case EventType::GoalFailed:
         return "goal_failed";
+    case EventType::Shelter:
+        return "shelter";
     }
     return "unknown";
 }

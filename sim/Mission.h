@@ -45,6 +45,7 @@ enum class EventType
     PredictedCollision, ///< "predicted_collision"
     GoalReached,        ///< "goal_reached"
     GoalFailed,         ///< "goal_failed"
+    Shelter,            ///< "shelter": too much current where it is; going to (or holding in) water it can hold
 };
 
 /** @brief "global_plan", "replan", ... */

@@ -322,6 +322,61 @@ limits: {time_s: 120}
     EXPECT_EQ(failureReasonFromString("current_too_strong"), FailureReason::CurrentTooStrong);
 }
 
+// Issue 15: a vehicle with nothing left it can fly, in water it cannot hold its position in, goes
+// to the nearest depth where it can and holds there, instead of being carried off while another
+// vehicle goes on flying. Here it would drift at 0.27 m/s (1.0 m/s current, 0.73 m/s held)
+// into the bounds 28 m downstream within the other vehicle's 200 s.
+TEST(CurrentTooStrong, AVehicleWithNothingToFlyGoesToWaterItCanHold)
+{
+    const LoadResult loaded = loadScenarioText(R"(format: auvplan-scenario/1
+name: shelter
+vehicle: {radius: 0.5, speed: 0.4, model: bluerov2_heavy}
+planner: {global: {algorithm: waypoints}}
+world:
+  bounds: {min: [-10, -30, 0], max: [30, 30, 20]}
+  current: {velocity: [0.0, 1.0, 0.0], profile: [[0, 1.0], [8, 1.0], [12, 0.2]]}
+vehicles:
+  - name: auv
+    start: [0, 0, 2]
+    goals: [[0, 5, 2]]
+  - name: other
+    start: [20, -20, 15]
+    goals: [[20, 20, 15], [20, -20, 15]]
+limits: {time_s: 400}
+)",
+                                               "shelter.yaml");
+    ASSERT_TRUE(loaded.ok()) << loaded.errorText();
+    MissionOptions options;
+    options.deterministic = true;
+    const MissionResult r = runMission(*loaded.scenario, options);
+    ASSERT_EQ(r.vehicles.size(), 2u);
+    const VehicleOutcome &v = r.vehicles[0];
+    EXPECT_EQ(v.goals[0].reason, FailureReason::CurrentTooStrong);
+    EXPECT_TRUE(r.vehicles[1].goals[1].reached) << r.vehicles[1].goals[1].detail;
+    // Where the forecast is at most 0.9 x 0.73 = 0.66 m/s: below 9.7 m; the search steps 0.5 m.
+    std::vector<std::string> shelter;
+    for (const MissionEvent &e : r.events)
+        if (e.type == EventType::Shelter && e.vehicle == "auv")
+            shelter.push_back(e.detail);
+    ASSERT_EQ(shelter.size(), 2u);
+    EXPECT_NE(shelter[0].find("going to [0.00, 0.00, 10.00] (10.0 m deep, current 0.60 m/s)"), std::string::npos)
+        << shelter[0];
+    EXPECT_NE(shelter[1].find("holding at"), std::string::npos) << shelter[1];
+    EXPECT_STREQ(toString(EventType::Shelter), "shelter");
+    // It got there on its own, and held there for the rest of the mission: the last minute
+    // moved it less than half a metre, against 16 m of drift in the current up there.
+    const auto &trajectory = v.trajectory;
+    ASSERT_GT(trajectory.back().time, 150.0);
+    EXPECT_GT(trajectory.back().position.z(), 9.0);
+    std::size_t k = trajectory.size() - 1;
+    while (k > 0 && trajectory[k].time > trajectory.back().time - 60.0)
+        --k;
+    EXPECT_LT((trajectory.back().position - trajectory[k].position).norm(), 0.5);
+    EXPECT_LT(std::abs(trajectory.back().position.y()), 15.0);
+    EXPECT_FALSE(v.collided);
+    EXPECT_FALSE(r.vehicles[1].collided);
+}
+
 // planner.local.model: dynamic against kinematic, the same vehicle into a current it can only
 // just stem: the dynamic model promises the ground speed the vehicle really makes (so its
 // collision prediction uses the times the vehicle takes), and the vehicle keeps to its plans;
