@@ -99,6 +99,11 @@ void addCampaignCommand(CLI::App &app, int &exitCode)
         ->add_option("--planning-model", o.planningModel,
                      "With --sea: what the NMPC assumes, planner.local.model (default dynamic; kinematic: the thesis)")
         ->check(CLI::IsMember({"kinematic", "dynamic"}));
+    command
+        ->add_option("--prediction", o.prediction,
+                     "With --sea: how the planners predict moving obstacles, planner.prediction (default: as drawn, "
+                     "constant_velocity with sensors; coordinated_turn: tracks that estimate a rate of turn)")
+        ->check(CLI::IsMember({"constant_velocity", "coordinated_turn"}));
     command->add_flag("--quiet", o.quiet, "No progress and no report");
     CLI::App *merge = command->add_subcommand("merge", "Combine the directories of campaign shards into one");
     merge->add_option("DIRS", args->mergeDirs, "Campaign directories (one per shard)")->required();

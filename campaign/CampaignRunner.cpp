@@ -88,8 +88,9 @@ public:
         {
             const mission::GeneratorOptions g = generatorOptions();
             info_.command +=
-                fmt::format(" --sea --max-current {:g} --sea-vehicle {}{}", g.sea.maxCurrent, g.sea.vehicleModel,
-                            args.planningModel.empty() ? "" : " --planning-model " + args.planningModel);
+                fmt::format(" --sea --max-current {:g} --sea-vehicle {}{}{}", g.sea.maxCurrent, g.sea.vehicleModel,
+                            args.planningModel.empty() ? "" : " --planning-model " + args.planningModel,
+                            args.prediction.empty() ? "" : " --prediction " + args.prediction);
             info_.sea = fmt::format("currents 0-{:g} m/s (profile {:g} %, tide {:g} %, Gauss-Markov {:g} %), {} at "
                                     "{:g}-{:g} m/s, sensors (range 10-30 m, noise 0-0.2 m, 2/5/10 Hz, navigation "
                                     "0-0.1 m)",
@@ -111,6 +112,10 @@ public:
             g.sea.planningModel = local::PlanningModel::Kinematic;
         else if (args_.planningModel == "dynamic")
             g.sea.planningModel = local::PlanningModel::Dynamic;
+        if (args_.prediction == "constant_velocity")
+            g.sea.prediction = mission::Prediction::ConstantVelocity;
+        else if (args_.prediction == "coordinated_turn")
+            g.sea.prediction = mission::Prediction::CoordinatedTurn;
         return g;
     }
 

@@ -63,6 +63,9 @@ struct SeaOptions
     bool sensors{true}; ///< range 10-30 m, position noise 0-0.2 m, 2/5/10 Hz, navigation noise 0-0.1 m
     /// planner.local.model of every scenario; none: the default (dynamic for these vehicles)
     std::optional<local::PlanningModel> planningModel;
+    /// planner.prediction of every scenario; none: drawn (constant_velocity, or known_motion, which
+    /// sensors ignore)
+    std::optional<Prediction> prediction;
 };
 
 struct GeneratorOptions

@@ -7,6 +7,26 @@
 
 namespace auvplan::local
 {
+environment::Aabb MovingObstacleEstimate::sweptBounds(double t0, double t1) const
+{
+    if (knownMotion)
+        return knownMotion->sweptBounds(t0, t1);
+    if (turnRate == 0.0)
+        return environment::Aabb::fromPoints(predict(t0), predict(t1));
+    // The arc through samples; any point between two samples lies within half their spacing
+    // times the speed of the nearer one.
+    constexpr int kSamples = 16;
+    environment::Aabb box = environment::Aabb::fromPoints(predict(t0), predict(t1));
+    const double dt = (t1 - t0) / kSamples;
+    for (int k = 1; k < kSamples; ++k)
+    {
+        const Vec3 p = predict(t0 + k * dt);
+        box.min = box.min.cwiseMin(p);
+        box.max = box.max.cwiseMax(p);
+    }
+    return box.inflated(0.5 * dt * velocity.norm());
+}
+
 std::vector<PredictedCollision> collisionPrediction(const Path &states, const std::vector<double> &times,
                                                     const std::vector<MovingObstacleEstimate> &obstacles,
                                                     double vehicleRadius, double margin)

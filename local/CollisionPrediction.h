@@ -16,6 +16,34 @@
 
 namespace auvplan::local
 {
+/**
+ * @brief Displacement over @p tau of a body whose horizontal velocity turns at @p omega (rad/s)
+ *        and whose vertical velocity is constant: the coordinated-turn model's closed form
+ *        (its series near omega tau = 0, where the closed form loses digits).
+ */
+template <class T> Eigen::Matrix<T, 3, 1> coordinatedTurnDisplacement(const Eigen::Matrix<T, 3, 1> &v, T omega, T tau)
+{
+    using std::cos;
+    using std::sin;
+    const T a = omega * tau;
+    T s, c; // sin(a) / omega and (1 - cos(a)) / omega
+    if (a * a < T(1e-8))
+    {
+        s = tau * (T(1) - a * a / T(6));
+        c = a * tau / T(2) * (T(1) - a * a / T(12));
+    }
+    else
+    {
+        s = sin(a) / omega;
+        c = (T(1) - cos(a)) / omega;
+    }
+    Eigen::Matrix<T, 3, 1> d;
+    d(0) = s * v(0) - c * v(1);
+    d(1) = c * v(0) + s * v(1);
+    d(2) = v(2) * tau;
+    return d;
+}
+
 /** @brief What a vehicle knows of a moving obstacle (another vehicle, fish, an ROV ...). */
 struct MovingObstacleEstimate
 {
@@ -24,14 +52,27 @@ struct MovingObstacleEstimate
     Vec3 position{Vec3::Zero()}; ///< observed at observedAt
     Vec3 velocity{Vec3::Zero()}; ///< observed (e.g. finite differences)
     double observedAt{0.0};
+    /** Rate of turn of the horizontal velocity (rad/s, positive from north to east), from a
+     *  coordinated-turn track (planner.prediction: coordinated_turn); 0: constant velocity. */
+    double turnRate{0.0};
     /** When set, the true motion model predicts (planner.prediction: known_motion). */
     const environment::MotionModel *knownMotion{nullptr};
 
-    /** @brief eq. (15): x_j^{t} = x_j + xdot_j (t - t_obs), or the known motion. */
+    /** @brief eq. (15): x_j^{t} = x_j + xdot_j (t - t_obs), or along the coordinated turn (the
+     *         horizontal velocity turning at turnRate, its speed and the vertical velocity kept),
+     *         or the known motion. */
     Vec3 predict(double t) const
     {
-        return knownMotion ? knownMotion->position(t) : Vec3(position + velocity * (t - observedAt));
+        if (knownMotion)
+            return knownMotion->position(t);
+        const double tau = t - observedAt;
+        if (turnRate == 0.0)
+            return position + velocity * tau;
+        return position + coordinatedTurnDisplacement(velocity, turnRate, tau);
     }
+
+    /** @brief A box holding every predicted position over [t0, t1] (t0 <= t1), not the radius. */
+    environment::Aabb sweptBounds(double t0, double t1) const;
 };
 
 /** @brief A predicted meeting of the vehicle and a moving obstacle. */

@@ -129,9 +129,7 @@ std::vector<MovingObstacleEstimate> relevantMovingObstacles(const std::vector<Mo
     std::vector<MovingObstacleEstimate> out;
     for (const auto &o : all)
     {
-        environment::Aabb swept = o.knownMotion ? o.knownMotion->sweptBounds(t0, t1)
-                                                : environment::Aabb::fromPoints(o.predict(t0), o.predict(t1));
-        swept = swept.inflated(o.radius);
+        const environment::Aabb swept = o.sweptBounds(t0, t1).inflated(o.radius);
         const Vec3 nearest = center.cwiseMax(swept.min).cwiseMin(swept.max);
         if ((nearest - center).norm() <= radius)
             out.push_back(o);

@@ -25,6 +25,7 @@ enum class Prediction
 {
     ConstantVelocity, ///< from observed position and velocity (the thesis's method)
     KnownMotion,      ///< the true motion model (for comparison)
+    CoordinatedTurn,  ///< from observed position, velocity and rate of turn (auvplan extension)
 };
 
 /** @brief `planner.global`: which global planner and how long it may run. Every default is

@@ -693,9 +693,12 @@ private:
                     planner.prediction = Prediction::ConstantVelocity;
                 else if (*v == "known_motion")
                     planner.prediction = Prediction::KnownMotion;
+                else if (*v == "coordinated_turn")
+                    planner.prediction = Prediction::CoordinatedTurn;
                 else
-                    check_.error(Checker::lineOf(n, line), "planner.prediction",
-                                 fmt::format("must be constant_velocity or known_motion, got \"{}\"", *v));
+                    check_.error(
+                        Checker::lineOf(n, line), "planner.prediction",
+                        fmt::format("must be constant_velocity, known_motion or coordinated_turn, got \"{}\"", *v));
             }
         }
         if (const Node n = node["inspection"]; n.IsDefined())

@@ -83,7 +83,16 @@ private:
 
 const char *predictionName(Prediction p)
 {
-    return p == Prediction::KnownMotion ? "known_motion" : "constant_velocity";
+    switch (p)
+    {
+    case Prediction::KnownMotion:
+        return "known_motion";
+    case Prediction::CoordinatedTurn:
+        return "coordinated_turn";
+    case Prediction::ConstantVelocity:
+        break;
+    }
+    return "constant_velocity";
 }
 
 const char *inspectionName(Inspection i)

@@ -110,11 +110,11 @@ public:
             sensors.positionNoise = scenario_.sensors->positionNoise;
             sensors.rateHz = scenario_.sensors->rateHz;
             sensors.seed = result_.seed * 6364136223846793005ull + 1442695040888963407ull;
+            sensors.coordinatedTurn = scenario_.planner.prediction == Prediction::CoordinatedTurn;
             observer_ = std::make_unique<SensorObserver>(world_, sensors, vehicles_.size());
         }
         else
-            observer_ = std::make_unique<ExactObserver>(world_, options_.simulationStep,
-                                                        scenario_.planner.prediction == Prediction::KnownMotion);
+            observer_ = std::make_unique<ExactObserver>(world_, options_.simulationStep, scenario_.planner.prediction);
 
         const InspectionPlan inspection = planInspection(
             scenario_,

@@ -1,14 +1,17 @@
 #include "sim/Observer.h"
 
+#include <Eigen/LU>
+
 #include <algorithm>
 #include <cmath>
+#include <unsupported/Eigen/AutoDiff>
 
 namespace auvplan::mission
 {
-ExactObserver::ExactObserver(const environment::World &world, double simulationStep, bool knownMotion)
+ExactObserver::ExactObserver(const environment::World &world, double simulationStep, Prediction prediction)
   : world_(world)
   , simulationStep_(simulationStep)
-  , knownMotion_(knownMotion)
+  , prediction_(prediction)
 {
 }
 
@@ -27,8 +30,18 @@ ExactObserver::observe(std::size_t self, double t, const std::vector<VehicleTrut
         e.position = moving[j].motion.position(t);
         e.velocity = (e.position - moving[j].motion.position(t - dt)) / dt;
         e.observedAt = t;
-        if (knownMotion_)
+        if (prediction_ == Prediction::KnownMotion)
             e.knownMotion = &moving[j].motion;
+        if (prediction_ == Prediction::CoordinatedTurn)
+        {
+            const double before = t - kTurnWindowS;
+            const environment::Vec3 earlier =
+                (moving[j].motion.position(before) - moving[j].motion.position(before - dt)) / dt;
+            const double cross = earlier.x() * e.velocity.y() - earlier.y() * e.velocity.x();
+            const double dot = earlier.x() * e.velocity.x() + earlier.y() * e.velocity.y();
+            if (earlier.head<2>().norm() > 1e-6 && e.velocity.head<2>().norm() > 1e-6)
+                e.turnRate = std::atan2(cross, dot) / kTurnWindowS;
+        }
         seen.push_back(e);
     }
     for (const VehicleTruth &other : vehicles)
@@ -62,40 +75,114 @@ SensorObserver::SensorObserver(const environment::World &world, SensorModel mode
         perception_[i].random.seed(model_.seed + 7919u * i);
 }
 
+void SensorObserver::updateAxis(Axis &x, double z, double dt, bool fresh) const
+{
+    const double r = std::max(model_.positionNoise * model_.positionNoise, 1e-8);
+    const double q = model_.accelerationNoise * model_.accelerationNoise;
+    if (fresh)
+    {
+        x = Axis{{z, 0.0}, {{r, 0.0}, {0.0, 1.0}}}; // velocity unknown: 1 m/s standard deviation
+        return;
+    }
+    // Predict (constant velocity, white acceleration), then update with the position.
+    const double p00 = x.p[0][0] + dt * (x.p[1][0] + x.p[0][1]) + dt * dt * x.p[1][1] + q * dt * dt * dt / 3.0;
+    const double p01 = x.p[0][1] + dt * x.p[1][1] + q * dt * dt / 2.0;
+    const double p11 = x.p[1][1] + q * dt;
+    const double position = x.x[0] + dt * x.x[1];
+    const double s = p00 + r;
+    const double k0 = p00 / s, k1 = p01 / s;
+    const double innovation = z - position;
+    x.x[0] = position + k0 * innovation;
+    x.x[1] = x.x[1] + k1 * innovation;
+    x.p[0][0] = (1.0 - k0) * p00;
+    x.p[0][1] = x.p[1][0] = (1.0 - k0) * p01;
+    x.p[1][1] = p11 - k1 * p01;
+}
+
+namespace
+{
+using Turn5 = Eigen::Matrix<double, 5, 1>;
+
+/// The coordinated-turn transition over dt of (x, y, vx, vy, omega), any scalar type.
+template <class T> Eigen::Matrix<T, 5, 1> turnTransition(const Eigen::Matrix<T, 5, 1> &h, double dt)
+{
+    using std::cos;
+    using std::sin;
+    const Eigen::Matrix<T, 3, 1> v(h(2), h(3), T(0));
+    const Eigen::Matrix<T, 3, 1> d = local::coordinatedTurnDisplacement<T>(v, h(4), T(dt));
+    const T a = h(4) * dt;
+    Eigen::Matrix<T, 5, 1> out;
+    out(0) = h(0) + d(0);
+    out(1) = h(1) + d(1);
+    out(2) = cos(a) * h(2) - sin(a) * h(3);
+    out(3) = sin(a) * h(2) + cos(a) * h(3);
+    out(4) = h(4);
+    return out;
+}
+} // namespace
+
+void SensorObserver::updateTurn(Turn &turn, double zx, double zy, double dt, bool fresh) const
+{
+    const double r = std::max(model_.positionNoise * model_.positionNoise, 1e-8);
+    const double q = model_.accelerationNoise * model_.accelerationNoise;
+    if (fresh)
+    {
+        turn.x << zx, zy, 0.0, 0.0, 0.0;
+        // Velocity unknown (1 m/s standard deviation), rate of turn unknown (0.3 rad/s).
+        turn.p = Eigen::Matrix<double, 5, 1>(r, r, 1.0, 1.0, 0.09).asDiagonal();
+        return;
+    }
+    // Predict: the transition and its Jacobian (forward-mode automatic differentiation).
+    using Scalar = Eigen::AutoDiffScalar<Turn5>;
+    Eigen::Matrix<Scalar, 5, 1> h;
+    for (int i = 0; i < 5; ++i)
+        h(i) = Scalar(turn.x(i), 5, i);
+    const Eigen::Matrix<Scalar, 5, 1> next = turnTransition<Scalar>(h, dt);
+    Eigen::Matrix<double, 5, 5> f;
+    for (int i = 0; i < 5; ++i)
+    {
+        turn.x(i) = next(i).value();
+        f.row(i) = next(i).derivatives().transpose();
+    }
+    // White acceleration in x and y (as the constant-velocity filter), a random walk of omega.
+    Eigen::Matrix<double, 5, 5> noise = Eigen::Matrix<double, 5, 5>::Zero();
+    for (int a = 0; a < 2; ++a)
+    {
+        noise(a, a) = q * dt * dt * dt / 3.0;
+        noise(a, a + 2) = noise(a + 2, a) = q * dt * dt / 2.0;
+        noise(a + 2, a + 2) = q * dt;
+    }
+    noise(4, 4) = model_.turnRateNoise * model_.turnRateNoise * dt;
+    turn.p = f * turn.p * f.transpose() + noise;
+    // Update with the position (H picks x and y).
+    const Eigen::Matrix2d s = turn.p.topLeftCorner<2, 2>() + r * Eigen::Matrix2d::Identity();
+    const Eigen::Matrix<double, 5, 2> gain = turn.p.leftCols<2>() * s.inverse();
+    const Eigen::Vector2d innovation(zx - turn.x(0), zy - turn.x(1));
+    turn.x += gain * innovation;
+    turn.p = (Eigen::Matrix<double, 5, 5>::Identity() - gain * Eigen::Matrix<double, 2, 5>::Identity()) * turn.p;
+    turn.p = 0.5 * (turn.p + turn.p.transpose()).eval();
+}
+
 void SensorObserver::measure(Perception &perception, int id, double radius, const environment::Vec3 &truth, double t)
 {
     std::normal_distribution<double> normal(0.0, 1.0);
     const double sigma = model_.positionNoise;
-    const double r = std::max(sigma * sigma, 1e-8);
-    const double q = model_.accelerationNoise * model_.accelerationNoise;
     ++perception.observations;
     auto [it, fresh] = perception.tracks.try_emplace(id);
     Track &track = it->second;
     track.radius = radius;
     const double dt = fresh ? 0.0 : t - track.updated;
+    environment::Vec3 z;
     for (int a = 0; a < 3; ++a)
+        z(a) = truth(a) + (sigma > 0.0 ? sigma * normal(perception.random) : 0.0);
+    if (model_.coordinatedTurn)
     {
-        const double z = truth(a) + (sigma > 0.0 ? sigma * normal(perception.random) : 0.0);
-        Axis &x = track.axis[a];
-        if (fresh)
-        {
-            x = Axis{{z, 0.0}, {{r, 0.0}, {0.0, 1.0}}}; // velocity unknown: 1 m/s standard deviation
-            continue;
-        }
-        // Predict (constant velocity, white acceleration), then update with the position.
-        const double p00 = x.p[0][0] + dt * (x.p[1][0] + x.p[0][1]) + dt * dt * x.p[1][1] + q * dt * dt * dt / 3.0;
-        const double p01 = x.p[0][1] + dt * x.p[1][1] + q * dt * dt / 2.0;
-        const double p11 = x.p[1][1] + q * dt;
-        const double position = x.x[0] + dt * x.x[1];
-        const double s = p00 + r;
-        const double k0 = p00 / s, k1 = p01 / s;
-        const double innovation = z - position;
-        x.x[0] = position + k0 * innovation;
-        x.x[1] = x.x[1] + k1 * innovation;
-        x.p[0][0] = (1.0 - k0) * p00;
-        x.p[0][1] = x.p[1][0] = (1.0 - k0) * p01;
-        x.p[1][1] = p11 - k1 * p01;
+        updateTurn(track.turn, z.x(), z.y(), dt, fresh);
+        updateAxis(track.axis[2], z.z(), dt, fresh);
     }
+    else
+        for (int a = 0; a < 3; ++a)
+            updateAxis(track.axis[a], z(a), dt, fresh);
     track.updated = t;
 }
 
@@ -139,10 +226,19 @@ SensorObserver::observe(std::size_t self, double t, const std::vector<VehicleTru
         local::MovingObstacleEstimate e;
         e.id = it->first;
         e.radius = it->second.radius;
+        const Track &track = it->second;
         for (int a = 0; a < 3; ++a)
         {
-            e.position(a) = it->second.axis[a].x[0];
-            e.velocity(a) = it->second.axis[a].x[1];
+            e.position(a) = track.axis[a].x[0];
+            e.velocity(a) = track.axis[a].x[1];
+        }
+        if (model_.coordinatedTurn)
+        {
+            e.position.head<2>() = track.turn.x.head<2>();
+            e.velocity.head<2>() = track.turn.x.segment<2>(2);
+            const double omega = track.turn.x(4);
+            if (omega * omega > 4.0 * track.turn.p(4, 4))
+                e.turnRate = omega;
         }
         e.observedAt = it->second.updated;
         seen.push_back(e);

@@ -7,12 +7,15 @@
  * ExactObserver is today's perception (everything, exactly): every moving obstacle at its true
  * position with the velocity by finite differences over one simulation step (or its true
  * motion model with `planner.prediction: known_motion`), and every other vehicle at its true
- * position with the velocity by finite differences over the last planner period. Sensors with
- * a range, a rate and noise are SensorObserver.
+ * position with the velocity by finite differences over the last planner period. With
+ * `planner.prediction: coordinated_turn` a moving obstacle's rate of turn is the angle its
+ * velocity turned through over the last kTurnWindowS, per second. Sensors with a range, a rate
+ * and noise are SensorObserver.
  */
 
 #include "environment/World.h"
 #include "local/CollisionPrediction.h"
+#include "scenario/Scenario.h"
 #include "verify/SafetyCheck.h"
 
 #include <cstddef>
@@ -24,6 +27,8 @@ namespace auvplan::mission
 {
 /** @brief Identifiers of other vehicles among moving-obstacle estimates start here. */
 inline constexpr int kVehicleIdBase = 100000;
+/** @brief Exact perception's rate of turn: over this span (s). */
+inline constexpr double kTurnWindowS = 1.0;
 
 /** @brief Another vehicle as it truly is. */
 struct VehicleTruth
@@ -59,8 +64,8 @@ public:
 class ExactObserver final : public Observer
 {
 public:
-    /** @brief @p world must outlive the observer. */
-    ExactObserver(const environment::World &world, double simulationStep, bool knownMotion);
+    /** @brief @p world must outlive the observer; @p prediction: planner.prediction. */
+    ExactObserver(const environment::World &world, double simulationStep, Prediction prediction);
 
     std::vector<local::MovingObstacleEstimate>
     observe(std::size_t self, double t, const std::vector<VehicleTruth> &vehicles, double window) override;
@@ -68,7 +73,7 @@ public:
 private:
     const environment::World &world_;
     double simulationStep_;
-    bool knownMotion_;
+    Prediction prediction_;
 };
 
 /** @brief What `sensors:` gives a vehicle (the scenario's SensorSpec, without navigation). */
@@ -80,6 +85,10 @@ struct SensorModel
     double accelerationNoise{0.1}; ///< m/s^2, process noise of the tracks' constant-velocity filter
     double forgetAfterS{2.0};      ///< s, a track not observed for this long is dropped
     std::uint64_t seed{1};
+    /// planner.prediction: coordinated_turn: the horizontal tracks are coordinated-turn filters
+    /// (they estimate a rate of turn, which the planner predicts with)
+    bool coordinatedTurn{false};
+    double turnRateNoise{0.02}; ///< rad/s per sqrt(s), random walk of the rate of turn
 };
 
 /**
@@ -90,7 +99,12 @@ struct SensorModel
  *        also off by its own navigation error (belief = truth + error). Each vehicle
  *        keeps one track per object: a constant-velocity Kalman filter per axis (written by hand:
  *        two states; no Debian package has a tracker), which gives the position and velocity the
- *        planner predicts from. A track not seen for forgetAfterS is dropped; an object never seen
+ *        planner predicts from. With coordinatedTurn the horizontal part is instead an extended
+ *        Kalman filter of the coordinated-turn model (position, velocity and rate of turn; the
+ *        standard manoeuvring-target model, Bar-Shalom, Li and Kirubarajan 2001, section 11.7;
+ *        written by hand, its Jacobian by Eigen's AutoDiff), the vertical stays constant velocity;
+ *        the rate of turn is reported when it is more than twice its standard deviation (else 0:
+ *        constant velocity). A track not seen for forgetAfterS is dropped; an object never seen
  *        is not known. The true motion model is never given (prediction known_motion needs exact
  *        perception).
  */
@@ -114,9 +128,16 @@ private:
         double x[2]{0.0, 0.0};
         double p[2][2]{{0.0, 0.0}, {0.0, 0.0}};
     };
+    /// The coordinated-turn filter of the horizontal motion: (x, y, vx, vy, omega).
+    struct Turn
+    {
+        Eigen::Matrix<double, 5, 1> x{Eigen::Matrix<double, 5, 1>::Zero()};
+        Eigen::Matrix<double, 5, 5> p{Eigen::Matrix<double, 5, 5>::Zero()};
+    };
     struct Track
     {
-        Axis axis[3];
+        Axis axis[3]; ///< constant velocity per axis (only z with coordinatedTurn)
+        Turn turn;
         double radius{0.5};
         double updated{0.0};
     };
@@ -127,6 +148,8 @@ private:
         long observations{0};
     };
     void measure(Perception &perception, int id, double radius, const environment::Vec3 &truth, double t);
+    void updateAxis(Axis &axis, double z, double dt, bool fresh) const;
+    void updateTurn(Turn &turn, double zx, double zy, double dt, bool fresh) const;
 
     const environment::World &world_;
     SensorModel model_;

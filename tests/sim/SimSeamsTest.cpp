@@ -53,7 +53,7 @@ TEST(ExactObserver, SeesEveryObstacleAndEveryOtherVehicleAsTheyAre)
     const std::vector<TrajectorySample> theirs{{0.0, Vec3(10, 0, 2)}, {0.1, Vec3(10.1, 0, 2)}, {0.2, Vec3(10.2, 0, 2)}};
     const std::vector<VehicleTruth> vehicles{{0, 0.5, Vec3(0, 0, 2), &mine}, {1, 0.7, Vec3(10.2, 0, 2), &theirs}};
 
-    ExactObserver exact(*world, 0.05, false);
+    ExactObserver exact(*world, 0.05, Prediction::ConstantVelocity);
     const auto seen = exact.observe(0, 0.2, vehicles, 0.2);
     ASSERT_EQ(seen.size(), 2u); // the obstacle and the other vehicle, not itself
     EXPECT_EQ(seen[0].id, 0);
@@ -66,7 +66,7 @@ TEST(ExactObserver, SeesEveryObstacleAndEveryOtherVehicleAsTheyAre)
     EXPECT_TRUE(seen[1].velocity.isApprox(Vec3(1.0, 0, 0))) << seen[1].velocity.transpose();
     EXPECT_DOUBLE_EQ(seen[1].observedAt, 0.2);
 
-    ExactObserver knowing(*world, 0.05, true);
+    ExactObserver knowing(*world, 0.05, Prediction::KnownMotion);
     EXPECT_EQ(knowing.observe(1, 0.2, vehicles, 0.2)[0].knownMotion, &world->movingObstacles()[0].motion);
     EXPECT_EQ(knowing.observe(1, 0.2, vehicles, 0.2)[1].id, kVehicleIdBase + 0);
 }
