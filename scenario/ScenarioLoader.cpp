@@ -698,7 +698,9 @@ private:
                 else
                     check_.error(
                         Checker::lineOf(n, line), "planner.prediction",
-                        fmt::format("must be constant_velocity, known_motion or coordinated_turn, got \"{}\"", *v));
+                        fmt::format("must be constant_velocity or known_motion (or coordinated_turn, an auvplan "
+                                    "extension), got \"{}\"",
+                                    *v));
             }
         }
         if (const Node n = node["inspection"]; n.IsDefined())

@@ -28,7 +28,7 @@ namespace auvplan::mission
 /** @brief Identifiers of other vehicles among moving-obstacle estimates start here. */
 inline constexpr int kVehicleIdBase = 100000;
 /** @brief Exact perception's rate of turn: over this span (s). */
-inline constexpr double kTurnWindowS = 1.0;
+inline constexpr double kTurnWindowS = 4.0;
 
 /** @brief Another vehicle as it truly is. */
 struct VehicleTruth

@@ -197,6 +197,15 @@ TEST(ScenarioLoader, WrongTypes)
     expectSingleError(text, lineOf(text, "maybe"), "expect.success", "must be true or false");
     text = with("prediction: constant_velocity", "prediction: psychic");
     expectSingleError(text, lineOf(text, "psychic"), "planner.prediction", "must be constant_velocity or known_motion");
+    expectSingleError(text, lineOf(text, "psychic"), "planner.prediction", "or coordinated_turn");
+    // The extension is read, and written back.
+    const LoadResult turn =
+        loadScenarioText(with("prediction: constant_velocity", "prediction: coordinated_turn"), "x.yaml");
+    ASSERT_TRUE(turn.ok()) << turn.errorText();
+    EXPECT_EQ(turn.scenario->planner.prediction, Prediction::CoordinatedTurn);
+    const LoadResult again = loadScenarioText(writeScenarioText(*turn.scenario), "again.yaml");
+    ASSERT_TRUE(again.ok()) << again.errorText();
+    EXPECT_EQ(again.scenario->planner.prediction, Prediction::CoordinatedTurn);
 }
 
 TEST(ScenarioLoader, NonFiniteNumbers)

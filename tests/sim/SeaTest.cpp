@@ -106,6 +106,136 @@ TEST(SensorObserver, ObservesAtItsRateTracksVelocityAndForgets)
     EXPECT_TRUE(observer.observe(0, 45.0, truth, 0.2).empty());
 }
 
+/// Mean error of the 5 s predictions a tracker of @p motion makes every 3 s from 60 to 90 s, and
+/// the mean rate of turn it reports (5 Hz sonar, 0.1 m noise, vehicle still at the centre).
+std::pair<double, double> predictionError(const environment::MotionModel &motion, bool coordinatedTurn)
+{
+    environment::WorldDescription d;
+    d.bounds = {Vec3(-50, -50, 0), Vec3(50, 50, 30)};
+    d.movingObstacles.push_back({1.5, motion});
+    const auto world = environment::World::create(std::move(d));
+    SensorModel model;
+    model.range = 30.0;
+    model.positionNoise = 0.1;
+    model.rateHz = 5.0;
+    model.seed = 11;
+    model.coordinatedTurn = coordinatedTurn;
+    SensorObserver observer(*world, model, 1);
+    const auto track = still(Vec3(0, 0, 8));
+    const std::vector<VehicleTruth> truth{{0, 0.5, Vec3(0, 0, 8), &track}};
+    double error = 0.0, turn = 0.0;
+    int n = 0;
+    for (int k = 0; k <= 1800; ++k) // 90 s at the simulation's 0.05 s
+    {
+        const double t = 0.05 * k;
+        observer.sense(t, truth);
+        if (k >= 1200 && k % 60 == 0)
+        {
+            const auto seen = observer.observe(0, t, truth, 0.2);
+            EXPECT_EQ(seen.size(), 1u);
+            if (seen.empty())
+                continue;
+            error += (seen[0].predict(t + 5.0) - motion.position(t + 5.0)).norm();
+            turn += seen[0].turnRate;
+            ++n;
+        }
+    }
+    return {error / n, turn / n};
+}
+
+// planner.prediction: coordinated_turn. A fish school circling the cage at 0.9 m/s on a 6 m
+// radius, as a 12-gon like the generated campaigns' (0.152 rad/s on average): the
+// coordinated-turn track finds the rate of turn and predicts the school 5 s on far better than
+// the constant-velocity track, which flies it off along the tangent (about R (w tau)^2 / 2 =
+// 1.7 m). On a straight line it reports (almost) no turn and predicts as well as constant velocity.
+// (The floor of both is the velocity a 5 Hz, 0.1 m sonar gives: about 0.5 m over 5 s here.)
+TEST(SensorObserver, ACoordinatedTurnTrackPredictsACirclingSchool)
+{
+    constexpr double kRadius = 6.0, kSpeed = 0.9;
+    environment::WaypointMotion polygon;
+    const double side = 2.0 * kRadius * std::sin(M_PI / 12.0);
+    for (int k = 0; k <= 48; ++k) // four laps
+    {
+        polygon.times.push_back(k * side / kSpeed);
+        polygon.points.emplace_back(kRadius * std::cos(k * M_PI / 6.0), kRadius * std::sin(k * M_PI / 6.0), 8.0);
+    }
+    const environment::MotionModel circling{polygon};
+    const auto [cvError, cvTurn] = predictionError(circling, false);
+    const auto [ctError, ctTurn] = predictionError(circling, true);
+    EXPECT_EQ(cvTurn, 0.0);
+    EXPECT_NEAR(ctTurn, (M_PI / 6.0) / (side / kSpeed), 0.03);
+    EXPECT_GT(cvError, 1.2);
+    EXPECT_LT(ctError, 1.0) << "turn " << ctTurn;
+    EXPECT_LT(ctError, 0.5 * cvError) << "constant velocity " << cvError << " m, coordinated turn " << ctError << " m";
+
+    const environment::MotionModel straight{environment::ConstantVelocityMotion{Vec3(-25, -5, 8), Vec3(0.5, 0.1, 0)}};
+    const auto [cvLine, cvLineTurn] = predictionError(straight, false);
+    const auto [ctLine, ctLineTurn] = predictionError(straight, true);
+    EXPECT_LT(std::abs(ctLineTurn), 0.01);
+    EXPECT_LT(ctLine, 0.7) << "constant velocity " << cvLine;
+    EXPECT_LT(ctLine, cvLine + 0.15) << "constant velocity " << cvLine << " m, coordinated turn " << ctLine << " m";
+}
+
+// Exact perception with planner.prediction: coordinated_turn: the rate of turn is the angle
+// the velocity turned through over the last 4 s, per second (here a 72-gon, 5 degrees a side,
+// at 0.15 rad/s); constant_velocity reports none.
+TEST(ExactObserver, ReportsTheRateOfTurnWithCoordinatedTurn)
+{
+    constexpr double kRadius = 6.0, kOmega = 0.15;
+    environment::WaypointMotion polygon;
+    for (int k = 0; k <= 144; ++k)
+    {
+        polygon.times.push_back(k * (M_PI / 36.0) / kOmega);
+        polygon.points.emplace_back(kRadius * std::cos(k * M_PI / 36.0), kRadius * std::sin(k * M_PI / 36.0), 8.0);
+    }
+    environment::WorldDescription d;
+    d.bounds = {Vec3(-50, -50, 0), Vec3(50, 50, 30)};
+    d.movingObstacles.push_back({1.0, environment::MotionModel{polygon}});
+    const auto world = environment::World::create(std::move(d));
+    const auto track = still(Vec3(0, 0, 8));
+    const std::vector<VehicleTruth> truth{{0, 0.5, Vec3(0, 0, 8), &track}};
+    ExactObserver turning(*world, 0.05, Prediction::CoordinatedTurn);
+    ExactObserver straight(*world, 0.05, Prediction::ConstantVelocity);
+    for (const double t : {20.0, 33.3, 47.1})
+    {
+        EXPECT_NEAR(turning.observe(0, t, truth, 0.2).at(0).turnRate, kOmega, 0.03) << t;
+        EXPECT_EQ(straight.observe(0, t, truth, 0.2).at(0).turnRate, 0.0);
+    }
+}
+
+// The coordinated turn's closed form: a body keeps its speed and stays on its circle (radius
+// |v| / |w| about the centre to its left or right), and the series near w tau = 0 meets the
+// closed form; the predicted arc's swept box holds every point of it.
+TEST(CollisionPrediction, ACoordinatedTurnStaysOnItsCircle)
+{
+    local::MovingObstacleEstimate e;
+    e.position = Vec3(1, 2, 3);
+    e.velocity = Vec3(0.8, 0.0, 0.1);
+    e.turnRate = 0.2;
+    e.observedAt = 10.0;
+    const Vec3 centre = e.position + Vec3(0.0, 0.8 / 0.2, 0.0); // turning from north to east
+    const auto box = e.sweptBounds(10.0, 40.0);
+    for (double tau = 0.0; tau <= 30.0; tau += 0.37)
+    {
+        const Vec3 p = e.predict(10.0 + tau);
+        EXPECT_NEAR((p - centre).head<2>().norm(), 4.0, 1e-9);
+        EXPECT_NEAR(p.z(), 3.0 + 0.1 * tau, 1e-12);
+        EXPECT_TRUE((p.array() >= box.min.array() - 1e-9).all() && (p.array() <= box.max.array() + 1e-9).all());
+    }
+    // A quarter turn takes (pi / 2) / 0.2 s and ends 4 m east and 4 m north.
+    EXPECT_LT((e.predict(10.0 + M_PI / 0.4) - (e.position + Vec3(4, 4, 0.1 * M_PI / 0.4))).norm(), 1e-9);
+    // Either side of the series' threshold (w tau = 1e-4) the two forms agree.
+    const Vec3 v(0.5, -0.3, 0.0);
+    for (const double w : {0.99e-4, 1.01e-4, -0.99e-4})
+    {
+        const Vec3 form = local::coordinatedTurnDisplacement<double>(v, w, 1.0);
+        const double sine = std::sin(w) / w, versine = (1.0 - std::cos(w)) / w;
+        EXPECT_LT((form - Vec3(sine * v.x() - versine * v.y(), versine * v.x() + sine * v.y(), 0.0)).norm(), 1e-12);
+    }
+    e.turnRate = 0.0;
+    EXPECT_LT((e.predict(15.0) - (e.position + 5.0 * e.velocity)).norm(), 1e-12);
+}
+
 // A sonar measures relative positions: what a vehicle sees is in its own (believed) frame.
 TEST(SensorObserver, SeesInTheFrameOfItsOwnNavigation)
 {
