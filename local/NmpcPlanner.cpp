@@ -183,6 +183,7 @@ NmpcOptions NmpcOptions::read(const PlannerOptions &given, std::vector<OptionPro
     r.number("thrust_use", o.thrustUse, 1e-3, 1.0);
     r.number("water_speed_use", o.waterSpeedUse, 1e-3, 1.0);
     r.number("tracking_margin", o.trackingMargin, 0.0, inf);
+    r.number("station_lookahead", o.stationLookahead, 0.0, inf);
     r.integer("max_iterations", o.solve.maxIterations, 0);
     r.number("tolerance", o.solve.tolerance, 1e-14, inf);
     r.number("acceptable_tolerance", o.solve.acceptableTolerance, 1e-14, inf);
@@ -216,6 +217,7 @@ std::string NmpcOptions::validate() const
     nonNegative("perceptionReach", perceptionReach);
     nonNegative("perceptionWeight", perceptionWeight);
     nonNegative("trackingMargin", trackingMargin);
+    nonNegative("stationLookahead", stationLookahead);
     if (!(thrustUse > 0.0 && thrustUse <= 1.0))
         complain(fmt::format("thrustUse must be in (0, 1], got {}", thrustUse));
     if (!(waterSpeedUse > 0.0 && waterSpeedUse <= 1.0))
@@ -244,6 +246,8 @@ NmpcPlanner::NmpcPlanner(environment::WorldPtr world, LocalPlannerSettings setti
         settings_.safetyMargin += options_.trackingMargin;
         settings_.movingObstacleMargin += options_.trackingMargin;
     }
+    else
+        options_.stationLookahead = 0.0; // the dynamic formulation's, as the tracking margin
 }
 
 double NmpcPlanner::groundSpeedFor(const LocalPlanRequest &request) const
@@ -591,6 +595,28 @@ LocalPlanResult NmpcPlanner::solve(const LocalPlanRequest &request)
     result.stuck = progressMonitor_.update(progress_, request.time, s.stuckTime);
 
     const Path hold{request.position};
+    // Holding position (at the end of the reference, or within a step of it: a goal, station
+    // keeping): when something will come by within the station look-ahead, step aside now, to
+    // where more clearance is predicted over that look-ahead than holding has.
+    if (options_.stationLookahead > s.commitTime &&
+        (ctx.intervals == 0 || (reference_.length() - progress_ < s.step && pathLength(ctx.route) < s.step)))
+    {
+        const auto clearanceOf = [&](const Path &p)
+        {
+            return predictedClearance(p, request.time, s.speed, request.movingObstacles, s.vehicleRadius,
+                                      kPredictionTimeStep, options_.stationLookahead);
+        };
+        const double holding = clearanceOf(hold);
+        if (holding < s.movingObstacleMargin)
+            if (const auto evade = evadePath(*world_, request, s))
+                if (checkPlan(*world_, *evade, request, s).ok() && clearanceOf(*evade) > holding)
+                {
+                    result.reason = fmt::format("stepping aside: holding is predicted {:.2f} m from a moving "
+                                                "obstacle within {:g} s",
+                                                holding, options_.stationLookahead);
+                    return finish(LocalPlanStatus::Evade, *evade);
+                }
+    }
     if (ctx.intervals == 0)
     {
         // At the end of the reference (the goal, or station keeping after the last one):

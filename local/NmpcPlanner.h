@@ -71,6 +71,13 @@ struct NmpcOptions
     /// Dynamic formulation: the clearance added to the safety margins (static and moving) for
     /// what the vehicle strays from its plans (tracking error; m).
     double trackingMargin{0.15};
+    /// Holding position (at the end of the reference: a goal, station keeping): when a moving
+    /// obstacle is predicted to come within the moving-obstacle margin this long ahead (s), the
+    /// vehicle steps aside at once (the evade manoeuvre) instead of when it is within the commit
+    /// time; 0: only the commit time. Dynamic formulation only (as trackingMargin): obstacles
+    /// several times faster than the vehicle (fish schools) need a step aside seconds before
+    /// they arrive.
+    double stationLookahead{6.0};
     SolveOptions solve; ///< wallTimeLimitS is set per cycle from the settings
     IpoptOptions ipopt; ///< the options of the default backend (an IpoptSolver; ignored when one is given)
 

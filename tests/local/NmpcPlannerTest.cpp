@@ -2,6 +2,8 @@
 // receding-horizon behaviour, the fallback chain, culling and vehicle limits.
 #include "local/NmpcPlanner.h"
 
+#include "dynamics/TranslationalModel.h"
+#include "dynamics/VehicleParameters.h"
 #include "local/IpoptSolver.h"
 #include "local/PlanCheck.h"
 
@@ -364,6 +366,46 @@ TEST(NmpcPlanner, HoldsWhenNothingElseIsSafeAndEvadesWhenHoldingIsNot)
     EXPECT_EQ(r.status, LocalPlanStatus::Evade) << r.reason;
     EXPECT_GT(predictedClearance(r.path, 0.0, s.speed, request.movingObstacles, s.vehicleRadius, 0.05, s.commitTime),
               0.0);
+}
+
+// station_lookahead (dynamic formulation): a vehicle holding at its goal steps aside from a
+// school that will pass through it in 5 s, not only once it is within the 2 s commit time; the
+// kinematic formulation (and station_lookahead 0) holds until then.
+TEST(NmpcPlanner, HoldingStepsAsideFromWhatWillComeWithinTheStationLookahead)
+{
+    const auto world = worldWith({});
+    LocalPlannerSettings s = testSettings();
+    s.model = PlanningModel::Dynamic;
+    s.dynamics = dynamics::translationalModel(dynamics::blueRov2Heavy(), std::nullopt);
+    s.speed = 0.4;
+    LocalPlanRequest request;
+    request.position = Vec3(10, 0, 5);
+    MovingObstacleEstimate school;
+    school.radius = 1.2;
+    school.position = Vec3(4.5, 0, 5); // 5.5 m away at 1.1 m/s: through the vehicle in 5 s
+    school.velocity = Vec3(1.1, 0, 0);
+    request.movingObstacles = {school};
+    const auto planAt = [&](const LocalPlannerSettings &settings, double lookahead)
+    {
+        NmpcOptions o;
+        o.stationLookahead = lookahead;
+        NmpcPlanner planner(world, settings, o);
+        planner.setReference({request.position});
+        return planner.plan(request);
+    };
+    const LocalPlanResult aside = planAt(s, 6.0);
+    EXPECT_EQ(aside.status, LocalPlanStatus::Evade) << aside.reason;
+    EXPECT_NE(aside.reason.find("stepping aside"), std::string::npos) << aside.reason;
+    ASSERT_GE(aside.path.size(), 2u);
+    // Out of the school's line, more clearance over the look-ahead than holding has.
+    const double holding =
+        predictedClearance(Path{request.position}, 0.0, s.speed, request.movingObstacles, s.vehicleRadius, 0.05, 6.0);
+    EXPECT_GT(predictedClearance(aside.path, 0.0, aside.speed, request.movingObstacles, s.vehicleRadius, 0.05, 6.0),
+              holding);
+    EXPECT_EQ(planAt(s, 0.0).status, LocalPlanStatus::ClosedForm);
+    LocalPlannerSettings kinematic = testSettings();
+    kinematic.speed = 0.4;
+    EXPECT_EQ(planAt(kinematic, 6.0).status, LocalPlanStatus::ClosedForm);
 }
 
 TEST(NmpcPlanner, VehicleLimitsAreRespected)
