@@ -35,6 +35,8 @@ constexpr int kMaxGlobalReplans = 8;
 constexpr double kShelterUse = 0.9;
 /// Depth step of the search for water a vehicle can hold its position in (m).
 constexpr double kShelterDepthStep = 0.5;
+/// Currents closer than this (m/s) are the same water to the shelter search.
+constexpr double kShelterGain = 0.02;
 
 /// "[1.00, 2.00, 3.00]" (two decimals in events and failures).
 std::string formatPoint(const Vec3 &p)
@@ -537,15 +539,19 @@ private:
             const double speed = worstForecast(p, t, span);
             const bool ok = speed <= limit;
             const bool nearer = best && std::abs(z - v.believed.z()) < std::abs(best->z() - v.believed.z());
-            // The nearest holdable depth; until one is found, the weakest water.
-            if ((ok && (!holdable || nearer)) || (!holdable && !ok && speed < bestSpeed))
+            // The nearest holdable depth; until one is found, the weakest water (the nearer of
+            // two within kShelterGain of each other).
+            const bool weaker = speed < bestSpeed - kShelterGain || (speed < bestSpeed + kShelterGain && nearer);
+            if ((ok && (!holdable || nearer)) || (!holdable && !ok && (!best || weaker)))
             {
                 best = p;
                 bestSpeed = speed;
                 holdable = ok;
             }
         }
-        if (!best || (*best - v.believed).norm() < scenario_.limits.goalTolerance)
+        // Water no better than here by kShelterGain is not worth the trip.
+        if (!best || (*best - v.believed).norm() < scenario_.limits.goalTolerance ||
+            (!holdable && bestSpeed > here - kShelterGain))
         {
             event(t, v.outcome.name, EventType::Shelter,
                   fmt::format("current {:.2f} m/s at {:.1f} m exceeds what it can hold ({:.2f} m/s through the "
