@@ -35,6 +35,8 @@ constexpr int kMaxGlobalReplans = 8;
 constexpr double kShelterUse = 0.9;
 /// Depth step of the search for water a vehicle can hold its position in (m).
 constexpr double kShelterDepthStep = 0.5;
+/// The current forecast is sampled this often over a leg or a stay (s).
+constexpr double kForecastSampleS = 30.0;
 /// Currents closer than this (m/s) are the same water to the shelter search.
 constexpr double kShelterGain = 0.02;
 
@@ -447,15 +449,10 @@ private:
             return failGoal(v, t, FailureReason::CurrentTooStrong, tooStrong);
         v.localPlanner->setReference(route);
         v.outcome.routes.push_back({v.leg, v.replansThisLeg, t, route});
-        v.vehicle->follow(local::Path{v.believed}, v.spec->speed);
-        v.flown = local::Polyline(local::Path{v.believed});
-        v.nextPlanTime = t;
-        double length = 0.0;
-        for (std::size_t k = 1; k < route.size(); ++k)
-            length += (route[k] - route[k - 1]).norm();
+        holdUntilNextPlan(v, t);
         event(t, v.outcome.name, why,
-              fmt::format("leg {}: {} waypoints, {:.1f} m, {} viewpoint(s)", v.leg, route.size(), length,
-                          v.legViewpoints.size()));
+              fmt::format("leg {}: {} waypoints, {:.1f} m, {} viewpoint(s)", v.leg, route.size(),
+                          environment::pathLength(route), v.legViewpoints.size()));
         return true;
     }
 
@@ -469,14 +466,11 @@ private:
     {
         if (!v.holdSpeed || !current_)
             return "";
-        double length = 0.0;
-        for (std::size_t k = 1; k < route.size(); ++k)
-            length += (route[k] - route[k - 1]).norm();
-        const double duration = 2.0 * length / v.spec->speed;
+        const double duration = 2.0 * environment::pathLength(route) / v.spec->speed;
         double worst = 0.0;
         Vec3 where = route.front();
         double when = t;
-        for (double s = 0.0; s <= duration + 1e-9; s += 30.0)
+        for (double s = 0.0; s <= duration + 1e-9; s += kForecastSampleS)
             for (std::size_t k = 0; k < route.size(); ++k)
             {
                 const Vec3 from = k == 0 ? route[0] : route[k - 1];
@@ -499,11 +493,11 @@ private:
                            worst, formatPoint(where), where.z(), when, v.outcome.name, *v.holdSpeed);
     }
 
-    /// The strongest current forecast at @p p over [t, t + span], sampled every 30 s.
+    /// The strongest current forecast at @p p over [t, t + span], sampled every kForecastSampleS.
     double worstForecast(const Vec3 &p, double t, double span) const
     {
         double worst = 0.0;
-        for (double s = 0.0; s <= span + 1e-9; s += 30.0)
+        for (double s = 0.0; s <= span + 1e-9; s += kForecastSampleS)
             worst = std::max(worst, current_->forecast(p, t + s).norm());
         return worst;
     }
@@ -569,9 +563,7 @@ private:
         v.shelter = best;
         // Time to get there at a tenth of the cruise speed, and a minute more.
         v.shelterUntil = t + 60.0 + 10.0 * (*best - v.believed).norm() / v.spec->speed;
-        v.vehicle->follow(local::Path{v.believed}, v.spec->speed);
-        v.flown = local::Polyline(local::Path{v.believed});
-        v.nextPlanTime = t;
+        holdUntilNextPlan(v, t);
         event(t, v.outcome.name, EventType::Shelter,
               fmt::format("current {:.2f} m/s at {:.1f} m exceeds what it can hold ({:.2f} m/s through the water): "
                           "going to {} ({:.1f} m deep, current {:.2f} m/s{})",
@@ -628,6 +620,14 @@ private:
         result_.failure = std::move(detail);
     }
 
+    /// The vehicle holds where it is until its local planner's next cycle, now.
+    void holdUntilNextPlan(VehicleRun &v, double t)
+    {
+        v.vehicle->follow(local::Path{v.believed}, v.spec->speed);
+        v.flown = local::Polyline(local::Path{v.believed});
+        v.nextPlanTime = t;
+    }
+
     bool failGoal(VehicleRun &v, double t, FailureReason reason, const std::string &detail)
     {
         GoalOutcome &goal = v.outcome.goals[v.leg];
@@ -651,10 +651,8 @@ private:
             v.done = true;
             if (goToShelter(v, t))
                 return;
-            v.vehicle->follow(local::Path{v.believed}, v.spec->speed);
-            v.flown = local::Polyline(local::Path{v.believed});
+            holdUntilNextPlan(v, t);
             v.localPlanner->setReference({v.believed});
-            v.nextPlanTime = t;
             return;
         }
         v.replansThisLeg = 0;

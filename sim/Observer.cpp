@@ -23,20 +23,20 @@ ExactObserver::observe(std::size_t self, double t, const std::vector<VehicleTrut
     const auto &moving = world_.movingObstacles();
     for (std::size_t j = 0; j < moving.size(); ++j)
     {
-        // The position now and, by finite differences, the velocity.
+        // The position now and, by finite differences over one step, the velocity.
+        const auto velocityAt = [&](double time) -> environment::Vec3
+        { return (moving[j].motion.position(time) - moving[j].motion.position(time - dt)) / dt; };
         local::MovingObstacleEstimate e;
         e.id = static_cast<int>(j);
         e.radius = moving[j].radius;
         e.position = moving[j].motion.position(t);
-        e.velocity = (e.position - moving[j].motion.position(t - dt)) / dt;
+        e.velocity = velocityAt(t);
         e.observedAt = t;
         if (prediction_ == Prediction::KnownMotion)
             e.knownMotion = &moving[j].motion;
         if (prediction_ == Prediction::CoordinatedTurn)
         {
-            const double before = t - kTurnWindowS;
-            const environment::Vec3 earlier =
-                (moving[j].motion.position(before) - moving[j].motion.position(before - dt)) / dt;
+            const environment::Vec3 earlier = velocityAt(t - kTurnWindowS);
             const double cross = earlier.x() * e.velocity.y() - earlier.y() * e.velocity.x();
             const double dot = earlier.x() * e.velocity.x() + earlier.y() * e.velocity.y();
             if (earlier.head<2>().norm() > 1e-6 && e.velocity.head<2>().norm() > 1e-6)
