@@ -47,6 +47,7 @@ auvplan_set_warnings(auvplan_options)
 #   common       header-only: the planner registry template
 #   environment  the world and its collision queries
 #   fish         the fish school in the cage (world.fish): an individual-based model
+#   coverage     net inspection coverage: patches, camera, sweep (issue 17)
 #   dynamics     vehicle models (Fossen 6-DOF), actuators, guidance and control (Eigen only)
 #   global       the global planner contract, the registry, OMPL planners, "waypoints"
 #   local        the local planner contract, the NMPC of the thesis, its NLP and solvers
@@ -57,7 +58,7 @@ auvplan_set_warnings(auvplan_options)
 #   sim          the mission sequencer and the simulation
 #   report       a run's files and typed failure reasons
 #   campaign     the random scenario generator and the campaign engine
-set(AUVPLAN_LIBRARY_FOLDERS common environment fish dynamics global local baselines planners scenario verify sim report campaign)
+set(AUVPLAN_LIBRARY_FOLDERS common environment fish coverage dynamics global local baselines planners scenario verify sim report campaign)
 # Programs, tests, examples and benchmarks see every library.
 add_library(auvplan_everything INTERFACE)
 auvplan_layout(auvplan_everything INTERFACE ${AUVPLAN_LIBRARY_FOLDERS} apps bench examples tests)
@@ -65,6 +66,7 @@ target_link_libraries(auvplan_everything INTERFACE auvplan_options)
 
 add_subdirectory(environment)
 add_subdirectory(fish)
+add_subdirectory(coverage)
 add_subdirectory(dynamics)
 add_subdirectory(global)
 add_subdirectory(local)

@@ -8,7 +8,7 @@ add_library(auvplan_campaign
   RunSummary.cpp
   ScenarioGenerator.cpp)
 add_library(auvplan::campaign ALIAS auvplan_campaign)
-auvplan_layout(auvplan_campaign PRIVATE common environment fish dynamics global local planners scenario verify sim report campaign)
+auvplan_layout(auvplan_campaign PRIVATE common environment fish coverage dynamics global local planners scenario verify sim report campaign)
 target_link_libraries(auvplan_campaign
   PUBLIC auvplan_scenario auvplan_report nlohmann_json::nlohmann_json
   PRIVATE auvplan_planners yaml-cpp fmt::fmt Boost::boost)

@@ -534,6 +534,48 @@ Vec3 NetShape::bottomNode(int j, double u) const
     return bottomCentre_ + u * (wallNode(j, segments_) - bottomCentre_);
 }
 
+NetShape::WallPoint NetShape::wallPoint(double theta, double s) const
+{
+    const double depth = cage_.depth;
+    s = std::clamp(s, 0.0, depth);
+    double a = theta / kTwoPi;
+    a -= std::floor(a);
+    const double fj = a * strips_;
+    const int j0 = std::min(static_cast<int>(std::floor(fj)), strips_ - 1);
+    const int j1 = (j0 + 1) % strips_;
+    const double u = fj - j0;
+    const double ds = depth / segments_;
+    const double fk = s / ds;
+    const int k0 = std::clamp(static_cast<int>(std::floor(fk)), 0, segments_ - 1);
+    const double w = fk - k0;
+    const Vec3 &p00 = wallNode(j0, k0);
+    const Vec3 &p01 = wallNode(j0, k0 + 1);
+    const Vec3 &p10 = wallNode(j1, k0);
+    const Vec3 &p11 = wallNode(j1, k0 + 1);
+    WallPoint out;
+    if (rigid_)
+    {
+        const Eigen::Vector2d radial(std::cos(theta), std::sin(theta));
+        out.position =
+            Vec3(cage_.center.x() + cage_.radius * radial.x(), cage_.center.y() + cage_.radius * radial.y(), s);
+        out.inward = Vec3(-radial.x(), -radial.y(), 0.0);
+        return out;
+    }
+    out.position = (1 - u) * ((1 - w) * p00 + w * p01) + u * ((1 - w) * p10 + w * p11);
+    const Vec3 alongAzimuth = (1 - w) * (p10 - p00) + w * (p11 - p01); // increasing theta
+    const Vec3 alongStrip = (1 - u) * (p01 - p00) + u * (p11 - p10);   // increasing depth
+    Vec3 normal = alongStrip.cross(alongAzimuth);                      // z down, theta anticlockwise: points inwards
+    const double length = normal.norm();
+    if (length < 1e-12)
+    {
+        const Eigen::Vector2d radial(std::cos(theta), std::sin(theta));
+        out.inward = Vec3(-radial.x(), -radial.y(), 0.0);
+        return out;
+    }
+    out.inward = normal / length;
+    return out;
+}
+
 double NetShape::maxNodeDistance(const NetShape &other) const
 {
     double worst = 0.0;

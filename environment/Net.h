@@ -147,6 +147,22 @@ public:
                       static_cast<std::size_t>(k)];
     }
 
+    /** @brief A material point of the wall and the net's inward unit normal there. */
+    struct WallPoint
+    {
+        Vec3 position{Vec3::Zero()};
+        Vec3 inward{Vec3::Zero()}; ///< unit, towards the cage's inside
+    };
+
+    /**
+     * @brief Where the piece of wall that hangs at azimuth @p theta (rad) and depth @p s
+     *        (m along the strip: the depth it has in still water) is now, and its inward
+     *        normal: bilinear between the strips' nodes (periodic in azimuth), the normal from
+     *        the cross product of the interpolant's two tangents. For the rigid net, the
+     *        cylinder's point and normal exactly. @p s is clamped to [0, depth].
+     */
+    WallPoint wallPoint(double theta, double s) const;
+
     /** @brief The bottom point a fraction @p u (0: the centre, 1: the ring) of the way from the
      *         bottom's centre to strip @p j's ring node. */
     Vec3 bottomNode(int j, double u) const;

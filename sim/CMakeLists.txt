@@ -9,7 +9,7 @@ add_library(auvplan_sim
   Scoring.cpp
   VehicleModel.cpp)
 add_library(auvplan::sim ALIAS auvplan_sim)
-auvplan_layout(auvplan_sim PRIVATE common environment fish dynamics global local planners scenario verify sim)
+auvplan_layout(auvplan_sim PRIVATE common environment fish coverage dynamics global local planners scenario verify sim)
 target_link_libraries(auvplan_sim
   PUBLIC auvplan_dynamics auvplan_scenario auvplan_global auvplan_local auvplan_verify
   PRIVATE auvplan_planners fmt::fmt)

@@ -18,6 +18,7 @@ endfunction()
 
 add_subdirectory(environment)
 add_subdirectory(fish)
+add_subdirectory(coverage)
 add_subdirectory(dynamics)
 add_subdirectory(global)
 add_subdirectory(local)
@@ -38,6 +39,7 @@ if(AUVPLAN_CLANG_FORMAT)
        ${PROJECT_SOURCE_DIR}/common/*.h
        ${PROJECT_SOURCE_DIR}/environment/*.cpp ${PROJECT_SOURCE_DIR}/environment/*.h
        ${PROJECT_SOURCE_DIR}/fish/*.cpp ${PROJECT_SOURCE_DIR}/fish/*.h
+       ${PROJECT_SOURCE_DIR}/coverage/*.cpp ${PROJECT_SOURCE_DIR}/coverage/*.h
        ${PROJECT_SOURCE_DIR}/global/*.cpp ${PROJECT_SOURCE_DIR}/global/*.h
        ${PROJECT_SOURCE_DIR}/local/*.cpp ${PROJECT_SOURCE_DIR}/local/*.h
        ${PROJECT_SOURCE_DIR}/baselines/*.cpp ${PROJECT_SOURCE_DIR}/baselines/*.h
