@@ -255,6 +255,134 @@ def read_net(run_dir):
     return shapes
 
 
+#: Columns of coverage.csv and coverage_gaps.csv (a run with planner.inspection: coverage).
+COVERAGE_COLUMNS = ("azimuth_deg", "depth", "first_seen_t", "best_standoff_m", "best_incidence_deg")
+COVERAGE_GAP_COLUMNS = ("azimuth_deg", "depth", "reason")
+#: Why a patch was never seen (coverage_gaps.csv), in the order the figures list them.
+COVERAGE_GAP_REASONS = ("obstacle", "fish", "out_of_reach", "not_viewed")
+
+
+def _read_numbers(path, columns):
+    """A CSV file whose header is exactly columns, as a float array (rows, len(columns)); the literal
+    `nan` (any case), or an empty field, is NaN."""
+    rows = []
+    with open(path, encoding="utf-8") as stream:
+        header = stream.readline().strip().split(",")
+        if header != list(columns):
+            raise RunFilesError(f"{path}: header {','.join(header)}, expected {','.join(columns)}")
+        for number, line in enumerate(stream, start=2):
+            if not line.strip():
+                continue
+            try:
+                row = [float(v) if v.strip() else math.nan for v in line.split(",")]
+            except ValueError as error:
+                raise RunFilesError(f"{path}:{number}: not {len(columns)} numbers ({error})") from error
+            if len(row) != len(columns):
+                raise RunFilesError(f"{path}:{number}: {len(row)} fields, expected {len(columns)}")
+            rows.append(row)
+    return np.array(rows, dtype=float).reshape(-1, len(columns))
+
+
+def _grid_axis(values, single):
+    """(centres, edges, spacing) of the grid whose cell centres are values: the distinct values in
+    order, the cell edges halfway between them (continued by half a spacing at both ends) and the
+    typical spacing (single: the spacing when there is one value only, e.g. 360 deg of azimuth)."""
+    centres = np.unique(values)
+    if centres.size == 0:
+        return centres, np.zeros(1), float(single)
+    step = float(np.median(np.diff(centres))) if centres.size > 1 else float(single)
+    middles = 0.5 * (centres[:-1] + centres[1:])
+    edges = np.concatenate([[centres[0] - 0.5 * step], middles, [centres[-1] + 0.5 * step]])
+    return centres, edges, step
+
+
+def read_coverage_gaps(run_dir):
+    """coverage_gaps.csv as (azimuth_deg (n,), depth (n,), reasons [n strings]), or None without one."""
+    path = os.path.join(run_dir, "coverage_gaps.csv")
+    if not os.path.isfile(path):
+        return None
+    azimuth, depth, reasons = [], [], []
+    with open(path, encoding="utf-8") as stream:
+        header = stream.readline().strip().split(",")
+        if header != list(COVERAGE_GAP_COLUMNS):
+            raise RunFilesError(f"{path}: header {','.join(header)}, expected {','.join(COVERAGE_GAP_COLUMNS)}")
+        for number, line in enumerate(stream, start=2):
+            if not line.strip():
+                continue
+            fields = line.strip().split(",")
+            try:
+                a, d = float(fields[0]), float(fields[1])
+                reason = fields[2].strip()
+            except (IndexError, ValueError) as error:
+                raise RunFilesError(f"{path}:{number}: expected azimuth_deg,depth,reason ({error})") from error
+            azimuth.append(a)
+            depth.append(d)
+            reasons.append(reason)
+    return np.array(azimuth, dtype=float), np.array(depth, dtype=float), reasons
+
+
+class Coverage:
+    """The net patches of a coverage run (coverage.csv, coverage_gaps.csv): a regular grid of
+    azimuth (deg, [0, 360)) by depth (m) on the undeformed cage wall. Per patch (file order):
+    azimuth, depth, first_seen_t (s), best_standoff (m), best_incidence (deg), all NaN for a
+    patch never seen, and reason: '' when seen, else why not (coverage_gaps.csv; 'unknown' for
+    an unseen patch that file does not list, or without the file)."""
+
+    def __init__(self, rows, gaps=None):
+        self.azimuth, self.depth = rows[:, 0], rows[:, 1]
+        self.first_seen_t, self.best_standoff, self.best_incidence = rows[:, 2], rows[:, 3], rows[:, 4]
+        self.seen = np.isfinite(self.first_seen_t)
+        self.azimuths, self.azimuth_edges, self.width = _grid_axis(self.azimuth, 360.0)
+        self.depths, self.depth_edges, self.height = _grid_axis(
+            self.depth, 2.0 * float(self.depth.max()) if len(self.depth) and self.depth.max() > 0 else 1.0)
+        self.column = np.searchsorted(self.azimuths, self.azimuth)
+        self.row = np.searchsorted(self.depths, self.depth)
+        self.reason = np.where(self.seen, "", "unknown").astype(object)
+        if gaps is not None:
+            index = {(c, r): i for i, (c, r) in enumerate(zip(self.column, self.row))}
+            for a, d, reason in zip(*gaps):
+                i = index.get((self._nearest(self.azimuths, a), self._nearest(self.depths, d)))
+                if i is not None and not self.seen[i]:
+                    self.reason[i] = reason
+
+    @staticmethod
+    def _nearest(centres, value):
+        return int(np.argmin(np.abs(centres - value))) if len(centres) else -1
+
+    def __len__(self):
+        return len(self.azimuth)
+
+    def grid(self, values, fill=np.nan):
+        """values (one per patch) as a (rows = depths, columns = azimuths) array, fill where no patch is."""
+        values = np.asarray(values)
+        dtype = object if values.dtype == object else float
+        out = np.full((len(self.depths), len(self.azimuths)), fill, dtype=dtype)
+        out[self.row, self.column] = values
+        return out
+
+    def fraction_at(self, t):
+        """Fraction of the patches (all of equal area) first seen at or before time(s) t."""
+        if len(self) == 0:
+            return np.zeros_like(np.asarray(t, dtype=float))
+        times = np.sort(self.first_seen_t[self.seen])
+        return np.searchsorted(times, np.asarray(t, dtype=float) + 1e-9, side="right") / len(self)
+
+    def gap_counts(self):
+        """{reason: unseen patches}, the contract's reasons first (each, even at 0), then any other."""
+        counts = {reason: 0 for reason in COVERAGE_GAP_REASONS}
+        for reason in self.reason[~self.seen]:
+            counts[reason] = counts.get(reason, 0) + 1
+        return counts
+
+
+def read_coverage(run_dir):
+    """coverage.csv (with coverage_gaps.csv, when there is one) as a Coverage, or None without one."""
+    path = os.path.join(run_dir, "coverage.csv")
+    if not os.path.isfile(path):
+        return None
+    return Coverage(_read_numbers(path, COVERAGE_COLUMNS), read_coverage_gaps(run_dir))
+
+
 class Run:
     """A run directory: summary, trajectories, global paths, plans, events and the scenario."""
 

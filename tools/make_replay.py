@@ -168,6 +168,29 @@ def net_shapes(run_dir):
     }
 
 
+#: How far inside the undeformed net wall the replay draws the coverage patches (m), so that
+#: the net's wireframe does not hide them.
+COVERAGE_INSET = 0.05
+
+
+def coverage_patches(run_dir):
+    """coverage.csv as the replay's net patches: their centres on the undeformed wall (azimuth
+    deg, depth m), when each was first seen (s; None for a patch never seen) and the patch size,
+    or None when the run did not inspect the net for coverage."""
+    coverage = auvplan_run.read_coverage(run_dir)
+    if coverage is None or not len(coverage):
+        return None
+    first_seen = np.round(coverage.first_seen_t, DECIMALS)
+    return {
+        "azimuth_deg": np.round(coverage.azimuth, 4).tolist(),
+        "depth": np.round(coverage.depth, DECIMALS).tolist(),
+        "first_seen_t": [float(t) if np.isfinite(t) else None for t in first_seen],
+        "width_deg": round(coverage.width, 6),
+        "height_m": round(coverage.height, DECIMALS),
+        "inset_m": COVERAGE_INSET,
+    }
+
+
 def replay_data(run):
     """Everything the page draws, as JSON-ready values (NED, metres, seconds)."""
     sc = run.scenario
@@ -205,6 +228,7 @@ def replay_data(run):
         "bounds": {"min": sc.bounds_min.tolist(), "max": sc.bounds_max.tolist()},
         "cage": cage,
         "net_shapes": net_shapes(run.dir),
+        "coverage": coverage_patches(run.dir) if sc.cage else None,
         "spheres": [{"center": c.tolist(), "radius": r} for c, r in sc.spheres],
         "boxes": [{"min": a.tolist(), "max": b.tolist()} for a, b in sc.boxes],
         "moving": [{"radius": m.radius, "motion": m.as_json()} for m in sc.moving],

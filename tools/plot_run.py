@@ -19,6 +19,10 @@ RUN_DIR/figures/ (or --out):
   the current's arrows there include the tide at that time;
 - planning_time.{png,svg}: planning time per cycle over time when the run wrote per-cycle
   times (cycles.csv), otherwise planning_time.txt saying what is missing;
+- coverage.{png,svg}, when the run inspected the net for coverage (coverage.csv): the net
+  unrolled (azimuth across, depth down), each patch coloured by when it was first seen and the
+  unseen ones by why (coverage_gaps.csv), the vehicles' tracks projected onto it; and the
+  covered fraction over time with the target (summary.json coverage);
 
 and RUN_DIR/replay.html, the 3-D replay (make_replay.py), unless --no-replay.
 
@@ -60,6 +64,10 @@ NET_COLOUR = "#1f77b4"
 START_COLOUR, GOAL_COLOUR = "#2ca02c", "#000000"
 POI_SEEN, POI_UNSEEN = "#ffbf00", "#d62728"
 CURRENT_COLOUR = "#0f8b8d"
+#: Coverage: colour map of the time a net patch was first seen; muted colours of why one never was.
+COVERAGE_CMAP = "YlGnBu"
+GAP_COLOURS = {"obstacle": "#8c8c8c", "fish": "#c2a878", "out_of_reach": "#c9959d", "not_viewed": "#e6e6e6"}
+GAP_COLOUR_OTHER = "#a99cc4"  # an unseen patch coverage_gaps.csv gives no (known) reason for
 #: Arrows of the current across the widest side of a 2-D panel; the fastest the current gets
 #: (profile and tide) is drawn this fraction of their spacing long, every arrow to that scale.
 CURRENT_ARROWS, CURRENT_FILL = 7, 0.8
@@ -626,6 +634,93 @@ def net_figure(run, shapes):
     return fig
 
 
+def _unrolled_track(path, centre):
+    """A path as (azimuth deg in [0, 360), depth) about the cage axis, NaN-broken where it wraps
+    360 -> 0 (so that no line crosses the whole net)."""
+    azimuth = np.degrees(np.arctan2(path[:, 1] - centre[1], path[:, 0] - centre[0])) % 360.0
+    depth = path[:, 2]
+    wraps = np.flatnonzero(np.abs(np.diff(azimuth)) > 180.0) + 1
+    return np.insert(azimuth, wraps, np.nan), np.insert(depth, wraps, np.nan)
+
+
+def coverage_figure(run, coverage):
+    """Net-inspection coverage (coverage.csv, coverage_gaps.csv, summary.json coverage). Left: the
+    net unrolled (azimuth across, depth down), each patch coloured by when it was first seen,
+    unseen ones by why (their counts in the legend), the vehicles' tracks projected onto it.
+    Right: the covered fraction over time (every patch has the same area) and the target."""
+    summary = run.summary.get("coverage") or {}
+    cage = run.scenario.cage
+    centre = cage["center"] if cage else np.zeros(2)
+    fig, (net, over_time) = plt.subplots(1, 2, figsize=(15, 5.6), layout="constrained",
+                                         gridspec_kw={"width_ratios": [3.4, 1]})
+    az_edges, depth_edges = coverage.azimuth_edges, coverage.depth_edges
+    seen_t = np.ma.masked_invalid(coverage.grid(coverage.first_seen_t))
+    t_top = max(run.t_end, float(np.nanmax(coverage.first_seen_t)) if coverage.seen.any() else 0.0, 1e-3)
+    mesh = net.pcolormesh(az_edges, depth_edges, seen_t, cmap=COVERAGE_CMAP, vmin=0.0, vmax=t_top,
+                          shading="flat", rasterized=True, zorder=1)
+    bar = fig.colorbar(mesh, ax=net, pad=0.01, fraction=0.04)
+    bar.set_label("first seen (s)")
+    counts = coverage.gap_counts()
+    reasons = [r for r in counts if counts[r] or r in auvplan_run.COVERAGE_GAP_REASONS]
+    codes = np.full(len(coverage), np.nan)
+    for code, reason in enumerate(reasons):
+        codes[coverage.reason == reason] = code
+    colours = [GAP_COLOURS.get(r, GAP_COLOUR_OTHER) for r in reasons]
+    gaps = np.ma.masked_invalid(coverage.grid(codes))
+    if gaps.count():
+        net.pcolormesh(az_edges, depth_edges, gaps, cmap=mcolors.ListedColormap(colours), vmin=-0.5,
+                       vmax=len(reasons) - 0.5, shading="flat", rasterized=True, zorder=1)
+    handles = [Patch(fc=GAP_COLOURS.get(r, GAP_COLOUR_OTHER), ec="0.4", lw=0.5,
+                     label=f"not seen: {r.replace('_', ' ')} ({counts[r]})") for r in reasons]
+    if cage:
+        for v in run.vehicles:
+            if len(v.path) >= 2:
+                azimuth, depth = _unrolled_track(_subsample(v.path), centre)
+                net.plot(azimuth, depth, color=v.colour, lw=0.8, alpha=0.9, zorder=3)
+                handles.append(Line2D([], [], color=v.colour, lw=1.2, label=f"{v.name} (track)"))
+        radius = cage["radius"]
+        arc = net.secondary_xaxis("top", functions=(lambda deg: np.radians(deg) * radius,
+                                                    lambda m: np.degrees(np.asarray(m) / radius)))
+        arc.set_xlabel(f"arc length along the net (radius {radius:g} m) [m]")
+    net.set_xlim(0.0, 360.0)
+    net.set_xticks(np.arange(0.0, 361.0, 45.0))
+    net.set_ylim(max(float(depth_edges[-1]), cage["depth"] if cage else 0.0), min(float(depth_edges[0]), 0.0))
+    net.set_xlabel("azimuth about the cage axis, atan2(y - cy, x - cx) [deg]")
+    net.set_ylabel("depth [m]")
+    net.legend(handles=handles, loc="upper center", bbox_to_anchor=(0.5, -0.13), ncol=min(len(handles), 4),
+               fontsize=8, frameon=False)
+    net.set_title(f"the net unrolled: {int(coverage.seen.sum())} of {len(coverage)} patches seen "
+                  f"({coverage.width:.3g} deg x {coverage.height:.3g} m each)", fontsize=10)
+
+    times = np.sort(coverage.first_seen_t[coverage.seen])
+    t = np.concatenate([[0.0], times, [t_top]])
+    fraction = 100.0 * coverage.fraction_at(t)
+    over_time.step(t, fraction, where="post", color="tab:green", lw=1.4, label="covered")
+    target = summary.get("target")
+    if target is not None:
+        over_time.axhline(100.0 * float(target), color="0.3", lw=1.0, ls="--",
+                          label=f"target {100 * float(target):g} %")
+    if summary.get("target_time_s") is not None:
+        over_time.axvline(float(summary["target_time_s"]), color="0.3", lw=0.8, ls=":",
+                          label=f"target reached at {float(summary['target_time_s']):.1f} s")
+    final = 100.0 * float(coverage.seen.sum()) / max(len(coverage), 1)
+    over_time.set_xlim(0.0, t_top)
+    over_time.set_ylim(0.0, 100.0)
+    over_time.set_xlabel("t [s]")
+    over_time.set_ylabel("net covered [%]")
+    over_time.set_title(f"covered {final:.1f} %", fontsize=10)
+    over_time.grid(True, lw=0.3, alpha=0.5)
+    over_time.legend(fontsize=8, loc="lower right", frameon=False)
+    parts = [f"{run.name}: net-inspection coverage {final:.1f} %"]
+    if summary.get("time_s") is not None:
+        parts.append(f"in {float(summary['time_s']):.1f} s")
+    error = summary.get("standoff_error_m") or {}
+    if "rms" in error:
+        parts.append(f"standoff error rms {float(error['rms']):.2f} m, max {float(error.get('max', np.nan)):.2f} m")
+    fig.suptitle(", ".join(parts) + " (coverage.csv, summary.json)", fontsize=10)
+    return fig
+
+
 def save(fig, out_dir, stem, formats, dpi):
     written = []
     for fmt in formats:
@@ -648,6 +743,9 @@ def render(run, out_dir, formats=("png", "svg"), dpi=100, time_panels=True):
     shapes = auvplan_run.read_net(run.dir)
     if shapes:
         written += save(net_figure(run, shapes), out_dir, "net", formats, dpi)
+    coverage = auvplan_run.read_coverage(run.dir)
+    if coverage is not None and len(coverage):
+        written += save(coverage_figure(run, coverage), out_dir, "coverage", formats, dpi)
     note = os.path.join(out_dir, "planning_time.txt")
     if any(v.cycle_times for v in run.vehicles):
         written += save(planning_time_figure(run), out_dir, "planning_time", formats, dpi)

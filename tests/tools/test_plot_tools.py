@@ -1,9 +1,9 @@
 #!/usr/bin/env python3
 """tools/auvplan_run.py, tools/plot_run.py and tools/plot_bench.py on small hand-made inputs:
 a synthetic run directory with every kind of object (cage, sphere, box, the three motion
-models, points of interest, two vehicles, per-cycle planning times; and, in a variant, a
-water current with a profile, a tide and a random variation) and a hand-made
-`auvplan bench nmpc --json` file.
+models, points of interest, two vehicles, per-cycle planning times; and, in variants, a
+water current with a profile, a tide and a random variation, or net-inspection coverage of a
+small cage) and a hand-made `auvplan bench nmpc --json` file.
 
     test_plot_tools.py --source SOURCE_DIR     (run by ctest: tests/tools/CMakeLists.txt)
 """
@@ -115,6 +115,53 @@ def write_synthetic_run(directory, with_cycles, scenario=SCENARIO):
     with open(os.path.join(directory, "events.jsonl"), "w") as f:
         f.write(json.dumps({"t": 6.5, "vehicle": "alpha", "type": "poi_observed",
                             "detail": "point of interest 0 [-4.00, 2.00, 3.00] at 1.40 m"}) + "\n")
+
+#: SCENARIO with a small cage for net-inspection coverage: radius 5 m, 4 m deep, centred off the origin.
+SCENARIO_SMALL_CAGE = SCENARIO.replace("cage: {center: [0, 0], radius: 11, depth: 9, net_clearance: 0.5}",
+                                       "cage: {center: [1, -2], radius: 5, depth: 4, net_clearance: 0.5}")
+#: Why the synthetic coverage leaves patches unseen: (reason, azimuth from, to (deg), depth from, to (m)).
+COVERAGE_GAPS = (("out_of_reach", 0, 360, 3.5, 4), ("obstacle", 90, 120, 0, 3.5), ("fish", 200, 220, 0, 1),
+                 ("not_viewed", 300, 330, 0, 3.5))
+
+
+def write_synthetic_coverage(directory, patch=0.5, radius=5.0, depth=4.0, t_end=20.0):
+    """coverage.csv, coverage_gaps.csv and summary.json's coverage of a net-inspection run as
+    `auvplan run` writes them: patches about patch m square on the cage wall, first seen as the
+    azimuth grows over t_end, unseen in the COVERAGE_GAPS regions. Returns (azimuths, depths,
+    first_seen (NaN unseen), reasons ('' seen)), one per patch in file order."""
+    columns = int(round(2 * math.pi * radius / patch))
+    rows = int(round(depth / patch))
+    azimuths = (np.arange(columns) + 0.5) * 360.0 / columns
+    depths = (np.arange(rows) + 0.5) * depth / rows
+    out = ([], [], [], [])
+    with open(os.path.join(directory, "coverage.csv"), "w") as cov, \
+            open(os.path.join(directory, "coverage_gaps.csv"), "w") as gaps:
+        cov.write("azimuth_deg,depth,first_seen_t,best_standoff_m,best_incidence_deg\n")
+        gaps.write("azimuth_deg,depth,reason\n")
+        for a in azimuths:
+            for d in depths:
+                reason = next((r for r, a0, a1, d0, d1 in COVERAGE_GAPS if a0 <= a < a1 and d0 <= d < d1), "")
+                t = math.nan if reason else round(t_end * (a / 360.0) * (0.9 + 0.02 * d), 3)
+                if reason:
+                    cov.write(f"{a:.4f},{d:.4f},nan,nan,nan\n")
+                    gaps.write(f"{a:.4f},{d:.4f},{reason}\n")
+                else:
+                    cov.write(f"{a:.4f},{d:.4f},{t:.3f},{1.5 + 0.01 * d:.3f},{10.0 + a % 20:.2f}\n")
+                for values, value in zip(out, (a, d, t, reason)):
+                    values.append(value)
+    path = os.path.join(directory, "summary.json")
+    with open(path) as f:
+        summary = json.load(f)
+    seen = sum(1 for r in out[3] if not r)
+    first = sorted(t for t in out[2] if not math.isnan(t))
+    need = math.ceil(0.6 * len(out[0]))
+    summary["coverage"] = {"fraction": seen / len(out[0]), "time_s": first[-1], "target": 0.6,
+                           "target_time_s": first[need - 1] if seen >= need else None, "patches": len(out[0]),
+                           "seen": seen, "gaps": {r: out[3].count(r) for r, *_ in COVERAGE_GAPS},
+                           "standoff_error_m": {"rms": 0.12, "max": 0.4}}
+    with open(path, "w") as f:
+        json.dump(summary, f)
+    return tuple(np.array(values) for values in out)
 
 
 def tools_python(script, *args):
@@ -232,6 +279,89 @@ class PlotRun(unittest.TestCase):
         self.assertNotEqual(result.returncode, 0)
         self.assertIn("net.csv", result.stderr)
 
+    def test_a_coverage_run_reads_back_and_gets_its_coverage_figure(self):
+        import auvplan_run
+        write_synthetic_run(self.dir, with_cycles=False, scenario=SCENARIO_SMALL_CAGE)
+        self.assertIsNone(auvplan_run.read_coverage(self.dir))  # no coverage.csv: no coverage
+        azimuths, depths, first_seen, reasons = write_synthetic_coverage(self.dir)
+        coverage = auvplan_run.read_coverage(self.dir)
+        self.assertEqual(len(coverage), 63 * 8)  # 2 pi 5 m / 0.5 m around, 4 m / 0.5 m down
+        np.testing.assert_allclose(coverage.azimuth, azimuths, atol=1e-4)
+        np.testing.assert_allclose(coverage.depth, depths)
+        self.assertEqual((len(coverage.azimuths), len(coverage.depths)), (63, 8))
+        self.assertAlmostEqual(coverage.width, 360.0 / 63, places=3)
+        self.assertAlmostEqual(coverage.height, 0.5)
+        np.testing.assert_allclose(coverage.depth_edges[[0, -1]], [0.0, 4.0])
+        # The nan rows: unseen, with NaN in every measured field, and the reason of coverage_gaps.csv.
+        unseen = np.isnan(first_seen)
+        self.assertTrue(unseen.any() and not unseen.all())
+        np.testing.assert_array_equal(coverage.seen, ~unseen)
+        np.testing.assert_allclose(coverage.first_seen_t[~unseen], first_seen[~unseen])
+        for values in (coverage.first_seen_t, coverage.best_standoff, coverage.best_incidence):
+            self.assertTrue(np.isnan(values[unseen]).all())
+            self.assertTrue(np.isfinite(values[~unseen]).all())
+        self.assertEqual(list(coverage.reason), list(reasons))
+        self.assertEqual(coverage.gap_counts(),
+                         {r: list(reasons).count(r) for r in auvplan_run.COVERAGE_GAP_REASONS})
+        grid = coverage.grid(coverage.first_seen_t)
+        self.assertEqual(grid.shape, (8, 63))
+        self.assertEqual(np.isnan(grid).sum(), unseen.sum())
+        self.assertAlmostEqual(float(coverage.fraction_at(1e9)), (~unseen).mean())
+        self.assertEqual(float(coverage.fraction_at(-1.0)), 0.0)
+        gaps = auvplan_run.read_coverage_gaps(self.dir)
+        self.assertEqual(len(gaps[2]), unseen.sum())
+
+        result = tools_main("plot_run.py", self.dir, "--no-replay", "--no-time-panels", "--formats", "png,svg")
+        self.assertEqual(result.returncode, 0, result.stderr)
+        for ext in ("png", "svg"):
+            figure = os.path.join(self.dir, "figures", f"coverage.{ext}")
+            self.assertTrue(os.path.isfile(figure), figure)
+            self.assertGreater(os.path.getsize(figure), 10000, figure)
+        self.assertIn("coverage.png", result.stdout)
+
+        # Without coverage.csv: no coverage figure (and nothing else new).
+        os.remove(os.path.join(self.dir, "figures", "coverage.png"))
+        os.remove(os.path.join(self.dir, "coverage.csv"))
+        result = tools_main("plot_run.py", self.dir, "--no-replay", "--no-time-panels", "--formats", "png")
+        self.assertEqual(result.returncode, 0, result.stderr)
+        self.assertFalse(os.path.exists(os.path.join(self.dir, "figures", "coverage.png")))
+        self.assertNotIn("coverage", result.stdout)
+
+    def test_coverage_figure_panels(self):
+        import auvplan_run
+        plot_run = importlib.import_module("plot_run")
+        write_synthetic_run(self.dir, with_cycles=False, scenario=SCENARIO_SMALL_CAGE)
+        _, _, first_seen, reasons = write_synthetic_coverage(self.dir)
+        run = auvplan_run.Run(self.dir)
+        fig = plot_run.coverage_figure(run, auvplan_run.read_coverage(self.dir))
+        try:
+            net, over_time = fig.axes[0], fig.axes[1]
+            self.assertEqual(net.get_xlim(), (0.0, 360.0))
+            self.assertGreater(net.get_ylim()[0], net.get_ylim()[1])  # depth down
+            labels = [t.get_text() for t in net.get_legend().get_texts()]
+            for reason in auvplan_run.COVERAGE_GAP_REASONS:
+                count = list(reasons).count(reason)
+                self.assertIn(f"not seen: {reason.replace('_', ' ')} ({count})", labels)
+            self.assertIn("alpha (track)", labels)
+            # One mesh of seen patches and one of the gaps, not a patch each.
+            from matplotlib.collections import QuadMesh
+            self.assertEqual(len([c for c in net.collections if isinstance(c, QuadMesh)]), 2)
+            self.assertLess(len(net.patches), 10)
+            # The tracks about the cage axis (1, -2), broken where they wrap 360 -> 0.
+            for line in net.get_lines():
+                azimuth = np.asarray(line.get_xdata(), dtype=float)
+                steps = np.abs(np.diff(azimuth))
+                self.assertTrue(np.all(np.isnan(steps) | (steps < 180.0)))
+            final = 100.0 * (~np.isnan(first_seen)).mean()
+            self.assertEqual(over_time.get_title(), f"covered {final:.1f} %")
+            curve = over_time.get_lines()[0]
+            self.assertAlmostEqual(float(curve.get_ydata()[-1]), final)
+            self.assertEqual(float(curve.get_ydata()[0]), 0.0)
+            self.assertIn("target 60 %", [t.get_text() for t in over_time.get_legend().get_texts()])
+        finally:
+            import matplotlib.pyplot as plt
+            plt.close(fig)
+
     def test_without_per_cycle_planning_time_a_note_says_what_is_missing(self):
         write_synthetic_run(self.dir, with_cycles=False)
         result = tools_main("plot_run.py", self.dir, "--no-replay", "--no-time-panels", "--formats", "png")
@@ -310,6 +440,35 @@ class PlotRun(unittest.TestCase):
         self.assertEqual(net["points"][1][30:33], [12.0, 0.0, 10.0])
         self.assertEqual(net["points"][1][42:45], [2.0, 0.0, 10.0])
         json.dumps(net)
+
+    def test_replay_page_data_has_the_coverage_patches(self):
+        import auvplan_run
+        import make_replay
+        write_synthetic_run(self.dir, with_cycles=False, scenario=SCENARIO_SMALL_CAGE)
+        self.assertIsNone(make_replay.replay_data(auvplan_run.Run(self.dir))["coverage"])
+        azimuths, depths, first_seen, _ = write_synthetic_coverage(self.dir)
+        bundle = os.path.join(self.dir, "bundle.js")
+        with open(bundle, "w") as f:
+            f.write("window.bundleRan = true;\n")
+        out = make_replay.write_replay(auvplan_run.Run(self.dir), bundle, os.path.join(self.dir, "replay.html"))
+        with open(out) as f:
+            page = f.read()
+        start = page.index('<script type="application/json" id="auvplan-run">') + len(
+            '<script type="application/json" id="auvplan-run">')
+        data = json.loads(page[start:page.index("</script>", start)])  # strict JSON: no NaN
+        coverage = data["coverage"]
+        self.assertEqual(len(coverage["azimuth_deg"]), 63 * 8)
+        np.testing.assert_allclose(coverage["azimuth_deg"], azimuths, atol=1e-4)
+        np.testing.assert_allclose(coverage["depth"], depths)
+        # First seen: the times of coverage.csv, null for the patches never seen.
+        self.assertEqual([t is None for t in coverage["first_seen_t"]], list(np.isnan(first_seen)))
+        np.testing.assert_allclose([t for t in coverage["first_seen_t"] if t is not None],
+                                   first_seen[~np.isnan(first_seen)])
+        self.assertAlmostEqual(coverage["width_deg"], 360.0 / 63, places=3)
+        self.assertAlmostEqual(coverage["height_m"], 0.5)
+        self.assertEqual(coverage["inset_m"], 0.05)
+        self.assertEqual(data["cage"]["center"], [1.0, -2.0])
+        self.assertEqual(data["cage"]["radius"], 5.0)
 
     def test_replay_page_data_has_the_current(self):
         import auvplan_run

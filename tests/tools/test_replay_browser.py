@@ -9,7 +9,10 @@ the scenario and the time set, its water current (world.current) among them. The
 mission in a current of the test's own (a profile and a tide): the screenshot must show the
 current's arrows (pixels of their colour, which the page of the same run without the current
 has none of), and the page must report them and the speeds at their depths at the time set,
-as make_replay.Current computes them.
+as make_replay.Current computes them. Last, net-inspection coverage: the page must report the
+part of the net covered at the time set (`coverage: 42.1 % (3702 of 8800 patches)`), for the
+run's own coverage.csv when it wrote one, and for a copy of the run with a coverage.csv of the
+test's own; and no coverage for a run without one.
 
     test_replay_browser.py --source SOURCE_DIR --auvplan BUILD/auvplan --bundle BUNDLE
 
@@ -18,6 +21,8 @@ not installed or cannot start here, with the reason on stdout.
 """
 
 import argparse
+import decimal
+import math
 import os
 import re
 import shutil
@@ -119,6 +124,59 @@ def check_current_status(status, current, when):
     expect = [(f"{np.linalg.norm(current.at(float(depth), shown)):.3f}", depth) for _, depth in rows]
     check(len(rows) >= 2 and rows == expect,
           f"{when}: the speeds at the arrows' depths (tide at t, profile): {rows} == {expect}")
+
+
+def coverage_text(first_seen, shown):
+    """What #replay-status says of coverage at time shown: as the page's toFixed(1) rounds."""
+    total = len(first_seen)
+    seen = sum(1 for t in first_seen if not math.isnan(t) and t <= shown + 1e-9)
+    percent = decimal.Decimal(100 * seen / total if total else 0.0).quantize(decimal.Decimal("0.1"),
+                                                                              decimal.ROUND_HALF_UP)
+    return f"{percent} % ({seen} of {total} patches)"
+
+
+def check_coverage_status(status, run_dir, auvplan_run, when):
+    """#replay-status reports the part of the net covered at the time shown, only for a coverage run."""
+    coverage = auvplan_run.read_coverage(run_dir)
+    if coverage is None:
+        check("coverage" not in status, f"{when}: no coverage.csv, no coverage in the status: "
+                                         f"{status.get('coverage')!r}")
+        return
+    shown = float(status.get("time", "nan /").split("/")[0])
+    expect = coverage_text(list(coverage.first_seen_t), shown)
+    check(status.get("coverage") == expect, f"{when}: status coverage: {status.get('coverage')!r} == {expect!r}")
+
+
+def check_coverage(binary, work, run_dir, args, make_replay, auvplan_run):
+    """A copy of the run with a coverage.csv of the test's own (1 m patches, a third never seen):
+    the page reports how many patches are seen by the time set."""
+    copy = os.path.join(work, "coverage-run")
+    shutil.copytree(run_dir, copy)
+    run = auvplan_run.Run(copy)
+    cage = run.scenario.cage
+    if not check(cage is not None, "the default mission has a cage (for the coverage check)"):
+        return
+    columns = max(3, int(round(2 * math.pi * cage["radius"])))
+    rows = max(1, int(round(cage["depth"])))
+    with open(os.path.join(copy, "coverage.csv"), "w") as f:
+        f.write("azimuth_deg,depth,first_seen_t,best_standoff_m,best_incidence_deg\n")
+        for i in range(columns):
+            for j in range(rows):
+                a, d = (i + 0.5) * 360.0 / columns, (j + 0.5) * cage["depth"] / rows
+                if (i + j) % 3 == 0:
+                    f.write(f"{a:.4f},{d:.4f},nan,nan,nan\n")
+                else:
+                    f.write(f"{a:.4f},{d:.4f},{run.t_end * (i + 0.5) / columns:.3f},1.500,10.00\n")
+    if os.path.exists(os.path.join(copy, "coverage_gaps.csv")):  # the run's own: not of these patches
+        os.remove(os.path.join(copy, "coverage_gaps.csv"))
+    page = make_replay.write_replay(auvplan_run.Run(copy), args.bundle, os.path.join(copy, "replay.html"))
+    t = round(0.4 * run.t_end, 1)
+    dump = chromium(binary, f"--window-size={WINDOW[0]},{WINDOW[1]}", "--dump-dom",
+                    "file://" + os.path.abspath(page) + f"#t={t}")
+    status = status_of(dump.stdout)
+    check(bool(re.fullmatch(r"[0-9.]+ % \(\d+ of \d+ patches\)", status.get("coverage", ""))),
+          f"coverage run, t={t}: the status has coverage: {status.get('coverage')!r}")
+    check_coverage_status(status, copy, auvplan_run, f"coverage run, t={t}")
 
 
 def check_current(binary, work, args, make_replay, auvplan_run):
@@ -243,6 +301,9 @@ def main():
         canvas = status.get("canvas", "0x0").split("x")
         check(int(canvas[0]) > 0 and int(canvas[1]) > 0, f"canvas has a size: {status.get('canvas')}")
         check_current_status(status, make_replay.Current.of_scenario(sc.path), "the default mission at the end")
+        check_coverage_status(status, run_dir, auvplan_run, "the default mission at the end")
+
+        check_coverage(binary, work, run_dir, args, make_replay, auvplan_run)
 
         check_current(binary, work, args, make_replay, auvplan_run)
         print(f"{time.monotonic() - started:.1f} s")

@@ -17,6 +17,10 @@
 // water at a few depths, each as long as the current there is fast (the profile), their
 // length following the tide over time; the random Gauss-Markov variation is not drawn (the
 // mean current is), and the legend says so.
+//
+// Net-inspection coverage (coverage.csv, when the run has one): every net patch is a point just
+// inside the undeformed wall (one THREE.Points), grey until the time it was first seen and
+// green from then on; #replay-status says how much of the net is covered at the time shown.
 import * as THREE from 'three';
 import { OrbitControls } from 'three/examples/jsm/controls/OrbitControls.js';
 
@@ -32,7 +36,12 @@ const COLOURS = {
   poiSeen: 0xffbf00,
   poiUnseen: 0xffffff,
   current: 0x0f8b8d,
+  patchUnseen: 0xb0b0b0,
+  patchSeen: 0x1faa3c,
 };
+
+/** The camera's vertical field of view (deg). */
+const FIELD_OF_VIEW = 40;
 
 const data = JSON.parse(document.getElementById('auvplan-run').textContent);
 const statusElement = document.getElementById('replay-status');
@@ -103,6 +112,18 @@ function currentAt(current, depth, t) {
   return speed > 0 ? v.map((c) => (f * c * along) / speed) : [0, 0, 0];
 }
 
+/** How many of the ascending times are <= t. */
+function countAtOrBefore(times, t) {
+  let lo = 0;
+  let hi = times.length;
+  while (lo < hi) {
+    const mid = (lo + hi) >> 1;
+    if (times[mid] <= t + 1e-9) lo = mid + 1;
+    else hi = mid;
+  }
+  return lo;
+}
+
 /** Largest index i with times[i] <= t (0 when t is before the first). */
 function indexAtOrBefore(times, t) {
   let lo = 0;
@@ -167,7 +188,7 @@ if (data.cage) {
 const span = Math.max(hi[0] - lo[0], hi[1] - lo[1], hi[2] - lo[2], 1);
 const markerSize = Math.max(0.2, 0.012 * span);
 const counts = { vehicles: 0, static_obstacles: 0, spheres: 0, boxes: 0, moving_obstacles: 0,
-  points_of_interest: 0, net: 0, global_paths: 0, current_arrows: 0 };
+  points_of_interest: 0, net: 0, global_paths: 0, current_arrows: 0, coverage_patches: 0 };
 
 // Bounds (dotted box) and the water surface (depth 0).
 {
@@ -283,6 +304,65 @@ if (data.cage && !data.net_shapes) {
   net.name = 'net';
   scene.add(net);
   counts.net = 1;
+}
+
+// Net-inspection coverage: each patch of coverage.csv a point at its centre on the undeformed
+// wall, inset_m inside it (off the net's wireframe), coloured by whether it has been seen
+// by the time shown. The patches first seen are kept in the order of that time, so that moving
+// the time recolours only those that changed.
+const coverage = { points: null, order: [], times: [], shown: 0 };
+if (data.cage && data.coverage) {
+  const cov = data.coverage;
+  const { center, radius } = data.cage;
+  const r = radius - cov.inset_m;
+  const n = cov.azimuth_deg.length;
+  const positions = new Float32Array(3 * n);
+  const colours = new Float32Array(3 * n);
+  const unseen = new THREE.Color(COLOURS.patchUnseen);
+  for (let i = 0; i < n; i += 1) {
+    const a = THREE.MathUtils.degToRad(cov.azimuth_deg[i]);
+    toScene([center[0] + r * Math.cos(a), center[1] + r * Math.sin(a), cov.depth[i]]).toArray(positions, 3 * i);
+    unseen.toArray(colours, 3 * i);
+  }
+  coverage.order = [];
+  for (let i = 0; i < n; i += 1) if (cov.first_seen_t[i] !== null) coverage.order.push(i);
+  coverage.order.sort((i, j) => cov.first_seen_t[i] - cov.first_seen_t[j]);
+  coverage.times = coverage.order.map((i) => cov.first_seen_t[i]);
+  const geometry = new THREE.BufferGeometry();
+  geometry.setAttribute('position', new THREE.BufferAttribute(positions, 3));
+  geometry.setAttribute('color', new THREE.BufferAttribute(colours, 3));
+  // three.js draws a point of size s at distance d s h / (2 d) pixels wide (h the canvas height),
+  // as wide as an object of s tan(fov / 2): each patch's square is 0.7 of the patch's size.
+  const patch = Math.min(r * THREE.MathUtils.degToRad(cov.width_deg), cov.height_m);
+  const size = (0.7 * patch) / Math.tan(THREE.MathUtils.degToRad(FIELD_OF_VIEW / 2));
+  coverage.points = new THREE.Points(geometry, new THREE.PointsMaterial({ size, vertexColors: true,
+    sizeAttenuation: true }));
+  coverage.points.name = 'coverage';
+  scene.add(coverage.points);
+  counts.coverage_patches = n;
+}
+
+/** The patches seen by time t green, the others grey; returns how many are seen. */
+function updateCoverage(t) {
+  if (!coverage.points) return 0;
+  const seen = countAtOrBefore(coverage.times, t);
+  if (seen !== coverage.shown) {
+    const attribute = coverage.points.geometry.attributes.color;
+    const colour = new THREE.Color();
+    for (let k = Math.min(seen, coverage.shown); k < Math.max(seen, coverage.shown); k += 1) {
+      colour.set(k < seen ? COLOURS.patchSeen : COLOURS.patchUnseen).toArray(attribute.array, 3 * coverage.order[k]);
+    }
+    attribute.needsUpdate = true;
+    coverage.shown = seen;
+  }
+  return seen;
+}
+
+/** The covered part of the net at the time shown, for #replay-status. */
+function coverageStatus() {
+  const total = counts.coverage_patches;
+  const seen = coverage.shown;
+  return `${(total ? (100 * seen) / total : 0).toFixed(1)} % (${seen} of ${total} patches)`;
 }
 
 // Moving obstacles: a sphere at the current time and the path it sweeps over the run.
@@ -425,7 +505,7 @@ const vehicles = data.vehicles.map((v) => {
 
 const centre = toScene([(lo[0] + hi[0]) / 2, (lo[1] + hi[1]) / 2, (lo[2] + hi[2]) / 2]);
 const worldRadius = 0.5 * Math.hypot(hi[0] - lo[0], hi[1] - lo[1], hi[2] - lo[2]);
-const camera = new THREE.PerspectiveCamera(40, 1, 0.01 * span, 50 * span);
+const camera = new THREE.PerspectiveCamera(FIELD_OF_VIEW, 1, 0.01 * span, 50 * span);
 const controls = new OrbitControls(camera, renderer.domElement);
 controls.target.copy(centre);
 let cameraMoved = false;
@@ -524,6 +604,7 @@ function writeStatus() {
     `moving_obstacles: ${counts.moving_obstacles}`,
     `points_of_interest: ${counts.points_of_interest} (observed by now ${observed})`,
     `net: ${netStatus()}`,
+    ...(coverage.points ? [`coverage: ${coverageStatus()}`] : []),
     `global_paths: ${counts.global_paths}`,
     `current: ${counts.current_arrows ? `${counts.current_arrows} arrows` : 'none'}`,
     `current_speed: ${counts.current_arrows
@@ -547,6 +628,7 @@ function setTime(t) {
   for (const m of moving) m.mesh.position.copy(toScene(motionPosition(m.motion, currentTime)));
   for (const p of pois) p.mesh.material = p.observedAt <= currentTime + 1e-9 ? poiMaterials.seen : poiMaterials.unseen;
   updateNet(currentTime);
+  updateCoverage(currentTime);
   if (current.arrows.length) {
     current.speeds = updateCurrent(currentTime);
     if (current.legendText) current.legendText.textContent = currentText();
@@ -618,6 +700,10 @@ function tick(now) {
   if (counts.static_obstacles) entries.push([hex(COLOURS.static), 'static obstacle']);
   if (counts.moving_obstacles) entries.push([hex(COLOURS.moving), 'moving obstacle (now; line: its path)']);
   if (counts.net) entries.push([hex(COLOURS.net), 'net']);
+  if (counts.coverage_patches) {
+    entries.push([hex(COLOURS.patchSeen), 'net patch, seen (coverage)'],
+      [hex(COLOURS.patchUnseen), 'net patch, not yet seen']);
+  }
   if (counts.points_of_interest) {
     entries.push([hex(COLOURS.poiSeen), 'point of interest, observed'], [hex(COLOURS.poiUnseen), 'not yet observed']);
   }
