@@ -141,7 +141,7 @@ PatchView viewOf(const CameraPose &camera, const Vec3 &point, const Vec3 &inward
     return view;
 }
 
-CameraPose facingNet(const environment::NetShape &net, const Vec3 &p)
+CameraPose facingNet(const environment::NetShape &net, const Vec3 &p, double tilt)
 {
     const environment::Cage &cage = net.cage();
     const double dx = p.x() - cage.center.x();
@@ -153,8 +153,14 @@ CameraPose facingNet(const environment::NetShape &net, const Vec3 &p)
     Vec3 axis(-wp.inward.x(), -wp.inward.y(), 0.0);
     if (axis.norm() < 1e-6)
         axis = Vec3(std::cos(azimuth), std::sin(azimuth), 0.0);
-    camera.axis = axis.normalized();
+    camera.axis = std::cos(tilt) * axis.normalized() + std::sin(tilt) * Vec3::UnitZ();
     return camera;
+}
+
+double tiltTowards(const SweepPoint &p)
+{
+    const Vec3 d = p.aim - p.position;
+    return std::atan2(d.z(), std::hypot(d.x(), d.y()));
 }
 
 CoverageMap::CoverageMap(PatchGrid grid, CoverageSpec spec)
@@ -265,21 +271,26 @@ std::vector<std::vector<SweepPoint>> planSweep(const environment::NetShape &beli
     const double footprintV = 2.0 * d * std::tan(spec.halfAngleVertical());
     const double keep = 0.5 * (1.0 - spec.overlap);
     const double depthMax = std::min(spec.depthMax, cage.depth);
-    double top = spec.depthMin + keep * footprintV;
-    double bottom = depthMax - keep * footprintV;
+    // Vertical passes see every depth they pass at a right angle, so they run the whole band
+    // (the ends' points move off the bottom where the vehicle may not go); circles are
+    // spaced inside it by their footprint, the naive rule.
+    const bool vertical = spec.pattern == Pattern::Lawnmower;
+    double top = vertical ? spec.depthMin : spec.depthMin + keep * footprintV;
+    double bottom = vertical ? depthMax : depthMax - keep * footprintV;
     if (bottom < top)
         top = bottom = 0.5 * (spec.depthMin + depthMax);
     const double width = sector.to - sector.from;
     const auto onNet = [&](double azimuth, double depth)
     {
         const environment::NetShape::WallPoint wp = belief.wallPoint(azimuth, depth);
-        return SweepPoint{wp.position + d * wp.inward, wrapAngle(azimuth), depth};
+        return SweepPoint{wp.position + d * wp.inward, wp.position, wrapAngle(azimuth), depth};
     };
     const auto onCylinder = [&](double azimuth, double depth)
     {
         const double r = cage.radius - d;
-        return SweepPoint{Vec3(cage.center.x() + r * std::cos(azimuth), cage.center.y() + r * std::sin(azimuth), depth),
-                          wrapAngle(azimuth), depth};
+        const Vec3 radial(std::cos(azimuth), std::sin(azimuth), 0.0);
+        const Vec3 axis(cage.center.x(), cage.center.y(), depth);
+        return SweepPoint{axis + r * radial, axis + cage.radius * radial, wrapAngle(azimuth), depth};
     };
     const auto place = [&](double azimuth, double depth)
     { return spec.pattern == Pattern::Circles ? onCylinder(azimuth, depth) : onNet(azimuth, depth); };
@@ -334,12 +345,24 @@ std::vector<std::vector<SweepPoint>> planSweep(const environment::NetShape &beli
 
     std::vector<std::vector<SweepPoint>> runs;
     bool open = false;
-    for (const SweepPoint &p : sequence)
+    const double maxLift = d * std::tan(spec.maxIncidenceDeg * kDegree);
+    for (SweepPoint p : sequence)
     {
         if (!admissible(p.position))
         {
-            open = false;
-            continue;
+            // Next to the bottom: higher up, looking down at the same aim.
+            bool raised = false;
+            for (double lift = 0.1; lift <= maxLift + 1e-9 && !raised; lift += 0.1)
+                if (const Vec3 q = p.position - lift * Vec3::UnitZ(); q.z() >= 0.0 && admissible(q))
+                {
+                    p.position = q;
+                    raised = true;
+                }
+            if (!raised)
+            {
+                open = false;
+                continue;
+            }
         }
         if (open && !segmentFree(runs.back().back().position, p.position))
             open = false;

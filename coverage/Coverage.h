@@ -112,9 +112,10 @@ PatchView viewOf(const CameraPose &camera, const Vec3 &point, const Vec3 &inward
 /**
  * @brief The camera of a vehicle at @p p facing the net @p net: horizontal, along the
  *        net's outward normal at the vehicle's azimuth and depth (an inspection ROV yaws to face
- *        the net; its camera does not tilt).
+ *        the net), tilted down by @p tilt (rad; a sweep point raised off the net bottom looks
+ *        down at its aim).
  */
-CameraPose facingNet(const environment::NetShape &net, const Vec3 &p);
+CameraPose facingNet(const environment::NetShape &net, const Vec3 &p, double tilt = 0.0);
 
 /** @brief Why a patch was not seen (coverage_gaps.csv "reason"). */
 enum class Gap
@@ -189,16 +190,22 @@ Sector sectorOf(int index, int count);
 struct SweepPoint
 {
     Vec3 position{Vec3::Zero()};
-    double azimuth{0.0}; ///< rad, of the net point aimed at
-    double depth{0.0};   ///< m, on the undeformed net
+    Vec3 aim{Vec3::Zero()}; ///< the net point it looks at (the camera tilts to it: tiltTowards())
+    double azimuth{0.0};    ///< rad, of the net point aimed at
+    double depth{0.0};      ///< m, on the undeformed net
 };
+
+/** @brief The camera tilt (rad, positive down) that looks from sweep point @p p at its aim. */
+double tiltTowards(const SweepPoint &p);
 
 /**
  * @brief The sweep of @p sector on the net @p belief (what the vehicle believes), in order,
  *        from the sector's end nearer @p start: runs of points a vehicle may be at, every
  *        `spacing` m or less apart, each run free to fly straight (@p admissible and
- *        @p segmentFree); where points are not admissible the sweep is cut and the next run
- *        starts where it can again (the caller links the runs).
+ *        @p segmentFree); a point the vehicle may not be at (next to the net bottom) is raised
+ *        by up to standoff x tan(max_incidence), in 0.1 m steps, the camera tilted down to its aim;
+ *        where that does not help the sweep is cut and the next run starts where it can again
+ *        (the caller links the runs).
  */
 std::vector<std::vector<SweepPoint>> planSweep(const environment::NetShape &belief, const CoverageSpec &spec,
                                                const Sector &sector, const Vec3 &start,

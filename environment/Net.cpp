@@ -17,6 +17,7 @@ constexpr int kFixedPointPasses = 6;          ///< strip geometry <-> loads iter
 constexpr double kFixedPointTolerance = 1e-4; ///< m, node movement that ends them
 constexpr double kFloatFloor = 0.01;          ///< the strip's vertical tension is kept >= this share of its weight
 constexpr double kTwoPi = 2.0 * M_PI;
+constexpr double kInscribedSlopeStep = 0.05; ///< steps of the cone's slope NetShape::inscribed tries
 
 double wrapAngle(double a)
 {
@@ -455,11 +456,11 @@ double NetShape::bottomMargin(const Vec3 &p, double vehicleRadius) const
     return (d.value - p.z()) / slope - vehicleRadius - cage_.netClearance;
 }
 
-LocalCage NetShape::inscribed(const Vec3 &centre, double radius) const
+LocalCage NetShape::inscribed(const Vec3 &centre, double radius, double maxSlope, double keep) const
 {
     const Eigen::Vector2d O = cage_.center;
     if (rigid_)
-        return {O, cage_.radius, cage_.depth};
+        return {O, cage_.radius, cage_.depth, 0.0, centre.z()};
     const double dz = options_.tableDepthStep;
     const double dTheta = kTwoPi / angles_;
     const double spacing = std::max(maxRadius_ * dTheta, dz);
@@ -476,12 +477,23 @@ LocalCage NetShape::inscribed(const Vec3 &centre, double radius) const
         kLo = std::clamp(static_cast<int>(std::floor((centre.z() - reach) / dz)), 0, rows_ - 1);
         kHi = std::clamp(static_cast<int>(std::ceil((centre.z() + reach) / dz)), 0, rows_ - 1);
     }
-    LocalCage best{O, 0.0, cage_.depth};
+    LocalCage best{O, 0.0, cage_.depth, 0.0, centre.z()};
     double bestScore = -std::numeric_limits<double>::infinity();
+    // Slopes tried: 0 first (so that without a lean the cylinder is chosen exactly as before).
+    std::vector<double> slopes{0.0};
+    const int leans = std::isfinite(maxSlope) && maxSlope > 0.0 && !everywhere
+                          ? static_cast<int>(std::floor(maxSlope / kInscribedSlopeStep + 1e-9))
+                          : 0;
+    for (int s = 1; s <= leans; ++s)
+    {
+        slopes.push_back(s * kInscribedSlopeStep);
+        slopes.push_back(-s * kInscribedSlopeStep);
+    }
+    std::vector<Eigen::Vector2d> points; // (distance to the axis, depth - centre depth) of the net points in the ball
     for (const double shift : shifts)
     {
         const Eigen::Vector2d axis = O + shift * n;
-        double nearest = std::numeric_limits<double>::infinity();
+        points.clear();
         for (int k = kLo; k <= kHi; ++k)
         {
             const double z = std::min(k * dz, cage_.depth);
@@ -491,19 +503,26 @@ LocalCage NetShape::inscribed(const Vec3 &centre, double radius) const
                 const Eigen::Vector2d x = O + w * directions_[static_cast<std::size_t>(i)];
                 if (!everywhere && ((x - c2).squaredNorm() + (z - centre.z()) * (z - centre.z()) > reach * reach))
                     continue;
-                nearest = std::min(nearest, (x - axis).norm());
+                points.emplace_back((x - axis).norm(), z - centre.z());
             }
         }
-        if (!std::isfinite(nearest))
-            nearest = (c2 - axis).norm() + reach; // no net point in the ball
-        // Between table points the surface is at most the chord's sagitta closer.
-        const double r = nearest - spacing * spacing / (8.0 * std::max(nearest, 1.0)) - 0.01;
-        const double score = r - (c2 - axis).norm();
-        if (score > bestScore)
+        for (const double b : slopes)
         {
-            bestScore = score;
-            best.center = axis;
-            best.radius = r;
+            double nearest = std::numeric_limits<double>::infinity();
+            for (const Eigen::Vector2d &q : points)
+                nearest = std::min(nearest, q.x() - b * q.y());
+            if (!std::isfinite(nearest))
+                nearest = (c2 - axis).norm() + reach; // no net point in the ball
+            // Between table points the surface is at most the chord's sagitta closer.
+            const double r = nearest - spacing * spacing / (8.0 * std::max(nearest, 1.0)) - 0.01;
+            const double score = r - keep * std::sqrt(1.0 + b * b) - (c2 - axis).norm();
+            if (score > bestScore)
+            {
+                bestScore = score;
+                best.center = axis;
+                best.radius = r;
+                best.slope = b;
+            }
         }
     }
     double shallowest = std::numeric_limits<double>::infinity();
@@ -538,6 +557,29 @@ NetShape::WallPoint NetShape::wallPoint(double theta, double s) const
 {
     const double depth = cage_.depth;
     s = std::clamp(s, 0.0, depth);
+    if (rigid_)
+    {
+        const Eigen::Vector2d radial(std::cos(theta), std::sin(theta));
+        WallPoint out;
+        out.position =
+            Vec3(cage_.center.x() + cage_.radius * radial.x(), cage_.center.y() + cage_.radius * radial.y(), s);
+        out.inward = Vec3(-radial.x(), -radial.y(), 0.0);
+        return out;
+    }
+    if (nodes_.empty())
+    {
+        // An envelope keeps no strips, only its tables: the wall at azimuth theta and depth s, the
+        // normal from the table's gradient (the surface rho = R(theta, z)).
+        const TableSample w = wallSample(theta, s);
+        const Eigen::Vector2d radial(std::cos(theta), std::sin(theta));
+        const Eigen::Vector2d tangent(-radial.y(), radial.x());
+        WallPoint out;
+        out.position = Vec3(cage_.center.x() + w.value * radial.x(), cage_.center.y() + w.value * radial.y(), s);
+        const Eigen::Vector2d horizontal = radial - (w.first / std::max(w.value, 1e-6)) * tangent;
+        const Vec3 outward(horizontal.x(), horizontal.y(), -w.second);
+        out.inward = -outward.normalized();
+        return out;
+    }
     double a = theta / kTwoPi;
     a -= std::floor(a);
     const double fj = a * strips_;
@@ -553,14 +595,6 @@ NetShape::WallPoint NetShape::wallPoint(double theta, double s) const
     const Vec3 &p10 = wallNode(j1, k0);
     const Vec3 &p11 = wallNode(j1, k0 + 1);
     WallPoint out;
-    if (rigid_)
-    {
-        const Eigen::Vector2d radial(std::cos(theta), std::sin(theta));
-        out.position =
-            Vec3(cage_.center.x() + cage_.radius * radial.x(), cage_.center.y() + cage_.radius * radial.y(), s);
-        out.inward = Vec3(-radial.x(), -radial.y(), 0.0);
-        return out;
-    }
     out.position = (1 - u) * ((1 - w) * p00 + w * p01) + u * ((1 - w) * p10 + w * p11);
     const Vec3 alongAzimuth = (1 - w) * (p10 - p00) + w * (p11 - p01); // increasing theta
     const Vec3 alongStrip = (1 - u) * (p01 - p00) + u * (p11 - p10);   // increasing depth

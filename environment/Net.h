@@ -74,12 +74,14 @@ struct NetModelOptions
     double tableRadialStep{0.5}; ///< m between the bottom table's columns
 };
 
-/** @brief A cylinder that lies inside the net over a region: what the NLP keeps to. */
+/** @brief A cylinder (or a cone, with a slope) that lies inside the net over a region: what the NLP keeps to. */
 struct LocalCage
 {
     Eigen::Vector2d center{Eigen::Vector2d::Zero()};
-    double radius{0.0}; ///< the net is at least this far from center (horizontally) over the region
+    double radius{0.0}; ///< the net is at least radius + slope (z - depth) from center (horizontally) over the region
     double bottom{0.0}; ///< the net bottom is at least this deep over the region
+    double slope{0.0};  ///< dR/dz of the cone's wall (0: a cylinder)
+    double depth{0.0};  ///< z where the wall's radius is `radius`
 };
 
 /** @brief One shape of the net. Immutable; queries are thread-safe. */
@@ -124,8 +126,14 @@ public:
      *        (the cage axis and shifts towards and away from the ball) that leaves @p centre
      *        the most room. Sound for the ball: the cylinder's part in the ball holds no net
      *        point and (when it holds @p centre) is inside the net.
+     *
+     *        With @p maxSlope > 0 the wall may lean: a cone rho <= radius + slope (z - centre.z)
+     *        with |slope| <= maxSlope (in steps of 0.05), chosen with the axis to leave @p centre
+     *        the most room once the NLP keeps @p keep off it (perpendicular to the cone: keep x
+     *        sqrt(1 + slope^2) horizontally). The same argument holds: a cone's part in a ball is
+     *        convex. A pushed-in wall leans, and a cylinder under it gives away the room above.
      */
-    LocalCage inscribed(const Vec3 &centre, double radius) const;
+    LocalCage inscribed(const Vec3 &centre, double radius, double maxSlope = 0.0, double keep = 0.0) const;
 
     /** @brief Volume inside the net (m^3, from the strip mesh; the rigid cylinder's when rigid). */
     double volume() const { return volume_; }
@@ -159,7 +167,8 @@ public:
      *        (m along the strip: the depth it has in still water) is now, and its inward
      *        normal: bilinear between the strips' nodes (periodic in azimuth), the normal from
      *        the cross product of the interpolant's two tangents. For the rigid net, the
-     *        cylinder's point and normal exactly. @p s is clamped to [0, depth].
+     *        cylinder's point and normal exactly. An envelope (which keeps no strips) gives
+     *        its surface at azimuth theta and depth s instead. @p s is clamped to [0, depth].
      */
     WallPoint wallPoint(double theta, double s) const;
 

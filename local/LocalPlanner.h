@@ -93,6 +93,13 @@ struct LocalPlanRequest
     std::optional<Vec3> velocity;                        ///< over ground, NED (m/s), as the vehicle measures it
     Vec3 current{Vec3::Zero()};                          ///< the current the vehicle estimates (NED, m/s)
     std::vector<FishCell> fish;                          ///< the fish it perceives, by cell (issue 16)
+    /** Hold the reference, not only its horizon end (issue 17's net following): the NMPC adds
+        followWeight x the squared distance of each state to the reference's point at the same
+        share of the horizon (FollowTerm); 0: the thesis's objective. Planners without it ignore it. */
+    double followWeight{0.0};
+    /** A cap on the cruise speed for this cycle (m/s; a coverage sweep's speed along the net);
+        none: the settings' speed. The NMPC keeps it; planners without it ignore it. */
+    std::optional<double> speedLimit;
 };
 
 /** @brief How a cycle's path came about (the fallback chain, in order). */

@@ -13,6 +13,8 @@ namespace
 constexpr double kTurnSpacing = 0.8;
 /// A relaxed keep-out stays this far inside the current distance (m).
 constexpr double kRelaxation = 1e-3;
+/// The steepest lean (dR/dz) of the cone the NLP keeps inside a deformed net (NetShape::inscribed).
+constexpr double kNetWallMaxSlope = 0.5;
 /// Fish react this much farther per m/s of the vehicle's speed (s/m): the school's own rule
 /// (fish/School.h, Kruusmaa et al. 2020: the vehicle's speed matters most).
 constexpr double kFishSpeedReaction = 1.0;
@@ -129,21 +131,36 @@ void addWorldLimits(NmpcProblemSpec &spec, const HorizonContext &ctx, const envi
         const Vec3 middle = 0.5 * (ctx.start + ctx.end);
         // A deformed net: the cylinder inside it over every point the horizon can reach
         // (within half the longest path of the middle, NetShape::inscribed()).
-        environment::LocalCage local{cage->center, cage->radius, cage->depth};
+        environment::LocalCage local{cage->center, cage->radius, cage->depth, 0.0, middle.z()};
+        const double keep = s.vehicleRadius + cage->netClearance + s.safetyMargin;
         if (world.netDeforms())
-            local = world.netShape()->inscribed(middle, 0.5 * rule.total + s.vehicleRadius + cage->netClearance +
-                                                            s.safetyMargin);
+            local = world.netShape()->inscribed(middle, 0.5 * rule.total + keep, kNetWallMaxSlope, keep);
         const double bottom = local.bottom - s.vehicleRadius - cage->netClearance - s.safetyMargin;
         spec.stateBounds.max.z() =
             std::min(spec.stateBounds.max.z(), std::max(bottom, std::max(ctx.start.z(), ctx.end.z())));
         const auto radial = [&](const Vec3 &p)
         { return std::hypot(p.x() - local.center.x(), p.y() - local.center.y()); };
-        const double wall = local.radius - s.vehicleRadius - cage->netClearance - s.safetyMargin;
-        const double rc = std::max({wall, radial(ctx.start) + kRelaxation, radial(ctx.end) + kRelaxation});
-        if (!rule.cull || radial(middle) + 0.5 * rule.total >= rc)
+        if (local.slope != 0.0)
         {
+            // A leaning wall: the cone rho <= Rc + b (z - z0), keep measured across the cone.
+            const double b = local.slope;
+            const auto lean = [&](const Vec3 &p) { return radial(p) - b * (p.z() - local.depth); };
+            const double wall = local.radius - keep * std::sqrt(1.0 + b * b);
+            const double rc = std::max({wall, lean(ctx.start) + kRelaxation, lean(ctx.end) + kRelaxation});
             spec.cageCenter = local.center;
             spec.cageMaxRadius = rc;
+            spec.cageSlope = b;
+            spec.cageDepth = local.depth;
+        }
+        else
+        {
+            const double wall = local.radius - s.vehicleRadius - cage->netClearance - s.safetyMargin;
+            const double rc = std::max({wall, radial(ctx.start) + kRelaxation, radial(ctx.end) + kRelaxation});
+            if (!rule.cull || radial(middle) + 0.5 * rule.total >= rc)
+            {
+                spec.cageCenter = local.center;
+                spec.cageMaxRadius = rc;
+            }
         }
     }
     for (int k = 0; k < 3; ++k)

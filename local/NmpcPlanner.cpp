@@ -370,6 +370,7 @@ HorizonContext NmpcPlanner::prepareHorizon(const LocalPlanRequest &request, Loca
     ctx.velocity = request.velocity;
     ctx.current = request.current;
     ctx.fish = request.fish;
+    ctx.followWeight = request.followWeight;
 
     // Algorithm 1 along the global path.
     const Path initial = referencePathUpdate(request.position, reference_, progress_, s.step);
@@ -496,6 +497,12 @@ NmpcProblemSpec NmpcPlanner::buildProblem(const HorizonContext &ctx, const NmpcO
     if (s.model == PlanningModel::Dynamic && s.dynamics)
         addDynamicTerms(spec, ctx, s, options);
     addDisturbance(spec, ctx, s, rule);
+    if (ctx.followWeight > 0.0 && ctx.reference.size() >= 2)
+    {
+        spec.follow = FollowTerm{resolveAlong(ctx.reference, n), ctx.followWeight};
+        if (!(options.warmStart && ctx.warm))
+            spec.initialGuess = spec.follow->points; // start on the reference it is to hold
+    }
 
     // Active perception (eq. 7).
     PerceptionSettings perception;
@@ -538,7 +545,7 @@ std::optional<Path> NmpcPlanner::solveHorizon(HorizonContext &ctx, const LocalPl
             candidate = Path{ctx.start, ctx.end};
             cycle.closedForm = true;
         }
-        else if (options.closedForm && !full.perception && !full.disturbance)
+        else if (options.closedForm && !full.perception && !full.disturbance && !full.follow)
         {
             const Path straight = straightPath(ctx.start, ctx.end, problem.intervals());
             const std::vector<double> x = problem.variablesFor(straight);
@@ -652,6 +659,8 @@ LocalPlanResult NmpcPlanner::solve(const LocalPlanRequest &request)
     // The dynamic model flies each plan at the ground speed the current allows; prediction,
     // the checks and the vehicle all use it (LocalPlanResult::speed).
     settings_.speed = groundSpeedFor(request);
+    if (request.speedLimit && *request.speedLimit > 0.0)
+        settings_.speed = std::min(settings_.speed, *request.speedLimit);
     result.speed = settings_.speed;
     // What the NLP, the prediction, the station look-ahead and the evade keep clear of: the
     // obstacles' radii grown with the look-ahead (the plan checks keep `request`'s).

@@ -128,6 +128,7 @@ struct HorizonContext
     std::optional<Vec3> velocity; ///< the vehicle's, over ground (dynamic model)
     Vec3 current{Vec3::Zero()};   ///< the current it estimates (dynamic model)
     std::vector<FishCell> fish;   ///< the fish it perceives (the disturbance cost)
+    double followWeight{0.0};     ///< LocalPlanRequest::followWeight: hold the reference (FollowTerm)
 };
 
 /** @brief What the NMPC did inside its last cycle: its own diagnostics (benchmarks, tests),

@@ -13,6 +13,8 @@ namespace
 {
 /// What the NLP calls infinity (Ipopt's default nlp_upper_bound_inf is 1e19).
 constexpr double kInfinity = 2e19;
+/// m: the cone row's sqrt(rho^2 + eps^2), smooth on the axis, conservative by eps^2 / (2 rho).
+constexpr double kConeSmoothing = 1e-3;
 
 /// Entries of a 3 x 3 diagonal block kept (lower triangle), row-major.
 constexpr std::array<std::pair<int, int>, 6> kLowerTriangle{{{0, 0}, {1, 0}, {1, 1}, {2, 0}, {2, 1}, {2, 2}}};
@@ -101,6 +103,9 @@ std::string NmpcProblemSpec::validate() const
                 break;
             }
     }
+    if (follow && (follow->points.size() != static_cast<std::size_t>(intervals + 1) ||
+                   !(std::isfinite(follow->weight) && follow->weight >= 0.0)))
+        why << "follow needs intervals + 1 points and a finite weight >= 0; ";
     if (dynamic)
     {
         if (const std::string problem = dynamic->validate(); !problem.empty())
@@ -180,7 +185,7 @@ void NmpcProblem::buildRows()
             row.state = {i, 0, 0};
             row.weight = {1.0, 0.0, 0.0};
             row.lower = -kInfinity;
-            row.upper = spec_.cageMaxRadius * spec_.cageMaxRadius;
+            row.upper = spec_.cageSlope != 0.0 ? spec_.cageMaxRadius : spec_.cageMaxRadius * spec_.cageMaxRadius;
             addRow(row);
         }
     }
@@ -452,6 +457,9 @@ double NmpcProblem::objective(const double *x) const
     if (spec_.disturbance)
         for (int i = 1; i < spec_.intervals; ++i)
             f += disturbanceAt(state(x, i), nullptr, nullptr);
+    if (spec_.follow)
+        for (int i = 1; i < spec_.intervals; ++i)
+            f += spec_.follow->weight * (state(x, i) - spec_.follow->points[static_cast<std::size_t>(i)]).squaredNorm();
     return f;
 }
 
@@ -466,6 +474,8 @@ void NmpcProblem::objectiveGradient(const double *x, double *gradient) const
             disturbanceAt(state(x, i), &dg, nullptr);
             g += dg;
         }
+        if (spec_.follow)
+            g += 2.0 * spec_.follow->weight * (state(x, i) - spec_.follow->points[static_cast<std::size_t>(i)]);
         for (int k = 0; k < 3; ++k)
             gradient[3 * (i - 1) + k] = g[k];
     }
@@ -521,6 +531,23 @@ double NmpcProblem::phi(const Row &row, const Vec3 &p, Vec3 *gradient, Eigen::Ma
     {
         const double dx = p.x() - spec_.cageCenter->x();
         const double dy = p.y() - spec_.cageCenter->y();
+        if (spec_.cageSlope != 0.0)
+        {
+            // The cone: sqrt(dx^2 + dy^2 + eps^2) - b (z - z0), smooth on the axis too.
+            const double b = spec_.cageSlope;
+            const double r = std::sqrt(dx * dx + dy * dy + kConeSmoothing * kConeSmoothing);
+            if (gradient)
+                *gradient = Vec3(dx / r, dy / r, -b);
+            if (hessian)
+            {
+                const double r3 = r * r * r;
+                *hessian = Eigen::Matrix3d::Zero();
+                (*hessian)(0, 0) = 1.0 / r - dx * dx / r3;
+                (*hessian)(1, 1) = 1.0 / r - dy * dy / r3;
+                (*hessian)(0, 1) = (*hessian)(1, 0) = -dx * dy / r3;
+            }
+            return r - b * (p.z() - spec_.cageDepth);
+        }
         if (gradient)
             *gradient = Vec3(2.0 * dx, 2.0 * dy, 0.0);
         if (hessian)
@@ -658,6 +685,13 @@ void NmpcProblem::hessianValues(const double *x, double objectiveFactor, const d
         values[d + 0] += 4.0 * objectiveFactor;
         values[d + 2] += 4.0 * objectiveFactor;
         values[d + 5] += 4.0 * objectiveFactor;
+        if (spec_.follow)
+        {
+            const double h = 2.0 * spec_.follow->weight * objectiveFactor;
+            values[d + 0] += h;
+            values[d + 2] += h;
+            values[d + 5] += h;
+        }
         if (a > 0)
         {
             const int o = hessianBlock(a, a - 1);

@@ -9,11 +9,13 @@
  *
  *   minimise   sum_{i=0}^{n-1} ||s_{i+1} - s_i||^2  + w_obs * sigma                 (eq. 3)
  *              [+ the fish disturbance cost, DisturbanceTerm, when the spec has one]
+ *              [+ w_f sum_{i=1}^{n-1} ||s_i - r_i||^2, FollowTerm: the reference held (net following)]
  *   subject to, for every clearance term (obstacle j, sample p = (1-a) s_i + a s_{i+1}):
  *                ||p - c_j||^2 >= R_j^2               sphere j, R_j = r_j + r_robot + margin
  *                                                     (a = 0: eq. 5; a = 1/2: eq. 6)
  *                sd_box_j(p)   >= R_j                 box j (signed distance, C^1 outside)
- *              (x_i - cx)^2 + (y_i - cy)^2 <= Rc^2    cage net wall, every free state
+ *              (x_i - cx)^2 + (y_i - cy)^2 <= Rc^2    cage net wall, every free state (a cone when
+ *                                                     the deformed wall leans: cageSlope)
  *              lower <= s_i <= upper                  bounds and net bottom (variable bounds)
  *              l_min^2 <= ||s_{i+1} - s_i||^2 <= L^2  segment length (L keeps culling sound;
  *                                                     l_min, with the turn limit, makes it exact)
@@ -96,6 +98,17 @@ struct DisturbanceTerm
     double radius{3.0}; ///< R: the distance at which the fish react
 };
 
+/**
+ * @brief Holding the reference (issue 17's net following): w sum over the free states of
+ *        ||s_i - r_i||^2, r_i the reference's point at the same share of the horizon. Convex,
+ *        with the constant Hessian 2 w I on the diagonal blocks.
+ */
+struct FollowTerm
+{
+    std::vector<Vec3> points; ///< r_0 .. r_n (r_0 and r_n are not used)
+    double weight{0.0};
+};
+
 /** @brief Everything that defines one NLP. */
 struct NmpcProblemSpec
 {
@@ -111,7 +124,11 @@ struct NmpcProblemSpec
     bool hasStateBounds{false};
 
     std::optional<Eigen::Vector2d> cageCenter; ///< net axis when there is a cage
-    double cageMaxRadius{0.0};                 ///< Rc: the radius the vehicle centre stays within
+    double cageMaxRadius{0.0};                 ///< Rc: the radius the vehicle centre stays within (at cageDepth)
+    /** dRc/dz: a leaning wall (a deformed net, NetShape::inscribed) makes the row a cone,
+        sqrt(dx^2 + dy^2 + eps^2) - slope (z - cageDepth) <= Rc; 0: the cylinder (x - cx)^2 + (y - cy)^2 <= Rc^2. */
+    double cageSlope{0.0};
+    double cageDepth{0.0}; ///< z where the cone's radius is Rc
 
     std::optional<double> maxSegmentLength;    ///< L
     std::optional<double> minSegmentLength;    ///< keeps segments long enough for the turn limit to hold
@@ -126,6 +143,8 @@ struct NmpcProblemSpec
     std::optional<DynamicTerms> dynamic;
     /// The fish disturbance cost (planner.local.disturbance_weight), in the objective only.
     std::optional<DisturbanceTerm> disturbance;
+    /// Holding the reference (LocalPlanRequest::followWeight), in the objective only.
+    std::optional<FollowTerm> follow;
 
     /** @brief Empty when consistent, else what is wrong. */
     std::string validate() const;

@@ -94,6 +94,30 @@ TEST(Coverage, ADeformedNetsNormalPointsInwardsAndFollowsTheStrips)
     EXPECT_GT(net->wallPoint(kPi, 7.5).position.x(), 2.0 - 10.0 + 0.1);
 }
 
+TEST(Coverage, AnEnvelopesWallPointIsItsSurfaceAtThatAzimuthAndDepth)
+{
+    Cage c = cage(10.0, 8.0);
+    c.net = environment::NetSpec{};
+    environment::NetFlow flow;
+    flow.speed = 0.2;
+    const auto low = NetShape::solve(c, flow);
+    flow.speed = 0.3;
+    const auto high = NetShape::solve(c, flow);
+    const auto envelope = NetShape::envelope({low, high});
+    for (double a = 0.1; a < 2 * kPi; a += 0.5)
+        for (double s = 0.5; s < 7.5; s += 1.0)
+        {
+            const auto wp = envelope->wallPoint(a, s);
+            EXPECT_NEAR(wp.position.z(), s, 1e-12);
+            EXPECT_NEAR(std::hypot(wp.position.x() - 2.0, wp.position.y() + 1.0), envelope->wallRadius(a, s), 1e-9);
+            EXPECT_NEAR(wp.inward.norm(), 1.0, 1e-9);
+            const Vec3 radial(std::cos(a), std::sin(a), 0.0);
+            EXPECT_LT(wp.inward.dot(radial), -0.5); // inwards, nearly horizontal
+            // On the surface: the first-order distance there is (about) zero.
+            EXPECT_NEAR(envelope->wallMargin(wp.position, 0.0) + c.netClearance, 0.0, 1e-6);
+        }
+}
+
 TEST(Coverage, AViewCountsOnlyInTheFieldInTheBandAndAtLowIncidence)
 {
     const CoverageSpec s = spec(); // standoff 1.5 +- 0.5, fov 60 x 45, incidence 30

@@ -300,6 +300,48 @@ TEST(Net, TheInscribedCylinderHoldsNoNetInItsBall)
     EXPECT_GT(tested, 1000);
 }
 
+TEST(Net, TheInscribedConeHoldsNoNetInItsBallAndGivesALeaningWallItsRoom)
+{
+    const Cage cage = netCage();
+    const auto shape = NetShape::solve(cage, flowAlongX(0.35));
+    std::mt19937 rng(6);
+    std::uniform_real_distribution<double> azimuth(0.0, 360.0), rho(0.0, 18.0), depth(1.0, 13.0), unit(-1.0, 1.0);
+    const double keep = 0.8;
+    int tested = 0;
+    int leaning = 0;
+    int roomier = 0;
+    for (int i = 0; i < 80; ++i)
+    {
+        const Vec3 centre = atAzimuth(cage, azimuth(rng), rho(rng), depth(rng));
+        if (shape->wallMargin(centre, 0.0) + cage.netClearance <= 0.0 ||
+            shape->bottomDepth(centre.x(), centre.y()) <= centre.z())
+            continue; // outside the net
+        const double ball = 4.0;
+        const LocalCage cone = shape->inscribed(centre, ball, 0.5, keep);
+        const LocalCage cylinder = shape->inscribed(centre, ball, 0.0, keep);
+        EXPECT_EQ(cylinder.slope, 0.0);
+        EXPECT_LE(std::abs(cone.slope), 0.5 + 1e-12);
+        const auto room = [&](const LocalCage &c)
+        { return c.radius - keep * std::sqrt(1.0 + c.slope * c.slope) - (centre.head<2>() - c.center).norm(); };
+        EXPECT_GE(room(cone), room(cylinder) - 1e-12); // the cylinder is one of the candidates
+        leaning += cone.slope != 0.0;
+        roomier += room(cone) > room(cylinder) + 0.05;
+        for (int k = 0; k < 400; ++k)
+        {
+            const Vec3 q = centre + ball * Vec3(unit(rng), unit(rng), unit(rng)) / std::sqrt(3.0);
+            if ((q.head<2>() - cone.center).norm() > cone.radius + cone.slope * (q.z() - cone.depth) ||
+                q.z() > cone.bottom || q.z() < 0.0)
+                continue;
+            ++tested;
+            const double theta = std::atan2(q.y() - cage.center.y(), q.x() - cage.center.x());
+            EXPECT_GE(shape->wallRadius(theta, q.z()), (q.head<2>() - cage.center).norm() - 1e-9);
+        }
+    }
+    EXPECT_GT(tested, 1000);
+    EXPECT_GT(leaning, 5);
+    EXPECT_GT(roomier, 3);
+}
+
 TEST(Net, AWorldInACurrentMeasuresTheDeformedNetAndItsPlannersTheEnvelope)
 {
     WorldDescription d;

@@ -61,6 +61,40 @@ TEST(IpoptSolver, TheDisturbanceCostBendsThePathAwayFromTheFish)
     EXPECT_LT(length(fish.states(b.x.data())), 1.25 * length(plain.states(a.x.data())));
 }
 
+TEST(IpoptSolver, TheFollowTermHoldsACurvedReference)
+{
+    // A reference bowed 1 m off the straight leg (an arc of the net at the standoff): the
+    // thesis's objective cuts the corner to the line; holding the reference keeps the path on it.
+    NmpcProblemSpec spec = straightProblem(10);
+    const NmpcProblem plain(spec);
+    FollowTerm f;
+    f.weight = 10.0;
+    const Vec3 a = spec.start;
+    const Vec3 b = spec.end;
+    for (int i = 0; i <= spec.intervals; ++i)
+    {
+        const double u = static_cast<double>(i) / spec.intervals;
+        f.points.push_back(a + u * (b - a) + Vec3(0.0, 4.0 * u * (1.0 - u), 0.0));
+    }
+    spec.follow = f;
+    const NmpcProblem held(spec);
+    IpoptSolver solver;
+    const SolveReport ra = solver.solve(plain, untimed());
+    const SolveReport rb = solver.solve(held, untimed());
+    ASSERT_EQ(ra.status, SolverStatus::Converged) << ra.message;
+    ASSERT_EQ(rb.status, SolverStatus::Converged) << rb.message;
+    const auto worst = [&](const NmpcProblem &p, const SolveReport &r)
+    {
+        double w = 0.0;
+        const auto states = p.states(r.x.data());
+        for (std::size_t i = 1; i + 1 < states.size(); ++i)
+            w = std::max(w, (states[i] - f.points[i]).norm());
+        return w;
+    };
+    EXPECT_GT(worst(plain, ra), 0.9); // the line is 1 m off the reference's middle
+    EXPECT_LT(worst(held, rb), 0.1);
+}
+
 TEST(IpoptSolver, UnconstrainedOptimumIsTheEvenlySpacedLine)
 {
     const NmpcProblem problem(straightProblem(5));

@@ -295,6 +295,57 @@ TEST(NmpcProblem, DisturbanceDerivativesMatchFiniteDifferences)
     EXPECT_NE(bad.validate().find("one weight per centre"), std::string::npos);
 }
 
+TEST(NmpcProblem, TheLeaningWallsConeRowHasExactDerivatives)
+{
+    NmpcProblemSpec spec = everyRowKind();
+    spec.cageSlope = 0.3;
+    spec.cageDepth = 2.0;
+    spec.cageMaxRadius = 14.0;
+    ASSERT_EQ(spec.validate(), "");
+    const NmpcProblem problem(spec);
+    expectDerivativesMatchFiniteDifferences(problem);
+    IpoptSolver solver;
+    EXPECT_EQ(solver.derivativeCheckErrors(problem), 0);
+    // The row is the cone: at depth z the radius allowed is Rc + 0.3 (z - 2).
+    std::vector<double> x(static_cast<std::size_t>(problem.numVariables()));
+    problem.initialPoint(x.data());
+    const auto states = problem.states(x.data());
+    std::vector<double> g(static_cast<std::size_t>(problem.numConstraints()));
+    problem.constraints(x.data(), g.data());
+    int cone = 0; // the cage rows are those of states 1 .. n - 1, in order
+    for (int r = 0; r < problem.numConstraints(); ++r)
+        if (problem.rowKind(r) == NmpcProblem::RowKind::CageWall)
+        {
+            const Vec3 &s = states[static_cast<std::size_t>(cone + 1)];
+            EXPECT_NEAR(g[static_cast<std::size_t>(r)], std::hypot(s.x() - 1.0, s.y() - 1.0) - 0.3 * (s.z() - 2.0),
+                        1e-5);
+            ++cone;
+        }
+    EXPECT_EQ(cone, problem.intervals() - 1);
+}
+
+TEST(NmpcProblem, FollowDerivativesMatchFiniteDifferences)
+{
+    NmpcProblemSpec spec = withDisturbance();
+    FollowTerm f;
+    f.weight = 7.0;
+    for (std::size_t i = 0; i < spec.initialGuess.size(); ++i)
+        f.points.push_back(spec.initialGuess[i] + Vec3(0.3, 0.2 * static_cast<double>(i % 3), -0.4));
+    spec.follow = f;
+    ASSERT_EQ(spec.validate(), "");
+    const NmpcProblem with(spec);
+    const NmpcProblem without(withDisturbance());
+    std::vector<double> x(static_cast<std::size_t>(with.numVariables()));
+    with.initialPoint(x.data());
+    EXPECT_GT(with.objective(x.data()), without.objective(x.data())); // off the reference costs
+    expectDerivativesMatchFiniteDifferences(with);
+    IpoptSolver solver;
+    EXPECT_EQ(solver.derivativeCheckErrors(with), 0);
+    NmpcProblemSpec bad = spec;
+    bad.follow->points.pop_back();
+    EXPECT_NE(bad.validate().find("follow needs"), std::string::npos);
+}
+
 TEST(NmpcProblem, IpoptDerivativeCheckerFindsNoErrors)
 {
     IpoptSolver solver;
