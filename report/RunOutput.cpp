@@ -175,6 +175,27 @@ json summaryJson(const MissionResult &result, const Scenario &scenario, const st
                           {"volume_loss_mean", rounded(n->meanVolumeLoss, 1e-4)},
                           {"planned_volume_loss", rounded(n->envelopeLoss, 1e-4)},
                           {"shapes_recorded", n->shapes.size()}};
+    if (const auto &c = result.coverage; c && c->map)
+    {
+        const coverage::CoverageMap &map = *c->map;
+        json gaps = {{"obstacle", 0}, {"fish", 0}, {"out_of_reach", 0}, {"not_viewed", 0}};
+        for (int k = 0; k < map.grid().size(); ++k)
+            if (const coverage::Gap g = map.gap(k); g != coverage::Gap::None)
+                gaps[coverage::toString(g)] = gaps[coverage::toString(g)].get<int>() + 1;
+        summary["coverage"] = {
+            {"fraction", rounded(map.fraction(), 1e-5)},
+            {"time_s", rounded(c->timeS, 1e-3)},
+            {"target", map.spec().target},
+            {"target_time_s", map.targetTime() ? json(rounded(*map.targetTime(), 1e-3)) : json(nullptr)},
+            {"patches", map.grid().size()},
+            {"seen", map.seen()},
+            {"gaps", gaps},
+            {"pattern", coverage::toString(map.spec().pattern)},
+            {"standoff_error_m",
+             {{"rms", rounded(c->standoffErrorRms, 1e-4)},
+              {"max", rounded(c->standoffErrorMax, 1e-4)},
+              {"samples", c->standoffSamples}}}};
+    }
     if (!result.failure.empty())
         summary["failure"] = result.failure;
     if (result.failureReason != FailureReason::None)
@@ -301,6 +322,48 @@ std::string writeRunFiles(const MissionResult &result, const Scenario &scenario,
         }
         if (const std::string error = writeText(dir / "net.csv", net); !error.empty())
             return error;
+    }
+    // coverage.csv (every patch), coverage_gaps.csv (the unseen ones and why), coverage_path.csv
+    // (each vehicle's sweep) for planner.inspection: coverage (docs/coverage.md).
+    if (const auto &c = result.coverage; c && c->map)
+    {
+        const coverage::CoverageMap &map = *c->map;
+        constexpr double kDegrees = 180.0 / 3.14159265358979323846;
+        std::string patches = "azimuth_deg,depth,first_seen_t,best_standoff_m,best_incidence_deg\n";
+        std::string gaps = "azimuth_deg,depth,reason\n";
+        for (int k = 0; k < map.grid().size(); ++k)
+        {
+            const coverage::PatchRecord &p = map.patches()[static_cast<std::size_t>(k)];
+            const double azimuth = map.grid().azimuth(k) * kDegrees;
+            const double depth = map.grid().depth(k);
+            if (p.seen())
+                patches += fmt::format("{:.4f},{:.4f},{:.3f},{:.4f},{:.3f}\n", azimuth, depth, p.firstSeen,
+                                       p.bestStandoff, p.bestIncidence * kDegrees);
+            else
+            {
+                patches += fmt::format("{:.4f},{:.4f},nan,nan,nan\n", azimuth, depth);
+                gaps += fmt::format("{:.4f},{:.4f},{}\n", azimuth, depth, coverage::toString(map.gap(k)));
+            }
+        }
+        std::string path = "vehicle,index,x,y,z\n";
+        for (std::size_t i = 0; i < c->sweeps.size() && i < result.vehicles.size(); ++i)
+            for (std::size_t k = 0; k < c->sweeps[i].size(); ++k)
+            {
+                const Vec3 &p = c->sweeps[i][k];
+                path += fmt::format("{},{},{:.4f},{:.4f},{:.4f}\n", result.vehicles[i].name, k, p.x(), p.y(), p.z());
+            }
+        std::string standoff = "vehicle,t,distance_m,error_m\n";
+        for (const CoverageOutcome::StandoffSample &s : c->standoff)
+            if (s.vehicle < result.vehicles.size())
+                standoff += fmt::format("{},{:.3f},{:.4f},{:.4f}\n", result.vehicles[s.vehicle].name, s.time,
+                                        s.distance, s.distance - map.spec().standoff);
+        for (const auto &[name, text] :
+             std::vector<std::pair<std::string, std::string>>{{"coverage.csv", patches},
+                                                              {"coverage_gaps.csv", gaps},
+                                                              {"coverage_path.csv", path},
+                                                              {"coverage_standoff.csv", standoff}})
+            if (const std::string error = writeText(dir / name, text); !error.empty())
+                return error;
     }
     std::string events;
     for (const MissionEvent &e : result.events)

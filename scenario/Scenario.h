@@ -5,6 +5,7 @@
  *        as read from a file in the auvplan-scenario/1 format (docs/scenario-format.md).
  */
 
+#include "coverage/Coverage.h"
 #include "dynamics/VehicleParameters.h"
 #include "environment/World.h"
 #include "fish/School.h"
@@ -69,6 +70,7 @@ enum class Inspection
 {
     Route,         ///< the global path visits a viewpoint of every point; active perception on each leg's own points
     Opportunistic, ///< the thesis: active perception on any unobserved point that comes in reach
+    Coverage,      ///< the whole net between planner.coverage.depth: a sweep per vehicle first (issue 17)
 };
 
 /** @brief `planner`: every key optional; defaults are the planner's (thesis values). */
@@ -80,6 +82,12 @@ struct PlannerSpec
     double observationDistance{local::LocalPlannerSettings{}.observationDistance}; ///< d_obsrv (active perception)
     Prediction prediction{Prediction::ConstantVelocity};
     Inspection inspection{Inspection::Route};
+    /** `planner.coverage`: the camera and the band of net (used by inspection: coverage; the
+        defaults when that leaves it out). */
+    coverage::CoverageSpec coverage;
+    /** `planner.coverage.follow_weight` (auvplan extension): how hard the NMPC holds the sweep's
+        reference while following the net (LocalPlanRequest::followWeight). */
+    double coverageFollowWeight{10.0};
     GlobalPlannerSpec global;
     LocalPlannerSpec local;
 };

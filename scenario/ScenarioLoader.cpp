@@ -470,6 +470,8 @@ public:
             }
         }
         if (!check_.failed())
+            checkCoverage(scenario, world);
+        if (!check_.failed())
         {
             scenario.world = environment::World::create(std::move(world));
             checkPlacement(scenario);
@@ -481,7 +483,100 @@ public:
     }
 
 private:
-    int localModelLine_{1}; ///< line of planner.local.model
+    int localModelLine_{1};   ///< line of planner.local.model
+    int coverageLine_{1};     ///< line of planner.inspection: coverage
+    int coverageSpecLine_{0}; ///< line of planner.coverage (0: absent)
+
+    void parseCoverage(const Node &node, int line, PlannerSpec &planner)
+    {
+        coverageSpecLine_ = line;
+        if (!check_.map(node, "planner.coverage", line,
+                        {"standoff", "speed", "camera_fov_deg", "max_incidence_deg", "depth", "standoff_tolerance",
+                         "overlap", "camera_range", "patch_size", "target", "frame_rate_hz", "pattern",
+                         "follow_weight"}))
+            return;
+        coverage::CoverageSpec &s = planner.coverage;
+        const int before = static_cast<int>(check_.errors().size());
+        const auto read = [&](const char *name, double &out, Rule rule)
+        { check_.optionalNumber(node, "planner.coverage", name, line, rule, out); };
+        read("standoff", s.standoff, Rule::Positive);
+        read("speed", s.speed, Rule::Positive);
+        read("max_incidence_deg", s.maxIncidenceDeg, Rule::Positive);
+        read("standoff_tolerance", s.standoffTolerance, Rule::Positive);
+        read("overlap", s.overlap, Rule::NonNegative);
+        read("camera_range", s.cameraRange, Rule::Positive);
+        read("patch_size", s.patchSize, Rule::Positive);
+        read("target", s.target, Rule::NonNegative);
+        read("frame_rate_hz", s.frameRateHz, Rule::Positive);
+        read("follow_weight", planner.coverageFollowWeight, Rule::NonNegative);
+        if (const Node n = node["camera_fov_deg"]; n.IsDefined())
+        {
+            if (const auto v = check_.numbers(n, "planner.coverage.camera_fov_deg", line, 2))
+            {
+                s.fovHorizontalDeg = (*v)[0];
+                s.fovVerticalDeg = (*v)[1];
+            }
+        }
+        if (const Node n = node["depth"]; n.IsDefined())
+        {
+            if (const auto v = check_.numbers(n, "planner.coverage.depth", line, 2))
+            {
+                s.depthMin = (*v)[0];
+                s.depthMax = (*v)[1];
+            }
+        }
+        if (const Node n = node["pattern"]; n.IsDefined())
+        {
+            if (const auto v = check_.string(n, "planner.coverage.pattern", line))
+            {
+                if (*v == "lawnmower")
+                    s.pattern = coverage::Pattern::Lawnmower;
+                else if (*v == "circles")
+                    s.pattern = coverage::Pattern::Circles;
+                else
+                    check_.error(Checker::lineOf(n, line), "planner.coverage.pattern",
+                                 fmt::format("must be lawnmower or circles, got \"{}\"", *v));
+            }
+        }
+        if (static_cast<int>(check_.errors().size()) != before)
+            return;
+        if (const std::string why = s.validate(); !why.empty())
+        {
+            const std::string key = why.substr(0, why.find(':'));
+            const Node n = node[key];
+            check_.error(n.IsDefined() ? Checker::lineOf(n, line) : line, "planner.coverage." + key,
+                         why.substr(why.find(':') + 2));
+        }
+    }
+
+    /// inspection: coverage needs a cage whose net holds the band, and a standoff the vehicles may keep.
+    void checkCoverage(const Scenario &scenario, const WorldDescription &world)
+    {
+        if (scenario.planner.inspection != Inspection::Coverage)
+            return;
+        const int line = coverageSpecLine_ > 0 ? coverageSpecLine_ : coverageLine_;
+        if (!world.cage)
+        {
+            check_.error(coverageLine_, "planner.inspection", "coverage needs world.cage: it covers the net");
+            return;
+        }
+        const coverage::CoverageSpec &s = scenario.planner.coverage;
+        if (s.depthMax > world.cage->depth + 1e-9)
+            check_.error(
+                line, "planner.coverage.depth",
+                fmt::format("must end at or above the net bottom ({:g} m), got {:g}", world.cage->depth, s.depthMax));
+        for (const VehicleSpec &v : scenario.vehicles)
+        {
+            const double keep = v.radius + world.cage->netClearance;
+            if (s.standoff <= keep)
+            {
+                check_.error(line, "planner.coverage.standoff",
+                             fmt::format("must exceed {}'s radius + world.cage.net_clearance ({:g} m), got {:g}",
+                                         v.name, keep, s.standoff));
+                break;
+            }
+        }
+    }
     void parseVehicleDefaults(const Node &node, int line, VehicleDefaults &defaults)
     {
         if (!check_.map(node, "vehicle", line, {"radius", "speed", "model", "max_thrust_speed"}))
@@ -667,9 +762,9 @@ private:
 
     void parsePlanner(const Node &node, int line, PlannerSpec &planner)
     {
-        if (!check_.map(
-                node, "planner", line,
-                {"horizon", "step", "rate_hz", "observation_distance", "prediction", "inspection", "global", "local"}))
+        if (!check_.map(node, "planner", line,
+                        {"horizon", "step", "rate_hz", "observation_distance", "prediction", "inspection", "coverage",
+                         "global", "local"}))
             return;
         if (const Node n = node["horizon"]; n.IsDefined())
         {
@@ -715,11 +810,18 @@ private:
                     planner.inspection = Inspection::Route;
                 else if (*v == "opportunistic")
                     planner.inspection = Inspection::Opportunistic;
+                else if (*v == "coverage")
+                {
+                    planner.inspection = Inspection::Coverage;
+                    coverageLine_ = Checker::lineOf(n, line);
+                }
                 else
                     check_.error(Checker::lineOf(n, line), "planner.inspection",
-                                 fmt::format("must be route or opportunistic, got \"{}\"", *v));
+                                 fmt::format("must be route, opportunistic or coverage, got \"{}\"", *v));
             }
         }
+        if (const Node c = node["coverage"]; c.IsDefined())
+            parseCoverage(c, Checker::keyLine(node, "coverage", line), planner);
         if (const Node g = node["global"]; g.IsDefined())
         {
             const int gLine = Checker::keyLine(node, "global", line);

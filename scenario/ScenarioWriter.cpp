@@ -97,7 +97,16 @@ const char *predictionName(Prediction p)
 
 const char *inspectionName(Inspection i)
 {
-    return i == Inspection::Opportunistic ? "opportunistic" : "route";
+    switch (i)
+    {
+    case Inspection::Opportunistic:
+        return "opportunistic";
+    case Inspection::Coverage:
+        return "coverage";
+    case Inspection::Route:
+        break;
+    }
+    return "route";
 }
 
 void writePlanner(Writer &w, const PlannerSpec &planner)
@@ -110,6 +119,31 @@ void writePlanner(Writer &w, const PlannerSpec &planner)
     w.entry("observation_distance", planner.observationDistance);
     w.entry("prediction", predictionName(planner.prediction));
     w.entry("inspection", inspectionName(planner.inspection));
+    if (planner.inspection == Inspection::Coverage)
+    {
+        const coverage::CoverageSpec &c = planner.coverage;
+        out << YAML::Key << "coverage" << YAML::Value << YAML::Flow << YAML::BeginMap;
+        w.entry("standoff", c.standoff);
+        w.entry("speed", c.speed);
+        out << YAML::Key << "camera_fov_deg" << YAML::Value << YAML::Flow << YAML::BeginSeq;
+        w.number(c.fovHorizontalDeg);
+        w.number(c.fovVerticalDeg);
+        out << YAML::EndSeq;
+        w.entry("max_incidence_deg", c.maxIncidenceDeg);
+        out << YAML::Key << "depth" << YAML::Value << YAML::Flow << YAML::BeginSeq;
+        w.number(c.depthMin);
+        w.number(c.depthMax);
+        out << YAML::EndSeq;
+        w.entry("standoff_tolerance", c.standoffTolerance);
+        w.entry("overlap", c.overlap);
+        w.entry("camera_range", c.cameraRange);
+        w.entry("patch_size", c.patchSize);
+        w.entry("target", c.target);
+        w.entry("frame_rate_hz", c.frameRateHz);
+        w.entry("pattern", std::string(coverage::toString(c.pattern)));
+        w.entry("follow_weight", planner.coverageFollowWeight);
+        out << YAML::EndMap;
+    }
     out << YAML::Key << "global" << YAML::Value << YAML::Flow << YAML::BeginMap;
     w.entry("algorithm", planner.global.algorithm);
     w.entry("time_limit_s", planner.global.timeLimitS);

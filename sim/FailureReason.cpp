@@ -7,7 +7,7 @@ namespace auvplan::mission
 {
 namespace
 {
-constexpr std::array<std::pair<FailureReason, const char *>, 13> kNames{{
+constexpr std::array<std::pair<FailureReason, const char *>, 14> kNames{{
     {FailureReason::None, "none"},
     {FailureReason::TimeLimit, "time_limit"},
     {FailureReason::LegTimeLimit, "leg_time_limit"},
@@ -16,6 +16,7 @@ constexpr std::array<std::pair<FailureReason, const char *>, 13> kNames{{
     {FailureReason::CurrentTooStrong, "current_too_strong"},
     {FailureReason::Collision, "collision"},
     {FailureReason::FishContact, "fish_contact"},
+    {FailureReason::CoverageTarget, "coverage_target"},
     {FailureReason::MotionCheck, "motion_check"},
     {FailureReason::InvalidInput, "invalid"},
     {FailureReason::Crash, "crash"},

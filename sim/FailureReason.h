@@ -26,6 +26,7 @@ enum class FailureReason
     CurrentTooStrong,     ///< refused: the current forecast on the leg exceeds what the vehicle can hold
     Collision,            ///< the independent safety check found a collision
     FishContact,          ///< a fish came inside a vehicle's radius (world.fish, unless allow_contacts)
+    CoverageTarget,       ///< inspection: coverage ended below planner.coverage.target
     MotionCheck,          ///< the independent check found a jump, or a turn or climb above the limits
     InvalidInput,         ///< the scenario or the options were refused (exit status 2)
     Crash,                ///< the run ended on a signal or without its files
@@ -34,7 +35,7 @@ enum class FailureReason
 };
 
 /** @brief "none", "time_limit", "leg_time_limit", "stuck", "global_planning_failed", "current_too_strong", "collision",
- * "fish_contact", "motion_check",
+ * "fish_contact", "coverage_target", "motion_check",
  * "invalid", "crash", "run_timeout", "unexplained". */
 const char *toString(FailureReason reason);
 

@@ -42,6 +42,25 @@ constexpr double kForecastSampleS = 30.0;
 /// Currents closer than this (m/s) are the same water to the shelter search.
 constexpr double kShelterGain = 0.02;
 
+/// How far ahead of its last sweep point a vehicle's position is looked for on the sweep (points).
+constexpr std::size_t kSweepWindow = 40;
+/// A vehicle is following the net (its standoff error counts) from the first time it is this
+/// close to its sweep (m): the transit ends within the goal tolerance of the sweep's start.
+constexpr double kOnSweepDistance = 0.2;
+/// Clearance a sweep point keeps beyond the planner's safety margin (m): room for the dynamic
+/// NMPC's tracking margin (0.15 m) and the NLP's chord allowance, so that the NMPC can hold it.
+constexpr double kSweepMargin = 0.25;
+/// Sweep points skipped ahead when a stuck vehicle is rerouted back onto its sweep.
+constexpr std::size_t kSweepSkip = 6;
+
+/// Where a vehicle is with its coverage sweep (planner.inspection: coverage).
+enum class SweepPhase
+{
+    None,    ///< no sweep (another inspection, or it ended)
+    Transit, ///< on its way to the sweep's first point
+    Sweep,   ///< flying the sweep, following the net
+};
+
 /// "[1.00, 2.00, 3.00]" (two decimals in events and failures).
 std::string formatPoint(const Vec3 &p)
 {
@@ -79,6 +98,15 @@ struct VehicleRun
     std::set<int> lastPredicted;          ///< obstacle ids predicted in the last cycle
     std::optional<int> lastPerception;    ///< point of interest the last plan was pulled to
     std::set<int> skippedPois;            ///< points given up on this leg (the vehicle got stuck on them)
+    // Coverage (planner.inspection: coverage): the sweep it flies before its goals.
+    SweepPhase sweepPhase{SweepPhase::None};
+    std::vector<Vec3> sweep;        ///< the sweep, runs joined by links
+    std::vector<char> sweepOnNet;   ///< per sweep point: a point of a pass (1) or of a link between runs (0)
+    std::vector<double> sweepTilts; ///< per sweep point: the camera's tilt down to its aim (rad; links: 0)
+    std::size_t sweepIndex{0};      ///< the sweep point it was last nearest to
+    bool following{false};          ///< it has come within kOnSweepDistance of the sweep
+    int sweepReplans{0};
+    double sweepEnded{0.0};
 };
 
 class MissionRunner
@@ -172,6 +200,8 @@ public:
         for (const int k : inspection.unreachable)
             event(0.0, "", EventType::PoiUnreachable, fmt::format("point of interest {} has no free viewpoint", k));
         inspection_ = inspection;
+        if (scenario_.planner.inspection == Inspection::Coverage && world_.cage())
+            planCoverage();
 
         for (VehicleRun &v : vehicles_)
         {
@@ -211,10 +241,17 @@ public:
                 recordNet(t);
             observer_->sense(t, truth());
             observePointsOfInterest(t);
+            if (coverage_ && t >= nextFrame_ - 1e-9)
+            {
+                observeNet(t);
+                nextFrame_ += 1.0 / scenario_.planner.coverage.frameRateHz;
+            }
             for (VehicleRun &v : vehicles_)
                 checkGoal(v, t);
         }
         result_.simulatedTime = t;
+        if (coverage_)
+            finishCoverage(t);
         for (VehicleRun &v : vehicles_)
         {
             for (std::size_t g = v.leg; g < v.outcome.goals.size() && !v.done; ++g)
@@ -708,6 +745,11 @@ private:
         v.legStartTime = t;
         v.skippedPois.clear();
         v.legViewpoints = inspection_.legs[v.index][v.leg].viewpoints;
+        if (v.sweepPhase == SweepPhase::Transit)
+        {
+            startSweepTransit(v, t); // when there is no route to it, the sweep ends and the leg starts
+            return;
+        }
         planLegRoute(v, t, EventType::GlobalPlan);
     }
 
@@ -742,6 +784,13 @@ private:
         }
         if (school_ && v.settings.disturbanceWeight > 0.0)
             request.fish = perceivedFish(v);
+        if (v.sweepPhase == SweepPhase::Sweep)
+        {
+            // Net following: hold the sweep's reference (at the standoff from the net as the
+            // vehicle believes it) at the sweep's speed.
+            request.followWeight = scenario_.planner.coverageFollowWeight;
+            request.speedLimit = scenario_.planner.coverage.speed;
+        }
         return request;
     }
 
@@ -855,6 +904,11 @@ private:
     /// route, or, after kMaxGlobalReplans of them, fails the goal.
     void reactToStuck(VehicleRun &v, double t, const local::LocalPlanResult &r)
     {
+        if (v.sweepPhase != SweepPhase::None)
+        {
+            rerouteSweep(v, t);
+            return;
+        }
         if (r.perceptionTarget)
         {
             // Active perception holds the vehicle where it cannot observe the point: give the
@@ -1008,6 +1062,11 @@ private:
             checkShelter(v, t);
         if (v.done)
             return;
+        if (v.sweepPhase != SweepPhase::None)
+        {
+            checkSweep(v, t);
+            return;
+        }
         if (scenario_.limits.legTimeS && t - v.legStartTime > *scenario_.limits.legTimeS + 1e-9)
         {
             failGoal(v, t, FailureReason::LegTimeLimit,
@@ -1025,6 +1084,238 @@ private:
                 v.outcome.duration = t;
             startLeg(v, t);
         }
+    }
+
+    // ---- Coverage (planner.inspection: coverage; coverage/Coverage.h, docs/coverage.md) ----
+
+    /// Every vehicle's sweep of its sector, on the net as the planners believe it; the map of patches.
+    void planCoverage()
+    {
+        const coverage::CoverageSpec &spec = scenario_.planner.coverage;
+        auto map = std::make_shared<coverage::CoverageMap>(coverage::PatchGrid(*world_.cage(), spec), spec);
+        const auto belief = planningWorld_->netShape();
+        result_.coverage = CoverageOutcome{};
+        const int count = static_cast<int>(vehicles_.size());
+        for (VehicleRun &v : vehicles_)
+        {
+            const double radius = v.spec->radius;
+            const double margin = v.settings.safetyMargin + kSweepMargin;
+            const auto admissible = [&](const Vec3 &p)
+            { return planningWorld_->clearance(p, radius).clearance >= margin; };
+            const auto free = [&](const Vec3 &a, const Vec3 &b)
+            { return planningWorld_->segmentIsFree(a, b, radius, margin); };
+            const auto runs = coverage::planSweep(*belief, spec, coverage::sectorOf(static_cast<int>(v.index), count),
+                                                  v.position, admissible, free, std::min(0.5, scenario_.planner.step));
+            std::vector<Vec3> sweep;
+            std::vector<char> onNet;
+            std::vector<double> tilts;
+            int linked = 0;
+            int dropped = 0;
+            for (const auto &run : runs)
+            {
+                if (!sweep.empty() && !free(sweep.back(), run.front().position))
+                {
+                    const global::PlanResult r =
+                        planSegment(v, sweep.back(), run.front().position, {}, scenario_.planner.global.timeLimitS);
+                    if (!r.usable())
+                    {
+                        ++dropped;
+                        continue;
+                    }
+                    for (std::size_t k = 1; k + 1 < r.waypoints.size(); ++k)
+                    {
+                        sweep.push_back(r.waypoints[k]);
+                        onNet.push_back(0);
+                        tilts.push_back(0.0);
+                    }
+                    ++linked;
+                }
+                for (const coverage::SweepPoint &p : run)
+                {
+                    sweep.push_back(p.position);
+                    onNet.push_back(1);
+                    tilts.push_back(coverage::tiltTowards(p));
+                    map->plan(coverage::facingNet(*belief, p.position, tilts.back()), *belief);
+                }
+            }
+            event(0.0, v.outcome.name, EventType::Coverage,
+                  fmt::format("sweep of azimuth {:.0f}-{:.0f} deg ({}): {} points, {:.0f} m, {} run(s), {} linked by "
+                              "the global planner, {} dropped (no route)",
+                              coverage::sectorOf(static_cast<int>(v.index), count).from * 180.0 / M_PI,
+                              coverage::sectorOf(static_cast<int>(v.index), count).to * 180.0 / M_PI,
+                              coverage::toString(spec.pattern), sweep.size(), environment::pathLength(sweep),
+                              runs.size(), linked, dropped));
+            v.sweep = sweep;
+            v.sweepOnNet = onNet;
+            v.sweepTilts = tilts;
+            v.sweepPhase = sweep.empty() ? SweepPhase::None : SweepPhase::Transit;
+            result_.coverage->sweeps.push_back(sweep);
+        }
+        coverage_ = std::move(map);
+        nextFrame_ = 0.0;
+    }
+
+    /// The route to the sweep's first point; false when there is none (the sweep is given up).
+    bool startSweepTransit(VehicleRun &v, double t)
+    {
+        const global::PlanResult r =
+            planSegment(v, v.believed, v.sweep.front(), {}, scenario_.planner.global.timeLimitS);
+        if (!r.usable())
+        {
+            endSweep(v, t,
+                     fmt::format("no route to the sweep: global planner {}: {}: {}", result_.globalPlanner,
+                                 toString(r.status), r.message));
+            return false;
+        }
+        v.localPlanner->setReference(r.waypoints);
+        holdUntilNextPlan(v, t);
+        event(t, v.outcome.name, EventType::Coverage,
+              fmt::format("to the sweep's start {}: {:.1f} m", formatPoint(v.sweep.front()),
+                          environment::pathLength(r.waypoints)));
+        return true;
+    }
+
+    /// The sweep from point @p from on, starting where the vehicle is.
+    void flySweepFrom(VehicleRun &v, std::size_t from)
+    {
+        std::vector<Vec3> route{v.believed};
+        route.insert(route.end(), v.sweep.begin() + static_cast<std::ptrdiff_t>(from), v.sweep.end());
+        v.localPlanner->setReference(route);
+        v.sweepIndex = from;
+    }
+
+    void endSweep(VehicleRun &v, double t, const std::string &why)
+    {
+        v.sweepPhase = SweepPhase::None;
+        v.sweepEnded = t;
+        event(t, v.outcome.name, EventType::Coverage, why);
+        startLeg(v, t); // on to its goals
+    }
+
+    /// The sweep's progress: at its first point the vehicle starts following the net; at its
+    /// last it goes on to its goals.
+    void checkSweep(VehicleRun &v, double t)
+    {
+        const double tolerance = scenario_.limits.goalTolerance;
+        if (v.sweepPhase == SweepPhase::Transit)
+        {
+            if ((v.believed - v.sweep.front()).norm() <= tolerance)
+            {
+                v.sweepPhase = SweepPhase::Sweep;
+                flySweepFrom(v, 0);
+                holdUntilNextPlan(v, t);
+                event(t, v.outcome.name, EventType::Coverage, "sweep started: following the net");
+            }
+            return;
+        }
+        // The nearest sweep point in a window ahead of the last one.
+        std::size_t best = v.sweepIndex;
+        double nearest = std::numeric_limits<double>::infinity();
+        for (std::size_t k = v.sweepIndex; k < std::min(v.sweep.size(), v.sweepIndex + kSweepWindow); ++k)
+            if (const double d = (v.believed - v.sweep[k]).norm(); d < nearest)
+            {
+                nearest = d;
+                best = k;
+            }
+        v.sweepIndex = best;
+        v.following = v.following || nearest <= kOnSweepDistance;
+        if (v.sweepIndex + 1 >= v.sweep.size() && nearest <= tolerance)
+            endSweep(v, t,
+                     fmt::format("sweep done ({:.1f} % of the net's band seen so far)", 100.0 * coverage_->fraction()));
+    }
+
+    /// A vehicle stuck on its sweep gets a route a few points further on, or, after
+    /// kMaxGlobalReplans, gives the sweep up.
+    void rerouteSweep(VehicleRun &v, double t)
+    {
+        ++v.outcome.globalReplans;
+        if (++v.sweepReplans > kMaxGlobalReplans)
+        {
+            endSweep(v, t, fmt::format("sweep given up: stuck after {} reroutes", kMaxGlobalReplans));
+            return;
+        }
+        if (v.sweepPhase == SweepPhase::Transit)
+        {
+            startSweepTransit(v, t);
+            return;
+        }
+        const std::size_t target = std::min(v.sweep.size() - 1, v.sweepIndex + kSweepSkip);
+        const global::PlanResult r =
+            planSegment(v, v.believed, v.sweep[target], {}, scenario_.planner.global.timeLimitS);
+        if (!r.usable())
+        {
+            endSweep(v, t, fmt::format("sweep given up: no route back to it ({})", r.message));
+            return;
+        }
+        std::vector<Vec3> route = r.waypoints;
+        route.insert(route.end(), v.sweep.begin() + static_cast<std::ptrdiff_t>(target) + 1, v.sweep.end());
+        v.localPlanner->setReference(route);
+        v.sweepIndex = target;
+        holdUntilNextPlan(v, t);
+        event(t, v.outcome.name, EventType::Coverage,
+              fmt::format("stuck on the sweep: rerouted to its point {} of {}", target, v.sweep.size()));
+    }
+
+    /// One camera frame per vehicle against the true net and everything truly in the way; the
+    /// standoff error of the vehicles following the net.
+    void observeNet(double t)
+    {
+        const coverage::CoverageSpec &spec = scenario_.planner.coverage;
+        const auto truthShape = world_.netShape(t);
+        const auto belief = planningWorld_->netShape();
+        for (const VehicleRun &v : vehicles_)
+        {
+            // The camera is where the vehicle truly is; it is pointed by what the vehicle believes:
+            // at the net, tilted down as its sweep point says on a pass.
+            const bool onPass = v.sweepPhase == SweepPhase::Sweep && v.sweepOnNet[v.sweepIndex];
+            coverage::CameraPose camera =
+                coverage::facingNet(*belief, v.believed, onPass ? v.sweepTilts[v.sweepIndex] : 0.0);
+            camera.position = v.position;
+            std::vector<Vec3> fish;
+            if (school_)
+                for (const Vec3 &p : school_->positions())
+                    if ((p - v.position).norm() <= spec.cameraRange + 1.0)
+                        fish.push_back(p);
+            const double fishRadius = scenario_.fish ? 0.25 * scenario_.fish->bodyLength : 0.0;
+            const auto occlusion = [&](const Vec3 &a, const Vec3 &b)
+            {
+                if (!world_.obstacles().empty() &&
+                    world_.segmentClearance(a, b, 0.0, environment::kScopeStatic).clearance < 0.0)
+                    return coverage::Gap::Obstacle;
+                for (const auto &m : world_.movingObstacles())
+                    if (environment::distancePointSegment(m.motion.position(t), a, b) < m.radius)
+                        return coverage::Gap::Obstacle;
+                for (const VehicleRun &u : vehicles_)
+                    if (u.index != v.index && environment::distancePointSegment(u.position, a, b) < u.spec->radius)
+                        return coverage::Gap::Obstacle;
+                for (const Vec3 &p : fish)
+                    if (environment::distancePointSegment(p, a, b) < fishRadius)
+                        return coverage::Gap::Fish;
+                return coverage::Gap::None;
+            };
+            coverage_->observe(t, camera, *truthShape, occlusion);
+            if (onPass && v.following)
+            {
+                const double distance = truthShape->wallMargin(v.position, 0.0) + world_.cage()->netClearance;
+                const double e = distance - spec.standoff;
+                CoverageOutcome &c = *result_.coverage;
+                c.standoffErrorRms += e * e; // the sum of squares until finishCoverage
+                c.standoffErrorMax = std::max(c.standoffErrorMax, std::abs(e));
+                ++c.standoffSamples;
+                c.standoff.push_back({v.index, t, distance});
+            }
+        }
+    }
+
+    void finishCoverage(double t)
+    {
+        CoverageOutcome &c = *result_.coverage;
+        c.map = coverage_;
+        c.standoffErrorRms = c.standoffSamples > 0 ? std::sqrt(c.standoffErrorRms / c.standoffSamples) : 0.0;
+        double ended = 0.0;
+        for (const VehicleRun &v : vehicles_)
+            ended = std::max(ended, v.sweepPhase == SweepPhase::None ? v.sweepEnded : t);
+        c.timeS = ended;
     }
 
     void observePointsOfInterest(double t)
@@ -1059,6 +1350,8 @@ private:
     std::unique_ptr<Observer> observer_;               ///< what each vehicle perceives of the moving world
     std::optional<environment::CurrentField> current_; ///< the true current (none: still water)
     std::unique_ptr<fish::School> school_;             ///< world.fish (none: no school)
+    std::shared_ptr<coverage::CoverageMap> coverage_;  ///< planner.inspection: coverage (none: another)
+    double nextFrame_{0.0};                            ///< when the cameras are next evaluated
     static constexpr double kNetRecordMove = 0.05;     ///< m: net.csv keeps a shape when a node moved this far
     long netSamples_{0};
     static constexpr double kFishCell = 1.0;   ///< m: perceived fish are gathered by cells this big
@@ -1108,6 +1401,8 @@ const char *toString(EventType type)
         return "shelter";
     case EventType::FishContact:
         return "fish_contact";
+    case EventType::Coverage:
+        return "coverage";
     }
     return "unknown";
 }

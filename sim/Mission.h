@@ -47,6 +47,7 @@ enum class EventType
     GoalFailed,         ///< "goal_failed"
     Shelter,            ///< "shelter": too much current where it is; going to (or holding in) water it can hold
     FishContact,        ///< "fish_contact": a fish came inside the vehicle's radius (world.fish)
+    Coverage,           ///< "coverage": a vehicle's sweep of the net planned, started, cut, rerouted or done
 };
 
 /** @brief "global_plan", "replan", ... */
@@ -211,6 +212,26 @@ struct NetOutcome
     double envelopeLoss{0.0};   ///< share of the volume outside the planners' envelope (NetView::Envelope) at t = 0
 };
 
+/** @brief Net inspection coverage (planner.inspection: coverage) over the run. */
+struct CoverageOutcome
+{
+    std::shared_ptr<const coverage::CoverageMap> map; ///< every patch: first seen, best views, why unseen
+    /** Per vehicle (in order), the sweep it was given: transit excluded, links included (coverage_path.csv). */
+    std::vector<std::vector<Vec3>> sweeps;
+    double timeS{0.0};            ///< when the last vehicle ended its sweep (the run's end if one did not)
+    double standoffErrorRms{0.0}; ///< m: the true distance to the true net minus the standoff, on the passes
+    double standoffErrorMax{0.0}; ///< m, its largest magnitude
+    long standoffSamples{0};      ///< camera frames it was measured at
+    /** Every such frame: the vehicle (its index), the time, its true distance to the true net (m). */
+    struct StandoffSample
+    {
+        std::size_t vehicle{0};
+        double time{0.0};
+        double distance{0.0};
+    };
+    std::vector<StandoffSample> standoff;
+};
+
 struct MissionResult
 {
     std::string scenario;
@@ -227,6 +248,7 @@ struct MissionResult
     std::string failure;                              ///< the same in one line (empty on success)
     std::optional<FishOutcome> fish;                  ///< world.fish, when the scenario has a school
     std::optional<NetOutcome> net;                    ///< world.cage.net in a current: the net deforms
+    std::optional<CoverageOutcome> coverage;          ///< planner.inspection: coverage
 };
 
 /**

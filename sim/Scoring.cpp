@@ -91,6 +91,19 @@ void scoreRun(MissionResult &result, std::vector<VehicleOutcome> vehicles, const
                  fmt::format("{} fish contact(s): a fish came inside a vehicle's radius", result.fish->contacts));
         result.success = false;
     }
+    // Coverage: the run succeeds when the net's band was covered to the scenario's target.
+    if (result.coverage && result.coverage->map)
+    {
+        const coverage::CoverageMap &map = *result.coverage->map;
+        if (map.fraction() + 1e-12 < map.spec().target)
+        {
+            if (result.failureReason == FailureReason::None)
+                fail(FailureReason::CoverageTarget,
+                     fmt::format("coverage {:.1f} % of the net's band, below the target of {:.1f} %",
+                                 100.0 * map.fraction(), 100.0 * map.spec().target));
+            result.success = false;
+        }
+    }
 }
 
 } // namespace auvplan::mission

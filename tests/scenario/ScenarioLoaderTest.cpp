@@ -812,4 +812,77 @@ TEST(ScenarioLoader, TheDisturbanceWeightLoadsDefaultsWithFishAndRoundTrips)
     const std::string negative = with("disturbance_weight: 2", "disturbance_weight: -1", given);
     expectSingleError(negative, lineOf(negative, "disturbance_weight"), "planner.local.disturbance_weight", "");
 }
+
+/// A small net-inspection scenario (planner.inspection: coverage, issue 17).
+const std::string kCoverage = R"(format: auvplan-scenario/1
+name: coverage_unit
+vehicle: {radius: 0.3, speed: 0.5}
+planner:
+  inspection: coverage
+  coverage:
+    standoff: 1.5
+    speed: 0.25
+    camera_fov_deg: [60, 45]
+    max_incidence_deg: 30
+    depth: [1, 4]
+world:
+  bounds: {min: [-8, -8, 0], max: [8, 8, 6]}
+  cage: {center: [0, 0], radius: 6, depth: 5, net_clearance: 0.3}
+vehicles:
+  - name: auv1
+    start: [0, 0, 2]
+    goals: [[0, 0, 1]]
+)";
+
+TEST(ScenarioLoader, CoverageLoadsValidatesAndRoundTrips)
+{
+    const LoadResult r = loadScenarioText(kCoverage, "x.yaml");
+    ASSERT_TRUE(r.ok()) << r.errorText();
+    const PlannerSpec &p = r.scenario->planner;
+    EXPECT_EQ(p.inspection, Inspection::Coverage);
+    EXPECT_DOUBLE_EQ(p.coverage.standoff, 1.5);
+    EXPECT_DOUBLE_EQ(p.coverage.speed, 0.25);
+    EXPECT_DOUBLE_EQ(p.coverage.fovHorizontalDeg, 60.0);
+    EXPECT_DOUBLE_EQ(p.coverage.fovVerticalDeg, 45.0);
+    EXPECT_DOUBLE_EQ(p.coverage.depthMin, 1.0);
+    EXPECT_DOUBLE_EQ(p.coverage.depthMax, 4.0);
+    EXPECT_EQ(p.coverage.pattern, coverage::Pattern::Lawnmower);
+    // The extensions, written back and read again.
+    const std::string extended = with("    depth: [1, 4]\n",
+                                      "    depth: [1, 4]\n    overlap: 0.3\n    target: 0.9\n    pattern: circles\n"
+                                      "    standoff_tolerance: 0.4\n    follow_weight: 20\n",
+                                      kCoverage);
+    const LoadResult e = loadScenarioText(extended, "x.yaml");
+    ASSERT_TRUE(e.ok()) << e.errorText();
+    const LoadResult again = loadScenarioText(writeScenarioText(*e.scenario), "again.yaml");
+    ASSERT_TRUE(again.ok()) << again.errorText();
+    const PlannerSpec &q = again.scenario->planner;
+    EXPECT_EQ(q.inspection, Inspection::Coverage);
+    EXPECT_DOUBLE_EQ(q.coverage.overlap, 0.3);
+    EXPECT_DOUBLE_EQ(q.coverage.target, 0.9);
+    EXPECT_DOUBLE_EQ(q.coverage.standoffTolerance, 0.4);
+    EXPECT_DOUBLE_EQ(q.coverageFollowWeight, 20.0);
+    EXPECT_EQ(q.coverage.pattern, coverage::Pattern::Circles);
+    EXPECT_DOUBLE_EQ(q.coverage.depthMax, 4.0);
+
+    // Errors name the key and its line.
+    const std::string deep = with("depth: [1, 4]", "depth: [1, 5.5]", kCoverage);
+    expectSingleError(deep, lineOf(deep, "  coverage:"), "planner.coverage.depth", "net bottom");
+    const std::string close = with("standoff: 1.5", "standoff: 0.55", kCoverage);
+    expectSingleError(close, lineOf(close, "  coverage:"), "planner.coverage.standoff", "net_clearance");
+    const std::string pattern = with("depth: [1, 4]", "depth: [1, 4]\n    pattern: spiral", kCoverage);
+    expectSingleError(pattern, lineOf(pattern, "spiral"), "planner.coverage.pattern", "lawnmower or circles");
+    const std::string fov = with("[60, 45]", "[60, 190]", kCoverage);
+    expectSingleError(fov, lineOf(fov, "camera_fov_deg"), "planner.coverage.camera_fov_deg", "(0, 180)");
+    const std::string unknown = with("speed: 0.25", "speed: 0.25\n    sped: 1", kCoverage);
+    const LoadResult u = loadScenarioText(unknown, "x.yaml");
+    ASSERT_FALSE(u.ok());
+    EXPECT_THAT(u.errorText(), HasSubstr("sped"));
+    const std::string noCage =
+        with("  cage: {center: [0, 0], radius: 6, depth: 5, net_clearance: 0.3}\n", "", kCoverage);
+    expectSingleError(noCage, lineOf(noCage, "inspection: coverage"), "planner.inspection", "needs world.cage");
+    const std::string inspection = with("inspection: coverage", "inspection: everything", kCoverage);
+    expectSingleError(inspection, lineOf(inspection, "inspection:"), "planner.inspection",
+                      "route, opportunistic or coverage");
+}
 } // namespace auvplan::mission

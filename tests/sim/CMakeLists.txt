@@ -1,5 +1,6 @@
 auvplan_add_test_suite(test_sim
   SOURCES
+    CoverageMissionTest.cpp
     DeterminismTest.cpp
     FaultInjectionTest.cpp
     FishTest.cpp
