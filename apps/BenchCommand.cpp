@@ -1,4 +1,5 @@
 #include "apps/Commands.h"
+#include "bench/CoverageBenchmark.h"
 #include "bench/NetBenchmark.h"
 #include "bench/NmpcBenchmark.h"
 #include "bench/SuiteBenchmarks.h"
@@ -119,6 +120,27 @@ int runNetBench(const SuiteArguments &args, const bench::NetBenchCage &cage)
     const std::string table = bench::toMarkdown(cage, loss, timing);
     fmt::print("{}", table);
     return writeText(args.markdown, table) ? kExitSuccess : kExitInvalidInput;
+}
+
+int runCoverageBench(const SuiteArguments &args, const std::vector<std::string> &patterns,
+                     const std::vector<int> &vehicles)
+{
+    fmt::print(stderr, "auvplan bench coverage: {}\n", machineLine());
+    const std::string file = args.scenarios.empty()
+                                 ? std::string(AUVPLAN_SOURCE_DIR) + "/scenarios/case8_net_coverage.yaml"
+                                 : args.scenarios.front();
+    try
+    {
+        const auto rows = bench::runCoverageBenchmark(file, patterns, args.quick ? std::vector<int>{1} : vehicles);
+        const std::string table = bench::toMarkdown(file, rows);
+        fmt::print("{}", table);
+        return writeText(args.markdown, table) ? kExitSuccess : kExitInvalidInput;
+    }
+    catch (const std::exception &e)
+    {
+        fmt::print(stderr, "auvplan bench coverage: {}\n", e.what());
+        return kExitInvalidInput;
+    }
 }
 
 int runScalingBench(const SuiteArguments &args)
@@ -272,6 +294,19 @@ void addBenchCommand(CLI::App &app, int &exitCode)
         c->add_option("--solidity", cage->solidity, "Solidity of the netting")->check(CLI::Range(0.01, 0.99));
         c->add_option("--weight", cage->sinkerWeightN, "Total submerged sinker weight (N)")->check(CLI::PositiveNumber);
         c->callback([args = args, cage, &exitCode] { exitCode = runNetBench(*args, *cage); });
+    }
+    {
+        auto [c, args] =
+            suite("coverage", "Net inspection coverage: sweep patterns and numbers of vehicles side by side");
+        auto patterns = std::make_shared<std::vector<std::string>>(std::vector<std::string>{"lawnmower", "circles"});
+        auto vehicles = std::make_shared<std::vector<int>>(std::vector<int>{1, 2, 3});
+        c->add_option("--scenario", args->scenarios, "A coverage scenario (default scenarios/case8_net_coverage.yaml)");
+        c->add_option("--patterns", *patterns, "Sweep patterns (lawnmower, circles)")
+            ->delimiter(',')
+            ->check(CLI::IsMember({"lawnmower", "circles"}));
+        c->add_option("--vehicles", *vehicles, "Numbers of vehicles")->delimiter(',')->check(CLI::Range(1, 8));
+        c->callback([args = args, patterns, vehicles, &exitCode]
+                    { exitCode = runCoverageBench(*args, *patterns, *vehicles); });
     }
     {
         auto [c, args] = suite("missions", "Whole missions: real-time factor and peak memory, each in its own process");

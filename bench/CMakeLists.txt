@@ -2,6 +2,7 @@
 
 # The benchmarks behind `auvplan bench` (always built: the command line links them).
 add_library(auvplan_bench
+  CoverageBenchmark.cpp
   NetBenchmark.cpp
   NmpcBenchmark.cpp
   SuiteBenchmarks.cpp)

@@ -1113,7 +1113,20 @@ private:
             int dropped = 0;
             for (const auto &run : runs)
             {
-                if (!sweep.empty() && !free(sweep.back(), run.front().position))
+                if (!sweep.empty() && free(sweep.back(), run.front().position))
+                {
+                    // A straight join: its inner points (every step) are a link, not a pass.
+                    const Vec3 from = sweep.back();
+                    const Vec3 to = run.front().position;
+                    const int pieces = static_cast<int>(std::ceil((to - from).norm() / scenario_.planner.step - 1e-9));
+                    for (int k = 1; k < pieces; ++k)
+                    {
+                        sweep.push_back(from + (to - from) * (static_cast<double>(k) / pieces));
+                        onNet.push_back(0);
+                        tilts.push_back(0.0);
+                    }
+                }
+                else if (!sweep.empty())
                 {
                     const global::PlanResult r =
                         planSegment(v, sweep.back(), run.front().position, {}, scenario_.planner.global.timeLimitS);

@@ -175,6 +175,26 @@ TEST(BenchSmoke, PlanningModelsAreComparedOnTheSameMission)
     }
 }
 
+TEST(BenchSmoke, CoveragePatternsAreComparedOnTheSameScenario)
+{
+    const std::string scenario = std::string(AUVPLAN_SOURCE_DIR) + "/tests/data/coverage_small.yaml";
+    const Outcome o = runAuvplan("bench coverage --quick --scenario " + scenario);
+    ASSERT_EQ(o.status, 0) << o.output;
+    const auto lawnmower = tableRows(o.output, "lawnmower");
+    const auto circles = tableRows(o.output, "circles");
+    ASSERT_EQ(lawnmower.size(), 1u) << o.output;
+    ASSERT_EQ(circles.size(), 1u) << o.output;
+    for (const auto &row : {lawnmower[0], circles[0]})
+    {
+        ASSERT_EQ(row.size(), 12u);
+        EXPECT_EQ(row[1], "1");                       // --quick: one vehicle
+        EXPECT_EQ(row[9], "no");                      // no collision
+        EXPECT_GT(std::stod(row[2]), 50.0) << row[2]; // covered %
+    }
+    // In a rigid cage both sweeps keep the standoff; the lawnmower covers the whole band.
+    EXPECT_GE(std::stod(lawnmower[0][2]), 95.0);
+}
+
 TEST(BenchSmoke, MissionsRunFasterThanRealTime)
 {
     const Outcome o = runAuvplan("bench missions --quick");
