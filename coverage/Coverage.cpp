@@ -13,6 +13,9 @@ namespace
 constexpr double kPi = 3.14159265358979323846;
 constexpr double kTwoPi = 2.0 * kPi;
 constexpr double kDegree = kPi / 180.0;
+/// m: how far the bottom's pieces may be from their still-water place horizontally, at most,
+/// for the camera's search (a 50 m cage at 0.5 m/s moves its ring by about 3 m).
+constexpr double kBottomDrift = 6.0;
 
 double wrapAngle(double a)
 {
@@ -95,15 +98,39 @@ PatchGrid::PatchGrid(const environment::Cage &cage, const CoverageSpec &spec)
     rows_ = std::max(1, static_cast<int>(std::ceil((spec.depthMax - spec.depthMin) / spec.patchSize - 1e-9)));
     azimuthStep_ = kTwoPi / azimuths_;
     depthStep_ = (spec.depthMax - spec.depthMin) / rows_;
+    if (spec.bottom)
+    {
+        const int rings = std::max(1, static_cast<int>(std::lround(cage.radius / spec.patchSize)));
+        const double dr = cage.radius / rings;
+        for (int j = 0; j < rings; ++j)
+        {
+            const double r = (j + 0.5) * dr;
+            const int cells = std::max(1, static_cast<int>(std::lround(kTwoPi * r / spec.patchSize)));
+            for (int i = 0; i < cells; ++i)
+            {
+                bottomAzimuth_.push_back((i + 0.5) * kTwoPi / cells);
+                bottomRadius_.push_back(r);
+            }
+        }
+    }
+}
+
+double PatchGrid::radius(int k) const
+{
+    return isBottom(k) ? bottomRadius_[static_cast<std::size_t>(k - wallSize())] : cage_.radius;
 }
 
 double PatchGrid::azimuth(int k) const
 {
+    if (isBottom(k))
+        return bottomAzimuth_[static_cast<std::size_t>(k - wallSize())];
     return (k % azimuths_ + 0.5) * azimuthStep_;
 }
 
 double PatchGrid::depth(int k) const
 {
+    if (isBottom(k))
+        return cage_.depth;
     return depthMin_ + (k / azimuths_ + 0.5) * depthStep_;
 }
 
@@ -194,6 +221,22 @@ void CoverageMap::forPatchesInFrame(const CameraPose &camera, const environment:
             if (view.inFrame)
                 f(k, view, wp.position);
         }
+    // The bottom: the patches whose undeformed place is near the camera horizontally (the
+    // bottom moves less than kBottomDrift with the current).
+    const double near = spec_.cameraRange + kBottomDrift;
+    for (int k = grid_.wallSize(); k < grid_.size(); ++k)
+    {
+        const double a = grid_.azimuth(k);
+        const double r = grid_.radius(k);
+        const double px = cage.center.x() + r * std::cos(a);
+        const double py = cage.center.y() + r * std::sin(a);
+        if ((px - c.x()) * (px - c.x()) + (py - c.y()) * (py - c.y()) > near * near)
+            continue;
+        const environment::NetShape::WallPoint bp = net.bottomPoint(a, r);
+        const PatchView view = viewOf(camera, bp.position, bp.inward, spec_);
+        if (view.inFrame)
+            f(k, view, bp.position);
+    }
 }
 
 void CoverageMap::observe(double t, const CameraPose &camera, const environment::NetShape &truth,
@@ -342,6 +385,43 @@ std::vector<std::vector<SweepPoint>> planSweep(const environment::NetShape &beli
     }
     if (!sequence.empty() && (start - sequence.back().position).norm() < (start - sequence.front().position).norm())
         std::reverse(sequence.begin(), sequence.end());
+    if (spec.bottom)
+    {
+        // Arcs of the sector over the bottom, from the wall inwards, looking down: spaced by
+        // (1 - overlap) x the narrower footprint (a down-looking camera's frame does not turn
+        // with the track). The outermost aims at the bottom's edge; next to the wall its points
+        // move in and the camera tilts out to it.
+        const double footprint = 2.0 * d * std::tan(std::min(spec.halfAngleHorizontal(), spec.halfAngleVertical()));
+        const double arcSpacing = (1.0 - spec.overlap) * footprint;
+        const double outer = cage.radius - 0.25 * arcSpacing;
+        const int arcs = std::max(1, static_cast<int>(std::ceil(outer / arcSpacing - 1e-9)));
+        const auto above = [&](double azimuth, double r)
+        {
+            const environment::NetShape::WallPoint bp = belief.bottomPoint(azimuth, r);
+            return SweepPoint{bp.position + d * bp.inward, bp.position, wrapAngle(azimuth), cage.depth, true};
+        };
+        // Start at the sector's end nearer where the wall's sweep ended.
+        const Vec3 from = sequence.empty() ? start : sequence.back().position;
+        const auto azimuthOf = [&](const Vec3 &p)
+        { return wrapAngle(std::atan2(p.y() - cage.center.y(), p.x() - cage.center.x())); };
+        const double a = azimuthOf(from);
+        const auto gap = [](double x, double y)
+        {
+            const double g = std::abs(wrapAngle(x - y));
+            return std::min(g, kTwoPi - g);
+        };
+        bool forward = gap(a, sector.from) <= gap(a, sector.to);
+        for (int k = 0; k < arcs; ++k)
+        {
+            const double r = std::max(0.0, outer - k * arcSpacing);
+            const double a0 = forward ? sector.from : sector.to;
+            const double a1 = forward ? sector.to : sector.from;
+            const int n = std::max(1, static_cast<int>(std::ceil(std::abs(a1 - a0) * r / spacing - 1e-9)));
+            for (int i = 0; i <= n; ++i)
+                sequence.push_back(above(a0 + (a1 - a0) * i / n, r));
+            forward = !forward;
+        }
+    }
 
     std::vector<std::vector<SweepPoint>> runs;
     bool open = false;
@@ -350,10 +430,17 @@ std::vector<std::vector<SweepPoint>> planSweep(const environment::NetShape &beli
     {
         if (!admissible(p.position))
         {
-            // Next to the bottom: higher up, looking down at the same aim.
+            // Next to the bottom (a wall point): higher up, looking down at the same aim. Next to
+            // the wall (a bottom point): further in, looking out at it.
+            Vec3 away = -Vec3::UnitZ();
+            if (p.onBottom)
+            {
+                const Vec3 radial(p.position.x() - cage.center.x(), p.position.y() - cage.center.y(), 0.0);
+                away = radial.norm() > 1e-9 ? Vec3(-radial.normalized()) : Vec3::Zero();
+            }
             bool raised = false;
-            for (double lift = 0.1; lift <= maxLift + 1e-9 && !raised; lift += 0.1)
-                if (const Vec3 q = p.position - lift * Vec3::UnitZ(); q.z() >= 0.0 && admissible(q))
+            for (double lift = 0.1; lift <= maxLift + 1e-9 && !raised && away.norm() > 0.0; lift += 0.1)
+                if (const Vec3 q = p.position + lift * away; q.z() >= 0.0 && admissible(q))
                 {
                     p.position = q;
                     raised = true;
@@ -364,7 +451,9 @@ std::vector<std::vector<SweepPoint>> planSweep(const environment::NetShape &beli
                 continue;
             }
         }
-        if (open && !segmentFree(runs.back().back().position, p.position))
+        // From the wall to the bottom is a new run: the way between them is a link, not a pass.
+        if (open &&
+            (runs.back().back().onBottom != p.onBottom || !segmentFree(runs.back().back().position, p.position)))
             open = false;
         if (!open)
         {

@@ -56,6 +56,7 @@ struct CoverageSpec
     double target{0.95};           ///< fraction of the band's area the run must cover to succeed
     double frameRateHz{2.0};       ///< camera frames per second that are evaluated
     Pattern pattern{Pattern::Lawnmower};
+    bool bottom{false}; ///< the net's bottom too: patches on it, and arcs over it after the wall
 
     /** @brief Empty when valid, else what is wrong (key: message). */
     std::string validate() const;
@@ -65,7 +66,12 @@ struct CoverageSpec
     double halfAngleVertical() const;
 };
 
-/** @brief The patch grid on the undeformed wall between the band's depths. */
+/**
+ * @brief The patch grid on the undeformed wall between the band's depths (indices 0 ..
+ *        wallSize() - 1), and with CoverageSpec::bottom the undeformed bottom disk (wallSize()
+ *        .. size() - 1): rings every about patch_size, each cut into cells about patch_size wide,
+ *        so that every patch has about the same area.
+ */
 class PatchGrid
 {
 public:
@@ -73,12 +79,16 @@ public:
 
     int azimuths() const { return azimuths_; }
     int rows() const { return rows_; }
-    int size() const { return azimuths_ * rows_; }
+    int wallSize() const { return azimuths_ * rows_; }
+    int size() const { return wallSize() + static_cast<int>(bottomAzimuth_.size()); }
+    int bottomSize() const { return static_cast<int>(bottomAzimuth_.size()); }
+    bool isBottom(int k) const { return k >= wallSize(); }
     double azimuthStep() const { return azimuthStep_; } ///< rad
     double depthStep() const { return depthStep_; }     ///< m
     int index(int i, int j) const { return j * azimuths_ + i; }
     double azimuth(int k) const; ///< rad in [0, 2 pi), the patch's centre
-    double depth(int k) const;   ///< m, the patch's centre on the undeformed net
+    double depth(int k) const;   ///< m, the patch's centre on the undeformed net (the cage depth on the bottom)
+    double radius(int k) const;  ///< m from the axis: the cage radius on the wall, the ring's on the bottom
     const environment::Cage &cage() const { return cage_; }
 
 private:
@@ -88,6 +98,8 @@ private:
     int rows_{0};
     double azimuthStep_{0.0};
     double depthStep_{0.0};
+    std::vector<double> bottomAzimuth_;
+    std::vector<double> bottomRadius_;
 };
 
 /** @brief Where a camera is and where it looks. */
@@ -193,6 +205,7 @@ struct SweepPoint
     Vec3 aim{Vec3::Zero()}; ///< the net point it looks at (the camera tilts to it: tiltTowards())
     double azimuth{0.0};    ///< rad, of the net point aimed at
     double depth{0.0};      ///< m, on the undeformed net
+    bool onBottom{false};   ///< over the bottom (looking down), not along the wall
 };
 
 /** @brief The camera tilt (rad, positive down) that looks from sweep point @p p at its aim. */

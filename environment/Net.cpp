@@ -610,6 +610,45 @@ NetShape::WallPoint NetShape::wallPoint(double theta, double s) const
     return out;
 }
 
+NetShape::WallPoint NetShape::bottomPoint(double theta, double rho) const
+{
+    rho = std::clamp(rho, 0.0, cage_.radius);
+    const Eigen::Vector2d radial(std::cos(theta), std::sin(theta));
+    WallPoint out;
+    if (rigid_)
+    {
+        out.position = Vec3(cage_.center.x() + rho * radial.x(), cage_.center.y() + rho * radial.y(), cage_.depth);
+        out.inward = Vec3(0.0, 0.0, -1.0);
+        return out;
+    }
+    if (nodes_.empty())
+    {
+        const TableSample d = bottomSample(theta, rho); // D, dD/drho, dD/dtheta
+        out.position = Vec3(cage_.center.x() + rho * radial.x(), cage_.center.y() + rho * radial.y(), d.value);
+        const Eigen::Vector2d tangent(-radial.y(), radial.x());
+        const Eigen::Vector2d gradient = d.first * radial + (d.second / std::max(rho, 1e-6)) * tangent;
+        out.inward = Vec3(gradient.x(), gradient.y(), -1.0).normalized(); // up, against grad (z - D)
+        return out;
+    }
+    double a = theta / kTwoPi;
+    a -= std::floor(a);
+    const double fj = a * strips_;
+    const int j0 = std::min(static_cast<int>(std::floor(fj)), strips_ - 1);
+    const int j1 = (j0 + 1) % strips_;
+    const double w = fj - j0;
+    const double u = rho / cage_.radius;
+    out.position = (1 - w) * bottomNode(j0, u) + w * bottomNode(j1, u);
+    const double du = 1e-3;
+    const Vec3 alongRadius = (1 - w) * (bottomNode(j0, std::min(1.0, u + du)) - bottomNode(j0, std::max(0.0, u - du))) +
+                             w * (bottomNode(j1, std::min(1.0, u + du)) - bottomNode(j1, std::max(0.0, u - du)));
+    const Vec3 alongAzimuth = bottomNode(j1, std::max(u, 0.05)) - bottomNode(j0, std::max(u, 0.05));
+    Vec3 normal = alongAzimuth.cross(alongRadius); // radius out, azimuth anticlockwise, z down: points up
+    if (normal.z() > 0.0)
+        normal = -normal;
+    out.inward = normal.norm() > 1e-12 ? Vec3(normal.normalized()) : Vec3(0.0, 0.0, -1.0);
+    return out;
+}
+
 double NetShape::maxNodeDistance(const NetShape &other) const
 {
     double worst = 0.0;

@@ -172,6 +172,14 @@ public:
      */
     WallPoint wallPoint(double theta, double s) const;
 
+    /**
+     * @brief Where the piece of bottom that lies at azimuth @p theta and radius @p rho in
+     *        still water is now, and its inward (upward) normal: on the fan from the bottom's
+     *        centre to the ring (bottomNode), bilinear between strips. For the rigid net the
+     *        flat disk exactly; an envelope gives its surface at (theta, rho).
+     */
+    WallPoint bottomPoint(double theta, double rho) const;
+
     /** @brief The bottom point a fraction @p u (0: the centre, 1: the ring) of the way from the
      *         bottom's centre to strip @p j's ring node. */
     Vec3 bottomNode(int j, double u) const;

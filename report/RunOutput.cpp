@@ -195,6 +195,17 @@ json summaryJson(const MissionResult &result, const Scenario &scenario, const st
              {{"rms", rounded(c->standoffErrorRms, 1e-4)},
               {"max", rounded(c->standoffErrorMax, 1e-4)},
               {"samples", c->standoffSamples}}}};
+        if (map.grid().bottomSize() > 0)
+        {
+            int wallSeen = 0;
+            for (int k = 0; k < map.grid().wallSize(); ++k)
+                wallSeen += map.patches()[static_cast<std::size_t>(k)].seen();
+            const int wall = map.grid().wallSize();
+            summary["coverage"]["wall_fraction"] = rounded(wall > 0 ? static_cast<double>(wallSeen) / wall : 0.0, 1e-5);
+            summary["coverage"]["bottom_fraction"] =
+                rounded(static_cast<double>(map.seen() - wallSeen) / map.grid().bottomSize(), 1e-5);
+            summary["coverage"]["bottom_patches"] = map.grid().bottomSize();
+        }
     }
     if (!result.failure.empty())
         summary["failure"] = result.failure;
@@ -331,8 +342,21 @@ std::string writeRunFiles(const MissionResult &result, const Scenario &scenario,
         constexpr double kDegrees = 180.0 / 3.14159265358979323846;
         std::string patches = "azimuth_deg,depth,first_seen_t,best_standoff_m,best_incidence_deg\n";
         std::string gaps = "azimuth_deg,depth,reason\n";
+        std::string bottom = "azimuth_deg,radius_m,first_seen_t,best_standoff_m,best_incidence_deg,reason\n";
         for (int k = 0; k < map.grid().size(); ++k)
         {
+            if (map.grid().isBottom(k))
+            {
+                const coverage::PatchRecord &p = map.patches()[static_cast<std::size_t>(k)];
+                const double azimuth = map.grid().azimuth(k) * kDegrees;
+                if (p.seen())
+                    bottom += fmt::format("{:.4f},{:.4f},{:.3f},{:.4f},{:.3f},\n", azimuth, map.grid().radius(k),
+                                          p.firstSeen, p.bestStandoff, p.bestIncidence * kDegrees);
+                else
+                    bottom += fmt::format("{:.4f},{:.4f},nan,nan,nan,{}\n", azimuth, map.grid().radius(k),
+                                          coverage::toString(map.gap(k)));
+                continue;
+            }
             const coverage::PatchRecord &p = map.patches()[static_cast<std::size_t>(k)];
             const double azimuth = map.grid().azimuth(k) * kDegrees;
             const double depth = map.grid().depth(k);
@@ -345,23 +369,28 @@ std::string writeRunFiles(const MissionResult &result, const Scenario &scenario,
                 gaps += fmt::format("{:.4f},{:.4f},{}\n", azimuth, depth, coverage::toString(map.gap(k)));
             }
         }
-        std::string path = "vehicle,index,x,y,z\n";
+        std::string path = "vehicle,index,x,y,z,kind\n";
         for (std::size_t i = 0; i < c->sweeps.size() && i < result.vehicles.size(); ++i)
             for (std::size_t k = 0; k < c->sweeps[i].size(); ++k)
             {
                 const Vec3 &p = c->sweeps[i][k];
-                path += fmt::format("{},{},{:.4f},{:.4f},{:.4f}\n", result.vehicles[i].name, k, p.x(), p.y(), p.z());
+                const std::string kind =
+                    i < c->sweepKinds.size() && k < c->sweepKinds[i].size() ? c->sweepKinds[i][k] : "";
+                path += fmt::format("{},{},{:.4f},{:.4f},{:.4f},{}\n", result.vehicles[i].name, k, p.x(), p.y(), p.z(),
+                                    kind);
             }
         std::string standoff = "vehicle,t,distance_m,error_m\n";
         for (const CoverageOutcome::StandoffSample &s : c->standoff)
             if (s.vehicle < result.vehicles.size())
                 standoff += fmt::format("{},{:.3f},{:.4f},{:.4f}\n", result.vehicles[s.vehicle].name, s.time,
                                         s.distance, s.distance - map.spec().standoff);
-        for (const auto &[name, text] :
-             std::vector<std::pair<std::string, std::string>>{{"coverage.csv", patches},
-                                                              {"coverage_gaps.csv", gaps},
-                                                              {"coverage_path.csv", path},
-                                                              {"coverage_standoff.csv", standoff}})
+        std::vector<std::pair<std::string, std::string>> files{{"coverage.csv", patches},
+                                                               {"coverage_gaps.csv", gaps},
+                                                               {"coverage_path.csv", path},
+                                                               {"coverage_standoff.csv", standoff}};
+        if (map.grid().bottomSize() > 0)
+            files.emplace_back("coverage_bottom.csv", bottom);
+        for (const auto &[name, text] : files)
             if (const std::string error = writeText(dir / name, text); !error.empty())
                 return error;
     }

@@ -492,8 +492,8 @@ private:
         coverageSpecLine_ = line;
         if (!check_.map(node, "planner.coverage", line,
                         {"standoff", "speed", "camera_fov_deg", "max_incidence_deg", "depth", "standoff_tolerance",
-                         "overlap", "camera_range", "patch_size", "target", "frame_rate_hz", "pattern",
-                         "follow_weight"}))
+                         "overlap", "camera_range", "patch_size", "target", "frame_rate_hz", "pattern", "follow_weight",
+                         "bottom"}))
             return;
         coverage::CoverageSpec &s = planner.coverage;
         const int before = static_cast<int>(check_.errors().size());
@@ -525,6 +525,8 @@ private:
                 s.depthMax = (*v)[1];
             }
         }
+        if (const Node n = node["bottom"]; n.IsDefined())
+            s.bottom = check_.boolean(n, "planner.coverage.bottom", line).value_or(false);
         if (const Node n = node["pattern"]; n.IsDefined())
         {
             if (const auto v = check_.string(n, "planner.coverage.pattern", line))

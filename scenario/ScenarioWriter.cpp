@@ -142,6 +142,7 @@ void writePlanner(Writer &w, const PlannerSpec &planner)
         w.entry("frame_rate_hz", c.frameRateHz);
         w.entry("pattern", std::string(coverage::toString(c.pattern)));
         w.entry("follow_weight", planner.coverageFollowWeight);
+        w.entry("bottom", c.bottom);
         out << YAML::EndMap;
     }
     out << YAML::Key << "global" << YAML::Value << YAML::Flow << YAML::BeginMap;

@@ -42,10 +42,13 @@ constexpr double kForecastSampleS = 30.0;
 /// Currents closer than this (m/s) are the same water to the shelter search.
 constexpr double kShelterGain = 0.02;
 
-/// How far ahead of its last sweep point a vehicle's position is looked for on the sweep (points).
-constexpr std::size_t kSweepWindow = 40;
+/// How far along the sweep ahead of its last sweep point a vehicle's position is looked for (m):
+/// more than it flies between two steps, less than the way round a pass (the bottom of a pass
+/// and the bottom's first arc can be a metre apart and 16 m apart along the sweep).
+constexpr double kSweepWindowM = 3.0;
 /// A vehicle is following the net (its standoff error counts) from the first time it is this
-/// close to its sweep (m): the transit ends within the goal tolerance of the sweep's start.
+/// close to a pass of its sweep after the transit or a link (m): the transit ends within the
+/// goal tolerance of the sweep's start, and a link's end is approached across.
 constexpr double kOnSweepDistance = 0.2;
 /// Clearance a sweep point keeps beyond the planner's safety margin (m): room for the dynamic
 /// NMPC's tracking margin (0.15 m) and the NLP's chord allowance, so that the NMPC can hold it.
@@ -101,7 +104,7 @@ struct VehicleRun
     // Coverage (planner.inspection: coverage): the sweep it flies before its goals.
     SweepPhase sweepPhase{SweepPhase::None};
     std::vector<Vec3> sweep;        ///< the sweep, runs joined by links
-    std::vector<char> sweepOnNet;   ///< per sweep point: a point of a pass (1) or of a link between runs (0)
+    std::vector<char> sweepOnNet;   ///< per sweep point: on a wall pass (1), over the bottom (2), a link (0)
     std::vector<double> sweepTilts; ///< per sweep point: the camera's tilt down to its aim (rad; links: 0)
     std::size_t sweepIndex{0};      ///< the sweep point it was last nearest to
     bool following{false};          ///< it has come within kOnSweepDistance of the sweep
@@ -1146,7 +1149,7 @@ private:
                 for (const coverage::SweepPoint &p : run)
                 {
                     sweep.push_back(p.position);
-                    onNet.push_back(1);
+                    onNet.push_back(p.onBottom ? 2 : 1);
                     tilts.push_back(coverage::tiltTowards(p));
                     map->plan(coverage::facingNet(*belief, p.position, tilts.back()), *belief);
                 }
@@ -1163,6 +1166,10 @@ private:
             v.sweepTilts = tilts;
             v.sweepPhase = sweep.empty() ? SweepPhase::None : SweepPhase::Transit;
             result_.coverage->sweeps.push_back(sweep);
+            std::vector<std::string> kinds;
+            for (const char k : onNet)
+                kinds.emplace_back(k == 2 ? "bottom" : (k == 1 ? "wall" : "link"));
+            result_.coverage->sweepKinds.push_back(std::move(kinds));
         }
         coverage_ = std::move(map);
         nextFrame_ = 0.0;
@@ -1224,14 +1231,24 @@ private:
         // The nearest sweep point in a window ahead of the last one.
         std::size_t best = v.sweepIndex;
         double nearest = std::numeric_limits<double>::infinity();
-        for (std::size_t k = v.sweepIndex; k < std::min(v.sweep.size(), v.sweepIndex + kSweepWindow); ++k)
+        double along = 0.0;
+        for (std::size_t k = v.sweepIndex; k < v.sweep.size() && along <= kSweepWindowM; ++k)
+        {
+            if (k > v.sweepIndex)
+                along += (v.sweep[k] - v.sweep[k - 1]).norm();
             if (const double d = (v.believed - v.sweep[k]).norm(); d < nearest)
             {
                 nearest = d;
                 best = k;
             }
+        }
         v.sweepIndex = best;
-        v.following = v.following || nearest <= kOnSweepDistance;
+        // Following the net (its standoff error counts) from the first time within
+        // kOnSweepDistance of a pass after the transit or a link.
+        if (!v.sweepOnNet[v.sweepIndex])
+            v.following = false;
+        else if (nearest <= kOnSweepDistance)
+            v.following = true;
         if (v.sweepIndex + 1 >= v.sweep.size() && nearest <= tolerance)
             endSweep(v, t,
                      fmt::format("sweep done ({:.1f} % of the net's band seen so far)", 100.0 * coverage_->fraction()));
@@ -1309,7 +1326,9 @@ private:
             coverage_->observe(t, camera, *truthShape, occlusion);
             if (onPass && v.following)
             {
-                const double distance = truthShape->wallMargin(v.position, 0.0) + world_.cage()->netClearance;
+                const double distance = (v.sweepOnNet[v.sweepIndex] == 2 ? truthShape->bottomMargin(v.position, 0.0)
+                                                                         : truthShape->wallMargin(v.position, 0.0)) +
+                                        world_.cage()->netClearance;
                 const double e = distance - spec.standoff;
                 CoverageOutcome &c = *result_.coverage;
                 c.standoffErrorRms += e * e; // the sum of squares until finishCoverage

@@ -218,6 +218,8 @@ struct CoverageOutcome
     std::shared_ptr<const coverage::CoverageMap> map; ///< every patch: first seen, best views, why unseen
     /** Per vehicle (in order), the sweep it was given: transit excluded, links included (coverage_path.csv). */
     std::vector<std::vector<Vec3>> sweeps;
+    /** Per vehicle and sweep point: "wall" (a pass along the wall), "bottom" (over the bottom) or "link". */
+    std::vector<std::vector<std::string>> sweepKinds;
     double timeS{0.0};            ///< when the last vehicle ended its sweep (the run's end if one did not)
     double standoffErrorRms{0.0}; ///< m: the true distance to the true net minus the standoff, on the passes
     double standoffErrorMax{0.0}; ///< m, its largest magnitude

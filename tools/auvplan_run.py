@@ -383,6 +383,110 @@ def read_coverage(run_dir):
     return Coverage(_read_numbers(path, COVERAGE_COLUMNS), read_coverage_gaps(run_dir))
 
 
+#: Columns of coverage_bottom.csv (a coverage run with planner.coverage.bottom: true).
+COVERAGE_BOTTOM_COLUMNS = ("azimuth_deg", "radius_m", "first_seen_t", "best_standoff_m", "best_incidence_deg",
+                           "reason")
+
+
+def _number(text):
+    """A CSV field as a float: the literal `nan` (any case) or an empty field is NaN."""
+    text = text.strip()
+    return float(text) if text else math.nan
+
+
+class CoverageBottom:
+    """The bottom patches of a coverage run (coverage_bottom.csv): a polar grid on the undeformed
+    bottom disk (z = the cage depth) about the cage axis, rings of width dr at radius_m =
+    (j + 0.5) dr, each ring split into its own number of equal azimuth cells (deg, [0, 360),
+    atan2(y - cy, x - cx) of the cell centre). Per patch (file order): azimuth, radius,
+    first_seen_t (s), best_standoff (m), best_incidence (deg), all NaN for a patch never seen,
+    and reason: '' when seen, else why not ('unknown' for an unseen patch the file gives none).
+    Per patch too: its ring (index into rings), its azimuth width (deg) and its radial edges."""
+
+    def __init__(self, azimuth, radius, first_seen_t, best_standoff, best_incidence, reasons):
+        self.azimuth = np.asarray(azimuth, dtype=float).reshape(-1)
+        self.radius = np.asarray(radius, dtype=float).reshape(-1)
+        self.first_seen_t = np.asarray(first_seen_t, dtype=float).reshape(-1)
+        self.best_standoff = np.asarray(best_standoff, dtype=float).reshape(-1)
+        self.best_incidence = np.asarray(best_incidence, dtype=float).reshape(-1)
+        self.seen = np.isfinite(self.first_seen_t)
+        reasons = np.asarray([str(r).strip() for r in reasons] if len(reasons) else [], dtype=object)
+        self.reason = np.where(self.seen, "", np.where(reasons == "", "unknown", reasons)).astype(object)
+        # Rings: the distinct radii (to 0.1 mm, as the file rounds them), their spacing dr.
+        self.rings = np.unique(np.round(self.radius, 4)) if len(self.radius) else np.zeros(0)
+        self.ring = np.searchsorted(self.rings, np.round(self.radius, 4))
+        if len(self.rings) > 1:
+            self.dr = float(np.median(np.diff(self.rings)))
+        else:
+            self.dr = 2.0 * float(self.rings[0]) if len(self.rings) and self.rings[0] > 0 else 1.0
+        per_ring = np.bincount(self.ring, minlength=len(self.rings)) if len(self.rings) else np.zeros(0, int)
+        #: Cells of each ring, and each patch's azimuth width (deg): 360 / the cells of its ring.
+        self.ring_cells = per_ring
+        self.width = 360.0 / np.maximum(per_ring[self.ring], 1) if len(self.ring) else np.zeros(0)
+        self.radius_inner = np.maximum(self.radius - 0.5 * self.dr, 0.0)
+        self.radius_outer = self.radius + 0.5 * self.dr
+
+    def __len__(self):
+        return len(self.azimuth)
+
+    @property
+    def outer_radius(self):
+        """The disk's radius: the outer edge of the outermost ring (0 without patches)."""
+        return float(self.radius_outer.max()) if len(self) else 0.0
+
+    def area(self):
+        """Each patch's area (m^2): its annular sector."""
+        return np.radians(self.width) * 0.5 * (self.radius_outer ** 2 - self.radius_inner ** 2)
+
+    def xy(self, centre):
+        """The patch centres (n, 2) in x, y for the cage axis at centre (cx, cy)."""
+        a = np.radians(self.azimuth)
+        return np.column_stack([centre[0] + self.radius * np.cos(a), centre[1] + self.radius * np.sin(a)])
+
+    def fraction_at(self, t):
+        """Fraction of the bottom patches (counted, as summary.json counts them) first seen at or before t."""
+        if len(self) == 0:
+            return np.zeros_like(np.asarray(t, dtype=float))
+        times = np.sort(self.first_seen_t[self.seen])
+        return np.searchsorted(times, np.asarray(t, dtype=float) + 1e-9, side="right") / len(self)
+
+    def gap_counts(self):
+        """{reason: unseen patches}, the contract's reasons first (each, even at 0), then any other."""
+        counts = {reason: 0 for reason in COVERAGE_GAP_REASONS}
+        for reason in self.reason[~self.seen]:
+            counts[reason] = counts.get(reason, 0) + 1
+        return counts
+
+
+def read_coverage_bottom(run_dir):
+    """coverage_bottom.csv as a CoverageBottom, or None without one (a run that did not cover the
+    net's bottom). `nan` (any case) or an empty field is NaN; the reason is the last field."""
+    path = os.path.join(run_dir, "coverage_bottom.csv")
+    if not os.path.isfile(path):
+        return None
+    columns = [[] for _ in COVERAGE_BOTTOM_COLUMNS]
+    with open(path, encoding="utf-8") as stream:
+        header = [h.strip() for h in stream.readline().strip().split(",")]
+        if header != list(COVERAGE_BOTTOM_COLUMNS):
+            raise RunFilesError(f"{path}: header {','.join(header)}, expected {','.join(COVERAGE_BOTTOM_COLUMNS)}")
+        for number, line in enumerate(stream, start=2):
+            if not line.strip():
+                continue
+            fields = line.rstrip("\r\n").split(",")
+            if len(fields) != len(COVERAGE_BOTTOM_COLUMNS):
+                raise RunFilesError(f"{path}:{number}: {len(fields)} fields, expected {len(COVERAGE_BOTTOM_COLUMNS)} "
+                                    f"({','.join(COVERAGE_BOTTOM_COLUMNS)})")
+            try:
+                values = [_number(v) for v in fields[:-1]]
+            except ValueError as error:
+                raise RunFilesError(f"{path}:{number}: not five numbers and a reason ({error})") from error
+            if not (math.isfinite(values[0]) and math.isfinite(values[1])):
+                raise RunFilesError(f"{path}:{number}: azimuth_deg and radius_m must be numbers")
+            for column, value in zip(columns, values + [fields[-1].strip()]):
+                column.append(value)
+    return CoverageBottom(*columns)
+
+
 class Run:
     """A run directory: summary, trajectories, global paths, plans, events and the scenario."""
 

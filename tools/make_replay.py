@@ -176,17 +176,43 @@ COVERAGE_INSET = 0.05
 def coverage_patches(run_dir):
     """coverage.csv as the replay's net patches: their centres on the undeformed wall (azimuth
     deg, depth m), when each was first seen (s; None for a patch never seen) and the patch size,
-    or None when the run did not inspect the net for coverage."""
+    with "bottom" (bottom_patches) when the run covered the net's bottom too; or None when the
+    run did not inspect the net for coverage."""
     coverage = auvplan_run.read_coverage(run_dir)
     if coverage is None or not len(coverage):
         return None
     first_seen = np.round(coverage.first_seen_t, DECIMALS)
-    return {
+    out = {
         "azimuth_deg": np.round(coverage.azimuth, 4).tolist(),
         "depth": np.round(coverage.depth, DECIMALS).tolist(),
         "first_seen_t": [float(t) if np.isfinite(t) else None for t in first_seen],
         "width_deg": round(coverage.width, 6),
         "height_m": round(coverage.height, DECIMALS),
+        "inset_m": COVERAGE_INSET,
+    }
+    bottom = bottom_patches(run_dir)
+    if bottom is not None:
+        out["bottom"] = bottom
+    return out
+
+
+def bottom_patches(run_dir):
+    """coverage_bottom.csv as the replay's bottom patches: their centres on the undeformed bottom
+    disk (azimuth deg about the cage axis, radius m; the page draws them inset_m above the cage
+    depth), when each was first seen (s; None for a patch never seen) and the typical patch size
+    (m: the ring spacing and the median cell width along its ring), or None when the run did not
+    cover the net's bottom (no coverage_bottom.csv: the page data is then as without the bottom)."""
+    bottom = auvplan_run.read_coverage_bottom(run_dir)
+    if bottom is None or not len(bottom):
+        return None
+    first_seen = np.round(bottom.first_seen_t, DECIMALS)
+    along = np.radians(bottom.width) * bottom.radius
+    return {
+        "azimuth_deg": np.round(bottom.azimuth, 4).tolist(),
+        "radius_m": np.round(bottom.radius, DECIMALS).tolist(),
+        "first_seen_t": [float(t) if np.isfinite(t) else None for t in first_seen],
+        "ring_m": round(bottom.dr, DECIMALS),
+        "width_m": round(float(np.median(along)), DECIMALS),
         "inset_m": COVERAGE_INSET,
     }
 

@@ -22,7 +22,10 @@ RUN_DIR/figures/ (or --out):
 - coverage.{png,svg}, when the run inspected the net for coverage (coverage.csv): the net
   unrolled (azimuth across, depth down), each patch coloured by when it was first seen and the
   unseen ones by why (coverage_gaps.csv), the vehicles' tracks projected onto it; and the
-  covered fraction over time with the target (summary.json coverage);
+  covered fraction over time with the target (summary.json coverage); when the run covered the
+  net's bottom too (coverage_bottom.csv), the bottom from above between them (its patches as
+  annular sectors in the same colours, the cage circle) and the fraction over time of wall and
+  bottom together (with each alone);
 
 and RUN_DIR/replay.html, the 3-D replay (make_replay.py), unless --no-replay.
 
@@ -46,7 +49,7 @@ except ImportError as _error:
 matplotlib.use("Agg")
 import matplotlib.pyplot as plt  # noqa: E402
 from matplotlib import colors as mcolors  # noqa: E402
-from matplotlib.collections import LineCollection  # noqa: E402
+from matplotlib.collections import LineCollection, PolyCollection  # noqa: E402
 from matplotlib.lines import Line2D  # noqa: E402
 from matplotlib.patches import Circle, Patch, Rectangle  # noqa: E402
 from mpl_toolkits.mplot3d.art3d import Line3DCollection, Poly3DCollection  # noqa: E402
@@ -68,6 +71,8 @@ CURRENT_COLOUR = "#0f8b8d"
 COVERAGE_CMAP = "YlGnBu"
 GAP_COLOURS = {"obstacle": "#8c8c8c", "fish": "#c2a878", "out_of_reach": "#c9959d", "not_viewed": "#e6e6e6"}
 GAP_COLOUR_OTHER = "#a99cc4"  # an unseen patch coverage_gaps.csv gives no (known) reason for
+#: The bottom's patches (coverage_bottom.csv) as annular sectors: their arcs in steps of at most this (deg).
+BOTTOM_ARC_STEP_DEG = 6
 #: Arrows of the current across the widest side of a 2-D panel; the fastest the current gets
 #: (profile and tide) is drawn this fraction of their spacing long, every arrow to that scale.
 CURRENT_ARROWS, CURRENT_FILL = 7, 0.8
@@ -643,22 +648,100 @@ def _unrolled_track(path, centre):
     return np.insert(azimuth, wraps, np.nan), np.insert(depth, wraps, np.nan)
 
 
-def coverage_figure(run, coverage):
+def _bottom_polygons(bottom, centre):
+    """The bottom patches as annular sectors in x-y about the cage axis at centre: one (k, 2)
+    vertex array per patch (file order), the arcs in steps of at most BOTTOM_ARC_STEP_DEG. Built
+    a ring at a time (every cell of a ring has the same shape), so that thousands are quick."""
+    polygons = [None] * len(bottom)
+    for ring in range(len(bottom.rings)):
+        index = np.flatnonzero(bottom.ring == ring)
+        if not len(index):
+            continue
+        width = float(bottom.width[index[0]])
+        steps = int(np.clip(np.ceil(width / BOTTOM_ARC_STEP_DEG), 2, 360 // BOTTOM_ARC_STEP_DEG))
+        s = np.linspace(-0.5, 0.5, steps + 1)
+        angles = np.radians(bottom.azimuth[index, None] + width * s[None, :])  # (n, steps + 1)
+        outer = float(bottom.radius_outer[index[0]])
+        inner = float(bottom.radius_inner[index[0]])
+        radii = np.concatenate([np.full(steps + 1, outer), np.full(steps + 1, inner)])
+        angles = np.concatenate([angles, angles[:, ::-1]], axis=1)
+        verts = np.stack([centre[0] + radii * np.cos(angles), centre[1] + radii * np.sin(angles)], axis=2)
+        for k, i in enumerate(index):
+            polygons[i] = verts[k]
+    return polygons
+
+
+def _bottom_panel(ax, run, bottom, centre, cmap, norm, colours_of):
+    """The net's bottom from above (x across, y up, equal aspect): each patch an annular sector
+    coloured by when it was first seen (cmap, norm: those of the wall) or by why it never was
+    (colours_of), the cage circle, the vehicles' tracks faintly. Returns the bottom's covered %."""
+    polygons = _bottom_polygons(bottom, centre)
+    seen = np.flatnonzero(bottom.seen)
+    unseen = np.flatnonzero(~bottom.seen)
+    if len(seen):
+        patches = PolyCollection([polygons[i] for i in seen], array=bottom.first_seen_t[seen], cmap=cmap,
+                                 norm=norm, edgecolors="face", linewidths=0.3, rasterized=True, zorder=1)
+        ax.add_collection(patches)
+    counts = bottom.gap_counts()
+    reasons = [r for r in counts if counts[r] or r in auvplan_run.COVERAGE_GAP_REASONS]
+    if len(unseen):
+        faces = [colours_of(r) for r in bottom.reason[unseen]]
+        ax.add_collection(PolyCollection([polygons[i] for i in unseen], facecolors=faces, edgecolors=faces,
+                                         linewidths=0.3, rasterized=True, zorder=1))
+    handles = [Patch(fc=colours_of(r), ec="0.4", lw=0.5, label=f"not seen: {r.replace('_', ' ')} ({counts[r]})")
+               for r in reasons]
+    cage = run.scenario.cage
+    radius = cage["radius"] if cage else bottom.outer_radius
+    ax.add_patch(Circle((centre[0], centre[1]), radius, fill=False, ec="k", lw=0.9, ls="--", zorder=4))
+    handles.append(Line2D([], [], color="k", lw=0.9, ls="--", label=f"cage (radius {radius:g} m)"))
+    for v in run.vehicles:
+        if len(v.path) >= 2:
+            path = _subsample(v.path)
+            ax.plot(path[:, 0], path[:, 1], color=v.colour, lw=0.6, alpha=0.6, zorder=3)
+    reach = max(radius, bottom.outer_radius) * 1.06
+    ax.set_xlim(centre[0] - reach, centre[0] + reach)
+    ax.set_ylim(centre[1] - reach, centre[1] + reach)
+    ax.set_aspect("equal")
+    ax.set_xlabel(AXIS_LABELS[0])
+    ax.set_ylabel(AXIS_LABELS[1])
+    ax.grid(True, lw=0.3, alpha=0.5)
+    ax.legend(handles=handles, loc="upper center", bbox_to_anchor=(0.5, -0.13), ncol=2, fontsize=8, frameon=False)
+    percent = 100.0 * float(bottom.seen.sum()) / max(len(bottom), 1)
+    ax.set_title(f"the bottom from above: {percent:.1f} % covered\n({int(bottom.seen.sum())} of {len(bottom)} "
+                 f"patches, rings {bottom.dr:.3g} m, at {cage['depth'] if cage else 0.0:g} m)", fontsize=10)
+    return percent
+
+
+def coverage_figure(run, coverage, bottom=None):
     """Net-inspection coverage (coverage.csv, coverage_gaps.csv, summary.json coverage). Left: the
     net unrolled (azimuth across, depth down), each patch coloured by when it was first seen,
     unseen ones by why (their counts in the legend), the vehicles' tracks projected onto it.
-    Right: the covered fraction over time (every patch has the same area) and the target."""
+    Right: the covered fraction over time (every patch has the same area) and the target.
+
+    With the net's bottom (bottom: a CoverageBottom; None reads RUN_DIR/coverage_bottom.csv,
+    False leaves it out) a middle panel shows it from above in the same colours, and the
+    fraction over time counts the wall's and the bottom's patches together, as summary.json's
+    coverage fraction does. Without a bottom the figure is the wall's alone."""
     summary = run.summary.get("coverage") or {}
     cage = run.scenario.cage
     centre = cage["center"] if cage else np.zeros(2)
-    fig, (net, over_time) = plt.subplots(1, 2, figsize=(15, 5.6), layout="constrained",
-                                         gridspec_kw={"width_ratios": [3.4, 1]})
+    if bottom is None:
+        bottom = auvplan_run.read_coverage_bottom(run.dir)
+    if bottom is not None and bottom is not False and len(bottom):
+        fig, (net, floor, over_time) = plt.subplots(1, 3, figsize=(20, 5.8), layout="constrained",
+                                                    gridspec_kw={"width_ratios": [3.4, 1.5, 1]})
+    else:
+        bottom = None
+        fig, (net, over_time) = plt.subplots(1, 2, figsize=(15, 5.6), layout="constrained",
+                                             gridspec_kw={"width_ratios": [3.4, 1]})
     az_edges, depth_edges = coverage.azimuth_edges, coverage.depth_edges
     seen_t = np.ma.masked_invalid(coverage.grid(coverage.first_seen_t))
     t_top = max(run.t_end, float(np.nanmax(coverage.first_seen_t)) if coverage.seen.any() else 0.0, 1e-3)
+    if bottom is not None and bottom.seen.any():
+        t_top = max(t_top, float(np.nanmax(bottom.first_seen_t)))
     mesh = net.pcolormesh(az_edges, depth_edges, seen_t, cmap=COVERAGE_CMAP, vmin=0.0, vmax=t_top,
                           shading="flat", rasterized=True, zorder=1)
-    bar = fig.colorbar(mesh, ax=net, pad=0.01, fraction=0.04)
+    bar = fig.colorbar(mesh, ax=net if bottom is None else [net, floor], pad=0.01, fraction=0.04)
     bar.set_label("first seen (s)")
     counts = coverage.gap_counts()
     reasons = [r for r in counts if counts[r] or r in auvplan_run.COVERAGE_GAP_REASONS]
@@ -692,10 +775,27 @@ def coverage_figure(run, coverage):
     net.set_title(f"the net unrolled: {int(coverage.seen.sum())} of {len(coverage)} patches seen "
                   f"({coverage.width:.3g} deg x {coverage.height:.3g} m each)", fontsize=10)
 
-    times = np.sort(coverage.first_seen_t[coverage.seen])
-    t = np.concatenate([[0.0], times, [t_top]])
-    fraction = 100.0 * coverage.fraction_at(t)
-    over_time.step(t, fraction, where="post", color="tab:green", lw=1.4, label="covered")
+    wall_final = 100.0 * float(coverage.seen.sum()) / max(len(coverage), 1)
+    if bottom is None:
+        times = np.sort(coverage.first_seen_t[coverage.seen])
+        t = np.concatenate([[0.0], times, [t_top]])
+        fraction = 100.0 * coverage.fraction_at(t)
+        over_time.step(t, fraction, where="post", color="tab:green", lw=1.4, label="covered")
+        final = wall_final
+    else:
+        bottom_final = _bottom_panel(floor, run, bottom, centre, mesh.cmap, mesh.norm,
+                                     lambda r: GAP_COLOURS.get(r, GAP_COLOUR_OTHER))
+        # Wall and bottom together: every patch counts once, as summary.json's fraction counts them.
+        times = np.sort(np.concatenate([coverage.first_seen_t[coverage.seen], bottom.first_seen_t[bottom.seen]]))
+        total = max(len(coverage) + len(bottom), 1)
+        t = np.concatenate([[0.0], times, [t_top]])
+        fraction = 100.0 * np.searchsorted(times, t + 1e-9, side="right") / total
+        over_time.step(t, fraction, where="post", color="tab:green", lw=1.4, label="covered (wall + bottom)")
+        over_time.step(t, 100.0 * coverage.fraction_at(t), where="post", color="tab:blue", lw=0.9, ls="--",
+                       label=f"wall ({wall_final:.1f} %)")
+        over_time.step(t, 100.0 * bottom.fraction_at(t), where="post", color="tab:brown", lw=0.9, ls="-.",
+                       label=f"bottom ({bottom_final:.1f} %)")
+        final = 100.0 * float(coverage.seen.sum() + bottom.seen.sum()) / total
     target = summary.get("target")
     if target is not None:
         over_time.axhline(100.0 * float(target), color="0.3", lw=1.0, ls="--",
@@ -703,7 +803,6 @@ def coverage_figure(run, coverage):
     if summary.get("target_time_s") is not None:
         over_time.axvline(float(summary["target_time_s"]), color="0.3", lw=0.8, ls=":",
                           label=f"target reached at {float(summary['target_time_s']):.1f} s")
-    final = 100.0 * float(coverage.seen.sum()) / max(len(coverage), 1)
     over_time.set_xlim(0.0, t_top)
     over_time.set_ylim(0.0, 100.0)
     over_time.set_xlabel("t [s]")
@@ -712,12 +811,15 @@ def coverage_figure(run, coverage):
     over_time.grid(True, lw=0.3, alpha=0.5)
     over_time.legend(fontsize=8, loc="lower right", frameon=False)
     parts = [f"{run.name}: net-inspection coverage {final:.1f} %"]
+    if bottom is not None:
+        parts[0] += f" (wall {wall_final:.1f} %, bottom {bottom_final:.1f} %)"
     if summary.get("time_s") is not None:
         parts.append(f"in {float(summary['time_s']):.1f} s")
     error = summary.get("standoff_error_m") or {}
     if "rms" in error:
         parts.append(f"standoff error rms {float(error['rms']):.2f} m, max {float(error.get('max', np.nan)):.2f} m")
-    fig.suptitle(", ".join(parts) + " (coverage.csv, summary.json)", fontsize=10)
+    files = "coverage.csv, summary.json" if bottom is None else "coverage.csv, coverage_bottom.csv, summary.json"
+    fig.suptitle(", ".join(parts) + f" ({files})", fontsize=10)
     return fig
 
 

@@ -118,6 +118,42 @@ TEST(Coverage, AnEnvelopesWallPointIsItsSurfaceAtThatAzimuthAndDepth)
         }
 }
 
+TEST(Coverage, TheBottomsPatchesHaveAboutEqualAreasAndItsPointsLookUp)
+{
+    CoverageSpec s = spec();
+    s.bottom = true;
+    const Cage c = cage(10.0, 8.0);
+    const PatchGrid grid(c, s);
+    EXPECT_EQ(grid.wallSize(), PatchGrid(c, spec()).size());
+    ASSERT_GT(grid.bottomSize(), 0);
+    // Equal areas: the disk's area over the number of patches is about a patch's nominal area.
+    EXPECT_NEAR(kPi * 100.0 / grid.bottomSize(), 0.25, 0.02);
+    for (int k = grid.wallSize(); k < grid.size(); ++k)
+    {
+        EXPECT_TRUE(grid.isBottom(k));
+        EXPECT_LT(grid.radius(k), 10.0);
+        EXPECT_EQ(grid.depth(k), 8.0);
+    }
+    const auto rigid = NetShape::rigid(c);
+    const auto bp = rigid->bottomPoint(1.0, 4.0);
+    EXPECT_NEAR((bp.position - Vec3(2.0 + 4.0 * std::cos(1.0), -1.0 + 4.0 * std::sin(1.0), 8.0)).norm(), 0.0, 1e-12);
+    EXPECT_NEAR(bp.inward.z(), -1.0, 1e-12);
+    Cage d = c;
+    d.net = environment::NetSpec{};
+    environment::NetFlow flow;
+    flow.speed = 0.3;
+    const auto net = NetShape::solve(d, flow);
+    for (double a = 0.2; a < 2 * kPi; a += 0.7)
+        for (double r = 0.5; r < 10.0; r += 2.0)
+        {
+            const auto p = net->bottomPoint(a, r);
+            EXPECT_LT(p.inward.z(), -0.5) << a << " " << r; // up, nearly
+            EXPECT_NEAR(p.inward.norm(), 1.0, 1e-9);
+            EXPECT_LT(p.position.z(), 8.0 + 1e-9); // the bottom lifts, never sinks
+        }
+    EXPECT_LT(net->bottomPoint(kPi, 9.5).position.z(), 8.0 - 0.02); // the upstream side lifts
+}
+
 TEST(Coverage, AViewCountsOnlyInTheFieldInTheBandAndAtLowIncidence)
 {
     const CoverageSpec s = spec(); // standoff 1.5 +- 0.5, fov 60 x 45, incidence 30

@@ -850,7 +850,7 @@ TEST(ScenarioLoader, CoverageLoadsValidatesAndRoundTrips)
     // The extensions, written back and read again.
     const std::string extended = with("    depth: [1, 4]\n",
                                       "    depth: [1, 4]\n    overlap: 0.3\n    target: 0.9\n    pattern: circles\n"
-                                      "    standoff_tolerance: 0.4\n    follow_weight: 20\n",
+                                      "    standoff_tolerance: 0.4\n    follow_weight: 20\n    bottom: true\n",
                                       kCoverage);
     const LoadResult e = loadScenarioText(extended, "x.yaml");
     ASSERT_TRUE(e.ok()) << e.errorText();
@@ -863,6 +863,8 @@ TEST(ScenarioLoader, CoverageLoadsValidatesAndRoundTrips)
     EXPECT_DOUBLE_EQ(q.coverage.standoffTolerance, 0.4);
     EXPECT_DOUBLE_EQ(q.coverageFollowWeight, 20.0);
     EXPECT_EQ(q.coverage.pattern, coverage::Pattern::Circles);
+    EXPECT_TRUE(q.coverage.bottom);
+    EXPECT_FALSE(p.coverage.bottom);
     EXPECT_DOUBLE_EQ(q.coverage.depthMax, 4.0);
 
     // Errors name the key and its line.

@@ -9,6 +9,7 @@
 #include <algorithm>
 #include <cmath>
 #include <string>
+#include <vector>
 
 namespace auvplan::mission
 {
@@ -82,6 +83,30 @@ TEST(CoverageMission, OneVehicleCoversTheWallThenFliesItsGoal)
                                   [](const MissionEvent &e)
                                   { return e.type == EventType::Coverage && e.detail.rfind("sweep done", 0) == 0; });
     EXPECT_TRUE(done);
+}
+
+TEST(CoverageMission, TheBottomIsCoveredAfterTheWallWhenAsked)
+{
+    const MissionResult r = fly(cage("", ", bottom: true"));
+    ASSERT_TRUE(r.coverage && r.coverage->map);
+    const coverage::CoverageMap &map = *r.coverage->map;
+    ASSERT_GT(map.grid().bottomSize(), 0);
+    int bottomSeen = 0;
+    for (int k = map.grid().wallSize(); k < map.grid().size(); ++k)
+        bottomSeen += map.patches()[static_cast<std::size_t>(k)].seen();
+    EXPECT_GE(static_cast<double>(bottomSeen) / map.grid().bottomSize(), 0.95);
+    EXPECT_GE(map.fraction(), 0.95);
+    EXPECT_TRUE(r.success) << r.failure;
+    EXPECT_FALSE(r.vehicles[0].collided);
+    EXPECT_LT(r.coverage->standoffErrorMax, 0.3); // over the bottom too, measured against the bottom
+    // The bottom is seen looking down: most of it nearly straight on.
+    std::vector<double> incidence;
+    for (int k = map.grid().wallSize(); k < map.grid().size(); ++k)
+        if (map.patches()[static_cast<std::size_t>(k)].seen())
+            incidence.push_back(map.patches()[static_cast<std::size_t>(k)].bestIncidence);
+    ASSERT_FALSE(incidence.empty());
+    std::nth_element(incidence.begin(), incidence.begin() + incidence.size() / 2, incidence.end());
+    EXPECT_LT(incidence[incidence.size() / 2], 15.0 * M_PI / 180.0);
 }
 
 TEST(CoverageMission, TwoVehiclesSplitTheNetBySectorAndFinishSooner)

@@ -3,7 +3,8 @@
 a synthetic run directory with every kind of object (cage, sphere, box, the three motion
 models, points of interest, two vehicles, per-cycle planning times; and, in variants, a
 water current with a profile, a tide and a random variation, or net-inspection coverage of a
-small cage) and a hand-made `auvplan bench nmpc --json` file.
+small cage, its wall and, in another variant, its bottom) and a hand-made `auvplan bench nmpc
+--json` file.
 
     test_plot_tools.py --source SOURCE_DIR     (run by ctest: tests/tools/CMakeLists.txt)
 """
@@ -22,6 +23,7 @@ import tempfile
 import unittest
 
 import numpy as np
+from matplotlib.colors import to_rgba as mcolors_to_rgba
 
 SOURCE_DIR = None
 
@@ -162,6 +164,66 @@ def write_synthetic_coverage(directory, patch=0.5, radius=5.0, depth=4.0, t_end=
     with open(path, "w") as f:
         json.dump(summary, f)
     return tuple(np.array(values) for values in out)
+
+
+#: Why the synthetic bottom leaves patches unseen: (reason, azimuth from, to (deg), radius from, to (m)).
+COVERAGE_BOTTOM_GAPS = (("fish", 0, 360, 0.0, 1.0), ("obstacle", 90, 120, 2.0, 5.0), ("out_of_reach", 0, 45, 4.0, 5.0),
+                        ("not_viewed", 300, 330, 1.0, 5.0))
+#: How the synthetic bottom spells the unseen values (the reader must take each).
+NAN_SPELLINGS = ("nan", "NaN", "", "-nan")
+
+
+def bottom_grid(radius=5.0, ring=0.5, cell=0.5):
+    """The polar grid of the bottom disk as `auvplan run` lays it out: rings at (j + 0.5) ring,
+    each split into round(2 pi r / cell) (at least 1) equal cells; (azimuths, radii) of the
+    cell centres, ring by ring."""
+    azimuths, radii = [], []
+    for j in range(int(round(radius / ring))):
+        r = (j + 0.5) * ring
+        cells = max(1, int(round(2 * math.pi * r / cell)))
+        azimuths += list((np.arange(cells) + 0.5) * 360.0 / cells)
+        radii += [r] * cells
+    return np.array(azimuths), np.array(radii)
+
+
+def write_synthetic_bottom(directory, radius=5.0, t_end=20.0):
+    """coverage_bottom.csv of a run that covered the net's bottom (planner.coverage.bottom: true)
+    as `auvplan run` writes it, unseen in the COVERAGE_BOTTOM_GAPS regions (their values spelt
+    in each of NAN_SPELLINGS), and summary.json's coverage counting wall (coverage.csv, written
+    first by write_synthetic_coverage) and bottom together. Returns (azimuths, radii, first_seen
+    (NaN unseen), reasons ('' seen)), one per bottom patch in file order."""
+    azimuths, radii = bottom_grid(radius)
+    first_seen, reasons = [], []
+    with open(os.path.join(directory, "coverage_bottom.csv"), "w") as f:
+        f.write("azimuth_deg,radius_m,first_seen_t,best_standoff_m,best_incidence_deg,reason\n")
+        for k, (a, r) in enumerate(zip(azimuths, radii)):
+            reason = next((g for g, a0, a1, r0, r1 in COVERAGE_BOTTOM_GAPS if a0 <= a < a1 and r0 <= r < r1), "")
+            if reason:
+                nan = NAN_SPELLINGS[k % len(NAN_SPELLINGS)]
+                f.write(f"{a:.4f},{r:.4f},{nan},{nan},{nan},{reason}\n")
+                t = math.nan
+            else:
+                t = round(t_end * (0.3 + 0.6 * a / 360.0) * (1.0 - 0.02 * r), 3)
+                f.write(f"{a:.4f},{r:.4f},{t:.3f},{1.5 + 0.01 * r:.3f},{5.0 + a % 20:.2f},\n")
+            first_seen.append(t)
+            reasons.append(reason)
+    path = os.path.join(directory, "summary.json")
+    with open(path) as f:
+        summary = json.load(f)
+    wall = auvplan_run_module().read_coverage(directory)
+    cov = summary["coverage"]
+    bottom_seen = sum(1 for r in reasons if not r)
+    patches, seen = len(wall) + len(reasons), int(wall.seen.sum()) + bottom_seen
+    cov.update({"wall_fraction": float(wall.seen.mean()), "bottom_fraction": bottom_seen / len(reasons),
+                "bottom_patches": len(reasons), "fraction": seen / patches, "patches": patches, "seen": seen,
+                "gaps": {g: cov["gaps"].get(g, 0) + reasons.count(g) for g in cov["gaps"]}})
+    with open(path, "w") as f:
+        json.dump(summary, f)
+    return azimuths, radii, np.array(first_seen), np.array(reasons)
+
+
+def auvplan_run_module():
+    return importlib.import_module("auvplan_run")
 
 
 def tools_python(script, *args):
@@ -362,6 +424,195 @@ class PlotRun(unittest.TestCase):
             import matplotlib.pyplot as plt
             plt.close(fig)
 
+    def test_a_run_with_the_bottom_reads_back(self):
+        import auvplan_run
+        write_synthetic_run(self.dir, with_cycles=False, scenario=SCENARIO_SMALL_CAGE)
+        write_synthetic_coverage(self.dir)
+        self.assertIsNone(auvplan_run.read_coverage_bottom(self.dir))  # no coverage_bottom.csv: no bottom
+        azimuths, radii, first_seen, reasons = write_synthetic_bottom(self.dir)
+        bottom = auvplan_run.read_coverage_bottom(self.dir)
+        self.assertEqual(len(bottom), len(azimuths))
+        np.testing.assert_allclose(bottom.azimuth, azimuths, atol=1e-4)
+        np.testing.assert_allclose(bottom.radius, radii)
+        # Ten rings 0.5 m apart, each with its own number of cells (about 0.5 m wide).
+        np.testing.assert_allclose(bottom.rings, (np.arange(10) + 0.5) * 0.5)
+        self.assertAlmostEqual(bottom.dr, 0.5)
+        self.assertEqual(list(bottom.ring_cells), [3, 9, 16, 22, 28, 35, 41, 47, 53, 60])
+        self.assertEqual(len(bottom), 314)
+        np.testing.assert_allclose(bottom.width, 360.0 / bottom.ring_cells[bottom.ring])
+        self.assertEqual(bottom.radius_inner.min(), 0.0)
+        self.assertAlmostEqual(bottom.outer_radius, 5.0)
+        self.assertAlmostEqual(float(bottom.area().sum()), math.pi * 25.0)  # the sectors tile the disk
+        np.testing.assert_allclose(bottom.xy([1.0, -2.0])[0],
+                                   [1 + 0.25 * math.cos(math.radians(60)), -2 + 0.25 * math.sin(math.radians(60))],
+                                   atol=1e-6)
+        # Every spelling of nan: unseen, with NaN in every measured field, and the reason of the file.
+        unseen = np.isnan(first_seen)
+        self.assertTrue(unseen.any() and not unseen.all())
+        np.testing.assert_array_equal(bottom.seen, ~unseen)
+        np.testing.assert_allclose(bottom.first_seen_t[~unseen], first_seen[~unseen])
+        for values in (bottom.first_seen_t, bottom.best_standoff, bottom.best_incidence):
+            self.assertTrue(np.isnan(values[unseen]).all())
+            self.assertTrue(np.isfinite(values[~unseen]).all())
+        self.assertEqual(list(bottom.reason), list(reasons))
+        counts = bottom.gap_counts()
+        self.assertEqual(counts, {r: list(reasons).count(r) for r in auvplan_run.COVERAGE_GAP_REASONS})
+        self.assertEqual(counts["fish"], 3 + 9)  # the two inner rings
+        self.assertAlmostEqual(float(bottom.fraction_at(1e9)), (~unseen).mean())
+        self.assertEqual(float(bottom.fraction_at(-1.0)), 0.0)
+        # The wall reads as before, the bottom beside it.
+        self.assertEqual(len(auvplan_run.read_coverage(self.dir)), 63 * 8)
+        # An unseen patch without a reason is 'unknown'; a seen one has none whatever the field says.
+        path = os.path.join(self.dir, "coverage_bottom.csv")
+        with open(path, "w") as f:
+            f.write("azimuth_deg,radius_m,first_seen_t,best_standoff_m,best_incidence_deg,reason\r\n"
+                    "60.0000,0.2500,nan,nan,nan,\r\n180.0000,0.2500,3.5,1.5,10,fish\r\n"
+                    "300.0000,0.2500,NAN,,nan,fish\r\n")
+        bottom = auvplan_run.read_coverage_bottom(path.rsplit(os.sep, 1)[0])
+        self.assertEqual(list(bottom.reason), ["unknown", "", "fish"])
+        self.assertAlmostEqual(bottom.dr, 0.5)  # one ring: as wide as twice its radius
+        # Another header, or a row that is not five numbers and a reason, is refused.
+        for text, message in (("azimuth_deg,depth,first_seen_t\n1,2,3\n", "header"),
+                              ("azimuth_deg,radius_m,first_seen_t,best_standoff_m,best_incidence_deg,reason\n"
+                               "1,2,3,4\n", ":2: 4 fields"),
+                              ("azimuth_deg,radius_m,first_seen_t,best_standoff_m,best_incidence_deg,reason\n"
+                               "1,2,soon,4,5,\n", ":2: not five numbers")):
+            with open(path, "w") as f:
+                f.write(text)
+            with self.assertRaises(auvplan_run.RunFilesError) as caught:
+                auvplan_run.read_coverage_bottom(self.dir)
+            self.assertIn(message, str(caught.exception))
+
+    def _coverage_axes(self, fig):
+        """The panels of a coverage figure (less the colour bar): net, [bottom,] over time."""
+        return [ax for ax in fig.axes if ax.get_label() != "<colorbar>"]
+
+    def test_coverage_figure_with_the_bottom_panel(self):
+        import auvplan_run
+        from matplotlib.collections import PolyCollection, QuadMesh
+        from matplotlib.patches import Circle
+        plot_run = importlib.import_module("plot_run")
+        write_synthetic_run(self.dir, with_cycles=False, scenario=SCENARIO_SMALL_CAGE)
+        _, _, wall_seen, _ = write_synthetic_coverage(self.dir)
+        run = auvplan_run.Run(self.dir)
+        # Without coverage_bottom.csv: the wall's figure alone, two panels and the colour bar.
+        fig = plot_run.coverage_figure(run, auvplan_run.read_coverage(self.dir))
+        try:
+            self.assertEqual(len(fig.axes), 3)
+            self.assertEqual(len(self._coverage_axes(fig)), 2)
+            self.assertEqual(tuple(fig.get_size_inches()), (15.0, 5.6))
+            self.assertNotIn("bottom", fig._suptitle.get_text())
+            self.assertEqual([t.get_text() for t in fig.axes[1].get_legend().get_texts()][0], "covered")
+        finally:
+            import matplotlib.pyplot as plt
+            plt.close(fig)
+
+        _, _, first_seen, reasons = write_synthetic_bottom(self.dir)
+        run = auvplan_run.Run(self.dir)
+        wall = auvplan_run.read_coverage(self.dir)
+        fig = plot_run.coverage_figure(run, wall)  # reads coverage_bottom.csv itself
+        try:
+            net, floor, over_time = self._coverage_axes(fig)
+            self.assertEqual(net.get_xlim(), (0.0, 360.0))
+            # The bottom from above: x across, y up, to scale, the cage circle about (1, -2).
+            self.assertEqual(floor.get_aspect(), 1.0)
+            self.assertEqual((floor.get_xlabel(), floor.get_ylabel()), ("x (north) [m]", "y (east) [m]"))
+            circles = [p for p in floor.patches if isinstance(p, Circle)]
+            self.assertEqual(len(circles), 1)
+            self.assertEqual((tuple(circles[0].center), circles[0].radius), ((1.0, -2.0), 5.0))
+            # Two collections, seen and unseen, not a patch each: one annular sector per patch.
+            polys = [c for c in floor.collections if isinstance(c, PolyCollection)]
+            self.assertEqual(len(polys), 2)
+            self.assertEqual(sum(len(c.get_paths()) for c in polys), 314)
+            unseen = np.isnan(first_seen)
+            seen_sectors, gap_sectors = polys
+            np.testing.assert_allclose(seen_sectors.get_array(), first_seen[~unseen])
+            # The same colours as the wall: its colour map and its scale of time.
+            (mesh, _), = [[c for c in net.collections if isinstance(c, QuadMesh)]]
+            self.assertIs(seen_sectors.cmap, mesh.cmap)
+            self.assertEqual((seen_sectors.norm.vmin, seen_sectors.norm.vmax), (mesh.norm.vmin, mesh.norm.vmax))
+            expect = [mcolors_to_rgba(plot_run.GAP_COLOURS[r]) for r in reasons[unseen]]
+            np.testing.assert_allclose(gap_sectors.get_facecolors(), expect)
+            # The sectors tile the disk: their areas (shoelace) add up to pi R^2, inside the circle.
+            area = 0.0
+            for path in seen_sectors.get_paths() + gap_sectors.get_paths():
+                x, y = path.vertices[:, 0], path.vertices[:, 1]
+                area += 0.5 * abs(np.dot(x, np.roll(y, 1)) - np.dot(y, np.roll(x, 1)))
+                self.assertLessEqual(np.hypot(x - 1.0, y + 2.0).max(), 5.0 + 1e-9)
+            self.assertAlmostEqual(area, math.pi * 25.0, delta=0.01 * math.pi * 25.0)
+            labels = [t.get_text() for t in floor.get_legend().get_texts()]
+            for reason in auvplan_run.COVERAGE_GAP_REASONS:
+                self.assertIn(f"not seen: {reason.replace('_', ' ')} ({list(reasons).count(reason)})", labels)
+            bottom_percent = 100.0 * (~unseen).mean()
+            self.assertIn(f"{bottom_percent:.1f} % covered", floor.get_title())
+            # The fraction over time counts wall and bottom together, as summary.json's fraction does.
+            with open(os.path.join(self.dir, "summary.json")) as f:
+                summary = json.load(f)["coverage"]
+            final = 100.0 * summary["fraction"]
+            seen_both = (~np.isnan(wall_seen)).sum() + (~unseen).sum()
+            self.assertAlmostEqual(final, 100.0 * seen_both / (63 * 8 + 314))
+            self.assertEqual(over_time.get_title(), f"covered {final:.1f} %")
+            curve, wall_curve, bottom_curve = over_time.get_lines()[:3]
+            self.assertAlmostEqual(float(curve.get_ydata()[-1]), final)
+            self.assertEqual(float(curve.get_ydata()[0]), 0.0)
+            self.assertAlmostEqual(float(wall_curve.get_ydata()[-1]), 100.0 * summary["wall_fraction"])
+            self.assertAlmostEqual(float(bottom_curve.get_ydata()[-1]), 100.0 * summary["bottom_fraction"])
+            self.assertTrue(np.all(np.diff(curve.get_ydata()) >= 0))
+            legend = [t.get_text() for t in over_time.get_legend().get_texts()]
+            self.assertIn("covered (wall + bottom)", legend)
+            self.assertIn("target 60 %", legend)
+            self.assertIn(f"bottom {bottom_percent:.1f} %", fig._suptitle.get_text())
+            self.assertIn("coverage_bottom.csv", fig._suptitle.get_text())
+        finally:
+            import matplotlib.pyplot as plt
+            plt.close(fig)
+        # bottom=False: the wall's figure alone even with the file.
+        fig = plot_run.coverage_figure(run, wall, bottom=False)
+        try:
+            self.assertEqual(len(self._coverage_axes(fig)), 2)
+        finally:
+            plt.close(fig)
+
+    def test_a_run_with_the_bottom_gets_the_bottom_panel_written(self):
+        from matplotlib import image as mpimg
+        write_synthetic_run(self.dir, with_cycles=False, scenario=SCENARIO_SMALL_CAGE)
+        write_synthetic_coverage(self.dir)
+        result = tools_main("plot_run.py", self.dir, "--no-replay", "--no-time-panels", "--formats", "png")
+        self.assertEqual(result.returncode, 0, result.stderr)
+        figure = os.path.join(self.dir, "figures", "coverage.png")
+        self.assertEqual(mpimg.imread(figure).shape[:2], (560, 1500))  # the wall's figure, as before
+        write_synthetic_bottom(self.dir)
+        result = tools_main("plot_run.py", self.dir, "--no-replay", "--no-time-panels", "--formats", "png,svg")
+        self.assertEqual(result.returncode, 0, result.stderr)
+        self.assertEqual(mpimg.imread(figure).shape[:2], (580, 2000))  # with the bottom's panel
+        self.assertGreater(os.path.getsize(os.path.join(self.dir, "figures", "coverage.svg")), 10000)
+        # A coverage_bottom.csv with another header is refused, not drawn wrong.
+        with open(os.path.join(self.dir, "coverage_bottom.csv"), "w") as f:
+            f.write("azimuth_deg,depth,reason\n0,1,fish\n")
+        result = tools_main("plot_run.py", self.dir, "--no-replay", "--no-time-panels", "--formats", "png")
+        self.assertEqual(result.returncode, 2)
+        self.assertIn("coverage_bottom.csv: header", result.stderr)
+
+    def test_the_bottom_of_a_large_cage_is_quick(self):
+        """About 8,000 bottom patches (a 25 m cage) draw as two collections, in seconds."""
+        import time
+        import auvplan_run
+        plot_run = importlib.import_module("plot_run")
+        scenario = SCENARIO.replace("cage: {center: [0, 0], radius: 11, depth: 9, net_clearance: 0.5}",
+                                    "cage: {center: [0, 0], radius: 25, depth: 4, net_clearance: 0.5}")
+        write_synthetic_run(self.dir, with_cycles=False, scenario=scenario)
+        write_synthetic_coverage(self.dir, radius=25.0)
+        azimuths, _, _, _ = write_synthetic_bottom(self.dir, radius=25.0)
+        self.assertGreater(len(azimuths), 7500)
+        started = time.monotonic()
+        run = auvplan_run.Run(self.dir)
+        fig = plot_run.coverage_figure(run, auvplan_run.read_coverage(self.dir))
+        written = plot_run.save(fig, self.dir, "coverage", ("png", "svg"), 100)
+        elapsed = time.monotonic() - started
+        self.assertEqual(len(written), 2)
+        self.assertLess(elapsed, 30.0, f"{len(azimuths)} bottom patches took {elapsed:.1f} s")
+        self.assertLess(os.path.getsize(os.path.join(self.dir, "coverage.svg")), 3e6)  # rasterized, not 8,000 paths
+
     def test_without_per_cycle_planning_time_a_note_says_what_is_missing(self):
         write_synthetic_run(self.dir, with_cycles=False)
         result = tools_main("plot_run.py", self.dir, "--no-replay", "--no-time-panels", "--formats", "png")
@@ -469,6 +720,46 @@ class PlotRun(unittest.TestCase):
         self.assertEqual(coverage["inset_m"], 0.05)
         self.assertEqual(data["cage"]["center"], [1.0, -2.0])
         self.assertEqual(data["cage"]["radius"], 5.0)
+
+    def test_replay_page_data_has_the_bottom_patches(self):
+        import auvplan_run
+        import make_replay
+        write_synthetic_run(self.dir, with_cycles=False, scenario=SCENARIO_SMALL_CAGE)
+        write_synthetic_coverage(self.dir)
+        before = make_replay.replay_data(auvplan_run.Run(self.dir))
+        self.assertNotIn("bottom", before["coverage"])  # without coverage_bottom.csv: the wall's data alone
+        self.assertEqual(set(before["coverage"]),
+                         {"azimuth_deg", "depth", "first_seen_t", "width_deg", "height_m", "inset_m"})
+        azimuths, radii, first_seen, _ = write_synthetic_bottom(self.dir)
+        bundle = os.path.join(self.dir, "bundle.js")
+        with open(bundle, "w") as f:
+            f.write("window.bundleRan = true;\n")
+        out = make_replay.write_replay(auvplan_run.Run(self.dir), bundle, os.path.join(self.dir, "replay.html"))
+        with open(out) as f:
+            page = f.read()
+        start = page.index('<script type="application/json" id="auvplan-run">') + len(
+            '<script type="application/json" id="auvplan-run">')
+        data = json.loads(page[start:page.index("</script>", start)])  # strict JSON: no NaN
+        coverage = data["coverage"]
+        # The wall's patches as before.
+        for key, value in before["coverage"].items():
+            self.assertEqual(coverage[key], value, key)
+        bottom = coverage["bottom"]
+        self.assertEqual(len(bottom["azimuth_deg"]), 314)
+        np.testing.assert_allclose(bottom["azimuth_deg"], azimuths, atol=1e-4)
+        np.testing.assert_allclose(bottom["radius_m"], radii)
+        self.assertEqual([t is None for t in bottom["first_seen_t"]], list(np.isnan(first_seen)))
+        np.testing.assert_allclose([t for t in bottom["first_seen_t"] if t is not None],
+                                   first_seen[~np.isnan(first_seen)])
+        self.assertAlmostEqual(bottom["ring_m"], 0.5)
+        self.assertAlmostEqual(bottom["width_m"], 0.5, delta=0.05)
+        self.assertEqual(bottom["inset_m"], 0.05)
+        self.assertEqual((data["cage"]["center"], data["cage"]["depth"]), ([1.0, -2.0], 4.0))
+        # Where the page draws them: (cx + r cos az, cy + r sin az, depth - inset) inside the cage.
+        a = np.radians(bottom["azimuth_deg"])
+        x = data["cage"]["center"][0] + np.array(bottom["radius_m"]) * np.cos(a)
+        y = data["cage"]["center"][1] + np.array(bottom["radius_m"]) * np.sin(a)
+        self.assertLess(np.hypot(x - 1.0, y + 2.0).max(), 5.0)
 
     def test_replay_page_data_has_the_current(self):
         import auvplan_run

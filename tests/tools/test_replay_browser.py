@@ -12,7 +12,9 @@ has none of), and the page must report them and the speeds at their depths at th
 as make_replay.Current computes them. Last, net-inspection coverage: the page must report the
 part of the net covered at the time set (`coverage: 42.1 % (3702 of 8800 patches)`), for the
 run's own coverage.csv when it wrote one, and for a copy of the run with a coverage.csv of the
-test's own; and no coverage for a run without one.
+test's own; and no coverage for a run without one. Then that copy with a coverage_bottom.csv of
+the test's own (the net's bottom): the coverage line counts wall and bottom patches together,
+`coverage_bottom:` the bottom's alone, and the screenshot shows more seen patches than without.
 
     test_replay_browser.py --source SOURCE_DIR --auvplan BUILD/auvplan --bundle BUNDLE
 
@@ -42,6 +44,7 @@ CHROMIUM_FLAGS = ["--headless", "--no-sandbox", "--disable-gpu", "--enable-unsaf
                   "--hide-scrollbars", "--mute-audio"]
 BACKGROUND = np.array([0xee, 0xf3, 0xf7]) / 255.0  # COLOURS.background of tools/replay/src/replay.js
 CURRENT_COLOUR = np.array([0x0f, 0x8b, 0x8d]) / 255.0  # COLOURS.current of tools/replay/src/replay.js
+PATCH_SEEN_COLOUR = np.array([0x1f, 0xaa, 0x3c]) / 255.0  # COLOURS.patchSeen of tools/replay/src/replay.js
 #: The default mission in a current: 0.15 m/s north, 0.1 m/s east at the surface, half at 20 m, a tide.
 CURRENT = {"velocity": [0.15, 0.1, 0.0], "profile": [[0, 1.0], [20, 0.5]],
            "tidal": {"amplitude": 0.05, "period_s": 100, "phase": 0.3}}
@@ -136,15 +139,47 @@ def coverage_text(first_seen, shown):
 
 
 def check_coverage_status(status, run_dir, auvplan_run, when):
-    """#replay-status reports the part of the net covered at the time shown, only for a coverage run."""
+    """#replay-status reports the part of the net covered at the time shown, only for a coverage run:
+    the wall's patches and (with coverage_bottom.csv) the bottom's together, and the bottom alone."""
     coverage = auvplan_run.read_coverage(run_dir)
     if coverage is None:
         check("coverage" not in status, f"{when}: no coverage.csv, no coverage in the status: "
                                          f"{status.get('coverage')!r}")
         return
     shown = float(status.get("time", "nan /").split("/")[0])
-    expect = coverage_text(list(coverage.first_seen_t), shown)
+    bottom = auvplan_run.read_coverage_bottom(run_dir)
+    bottom_seen = [] if bottom is None else list(bottom.first_seen_t)
+    expect = coverage_text(list(coverage.first_seen_t) + bottom_seen, shown)
     check(status.get("coverage") == expect, f"{when}: status coverage: {status.get('coverage')!r} == {expect!r}")
+    if bottom is None:
+        check("coverage_bottom" not in status, f"{when}: no coverage_bottom.csv, no coverage_bottom in the status: "
+                                                f"{status.get('coverage_bottom')!r}")
+    else:
+        expect = coverage_text(bottom_seen, shown)
+        check(status.get("coverage_bottom") == expect,
+              f"{when}: status coverage_bottom: {status.get('coverage_bottom')!r} == {expect!r}")
+
+
+def patch_pixels(pixels):
+    """Fraction of the canvas's middle in the colour of the patches seen."""
+    return float(np.mean(np.abs(middle_of(pixels) - PATCH_SEEN_COLOUR).max(axis=2) < 0.06))
+
+
+def write_bottom(run_dir, cage, t_end):
+    """A coverage_bottom.csv of the test's own for the cage: rings 0.5 m apart, cells about 0.5 m
+    wide, seen as the azimuth grows over the run, the inner metre and one ring in four never seen."""
+    rings = int(round(cage["radius"] / 0.5))
+    with open(os.path.join(run_dir, "coverage_bottom.csv"), "w") as f:
+        f.write("azimuth_deg,radius_m,first_seen_t,best_standoff_m,best_incidence_deg,reason\n")
+        for j in range(rings):
+            r = (j + 0.5) * 0.5
+            cells = max(1, int(round(2 * math.pi * r / 0.5)))
+            for k in range(cells):
+                a = (k + 0.5) * 360.0 / cells
+                if r < 1.0 or j % 4 == 3:
+                    f.write(f"{a:.4f},{r:.4f},nan,nan,nan,{'fish' if r < 1.0 else 'not_viewed'}\n")
+                else:
+                    f.write(f"{a:.4f},{r:.4f},{t_end * (k + 0.5) / cells:.3f},1.500,10.00,\n")
 
 
 def check_coverage(binary, work, run_dir, args, make_replay, auvplan_run):
@@ -177,6 +212,29 @@ def check_coverage(binary, work, run_dir, args, make_replay, auvplan_run):
     check(bool(re.fullmatch(r"[0-9.]+ % \(\d+ of \d+ patches\)", status.get("coverage", ""))),
           f"coverage run, t={t}: the status has coverage: {status.get('coverage')!r}")
     check_coverage_status(status, copy, auvplan_run, f"coverage run, t={t}")
+    wall_only = os.path.join(work, "wall_only.png")
+    chromium(binary, f"--window-size={WINDOW[0]},{WINDOW[1]}", f"--screenshot={wall_only}",
+             "file://" + os.path.abspath(page) + "#t=end")
+
+    # The net's bottom too (coverage_bottom.csv): a second set of patches just above the bottom,
+    # counted with the wall's in the coverage line, alone in coverage_bottom.
+    write_bottom(copy, cage, run.t_end)
+    page = make_replay.write_replay(auvplan_run.Run(copy), args.bundle, os.path.join(copy, "replay.html"))
+    for when in (t, run.t_end):
+        dump = chromium(binary, f"--window-size={WINDOW[0]},{WINDOW[1]}", "--dump-dom",
+                        "file://" + os.path.abspath(page) + f"#t={when}")
+        status = status_of(dump.stdout)
+        check(bool(re.fullmatch(r"[0-9.]+ % \(\d+ of \d+ patches\)", status.get("coverage_bottom", ""))),
+              f"coverage run with the bottom, t={when}: the status has coverage_bottom: "
+              f"{status.get('coverage_bottom')!r}")
+        check_coverage_status(status, copy, auvplan_run, f"coverage run with the bottom, t={when}")
+    with_bottom = os.path.join(work, "with_bottom.png")
+    chromium(binary, f"--window-size={WINDOW[0]},{WINDOW[1]}", f"--screenshot={with_bottom}",
+             "file://" + os.path.abspath(page) + "#t=end")
+    if check(os.path.isfile(wall_only) and os.path.isfile(with_bottom), "chromium wrote the coverage screenshots"):
+        before, after = (patch_pixels(mpimg.imread(p)[..., :3]) for p in (wall_only, with_bottom))
+        check(after > before + 0.005, f"the bottom's patches are drawn: {after:.2%} of the middle in the seen "
+                                      f"patches' colour (the wall's alone: {before:.2%})")
 
 
 def check_current(binary, work, args, make_replay, auvplan_run):

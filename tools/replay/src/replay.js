@@ -21,6 +21,9 @@
 // Net-inspection coverage (coverage.csv, when the run has one): every net patch is a point just
 // inside the undeformed wall (one THREE.Points), grey until the time it was first seen and
 // green from then on; #replay-status says how much of the net is covered at the time shown.
+// When the run covered the net's bottom too (coverage_bottom.csv), its patches are a second
+// THREE.Points just above the undeformed bottom, and the coverage line counts wall and bottom
+// together (coverage_bottom: the bottom alone).
 import * as THREE from 'three';
 import { OrbitControls } from 'three/examples/jsm/controls/OrbitControls.js';
 
@@ -308,61 +311,96 @@ if (data.cage && !data.net_shapes) {
 
 // Net-inspection coverage: each patch of coverage.csv a point at its centre on the undeformed
 // wall, inset_m inside it (off the net's wireframe), coloured by whether it has been seen
-// by the time shown. The patches first seen are kept in the order of that time, so that moving
+// by the time shown; with the net's bottom (coverage_bottom.csv: data.coverage.bottom) each
+// bottom patch a point of a second THREE.Points on the undeformed bottom disk, inset_m above
+// the cage depth. The patches first seen are kept in the order of that time, so that moving
 // the time recolours only those that changed.
-const coverage = { points: null, order: [], times: [], shown: 0 };
-if (data.cage && data.coverage) {
-  const cov = data.coverage;
-  const { center, radius } = data.cage;
-  const r = radius - cov.inset_m;
-  const n = cov.azimuth_deg.length;
-  const positions = new Float32Array(3 * n);
+
+/** One set of patches as a THREE.Points: positions (scene, Float32Array of 3 n), when each was
+ *  first seen (s, null never) and the size of a point (three.js units). */
+function patchPoints(positions, firstSeen, size, name) {
+  const n = firstSeen.length;
   const colours = new Float32Array(3 * n);
   const unseen = new THREE.Color(COLOURS.patchUnseen);
-  for (let i = 0; i < n; i += 1) {
-    const a = THREE.MathUtils.degToRad(cov.azimuth_deg[i]);
-    toScene([center[0] + r * Math.cos(a), center[1] + r * Math.sin(a), cov.depth[i]]).toArray(positions, 3 * i);
-    unseen.toArray(colours, 3 * i);
-  }
-  coverage.order = [];
-  for (let i = 0; i < n; i += 1) if (cov.first_seen_t[i] !== null) coverage.order.push(i);
-  coverage.order.sort((i, j) => cov.first_seen_t[i] - cov.first_seen_t[j]);
-  coverage.times = coverage.order.map((i) => cov.first_seen_t[i]);
+  for (let i = 0; i < n; i += 1) unseen.toArray(colours, 3 * i);
+  const order = [];
+  for (let i = 0; i < n; i += 1) if (firstSeen[i] !== null) order.push(i);
+  order.sort((i, j) => firstSeen[i] - firstSeen[j]);
   const geometry = new THREE.BufferGeometry();
   geometry.setAttribute('position', new THREE.BufferAttribute(positions, 3));
   geometry.setAttribute('color', new THREE.BufferAttribute(colours, 3));
-  // three.js draws a point of size s at distance d s h / (2 d) pixels wide (h the canvas height),
-  // as wide as an object of s tan(fov / 2): each patch's square is 0.7 of the patch's size.
-  const patch = Math.min(r * THREE.MathUtils.degToRad(cov.width_deg), cov.height_m);
-  const size = (0.7 * patch) / Math.tan(THREE.MathUtils.degToRad(FIELD_OF_VIEW / 2));
-  coverage.points = new THREE.Points(geometry, new THREE.PointsMaterial({ size, vertexColors: true,
+  const points = new THREE.Points(geometry, new THREE.PointsMaterial({ size, vertexColors: true,
     sizeAttenuation: true }));
-  coverage.points.name = 'coverage';
-  scene.add(coverage.points);
-  counts.coverage_patches = n;
+  points.name = name;
+  scene.add(points);
+  return { points, order, times: order.map((i) => firstSeen[i]), shown: 0, total: n };
 }
 
-/** The patches seen by time t green, the others grey; returns how many are seen. */
-function updateCoverage(t) {
-  if (!coverage.points) return 0;
-  const seen = countAtOrBefore(coverage.times, t);
-  if (seen !== coverage.shown) {
-    const attribute = coverage.points.geometry.attributes.color;
+// three.js draws a point of size s at distance d s h / (2 d) pixels wide (h the canvas height),
+// as wide as an object of s tan(fov / 2): each patch's square is 0.7 of the patch's size.
+const pointSize = (patch) => (0.7 * patch) / Math.tan(THREE.MathUtils.degToRad(FIELD_OF_VIEW / 2));
+
+const coverage = { points: null, sets: [], wall: null, bottom: null };
+if (data.cage && data.coverage) {
+  const cov = data.coverage;
+  const { center, radius, depth } = data.cage;
+  const r = radius - cov.inset_m;
+  const n = cov.azimuth_deg.length;
+  const positions = new Float32Array(3 * n);
+  for (let i = 0; i < n; i += 1) {
+    const a = THREE.MathUtils.degToRad(cov.azimuth_deg[i]);
+    toScene([center[0] + r * Math.cos(a), center[1] + r * Math.sin(a), cov.depth[i]]).toArray(positions, 3 * i);
+  }
+  const patch = Math.min(r * THREE.MathUtils.degToRad(cov.width_deg), cov.height_m);
+  coverage.wall = patchPoints(positions, cov.first_seen_t, pointSize(patch), 'coverage');
+  coverage.points = coverage.wall.points;
+  coverage.sets.push(coverage.wall);
+  counts.coverage_patches = n;
+  if (cov.bottom) {
+    const b = cov.bottom;
+    const m = b.azimuth_deg.length;
+    const bottomPositions = new Float32Array(3 * m);
+    for (let i = 0; i < m; i += 1) {
+      const a = THREE.MathUtils.degToRad(b.azimuth_deg[i]);
+      toScene([center[0] + b.radius_m[i] * Math.cos(a), center[1] + b.radius_m[i] * Math.sin(a),
+        depth - b.inset_m]).toArray(bottomPositions, 3 * i);
+    }
+    coverage.bottom = patchPoints(bottomPositions, b.first_seen_t, pointSize(Math.min(b.ring_m, b.width_m)),
+      'coverage-bottom');
+    coverage.sets.push(coverage.bottom);
+    counts.coverage_patches += m;
+    counts.coverage_bottom_patches = m;
+  }
+}
+
+/** The patches of one set seen by time t green, the others grey. */
+function updatePatches(set, t) {
+  const seen = countAtOrBefore(set.times, t);
+  if (seen !== set.shown) {
+    const attribute = set.points.geometry.attributes.color;
     const colour = new THREE.Color();
-    for (let k = Math.min(seen, coverage.shown); k < Math.max(seen, coverage.shown); k += 1) {
-      colour.set(k < seen ? COLOURS.patchSeen : COLOURS.patchUnseen).toArray(attribute.array, 3 * coverage.order[k]);
+    for (let k = Math.min(seen, set.shown); k < Math.max(seen, set.shown); k += 1) {
+      colour.set(k < seen ? COLOURS.patchSeen : COLOURS.patchUnseen).toArray(attribute.array, 3 * set.order[k]);
     }
     attribute.needsUpdate = true;
-    coverage.shown = seen;
+    set.shown = seen;
   }
   return seen;
 }
 
-/** The covered part of the net at the time shown, for #replay-status. */
-function coverageStatus() {
-  const total = counts.coverage_patches;
-  const seen = coverage.shown;
+/** Every patch (the wall's and the bottom's) seen by time t green, the others grey; returns how many are seen. */
+function updateCoverage(t) {
+  return coverage.sets.reduce((seen, set) => seen + updatePatches(set, t), 0);
+}
+
+/** A covered part for #replay-status: "X % (k of n patches)". */
+function patchesText(seen, total) {
   return `${(total ? (100 * seen) / total : 0).toFixed(1)} % (${seen} of ${total} patches)`;
+}
+
+/** The covered part of the net (wall and bottom together) at the time shown, for #replay-status. */
+function coverageStatus() {
+  return patchesText(coverage.sets.reduce((seen, set) => seen + set.shown, 0), counts.coverage_patches);
 }
 
 // Moving obstacles: a sphere at the current time and the path it sweeps over the run.
@@ -605,6 +643,7 @@ function writeStatus() {
     `points_of_interest: ${counts.points_of_interest} (observed by now ${observed})`,
     `net: ${netStatus()}`,
     ...(coverage.points ? [`coverage: ${coverageStatus()}`] : []),
+    ...(coverage.bottom ? [`coverage_bottom: ${patchesText(coverage.bottom.shown, coverage.bottom.total)}`] : []),
     `global_paths: ${counts.global_paths}`,
     `current: ${counts.current_arrows ? `${counts.current_arrows} arrows` : 'none'}`,
     `current_speed: ${counts.current_arrows
@@ -701,8 +740,9 @@ function tick(now) {
   if (counts.moving_obstacles) entries.push([hex(COLOURS.moving), 'moving obstacle (now; line: its path)']);
   if (counts.net) entries.push([hex(COLOURS.net), 'net']);
   if (counts.coverage_patches) {
-    entries.push([hex(COLOURS.patchSeen), 'net patch, seen (coverage)'],
-      [hex(COLOURS.patchUnseen), 'net patch, not yet seen']);
+    const which = coverage.bottom ? 'net patch (wall, bottom)' : 'net patch';
+    entries.push([hex(COLOURS.patchSeen), `${which}, seen (coverage)`],
+      [hex(COLOURS.patchUnseen), `${which}, not yet seen`]);
   }
   if (counts.points_of_interest) {
     entries.push([hex(COLOURS.poiSeen), 'point of interest, observed'], [hex(COLOURS.poiUnseen), 'not yet observed']);
