@@ -109,6 +109,23 @@ TEST(CoverageMission, TheBottomIsCoveredAfterTheWallWhenAsked)
     EXPECT_LT(incidence[incidence.size() / 2], 15.0 * M_PI / 180.0);
 }
 
+TEST(CoverageMission, FishInTheLineOfSightHidePatches)
+{
+    // A school that does not flee (reaction distance 0) in the band being covered: some frames
+    // that would have counted are blocked by fish, and the gaps they leave say so.
+    const std::string school = "  fish: {count: 600, body_length: 0.5, speed_bl_s: 0.6, depth: [1, 4], "
+                               "reaction_distance: 0, allow_contacts: true}\n";
+    const MissionResult r = fly(cage(school));
+    ASSERT_TRUE(r.coverage && r.coverage->map);
+    int blocked = 0;
+    for (const coverage::PatchRecord &p : r.coverage->map->patches())
+        blocked += p.blockedByFish;
+    EXPECT_GT(blocked, 0);
+    EXPECT_FALSE(r.vehicles[0].collided);
+    // Fish move on: most patches are still seen in another frame.
+    EXPECT_GE(r.coverage->map->fraction(), 0.9);
+}
+
 TEST(CoverageMission, TwoVehiclesSplitTheNetBySectorAndFinishSooner)
 {
     const MissionResult one = fly(cage());
