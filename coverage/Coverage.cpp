@@ -54,9 +54,9 @@ std::string CoverageSpec::validate() const
         return bad("standoff", fmt::format("must be > 0, got {}", standoff));
     if (!(speed > 0.0))
         return bad("speed", fmt::format("must be > 0, got {}", speed));
-    if (!(fovHorizontalDeg > 0.0 && fovHorizontalDeg < 180.0) || !(fovVerticalDeg > 0.0 && fovVerticalDeg < 180.0))
+    if (!(fovHorizontalDeg >= 1.0 && fovHorizontalDeg < 180.0) || !(fovVerticalDeg >= 1.0 && fovVerticalDeg < 180.0))
         return bad("camera_fov_deg",
-                   fmt::format("both angles must be in (0, 180), got [{}, {}]", fovHorizontalDeg, fovVerticalDeg));
+                   fmt::format("both angles must be in [1, 180), got [{}, {}]", fovHorizontalDeg, fovVerticalDeg));
     if (!(maxIncidenceDeg > 0.0 && maxIncidenceDeg < 90.0))
         return bad("max_incidence_deg", fmt::format("must be in (0, 90), got {}", maxIncidenceDeg));
     if (!(depthMin >= 0.0 && depthMax > depthMin))
@@ -70,8 +70,8 @@ std::string CoverageSpec::validate() const
     if (!(cameraRange > standoff + standoffTolerance))
         return bad("camera_range", fmt::format("must be > standoff + standoff_tolerance ({}), got {}",
                                                standoff + standoffTolerance, cameraRange));
-    if (!(patchSize > 0.0 && patchSize <= 10.0))
-        return bad("patch_size", fmt::format("must be in (0, 10] m, got {}", patchSize));
+    if (!(patchSize >= 0.05 && patchSize <= 10.0))
+        return bad("patch_size", fmt::format("must be in [0.05, 10] m, got {}", patchSize));
     if (!(target >= 0.0 && target <= 1.0))
         return bad("target", fmt::format("must be in [0, 1], got {}", target));
     if (!(frameRateHz > 0.0 && frameRateHz <= 20.0))

@@ -28,6 +28,14 @@ namespace auvplan::coverage
 {
 using environment::Vec3;
 
+/** @brief Clearance a sweep point keeps beyond the planner's safety margin (m): room for the
+ *         dynamic NMPC's tracking margin (0.15 m) and the NLP's chord allowance, so that the
+ *         NMPC can hold it. */
+inline constexpr double kSweepClearance = 0.25;
+
+/** @brief The largest number of patches a scenario may ask for (wall and bottom). */
+inline constexpr double kMaxPatches = 2e6;
+
 /** @brief The sweep's shape (`planner.coverage.pattern`, auvplan extension). */
 enum class Pattern
 {

@@ -515,7 +515,9 @@ LocalCage NetShape::inscribed(const Vec3 &centre, double radius, double maxSlope
                 nearest = (c2 - axis).norm() + reach; // no net point in the ball
             // Between table points the surface is at most the chord's sagitta closer.
             const double r = nearest - spacing * spacing / (8.0 * std::max(nearest, 1.0)) - 0.01;
-            const double score = r - keep * std::sqrt(1.0 + b * b) - (c2 - axis).norm();
+            // The room at the centre once the NLP keeps `keep` across the cone (at b = 0 the
+            // cylinder's score, term for term).
+            const double score = r - (c2 - axis).norm() - keep * (std::sqrt(1.0 + b * b) - 1.0);
             if (score > bestScore)
             {
                 bestScore = score;

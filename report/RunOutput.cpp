@@ -136,7 +136,9 @@ json summaryJson(const MissionResult &result, const Scenario &scenario, const st
         {"local_planner", result.localPlanner},
         {"points_of_interest", scenario.world->pointsOfInterest().size()},
         {"unreachable_pois", result.unreachablePois},
-        {"inspection", scenario.planner.inspection == Inspection::Opportunistic ? "opportunistic" : "route"},
+        {"inspection", scenario.planner.inspection == Inspection::Opportunistic
+                           ? "opportunistic"
+                           : (scenario.planner.inspection == Inspection::Coverage ? "coverage" : "route")},
         {"simulated_time_s", rounded(result.simulatedTime, 1e-3)},
         {"wall_time_s", rounded(result.wallTime, 1e-3)},
         {"real_time_factor", rounded(result.wallTime > 0 ? result.simulatedTime / result.wallTime : 0.0, 0.1)},

@@ -569,15 +569,27 @@ private:
                 fmt::format("must end at or above the net bottom ({:g} m), got {:g}", world.cage->depth, s.depthMax));
         for (const VehicleSpec &v : scenario.vehicles)
         {
-            const double keep = v.radius + world.cage->netClearance;
+            // A sweep point keeps the net clearance, the planner's safety margin and
+            // coverage::kSweepClearance beyond the vehicle's radius.
+            const double keep = v.radius + world.cage->netClearance + localSettingsFor(scenario, v).safetyMargin +
+                                coverage::kSweepClearance;
             if (s.standoff <= keep)
             {
                 check_.error(line, "planner.coverage.standoff",
-                             fmt::format("must exceed {}'s radius + world.cage.net_clearance ({:g} m), got {:g}",
-                                         v.name, keep, s.standoff));
-                break;
+                             fmt::format("must exceed {}'s radius + world.cage.net_clearance + "
+                                         "planner.local.safety_margin + {:g} m ({:g} m), got {:g}",
+                                         v.name, coverage::kSweepClearance, keep, s.standoff));
+                return;
             }
         }
+        // The patches: the wall's grid and the bottom's disk.
+        const double R = world.cage->radius;
+        const double patches = (2.0 * M_PI * R / s.patchSize) * ((s.depthMax - s.depthMin) / s.patchSize + 1.0) +
+                               (s.bottom ? M_PI * R * R / (s.patchSize * s.patchSize) : 0.0);
+        if (patches > coverage::kMaxPatches)
+            check_.error(line, "planner.coverage.patch_size",
+                         fmt::format("{:g} m makes {:.3g} patches of this net, more than {:g}: choose a larger one",
+                                     s.patchSize, patches, coverage::kMaxPatches));
     }
     void parseVehicleDefaults(const Node &node, int line, VehicleDefaults &defaults)
     {

@@ -50,9 +50,6 @@ constexpr double kSweepWindowM = 3.0;
 /// close to a pass of its sweep after the transit or a link (m): the transit ends within the
 /// goal tolerance of the sweep's start, and a link's end is approached across.
 constexpr double kOnSweepDistance = 0.2;
-/// Clearance a sweep point keeps beyond the planner's safety margin (m): room for the dynamic
-/// NMPC's tracking margin (0.15 m) and the NLP's chord allowance, so that the NMPC can hold it.
-constexpr double kSweepMargin = 0.25;
 /// Sweep points skipped ahead when a stuck vehicle is rerouted back onto its sweep.
 constexpr std::size_t kSweepSkip = 6;
 
@@ -771,7 +768,8 @@ private:
         // Route inspection: the leg's own points (and those nobody can route to); the thesis's
         // opportunistic inspection: every point not yet observed.
         const auto &pois = world_.pointsOfInterest();
-        for (std::size_t k = 0; k < pois.size(); ++k)
+        // A vehicle sweeping the net is not pulled to points of interest (its goals' legs are).
+        for (std::size_t k = 0; k < pois.size() && v.sweepPhase == SweepPhase::None; ++k)
         {
             const int id = static_cast<int>(k);
             if (observed_.count(id))
@@ -1102,7 +1100,7 @@ private:
         for (VehicleRun &v : vehicles_)
         {
             const double radius = v.spec->radius;
-            const double margin = v.settings.safetyMargin + kSweepMargin;
+            const double margin = v.settings.safetyMargin + coverage::kSweepClearance;
             const auto admissible = [&](const Vec3 &p)
             { return planningWorld_->clearance(p, radius).clearance >= margin; };
             const auto free = [&](const Vec3 &a, const Vec3 &b)
@@ -1202,6 +1200,7 @@ private:
         route.insert(route.end(), v.sweep.begin() + static_cast<std::ptrdiff_t>(from), v.sweep.end());
         v.localPlanner->setReference(route);
         v.sweepIndex = from;
+        v.following = false; // until it is on a pass again
     }
 
     void endSweep(VehicleRun &v, double t, const std::string &why)
@@ -1258,7 +1257,7 @@ private:
     /// kMaxGlobalReplans, gives the sweep up.
     void rerouteSweep(VehicleRun &v, double t)
     {
-        ++v.outcome.globalReplans;
+        // Not counted as the leg's global replans (its via-points and replan limit are its own).
         if (++v.sweepReplans > kMaxGlobalReplans)
         {
             endSweep(v, t, fmt::format("sweep given up: stuck after {} reroutes", kMaxGlobalReplans));
@@ -1281,6 +1280,7 @@ private:
         route.insert(route.end(), v.sweep.begin() + static_cast<std::ptrdiff_t>(target) + 1, v.sweep.end());
         v.localPlanner->setReference(route);
         v.sweepIndex = target;
+        v.following = false; // it is off the net on the way back: no standoff, no tilt until it is on a pass
         holdUntilNextPlan(v, t);
         event(t, v.outcome.name, EventType::Coverage,
               fmt::format("stuck on the sweep: rerouted to its point {} of {}", target, v.sweep.size()));
@@ -1297,7 +1297,7 @@ private:
         {
             // The camera is where the vehicle truly is; it is pointed by what the vehicle believes:
             // at the net, tilted down as its sweep point says on a pass.
-            const bool onPass = v.sweepPhase == SweepPhase::Sweep && v.sweepOnNet[v.sweepIndex];
+            const bool onPass = v.sweepPhase == SweepPhase::Sweep && v.following && v.sweepOnNet[v.sweepIndex];
             coverage::CameraPose camera =
                 coverage::facingNet(*belief, v.believed, onPass ? v.sweepTilts[v.sweepIndex] : 0.0);
             camera.position = v.position;
@@ -1324,7 +1324,7 @@ private:
                 return coverage::Gap::None;
             };
             coverage_->observe(t, camera, *truthShape, occlusion);
-            if (onPass && v.following)
+            if (onPass)
             {
                 const double distance = (v.sweepOnNet[v.sweepIndex] == 2 ? truthShape->bottomMargin(v.position, 0.0)
                                                                          : truthShape->wallMargin(v.position, 0.0)) +

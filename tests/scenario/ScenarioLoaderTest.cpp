@@ -875,7 +875,13 @@ TEST(ScenarioLoader, CoverageLoadsValidatesAndRoundTrips)
     const std::string pattern = with("depth: [1, 4]", "depth: [1, 4]\n    pattern: spiral", kCoverage);
     expectSingleError(pattern, lineOf(pattern, "spiral"), "planner.coverage.pattern", "lawnmower or circles");
     const std::string fov = with("[60, 45]", "[60, 190]", kCoverage);
-    expectSingleError(fov, lineOf(fov, "camera_fov_deg"), "planner.coverage.camera_fov_deg", "(0, 180)");
+    expectSingleError(fov, lineOf(fov, "camera_fov_deg"), "planner.coverage.camera_fov_deg", "[1, 180)");
+    const std::string tiny = with("depth: [1, 4]", "depth: [1, 4]\n    patch_size: 0.05\n    bottom: true", kCoverage);
+    const LoadResult small = loadScenarioText(tiny, "x.yaml");
+    EXPECT_TRUE(small.ok()) << small.errorText(); // 6 m cage: about 67,000 patches
+    const std::string huge = with("radius: 6, depth: 5", "radius: 60, depth: 5", tiny);
+    expectSingleError(with("[-8, -8, 0], max: [8, 8, 6]", "[-80, -80, 0], max: [80, 80, 6]", huge),
+                      lineOf(huge, "  coverage:"), "planner.coverage.patch_size", "patches");
     const std::string unknown = with("speed: 0.25", "speed: 0.25\n    sped: 1", kCoverage);
     const LoadResult u = loadScenarioText(unknown, "x.yaml");
     ASSERT_FALSE(u.ok());
