@@ -225,6 +225,23 @@ struct World::NetState
         return shape;
     }
 
+    /// The shape of the forecast current (its speed and tide, no gusts) at @p t, cached like the truth's.
+    std::shared_ptr<const NetShape> forecastAt(double t)
+    {
+        if (!current || !cage.net)
+            return fixed ? fixed : NetShape::rigid(cage);
+        const double speed = current->spec().velocity.norm() + current->tide(std::max(0.0, t));
+        const long key = std::lround(speed * kNetSpeedKeysPerMps);
+        std::lock_guard<std::mutex> lock(mutex);
+        if (const auto found = shapes.find(key); found != shapes.end())
+            return found->second;
+        if (shapes.size() >= kNetShapeCache)
+            shapes.clear();
+        auto shape = solveFor(static_cast<double>(key) / kNetSpeedKeysPerMps);
+        shapes.emplace(key, shape);
+        return shape;
+    }
+
     /// Every shape the current can give over [0, span]: the forecast +- the random clamp.
     std::shared_ptr<const NetShape> envelope(double span) const
     {
@@ -292,6 +309,11 @@ World::~World() = default;
 std::shared_ptr<const NetShape> World::netShape(double t) const
 {
     return net_ ? net_->at(t) : nullptr;
+}
+
+std::shared_ptr<const NetShape> World::forecastNetShape(double t) const
+{
+    return net_ ? net_->forecastAt(t) : nullptr;
 }
 
 WorldPtr World::create(WorldDescription description)

@@ -177,6 +177,14 @@ public:
      */
     std::shared_ptr<const NetShape> netShape(double t = 0.0) const;
 
+    /**
+     * @brief The net as the site's forecast current (its speed and tide at @p t, without the
+     *        random gusts) deforms it, whatever the view: what a vehicle that knows the forecast
+     *        expects, with its material points (the coverage sweep's). The rigid cylinder when
+     *        the net does not deform; nothing without a cage.
+     */
+    std::shared_ptr<const NetShape> forecastNetShape(double t = 0.0) const;
+
     /** @brief True when the cage's net deforms with the current (`world.cage.net` and a current). */
     bool netDeforms() const { return netDeforms_; }
 

@@ -1094,7 +1094,10 @@ private:
     {
         const coverage::CoverageSpec &spec = scenario_.planner.coverage;
         auto map = std::make_shared<coverage::CoverageMap>(coverage::PatchGrid(*world_.cage(), spec), spec);
-        const auto belief = planningWorld_->netShape();
+        // The net as the vehicles expect it: the forecast current's shape, whose material points
+        // the sweep aims at (the planners' envelope, which keeps no material points, is what
+        // every point and segment of the sweep is checked against).
+        const auto belief = planningWorld_->forecastNetShape(0.0);
         result_.coverage = CoverageOutcome{};
         const int count = static_cast<int>(vehicles_.size());
         for (VehicleRun &v : vehicles_)
@@ -1292,7 +1295,7 @@ private:
     {
         const coverage::CoverageSpec &spec = scenario_.planner.coverage;
         const auto truthShape = world_.netShape(t);
-        const auto belief = planningWorld_->netShape();
+        const auto belief = planningWorld_->forecastNetShape(t);
         for (const VehicleRun &v : vehicles_)
         {
             // The camera is where the vehicle truly is; it is pointed by what the vehicle believes:

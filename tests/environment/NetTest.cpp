@@ -342,6 +342,34 @@ TEST(Net, TheInscribedConeHoldsNoNetInItsBallAndGivesALeaningWallItsRoom)
     EXPECT_GT(roomier, 3);
 }
 
+TEST(Net, TheForecastShapeIsTheTruthWithoutTheGustsInEitherView)
+{
+    WorldDescription d;
+    d.bounds = {Vec3(-30, -30, 0), Vec3(30, 30, 20)};
+    d.cage = netCage();
+    CurrentSpec current;
+    current.velocity = Vec3(0.3, 0.0, 0.0);
+    current.tidal = TidalVariation{0.1, 600.0, 0.0};
+    d.current = current;
+    const World truth(d);
+    WorldDescription planning = d;
+    planning.netView = NetView::Envelope;
+    planning.netEnvelopeSpanS = 600.0;
+    const World envelope(planning);
+    for (const double t : {0.0, 150.0, 300.0})
+    {
+        const auto forecast = envelope.forecastNetShape(t);
+        ASSERT_TRUE(forecast);
+        EXPECT_GT(forecast->strips(), 0);                                   // material points, unlike the envelope
+        EXPECT_EQ(forecast->maxNodeDistance(*truth.netShape(t)), 0.0) << t; // no gusts: the truth
+    }
+    EXPECT_EQ(envelope.netShape()->strips(), 0);
+    // A rigid net's forecast is the cylinder.
+    WorldDescription still = d;
+    still.current.reset();
+    EXPECT_TRUE(World(still).forecastNetShape(0.0)->isRigid());
+}
+
 TEST(Net, AWorldInACurrentMeasuresTheDeformedNetAndItsPlannersTheEnvelope)
 {
     WorldDescription d;
