@@ -42,6 +42,15 @@ done
 "$PY" "$ROOT/tools/plot_bench.py" "$ROOT/docs/nmpc_benchmark.json" --out "$ROOT/docs/figures" --formats png >/dev/null 2>&1 \
   || echo "benchmarks: could not draw the Figure 19 plot (python3 with matplotlib?)" >&2
 
+# Sections 6 onwards are campaigns and side-by-side measurements run by hand (each says its
+# command and commit): kept as they are.
+KEPT="$TMP/kept.md"
+if [[ -f "$ROOT/docs/benchmarks.md" ]]; then
+  sed -n '/^## 6\./,$p' "$ROOT/docs/benchmarks.md" > "$KEPT"
+else
+  : > "$KEPT"
+fi
+
 {
 cat <<HEAD
 # Benchmarks
@@ -125,6 +134,10 @@ real-time factor (simulated / wall) and the peak resident memory of the process.
 
 MID
 cat "$TMP/missions.md"
+if [[ -s "$KEPT" ]]; then
+  echo
+  cat "$KEPT"
+fi
 } > "$ROOT/docs/benchmarks.md"
 echo "wrote $ROOT/docs/benchmarks.md" >&2
 echo "benchmarks: where the instructions go (callgrind, docs/profile.md)" >&2
