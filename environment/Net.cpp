@@ -555,6 +555,15 @@ Vec3 NetShape::bottomNode(int j, double u) const
     return bottomCentre_ + u * (wallNode(j, segments_) - bottomCentre_);
 }
 
+std::tuple<int, int, double> NetShape::stripsAround(double theta) const
+{
+    double a = theta / kTwoPi;
+    a -= std::floor(a);
+    const double fj = a * strips_;
+    const int j0 = std::min(static_cast<int>(std::floor(fj)), strips_ - 1);
+    return {j0, (j0 + 1) % strips_, fj - j0};
+}
+
 NetShape::WallPoint NetShape::wallPoint(double theta, double s) const
 {
     const double depth = cage_.depth;
@@ -582,12 +591,7 @@ NetShape::WallPoint NetShape::wallPoint(double theta, double s) const
         out.inward = -outward.normalized();
         return out;
     }
-    double a = theta / kTwoPi;
-    a -= std::floor(a);
-    const double fj = a * strips_;
-    const int j0 = std::min(static_cast<int>(std::floor(fj)), strips_ - 1);
-    const int j1 = (j0 + 1) % strips_;
-    const double u = fj - j0;
+    const auto [j0, j1, u] = stripsAround(theta);
     const double ds = depth / segments_;
     const double fk = s / ds;
     const int k0 = std::clamp(static_cast<int>(std::floor(fk)), 0, segments_ - 1);
@@ -632,12 +636,7 @@ NetShape::WallPoint NetShape::bottomPoint(double theta, double rho) const
         out.inward = Vec3(gradient.x(), gradient.y(), -1.0).normalized(); // up, against grad (z - D)
         return out;
     }
-    double a = theta / kTwoPi;
-    a -= std::floor(a);
-    const double fj = a * strips_;
-    const int j0 = std::min(static_cast<int>(std::floor(fj)), strips_ - 1);
-    const int j1 = (j0 + 1) % strips_;
-    const double w = fj - j0;
+    const auto [j0, j1, w] = stripsAround(theta);
     const double u = rho / cage_.radius;
     out.position = (1 - w) * bottomNode(j0, u) + w * bottomNode(j1, u);
     const double du = 1e-3;

@@ -41,6 +41,7 @@
 #include <functional>
 #include <memory>
 #include <string>
+#include <tuple>
 #include <vector>
 
 namespace auvplan::environment
@@ -202,6 +203,8 @@ private:
     };
     TableSample wallSample(double theta, double depth) const; ///< the wall's radius at azimuth theta, depth
     TableSample bottomSample(double theta, double rho) const; ///< the bottom's depth at azimuth theta, radius rho
+    /// The strips on either side of azimuth @p theta and the share of the way to the second.
+    std::tuple<int, int, double> stripsAround(double theta) const;
 
     Cage cage_;
     NetModelOptions options_;

@@ -209,11 +209,9 @@ struct World::NetState
         return NetShape::solve(cage, flow);
     }
 
-    std::shared_ptr<const NetShape> at(double t)
+    /// The shape for @p speed rounded to 1 mm/s, from the cache (solved once).
+    std::shared_ptr<const NetShape> cached(double speed)
     {
-        if (fixed)
-            return fixed;
-        const double speed = current->spec().velocity.norm() + current->speedVariation(std::max(0.0, t));
         const long key = std::lround(speed * kNetSpeedKeysPerMps);
         std::lock_guard<std::mutex> lock(mutex);
         if (const auto found = shapes.find(key); found != shapes.end())
@@ -225,21 +223,19 @@ struct World::NetState
         return shape;
     }
 
+    std::shared_ptr<const NetShape> at(double t)
+    {
+        if (fixed)
+            return fixed;
+        return cached(current->spec().velocity.norm() + current->speedVariation(std::max(0.0, t)));
+    }
+
     /// The shape of the forecast current (its speed and tide, no gusts) at @p t, cached like the truth's.
     std::shared_ptr<const NetShape> forecastAt(double t)
     {
         if (!current || !cage.net)
             return fixed ? fixed : NetShape::rigid(cage);
-        const double speed = current->spec().velocity.norm() + current->tide(std::max(0.0, t));
-        const long key = std::lround(speed * kNetSpeedKeysPerMps);
-        std::lock_guard<std::mutex> lock(mutex);
-        if (const auto found = shapes.find(key); found != shapes.end())
-            return found->second;
-        if (shapes.size() >= kNetShapeCache)
-            shapes.clear();
-        auto shape = solveFor(static_cast<double>(key) / kNetSpeedKeysPerMps);
-        shapes.emplace(key, shape);
-        return shape;
+        return cached(current->spec().velocity.norm() + current->tide(std::max(0.0, t)));
     }
 
     /// Every shape the current can give over [0, span]: the forecast +- the random clamp.

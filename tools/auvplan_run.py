@@ -321,7 +321,25 @@ def read_coverage_gaps(run_dir):
     return np.array(azimuth, dtype=float), np.array(depth, dtype=float), reasons
 
 
-class Coverage:
+class _Patches:
+    """What the wall's and the bottom's patch sets share: first_seen_t, seen and reason per patch."""
+
+    def fraction_at(self, t):
+        """Fraction of the patches (counted, as summary.json counts them) first seen at or before time(s) t."""
+        if len(self) == 0:
+            return np.zeros_like(np.asarray(t, dtype=float))
+        times = np.sort(self.first_seen_t[self.seen])
+        return np.searchsorted(times, np.asarray(t, dtype=float) + 1e-9, side="right") / len(self)
+
+    def gap_counts(self):
+        """{reason: unseen patches}, the contract's reasons first (each, even at 0), then any other."""
+        counts = {reason: 0 for reason in COVERAGE_GAP_REASONS}
+        for reason in self.reason[~self.seen]:
+            counts[reason] = counts.get(reason, 0) + 1
+        return counts
+
+
+class Coverage(_Patches):
     """The net patches of a coverage run (coverage.csv, coverage_gaps.csv): a regular grid of
     azimuth (deg, [0, 360)) by depth (m) on the undeformed cage wall. Per patch (file order):
     azimuth, depth, first_seen_t (s), best_standoff (m), best_incidence (deg), all NaN for a
@@ -360,19 +378,6 @@ class Coverage:
         out[self.row, self.column] = values
         return out
 
-    def fraction_at(self, t):
-        """Fraction of the patches (all of equal area) first seen at or before time(s) t."""
-        if len(self) == 0:
-            return np.zeros_like(np.asarray(t, dtype=float))
-        times = np.sort(self.first_seen_t[self.seen])
-        return np.searchsorted(times, np.asarray(t, dtype=float) + 1e-9, side="right") / len(self)
-
-    def gap_counts(self):
-        """{reason: unseen patches}, the contract's reasons first (each, even at 0), then any other."""
-        counts = {reason: 0 for reason in COVERAGE_GAP_REASONS}
-        for reason in self.reason[~self.seen]:
-            counts[reason] = counts.get(reason, 0) + 1
-        return counts
 
 
 def read_coverage(run_dir):
@@ -394,7 +399,7 @@ def _number(text):
     return float(text) if text else math.nan
 
 
-class CoverageBottom:
+class CoverageBottom(_Patches):
     """The bottom patches of a coverage run (coverage_bottom.csv): a polar grid on the undeformed
     bottom disk (z = the cage depth) about the cage axis, rings of width dr at radius_m =
     (j + 0.5) dr, each ring split into its own number of equal azimuth cells (deg, [0, 360),
@@ -443,19 +448,6 @@ class CoverageBottom:
         a = np.radians(self.azimuth)
         return np.column_stack([centre[0] + self.radius * np.cos(a), centre[1] + self.radius * np.sin(a)])
 
-    def fraction_at(self, t):
-        """Fraction of the bottom patches (counted, as summary.json counts them) first seen at or before t."""
-        if len(self) == 0:
-            return np.zeros_like(np.asarray(t, dtype=float))
-        times = np.sort(self.first_seen_t[self.seen])
-        return np.searchsorted(times, np.asarray(t, dtype=float) + 1e-9, side="right") / len(self)
-
-    def gap_counts(self):
-        """{reason: unseen patches}, the contract's reasons first (each, even at 0), then any other."""
-        counts = {reason: 0 for reason in COVERAGE_GAP_REASONS}
-        for reason in self.reason[~self.seen]:
-            counts[reason] = counts.get(reason, 0) + 1
-        return counts
 
 
 def read_coverage_bottom(run_dir):
