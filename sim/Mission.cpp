@@ -1332,12 +1332,7 @@ private:
                 const double distance = (v.sweepOnNet[v.sweepIndex] == 2 ? truthShape->bottomMargin(v.position, 0.0)
                                                                          : truthShape->wallMargin(v.position, 0.0)) +
                                         world_.cage()->netClearance;
-                const double e = distance - spec.standoff;
-                CoverageOutcome &c = *result_.coverage;
-                c.standoffErrorRms += e * e; // the sum of squares until finishCoverage
-                c.standoffErrorMax = std::max(c.standoffErrorMax, std::abs(e));
-                ++c.standoffSamples;
-                c.standoff.push_back({v.index, t, distance});
+                result_.coverage->standoff.push_back({v.index, t, distance});
             }
         }
     }
@@ -1346,7 +1341,16 @@ private:
     {
         CoverageOutcome &c = *result_.coverage;
         c.map = coverage_;
-        c.standoffErrorRms = c.standoffSamples > 0 ? std::sqrt(c.standoffErrorRms / c.standoffSamples) : 0.0;
+        // The standoff error's figures, from its samples.
+        double squares = 0.0;
+        for (const CoverageOutcome::StandoffSample &s : c.standoff)
+        {
+            const double e = s.distance - scenario_.planner.coverage.standoff;
+            squares += e * e;
+            c.standoffErrorMax = std::max(c.standoffErrorMax, std::abs(e));
+        }
+        c.standoffSamples = static_cast<long>(c.standoff.size());
+        c.standoffErrorRms = c.standoffSamples > 0 ? std::sqrt(squares / c.standoffSamples) : 0.0;
         double ended = 0.0;
         for (const VehicleRun &v : vehicles_)
             ended = std::max(ended, v.sweepPhase == SweepPhase::None ? v.sweepEnded : t);
