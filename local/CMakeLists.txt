@@ -2,6 +2,7 @@
 add_library(auvplan_local
   ActivePerception.cpp
   CollisionPrediction.cpp
+  FastSolver.cpp
   HorizonExtension.cpp
   InitialPathUpdate.cpp
   IpoptSolver.cpp

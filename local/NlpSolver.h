@@ -60,6 +60,10 @@ struct SolveReport
     double objective{0.0};
     double maxViolation{0.0}; ///< constraint violation of x (problem units)
     std::string message;
+    /** The point is a fallback solver's (FallbackSolver): the primary found none; its status is
+        in primaryStatus. */
+    bool fellBack{false};
+    std::string primaryStatus;
 
     /** @brief Converged, or stopped early at a feasible point (still to be checked by the caller). */
     bool hasFeasiblePoint(double violationTolerance = 1e-6) const

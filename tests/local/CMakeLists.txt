@@ -2,6 +2,7 @@ auvplan_add_test_suite(test_local
   SOURCES
     ActivePerceptionTest.cpp
     CollisionPredictionTest.cpp
+    FastSolverTest.cpp
     HorizonExtensionTest.cpp
     InitialPathUpdateTest.cpp
     IpoptSolverTest.cpp
