@@ -596,19 +596,65 @@ double NmpcProblem::phi(const Row &row, const Vec3 &p, Vec3 *gradient, Eigen::Ma
 double NmpcProblem::thrustPhi(const Row &row, const double *x, Eigen::Matrix<double, 9, 1> *gradient,
                               Eigen::Matrix<double, 9, 9> *hessian) const
 {
-    Eigen::Matrix<double, 9, 1> stacked;
-    for (int m = 0; m < 3; ++m)
-        stacked.segment<3>(3 * m) = state(x, row.state[static_cast<std::size_t>(m)]);
+    // The row depends on the states only through the two segments d_prev = at - before and
+    // d_next = after - at (the first row on d_next alone), so it is differentiated in those
+    // (6 or 3 variables instead of 9: nested forward mode costs the square of the count) and
+    // mapped back: d/d(before) = -d/d(d_prev), d/d(at) = d/d(d_prev) - d/d(d_next),
+    // d/d(after) = d/d(d_next).
+    const Vec3 before = state(x, row.state[0]);
+    const Vec3 at = state(x, row.state[1]);
+    const Vec3 after = state(x, row.state[2]);
     const DynamicTerms &terms = *spec_.dynamic;
-    const bool first = row.first;
-    const auto use = [&terms, first](const auto &v)
+    if (row.first)
     {
-        using Scalar = typename std::decay_t<decltype(v)>::Scalar;
+        const auto use = [&terms](const auto &dNext)
+        {
+            using V3 = std::decay_t<decltype(dNext)>;
+            return terms.thrustUse(true, V3(V3::Zero()), V3(V3::Zero()), V3(dNext));
+        };
+        Eigen::Matrix<double, 3, 1> g3;
+        Eigen::Matrix3d h3;
+        const double value = differentiate<3>(use, Vec3(after - at), gradient ? &g3 : nullptr, hessian ? &h3 : nullptr);
+        if (gradient)
+        {
+            gradient->setZero();
+            gradient->segment<3>(3) = -g3;
+            gradient->segment<3>(6) = g3;
+        }
+        if (hessian)
+        {
+            hessian->setZero();
+            hessian->block<3, 3>(3, 3) = h3;
+            hessian->block<3, 3>(3, 6) = -h3;
+            hessian->block<3, 3>(6, 3) = -h3;
+            hessian->block<3, 3>(6, 6) = h3;
+        }
+        return value;
+    }
+    const auto use = [&terms](const auto &d)
+    {
+        using Scalar = typename std::decay_t<decltype(d)>::Scalar;
         using V3 = Eigen::Matrix<Scalar, 3, 1>;
-        return terms.thrustUse(first, V3(v.template segment<3>(0)), V3(v.template segment<3>(3)),
-                               V3(v.template segment<3>(6)));
+        const V3 dPrevious(d.template segment<3>(0));
+        const V3 dNext(d.template segment<3>(3));
+        return terms.thrustUse(false, V3(V3::Zero()), dPrevious, V3(dPrevious + dNext));
     };
-    return differentiate<9>(use, stacked, gradient, hessian);
+    Eigen::Matrix<double, 6, 1> d;
+    d << at - before, after - at;
+    Eigen::Matrix<double, 6, 1> g6;
+    Eigen::Matrix<double, 6, 6> h6;
+    const double value = differentiate<6>(use, d, gradient ? &g6 : nullptr, hessian ? &h6 : nullptr);
+    // T maps the segments' derivatives to the states' (9 x 6).
+    Eigen::Matrix<double, 9, 6> t = Eigen::Matrix<double, 9, 6>::Zero();
+    t.block<3, 3>(0, 0) = -Eigen::Matrix3d::Identity();
+    t.block<3, 3>(3, 0) = Eigen::Matrix3d::Identity();
+    t.block<3, 3>(3, 3) = -Eigen::Matrix3d::Identity();
+    t.block<3, 3>(6, 3) = Eigen::Matrix3d::Identity();
+    if (gradient)
+        *gradient = t * g6;
+    if (hessian)
+        *hessian = t * h6 * t.transpose();
+    return value;
 }
 
 void NmpcProblem::constraints(const double *x, double *g) const
