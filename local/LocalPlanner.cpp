@@ -50,6 +50,11 @@ std::string LocalPlannerSettings::validate() const
     return text;
 }
 
+const char *toString(NlpBackend backend)
+{
+    return backend == NlpBackend::Ipopt ? "ipopt" : "fast";
+}
+
 const char *toString(PlanningModel model)
 {
     return model == PlanningModel::Dynamic ? "dynamic" : "kinematic";

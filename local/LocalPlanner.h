@@ -38,6 +38,16 @@ enum class PlanningModel
 /** @brief "kinematic", "dynamic". */
 const char *toString(PlanningModel model);
 
+/** @brief Which solver the NMPC's NLP goes to (`planner.local.solver`, issue 18). */
+enum class NlpBackend
+{
+    Fast,  ///< FastSolver (block-tridiagonal interior point), Ipopt as its fallback
+    Ipopt, ///< Ipopt alone
+};
+
+/** @brief "fast", "ipopt". */
+const char *toString(NlpBackend backend);
+
 /** @brief Settings every local planner shares. Aggregate with defaults; validate() explains. */
 struct LocalPlannerSettings
 {
@@ -64,6 +74,8 @@ struct LocalPlannerSettings
     double disturbanceWeight{0.0};
     double fishReactionDistance{0.0}; ///< `world.fish.reaction_distance` (m); 0: no school
     PlanningModel model{PlanningModel::Kinematic};
+    /** The NLP's solver (`planner.local.solver`); planners without an NLP ignore it. */
+    NlpBackend solver{NlpBackend::Fast};
     /** The reduced model of the vehicle (PlanningModel::Dynamic needs it). */
     std::optional<dynamics::TranslationalModel> dynamics;
     /** The planner's own options (`planner.local.options`), read by the planner itself
@@ -128,8 +140,9 @@ struct LocalPlanResult
     Path path;          ///< x_0 .. x_N; a single state means hold
     double speed{0.0};  ///< m/s over ground to fly it at (0: the settings' speed)
     double planningTimeS{0.0};
-    int iterations{0};                                   ///< iterations of the planner's solver or search, this cycle
-    int solves{0};                                       ///< solver (or search) calls this cycle
+    int iterations{0};      ///< iterations of the planner's solver or search, this cycle
+    int solves{0};          ///< solver (or search) calls this cycle
+    int solverFallbacks{0}; ///< ... where the fast solver found no feasible point and Ipopt took over
     std::vector<PredictedCollision> predictedCollisions; ///< what collision prediction found
     std::optional<int> perceptionTarget;                 ///< point of interest the path was pulled to
     bool stuck{false}; ///< no progress for stuckTime: the global path should be replanned

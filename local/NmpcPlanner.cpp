@@ -1,5 +1,6 @@
 #include "local/NmpcPlanner.h"
 
+#include "local/FastSolver.h"
 #include "local/HorizonExtension.h"
 #include "local/InitialPathUpdate.h"
 #include "local/IpoptSolver.h"
@@ -175,6 +176,7 @@ NmpcOptions NmpcOptions::thesis()
     o.solve.acceptableTolerance = 1e-6;
     o.solve.maxIterations = 3000;
     o.ipopt = IpoptOptions::ipoptDefaults();
+    o.fast = FastSolverOptions::ipoptDefaults();
     o.lazyConstraints = false;
     o.viewpointStop = 0.0;
     return o;
@@ -252,7 +254,17 @@ std::string NmpcOptions::validate() const
         complain(fmt::format("viewpointStop must be in [0, 1], got {}", viewpointStop));
     if (const std::string problem = solve.validate(); !problem.empty())
         complain("solve: " + problem);
+    if (const std::string problem = fast.validate(); !problem.empty())
+        complain("fast: " + problem);
     return why;
+}
+
+std::unique_ptr<NlpSolver> NmpcPlanner::makeSolver(NlpBackend backend, const NmpcOptions &options)
+{
+    if (backend == NlpBackend::Ipopt)
+        return std::make_unique<IpoptSolver>(options.ipopt);
+    return std::make_unique<FallbackSolver>(std::make_unique<FastSolver>(options.fast),
+                                            std::make_unique<IpoptSolver>(options.ipopt));
 }
 
 NmpcPlanner::NmpcPlanner(environment::WorldPtr world, LocalPlannerSettings settings, NmpcOptions options,
@@ -260,7 +272,7 @@ NmpcPlanner::NmpcPlanner(environment::WorldPtr world, LocalPlannerSettings setti
   : LocalPlanner(std::move(world), std::move(settings))
   , options_(std::move(options))
   , cruiseSpeed_(settings_.speed)
-  , solver_(solver ? std::move(solver) : std::make_unique<IpoptSolver>(options_.ipopt))
+  , solver_(solver ? std::move(solver) : makeSolver(settings_.solver, options_))
 {
     if (const std::string problem = options_.validate(); !problem.empty())
         throw std::invalid_argument("NmpcPlanner: invalid options: " + problem);
@@ -570,6 +582,7 @@ std::optional<Path> NmpcPlanner::solveHorizon(HorizonContext &ctx, const LocalPl
                 const SolveReport report = solver_->solve(subproblem, solve);
                 ++result.solves;
                 result.iterations += report.iterations;
+                result.solverFallbacks += report.fellBack ? 1 : 0;
                 cycle.solverStatus = report.status;
                 cycle.backendStatus = report.backendStatus;
                 cycle.closedForm = false;

@@ -29,6 +29,7 @@
  * segment at >= safety.
  */
 
+#include "local/FastSolver.h"
 #include "local/IpoptSolver.h"
 #include "local/LocalPlanner.h"
 #include "local/NlpSolver.h"
@@ -89,8 +90,9 @@ struct NmpcOptions
     /// motion (planner.prediction: known_motion) is exact and does not grow.
     double predictionSpread{0.0};
     double predictionSpreadCap{1.0};
-    SolveOptions solve; ///< wallTimeLimitS is set per cycle from the settings
-    IpoptOptions ipopt; ///< the options of the default backend (an IpoptSolver; ignored when one is given)
+    SolveOptions solve;     ///< wallTimeLimitS is set per cycle from the settings
+    IpoptOptions ipopt;     ///< Ipopt's options (planner.local.solver ipopt, and the fast solver's fallback)
+    FastSolverOptions fast; ///< the fast solver's (planner.local.solver fast, the default)
 
     /** @brief The thesis's formulation as written: every obstacle at every state and
      *         midpoint, no segment bound, cold start, Ipopt's default options. */
@@ -148,7 +150,11 @@ struct NmpcCycle
 class NmpcPlanner final : public LocalPlanner
 {
 public:
-    /** @brief @p solver defaults to an IpoptSolver.
+    /** @brief The solver @p backend names: Ipopt, or the fast solver with Ipopt as its fallback
+     *         (FallbackSolver), on @p options' fast and ipopt options. */
+    static std::unique_ptr<NlpSolver> makeSolver(NlpBackend backend, const NmpcOptions &options);
+
+    /** @brief @p solver defaults to makeSolver(settings.solver, options).
      *  @throws std::invalid_argument when @p options do not validate(). */
     NmpcPlanner(environment::WorldPtr world, LocalPlannerSettings settings, NmpcOptions options = {},
                 std::unique_ptr<NlpSolver> solver = nullptr);

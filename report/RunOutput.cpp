@@ -107,6 +107,7 @@ json summaryJson(const MissionResult &result, const Scenario &scenario, const st
                       {"cycle_statuses", v.cycleStatuses},
                       {"solver_calls", v.solverCalls},
                       {"solver_iterations", v.solverIterations},
+                      {"solver_fallbacks", v.solverFallbacks},
                       {"planning_ms", percentileJson(percentiles(v.planningMs))}};
         if (v.collided)
             entry["collision"] = v.collisionDetail;

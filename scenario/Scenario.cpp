@@ -50,6 +50,7 @@ local::LocalPlannerSettings localSettingsFor(const Scenario &scenario, const Veh
     s.stuckTime = p.local.stuckTime.value_or(s.stuckTime);
     s.movingObstacleMargin = p.local.movingObstacleMargin.value_or(s.movingObstacleMargin);
     s.options = p.local.options;
+    s.solver = p.local.solver.value_or(local::NlpBackend::Fast);
     if (scenario.fish)
     {
         s.fishReactionDistance = scenario.fish->reactionDistance;

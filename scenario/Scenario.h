@@ -59,6 +59,8 @@ struct LocalPlannerSpec
     /** `model`: what the planner assumes; none = dynamic for a vehicle with dynamics, kinematic
         for a kinematic one (per vehicle). */
     std::optional<local::PlanningModel> model;
+    /** `solver` (issue 18): the NMPC's NLP solver; none = fast (Ipopt as its fallback). */
+    std::optional<local::NlpBackend> solver;
     PlannerOptions options; ///< `planner.local.options`: the planner's own (NmpcOptions::read, ApfOptions::read)
 };
 

@@ -879,7 +879,7 @@ private:
             if (check_.map(l, "planner.local", lLine,
                            {"algorithm", "safety_margin", "max_turn_angle", "max_climb_angle", "solver_time_fraction",
                             "commit_time", "stuck_time", "moving_obstacle_margin", "model", "options",
-                            "disturbance_weight"}))
+                            "disturbance_weight", "solver"}))
             {
                 if (const Node n = l["algorithm"]; n.IsDefined())
                 {
@@ -905,6 +905,19 @@ private:
                         else
                             check_.error(localModelLine_, "planner.local.model",
                                          fmt::format("\"{}\" is not a planning model (known: kinematic, dynamic)", *v));
+                    }
+                }
+                if (const Node n = l["solver"]; n.IsDefined())
+                {
+                    if (const auto v = check_.string(n, "planner.local.solver", lLine))
+                    {
+                        if (*v == "fast")
+                            planner.local.solver = local::NlpBackend::Fast;
+                        else if (*v == "ipopt")
+                            planner.local.solver = local::NlpBackend::Ipopt;
+                        else
+                            check_.error(Checker::lineOf(n, lLine), "planner.local.solver",
+                                         fmt::format("\"{}\" is not an NLP solver (known: fast, ipopt)", *v));
                     }
                 }
                 if (const Node n = l["disturbance_weight"]; n.IsDefined())

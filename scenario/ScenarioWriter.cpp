@@ -171,6 +171,8 @@ void writePlanner(Writer &w, const PlannerSpec &planner)
         w.entry("moving_obstacle_margin", *planner.local.movingObstacleMargin);
     if (planner.local.model)
         w.entry("model", std::string(local::toString(*planner.local.model)));
+    if (planner.local.solver)
+        w.entry("solver", std::string(local::toString(*planner.local.solver)));
     w.options(planner.local.options);
     out << YAML::EndMap;
     out << YAML::EndMap;

@@ -856,6 +856,7 @@ private:
         ++v.outcome.cycleStatuses[local::toString(r.status)];
         v.outcome.solverCalls += r.solves;
         v.outcome.solverIterations += r.iterations;
+        v.outcome.solverFallbacks += r.solverFallbacks;
         v.outcome.plans.push_back({v.cycle, t, r.path, r.status, ms, r.speed});
         ++v.cycle;
         ++v.outcome.cycles;
