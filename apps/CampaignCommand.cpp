@@ -102,6 +102,10 @@ void addCampaignCommand(CLI::App &app, int &exitCode)
                      "With --sea: what the NMPC assumes, planner.local.model (default dynamic; kinematic: the thesis)")
         ->check(CLI::IsMember({"kinematic", "dynamic"}));
     command
+        ->add_option("--solver", o.solver,
+                     "planner.local.solver of every scenario: fast (the default; Ipopt its fallback) or ipopt")
+        ->check(CLI::IsMember({"fast", "ipopt"}));
+    command
         ->add_option("--prediction", o.prediction,
                      "With --sea: how the planners predict moving obstacles, planner.prediction (default: as drawn, "
                      "constant_velocity with sensors; coordinated_turn: tracks that estimate a rate of turn)")

@@ -84,6 +84,8 @@ public:
             fmt::format("auvplan campaign --count {} --seed {} --jobs {} --shard {}/{} --out {}{}{}", *args.count,
                         args.seed, args.jobs, shard.index, shard.count, args.out, args.wallClock ? " --wall-clock" : "",
                         args.globalPlanner.empty() ? "" : " --global-planner " + args.globalPlanner);
+        if (!args.solver.empty())
+            info_.command += " --solver " + args.solver;
         if (args.sea)
         {
             const mission::GeneratorOptions g = generatorOptions();
@@ -118,6 +120,10 @@ public:
             g.sea.planningModel = local::PlanningModel::Kinematic;
         else if (args_.planningModel == "dynamic")
             g.sea.planningModel = local::PlanningModel::Dynamic;
+        if (args_.solver == "fast")
+            g.solver = local::NlpBackend::Fast;
+        else if (args_.solver == "ipopt")
+            g.solver = local::NlpBackend::Ipopt;
         if (args_.prediction == "constant_velocity")
             g.sea.prediction = mission::Prediction::ConstantVelocity;
         else if (args_.prediction == "coordinated_turn")

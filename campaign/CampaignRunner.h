@@ -57,6 +57,7 @@ struct CampaignOptions
     std::optional<double> maxCurrent;      ///< m/s, the sea's fastest surface current (default 0.5)
     std::string seaVehicleModel;           ///< the sea's vehicle model (default bluerov2_heavy)
     std::string planningModel;             ///< with sea: planner.local.model (empty: the default, dynamic)
+    std::string solver;                    ///< planner.local.solver of every scenario (empty: the default, fast)
     std::string prediction;                ///< with sea: planner.prediction (empty: as drawn)
     bool quiet{false};                     ///< no progress and no failure lines on stderr
     double goalTarget{kDefaultGoalTarget}; ///< percent of goals to reach for TargetsMet

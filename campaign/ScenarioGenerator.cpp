@@ -862,6 +862,8 @@ private:
         s.planner = planner_;
         if (options_.sea.enabled && options_.sea.planningModel)
             s.planner.local.model = options_.sea.planningModel;
+        if (options_.solver)
+            s.planner.local.solver = options_.solver;
         if (options_.sea.enabled && options_.sea.prediction)
             s.planner.prediction = *options_.sea.prediction;
         s.limits = limits_;

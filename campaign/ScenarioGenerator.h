@@ -90,6 +90,8 @@ struct GeneratorOptions
         second (Johansson et al. 2014), a depth band of 6-10 m inside the cage, reaction
         distance 2-4 m; drawn from a stream of its own (the rest of the scenario is the seed's). */
     bool fish{false};
+    /** planner.local.solver of every scenario (issue 18); none: the default (fast), left out of the file. */
+    std::optional<local::NlpBackend> solver;
 
     /** @brief Empty when valid, else what is wrong. */
     std::string validate() const;
