@@ -24,6 +24,7 @@ struct NmpcArguments
     std::string markdown;
     bool quick{false};
     bool noSlsqp{false};
+    bool noDynamic{false};
 };
 
 /// Arguments of the other benchmarks: a Markdown output and a quick (smoke) mode.
@@ -92,6 +93,7 @@ int runNmpcBench(const NmpcArguments &args)
         options.startDistance = 18.0; // just before the first spheres (x = 22 and 27 m)
     }
     options.withSlsqp = !args.noSlsqp;
+    options.withDynamic = !args.noDynamic;
     fmt::print(stderr,
                "auvplan bench nmpc: {} (N x obstacles), receding horizon along a {:g} m route among case study A.1's "
                "spheres\n",
@@ -100,11 +102,12 @@ int runNmpcBench(const NmpcArguments &args)
         options,
         [](const bench::NmpcBenchmarkRow &r)
         {
-            fmt::print(stderr,
-                       "  {:7} {:7} N={:3} obstacles={} states={:5.1f} cycles={:3} p50 {:8.3f} ms p95 {:8.3f} ms mean "
-                       "{:8.3f} ms iterations {:6.1f} success {:3.0f} %\n",
-                       r.formulation, r.options, r.horizon, r.obstacles, r.states, r.cycles, r.p50Ms, r.p95Ms, r.meanMs,
-                       r.iterations, 100.0 * r.successRate);
+            fmt::print(
+                stderr,
+                "  {:7} {:9} {:5} {:7} N={:3} obstacles={} states={:5.1f} cycles={:3} p50 {:8.3f} ms p95 {:8.3f} "
+                "ms mean {:8.3f} ms iterations {:6.1f} success {:3.0f} % fallbacks {}\n",
+                r.formulation, r.model, r.solver, r.options, r.horizon, r.obstacles, r.states, r.cycles, r.p50Ms,
+                r.p95Ms, r.meanMs, r.iterations, 100.0 * r.successRate, r.fallbacks);
         });
     const std::string table = bench::toMarkdown(rows);
     fmt::print("{}", table);
@@ -249,6 +252,7 @@ void addBenchCommand(CLI::App &app, int &exitCode)
         "--quick", nmpc->quick,
         "20 cycles of N = 10, 20 and 0, 9 obstacles from 18 m along the route, among the first spheres (a smoke test)");
     n->add_flag("--no-slsqp", nmpc->noSlsqp, "Leave out NLopt's SLSQP (the slowest column)");
+    n->add_flag("--no-dynamic", nmpc->noDynamic, "Leave out the dynamic formulation's rows");
     n->callback([nmpc, &exitCode] { exitCode = runNmpcBench(*nmpc); });
 
     const auto suite = [bench](const char *name, const char *help)

@@ -1,5 +1,6 @@
 #include "bench/NmpcBenchmark.h"
 
+#include "dynamics/VehicleParameters.h"
 #include "local/IpoptSolver.h"
 #include "local/NloptSolver.h"
 #include "local/NmpcPlanner.h"
@@ -81,6 +82,25 @@ std::string describe(const OptionSet &set)
     return text;
 }
 
+std::string describeFast(const local::NmpcOptions &n)
+{
+    const local::SolveOptions &o = n.solve;
+    const local::FastSolverOptions &f = n.fast;
+    return fmt::format(
+        "fast solver tol {:g}, acceptable_tol {:g}, acceptable_iter {}, acceptable_constr_viol_tol {:g}, "
+        "constr_viol_tol {:g}, compl_inf_tol {:g}, monotone barrier (kappa_mu {:g}, theta_mu {:g}), "
+        "filter line search with up to 4 second-order corrections, max_iter {}, mu_init 0.1 (cold) / "
+        "1e-3 (warm start), bound_push 1e-2 (cold) / 1e-6 (warm), slack_bound_push 1e-2, "
+        "constr_mult_init_max 0; Ipopt (auvplan's options) as its fallback",
+        o.tolerance, o.acceptableTolerance, f.acceptableIterations, f.acceptableViolation, f.violationTolerance,
+        f.complementarityTolerance, f.barrierDecrease, f.barrierSuperlinear, o.maxIterations);
+}
+
+/// The vehicle of the dynamic rows: a BlueROV2 Heavy (von Benzon et al. 2022) at 0.5 m/s.
+constexpr double kDynamicSpeed = 0.5;
+/// ... in a constant cross current it knows (m/s, NED).
+const Vec3 kDynamicCurrent(0.05, 0.15, 0.0);
+
 std::string describeSlsqp(const local::SolveOptions &o)
 {
     return fmt::format("NLopt SLSQP ftol_rel {:g}, xtol_rel {:g}, constraint tolerance 1e-8, maxeval {}",
@@ -95,9 +115,13 @@ struct Tally
     double states{0.0};
     int successes{0};
     int solverCycles{0};
+    double solverMs{0.0};
+    int fallbacks{0};
 
-    void add(double milliseconds, int iters, int n, bool ok, bool solver)
+    void add(double milliseconds, int iters, int n, bool ok, bool solver, int fellBack = 0)
     {
+        fallbacks += fellBack;
+        solverMs += solver ? milliseconds : 0.0;
         ms.push_back(milliseconds);
         iterations += iters;
         states += n;
@@ -107,9 +131,13 @@ struct Tally
 };
 
 NmpcBenchmarkRow summarise(const std::string &formulation, const std::string &options, const std::string &detail,
-                           int horizon, int obstacles, int every, const Tally &tally)
+                           int horizon, int obstacles, int every, const Tally &tally,
+                           const std::string &solver = "ipopt", const std::string &model = "kinematic")
 {
     NmpcBenchmarkRow row;
+    row.solver = solver;
+    row.model = model;
+    row.fallbacks = tally.fallbacks;
     row.formulation = formulation;
     row.options = options;
     row.optionsDetail = detail;
@@ -130,6 +158,7 @@ NmpcBenchmarkRow summarise(const std::string &formulation, const std::string &op
     row.states = ms.empty() ? 0.0 : tally.states / count;
     row.successRate = ms.empty() ? 0.0 : tally.successes / count;
     row.solverShare = ms.empty() ? 0.0 : tally.solverCycles / count;
+    row.solverCycleMeanMs = tally.solverCycles > 0 ? tally.solverMs / tally.solverCycles : 0.0;
     return row;
 }
 
@@ -163,13 +192,17 @@ std::vector<NmpcBenchmarkRow> runNmpcBenchmark(const NmpcBenchmarkOptions &optio
         {
             local::LocalPlannerSettings settings;
             settings.horizon = horizon;
-            settings.deterministic = true; // every solver runs to its own end, no deadline
-            local::NmpcPlanner planner(world, settings);
+            settings.deterministic = true;               // every solver runs to its own end, no deadline
+            local::NmpcPlanner planner(world, settings); // the fast solver (the default): it moves the vehicle
             planner.setReference({kStart, kGoal});
+            local::LocalPlannerSettings onIpopt = settings;
+            onIpopt.solver = local::NlpBackend::Ipopt;
+            local::NmpcPlanner sameOnIpopt(world, onIpopt); // the same options on Ipopt
+            sameOnIpopt.setReference({kStart, kGoal});
             local::NmpcOptions onDefaults;
             onDefaults.solve = defaultOptions.solve;
             onDefaults.ipopt = defaultOptions.ipopt;
-            local::NmpcPlanner shadow(world, settings, onDefaults);
+            local::NmpcPlanner shadow(world, onIpopt, onDefaults);
             shadow.setReference({kStart, kGoal});
 
             const local::NmpcOptions thesis = local::NmpcOptions::thesis();
@@ -189,7 +222,7 @@ std::vector<NmpcBenchmarkRow> runNmpcBenchmark(const NmpcBenchmarkOptions &optio
             slsqpOptions.wallTimeLimitS = 5.0;
             slsqpOptions.maxIterations = 1000;
 
-            Tally ours, oursDefault, seedOnDefault, seedOnOurs, sq;
+            Tally ours, oursIpopt, oursDefault, seedOnDefault, seedOnOurs, seedAsWritten, sq;
             Vec3 x = kStart + std::clamp(options.startDistance / (kGoal - kStart).norm(), 0.0, 1.0) * (kGoal - kStart);
             double t = 0.0;
             const auto pathOk = [&world, &settings](const local::Path &path)
@@ -201,10 +234,23 @@ std::vector<NmpcBenchmarkRow> runNmpcBenchmark(const NmpcBenchmarkOptions &optio
                 local::LocalPlanRequest request;
                 request.time = t;
                 request.position = x;
+                // The fast and the Ipopt planner take turns to go first (the first pays the cold caches).
                 auto started = Clock::now();
+                const auto runIpopt = [&]()
+                {
+                    started = Clock::now();
+                    const local::LocalPlanResult r = sameOnIpopt.plan(request);
+                    oursIpopt.add(millisecondsSince(started), r.iterations, sameOnIpopt.lastCycle().intervals,
+                                  !r.isFallback(), r.solves > 0);
+                };
+                if (cycle % 2 == 1)
+                    runIpopt();
+                started = Clock::now();
                 const local::LocalPlanResult result = planner.plan(request);
                 ours.add(millisecondsSince(started), result.iterations, planner.lastCycle().intervals,
-                         !result.isFallback(), result.solves > 0);
+                         !result.isFallback(), result.solves > 0, result.solverFallbacks);
+                if (cycle % 2 == 0)
+                    runIpopt();
 
                 started = Clock::now();
                 const local::LocalPlanResult other = shadow.plan(request);
@@ -240,6 +286,15 @@ std::vector<NmpcBenchmarkRow> runNmpcBenchmark(const NmpcBenchmarkOptions &optio
                                            true);
                         }
                     }
+                    started = Clock::now();
+                    {
+                        // The thesis's formulation as written (no closed-form skip: every cycle
+                        // solves) on auvplan's options.
+                        const local::NmpcProblem problem(planner.buildProblem(*context, thesis));
+                        const local::SolveReport report = seedTunedSolver.solve(problem, seedTuned.solve);
+                        const bool ok = report.hasFeasiblePoint() && pathOk(problem.states(report.x.data()));
+                        seedAsWritten.add(millisecondsSince(started), report.iterations, problem.intervals(), ok, true);
+                    }
                 }
                 if (options.withSlsqp && context && context->time == t && context->intervals >= 2 &&
                     cycle % slsqpEvery == 0)
@@ -255,13 +310,74 @@ std::vector<NmpcBenchmarkRow> runNmpcBenchmark(const NmpcBenchmarkOptions &optio
                 x = line.pointAt(settings.speed * settings.cyclePeriod());
                 t += settings.cyclePeriod();
             }
-            emit(summarise("auvplan", "auvplan", describe(auvplanOptions), horizon, count, 1, ours));
+            emit(summarise("auvplan", "auvplan", describeFast(local::NmpcOptions{}), horizon, count, 1, ours, "fast"));
+            emit(summarise("auvplan", "auvplan", describe(auvplanOptions), horizon, count, 1, oursIpopt));
             emit(summarise("auvplan", "default", describe(defaultOptions), horizon, count, 1, oursDefault));
             emit(summarise("seed", "auvplan", describe(seedTuned) + "; closed-form skip", horizon, count, seedEvery,
                            seedOnOurs));
             emit(summarise("seed", "default", describe(seedDefault), horizon, count, seedEvery, seedOnDefault));
+            emit(summarise("thesis", "auvplan", describe(seedTuned) + "; no closed-form skip (the thesis as written)",
+                           horizon, count, seedEvery, seedAsWritten));
             if (options.withSlsqp)
-                emit(summarise("slsqp", "default", describeSlsqp(slsqpOptions), horizon, count, slsqpEvery, sq));
+                emit(summarise("slsqp", "default", describeSlsqp(slsqpOptions), horizon, count, slsqpEvery, sq,
+                               "slsqp"));
+            if (options.withDynamic)
+            {
+                // The dynamic formulation: the fast solver flies, Ipopt gets the same requests.
+                local::LocalPlannerSettings dyn = settings;
+                dyn.model = local::PlanningModel::Dynamic;
+                dyn.dynamics = dynamics::translationalModel(dynamics::blueRov2Heavy());
+                dyn.speed = kDynamicSpeed;
+                local::NmpcPlanner flies(world, dyn);
+                flies.setReference({kStart, kGoal});
+                local::LocalPlannerSettings dynIpopt = dyn;
+                dynIpopt.solver = local::NlpBackend::Ipopt;
+                local::NmpcPlanner follows(world, dynIpopt);
+                follows.setReference({kStart, kGoal});
+                Tally fastTally, ipoptTally;
+                Vec3 p =
+                    kStart + std::clamp(options.startDistance / (kGoal - kStart).norm(), 0.0, 1.0) * (kGoal - kStart);
+                Vec3 velocity = Vec3::Zero();
+                double time = 0.0;
+                for (int cycle = 0;
+                     (options.maxCycles == 0 || cycle < options.maxCycles) && (p - kGoal).norm() > 0.3 && cycle < 5000;
+                     ++cycle)
+                {
+                    local::LocalPlanRequest request;
+                    request.time = time;
+                    request.position = p;
+                    request.velocity = velocity;
+                    request.current = kDynamicCurrent;
+                    if (velocity.norm() > 1e-6)
+                        request.heading = velocity.normalized();
+                    auto started = Clock::now();
+                    const auto runIpopt = [&]()
+                    {
+                        started = Clock::now();
+                        const local::LocalPlanResult r = follows.plan(request);
+                        ipoptTally.add(millisecondsSince(started), r.iterations, follows.lastCycle().intervals,
+                                       !r.isFallback(), r.solves > 0);
+                    };
+                    if (cycle % 2 == 1)
+                        runIpopt();
+                    started = Clock::now();
+                    const local::LocalPlanResult result = flies.plan(request);
+                    fastTally.add(millisecondsSince(started), result.iterations, flies.lastCycle().intervals,
+                                  !result.isFallback(), result.solves > 0, result.solverFallbacks);
+                    if (cycle % 2 == 0)
+                        runIpopt();
+                    const local::Polyline line(result.path);
+                    const double speed = result.speed > 0.0 ? result.speed : dyn.speed;
+                    const Vec3 next = line.pointAt(speed * dyn.cyclePeriod());
+                    velocity = (next - p) / dyn.cyclePeriod();
+                    p = next;
+                    time += dyn.cyclePeriod();
+                }
+                emit(summarise("auvplan", "auvplan", describeFast(local::NmpcOptions{}), horizon, count, 1, fastTally,
+                               "fast", "dynamic"));
+                emit(summarise("auvplan", "auvplan", describe(auvplanOptions), horizon, count, 1, ipoptTally, "ipopt",
+                               "dynamic"));
+            }
         }
     }
     return rows;
@@ -274,6 +390,10 @@ std::string toJson(const std::vector<NmpcBenchmarkRow> &rows)
     for (const NmpcBenchmarkRow &r : rows)
         out.push_back({{"formulation", r.formulation},
                        {"options", r.options},
+                       {"solver", r.solver},
+                       {"model", r.model},
+                       {"solver_cycle_mean_ms", r3(r.solverCycleMeanMs)},
+                       {"fallbacks", r.fallbacks},
                        {"options_detail", r.optionsDetail},
                        {"N", r.horizon},
                        {"obstacles", r.obstacles},
@@ -291,37 +411,53 @@ std::string toJson(const std::vector<NmpcBenchmarkRow> &rows)
 
 std::vector<NmpcRatios> ratios(const std::vector<NmpcBenchmarkRow> &rows)
 {
-    std::map<std::tuple<int, int, std::string, std::string>, const NmpcBenchmarkRow *> at;
+    using Key = std::tuple<int, int, std::string, std::string, std::string, std::string>;
+    std::map<Key, const NmpcBenchmarkRow *> at;
     for (const NmpcBenchmarkRow &r : rows)
-        at[{r.horizon, r.obstacles, r.formulation, r.options}] = &r;
-    const auto ratio = [](const NmpcBenchmarkRow *num, const NmpcBenchmarkRow *den, bool median)
+        at[{r.horizon, r.obstacles, r.formulation, r.options, r.solver, r.model}] = &r;
+    const auto ratio = [](const NmpcBenchmarkRow *num, const NmpcBenchmarkRow *den, double NmpcBenchmarkRow::*field)
     {
         if (!num || !den || num->cycles == 0 || den->cycles == 0)
             return 0.0;
-        const double a = median ? num->p50Ms : num->meanMs;
-        const double b = median ? den->p50Ms : den->meanMs;
+        const double a = num->*field;
+        const double b = den->*field;
         return b > 0.0 ? a / b : 0.0;
     };
     std::vector<NmpcRatios> out;
     for (const NmpcBenchmarkRow &r : rows)
     {
-        if (r.formulation != "auvplan" || r.options != "auvplan")
+        if (r.formulation != "auvplan" || r.options != "auvplan" || r.solver != "fast" || r.model != "kinematic")
             continue;
-        const auto find = [&](const char *formulation, const char *options) -> const NmpcBenchmarkRow *
+        const auto find = [&](const char *formulation, const char *options, const char *solver,
+                              const char *model = "kinematic") -> const NmpcBenchmarkRow *
         {
-            const auto it = at.find({r.horizon, r.obstacles, formulation, options});
+            const auto it = at.find({r.horizon, r.obstacles, formulation, options, solver, model});
             return it == at.end() ? nullptr : it->second;
         };
+        const NmpcBenchmarkRow *seedOurs = find("seed", "auvplan", "ipopt");
+        const NmpcBenchmarkRow *asWritten = find("thesis", "auvplan", "ipopt");
+        const NmpcBenchmarkRow *seedDefault = find("seed", "default", "ipopt");
+        const NmpcBenchmarkRow *oursDefault = find("auvplan", "default", "ipopt");
+        const NmpcBenchmarkRow *oursIpopt = find("auvplan", "auvplan", "ipopt");
+        const NmpcBenchmarkRow *slsqp = find("slsqp", "default", "slsqp");
+        const NmpcBenchmarkRow *dynFast = find("auvplan", "auvplan", "fast", "dynamic");
+        const NmpcBenchmarkRow *dynIpopt = find("auvplan", "auvplan", "ipopt", "dynamic");
         NmpcRatios q;
         q.horizon = r.horizon;
         q.obstacles = r.obstacles;
-        q.likeForLikeMedian = ratio(find("seed", "auvplan"), &r, true);
-        q.likeForLikeMean = ratio(find("seed", "auvplan"), &r, false);
-        q.defaultsMedian = ratio(find("seed", "default"), find("auvplan", "default"), true);
-        q.defaultsMean = ratio(find("seed", "default"), find("auvplan", "default"), false);
-        q.mixedMean = ratio(find("seed", "default"), &r, false);
-        q.slsqpMedian = ratio(find("slsqp", "default"), &r, true);
-        q.slsqpMean = ratio(find("slsqp", "default"), &r, false);
+        q.likeForLikeMedian = ratio(seedOurs, &r, &NmpcBenchmarkRow::p50Ms);
+        q.likeForLikeMean = ratio(seedOurs, &r, &NmpcBenchmarkRow::meanMs);
+        q.defaultsMedian = ratio(seedDefault, oursDefault, &NmpcBenchmarkRow::p50Ms);
+        q.defaultsMean = ratio(seedDefault, oursDefault, &NmpcBenchmarkRow::meanMs);
+        q.mixedMean = ratio(seedDefault, &r, &NmpcBenchmarkRow::meanMs);
+        q.slsqpMedian = ratio(slsqp, &r, &NmpcBenchmarkRow::p50Ms);
+        q.slsqpMean = ratio(slsqp, &r, &NmpcBenchmarkRow::meanMs);
+        q.asWrittenMedian = ratio(asWritten, &r, &NmpcBenchmarkRow::p50Ms);
+        q.asWrittenMean = ratio(asWritten, &r, &NmpcBenchmarkRow::meanMs);
+        q.ipoptOverFastMedian = ratio(oursIpopt, &r, &NmpcBenchmarkRow::p50Ms);
+        q.ipoptOverFastP95 = ratio(oursIpopt, &r, &NmpcBenchmarkRow::p95Ms);
+        q.dynamicIpoptOverFastMedian = ratio(dynIpopt, dynFast, &NmpcBenchmarkRow::p50Ms);
+        q.dynamicIpoptOverFastP95 = ratio(dynIpopt, dynFast, &NmpcBenchmarkRow::p95Ms);
         out.push_back(q);
     }
     return out;
@@ -331,32 +467,39 @@ std::string toMarkdown(const std::vector<NmpcBenchmarkRow> &rows)
 {
     const auto x = [](double v) { return v > 0.0 ? fmt::format("{:.1f}x", v) : std::string("-"); };
     std::string out =
-        "Like-for-like first: the thesis's formulation (\"seed\") over auvplan's, both on auvplan's solver options; "
-        "then both on Ipopt's default options; then the mixed ratio (seed on Ipopt's defaults over auvplan on its own "
-        "options, the figure this project used to quote, which mixes tuning into the formulation's gain); and NLopt's "
-        "SLSQP on the seed formulation over auvplan. Ratios of p50 (median) and of the mean per cycle.\n\n"
-        "| N | obstacles | like-for-like, median / mean | both on Ipopt defaults, median / mean | mixed (old "
-        "headline), "
-        "mean | SLSQP (seed) / auvplan, median / mean |\n|---|---|---|---|---|---|\n";
+        "Like-for-like first: the thesis's formulation (\"seed\", on Ipopt) over auvplan's (on the fast solver), both "
+        "on auvplan's solver options; then both formulations on Ipopt's default options; then the mixed ratio (seed on "
+        "Ipopt's defaults over auvplan on its own options, which mixes tuning into the formulation's gain); NLopt's "
+        "SLSQP on the seed formulation over auvplan; and (issue 18) Ipopt over the fast solver on auvplan's "
+        "formulation and options, the same requests, kinematic and dynamic. Ratios of p50 (median), mean or p95 per "
+        "cycle.\n\n"
+        "| N | obstacles | like-for-like, median / mean | the thesis as written (no skip), same options, median / "
+        "mean | both on Ipopt defaults, median / mean | mixed, mean | SLSQP (seed) / auvplan, median / mean | Ipopt "
+        "/ fast, median / p95 | dynamic: Ipopt / fast, median / p95 |\n|---|---|---|---|---|---|---|---|---|\n";
     for (const NmpcRatios &q : ratios(rows))
-        out += fmt::format("| {} | {} | {} / {} | {} / {} | {} | {} / {} |\n", q.horizon, q.obstacles,
-                           x(q.likeForLikeMedian), x(q.likeForLikeMean), x(q.defaultsMedian), x(q.defaultsMean),
-                           x(q.mixedMean), x(q.slsqpMedian), x(q.slsqpMean));
-    out += "\nEvery row: formulation, solver option set (below), the mean number of states optimised (n, after path "
-           "resolution; N is a real horizon when it is about N or more), cycles timed (every k-th where the row "
-           "samples), time per cycle, mean solver iterations, success (converged and the path passes the exact "
-           "check), the share of cycles that called a solver.\n\n"
-           "| N | obstacles | formulation | options | states | cycles | p50 / p95 / mean ms | iterations | success | "
-           "solver share |\n|---|---|---|---|---|---|---|---|---|---|\n";
+        out += fmt::format("| {} | {} | {} / {} | {} / {} | {} / {} | {} | {} / {} | {} / {} | {} / {} |\n", q.horizon,
+                           q.obstacles, x(q.likeForLikeMedian), x(q.likeForLikeMean), x(q.asWrittenMedian),
+                           x(q.asWrittenMean), x(q.defaultsMedian), x(q.defaultsMean), x(q.mixedMean), x(q.slsqpMedian),
+                           x(q.slsqpMean), x(q.ipoptOverFastMedian), x(q.ipoptOverFastP95),
+                           x(q.dynamicIpoptOverFastMedian), x(q.dynamicIpoptOverFastP95));
+    out += "\nEvery row: formulation, planning model, solver, solver option set (below), the mean number of states "
+           "optimised (n, after path resolution; N is a real horizon when it is about N or more), cycles timed (every "
+           "k-th where the row samples), time per cycle, the mean time of the cycles that called a solver, mean solver "
+           "iterations, success (converged and the path passes the exact check), the share of cycles that called a "
+           "solver, and the fast solver's fallbacks to Ipopt.\n\n"
+           "| N | obstacles | formulation | model | solver | options | states | cycles | p50 / p95 / mean ms | solver "
+           "cycles, mean ms | iterations | success | solver share | fallbacks |\n"
+           "|---|---|---|---|---|---|---|---|---|---|---|---|---|---|\n";
     std::map<std::string, std::string> legend;
     for (const NmpcBenchmarkRow &r : rows)
     {
-        out += fmt::format(
-            "| {} | {} | {} | {} | {:.1f} | {}{} | {:.2f} / {:.2f} / {:.2f} | {:.1f} | {:.0f} % | {:.0f} % |\n",
-            r.horizon, r.obstacles, r.formulation, r.options, r.states, r.cycles,
-            r.sampleEvery > 1 ? fmt::format(" (1 in {})", r.sampleEvery) : "", r.p50Ms, r.p95Ms, r.meanMs, r.iterations,
-            100.0 * r.successRate, 100.0 * r.solverShare);
-        legend[r.formulation + " / " + r.options] = r.optionsDetail;
+        out +=
+            fmt::format("| {} | {} | {} | {} | {} | {} | {:.1f} | {}{} | {:.2f} / {:.2f} / {:.2f} | {:.2f} | {:.1f} | "
+                        "{:.0f} % | {:.0f} % | {} |\n",
+                        r.horizon, r.obstacles, r.formulation, r.model, r.solver, r.options, r.states, r.cycles,
+                        r.sampleEvery > 1 ? fmt::format(" (1 in {})", r.sampleEvery) : "", r.p50Ms, r.p95Ms, r.meanMs,
+                        r.solverCycleMeanMs, r.iterations, 100.0 * r.successRate, 100.0 * r.solverShare, r.fallbacks);
+        legend[r.formulation + " / " + r.solver + " / " + r.options] = r.optionsDetail;
     }
     out += "\nOption sets:\n\n";
     for (const auto &[key, detail] : legend)

@@ -17,7 +17,10 @@
  *     start from the straight line (Algorithm 2), on Ipopt's default options ("seed",
  *     "default") and on auvplan's options with auvplan's closed-form skip ("seed", "auvplan");
  *   - and by NLopt's SLSQP on the thesis's formulation.
- * Each is timed on the wall clock around everything it does for the cycle.
+ * Each is timed on the wall clock around everything it does for the cycle. auvplan's NMPC runs
+ * twice on the same requests and options, once on the fast solver (which moves the vehicle) and
+ * once on Ipopt, so the two solvers are side by side like-for-like; and (withDynamic) the
+ * dynamic formulation the same way.
  */
 
 #include <functional>
@@ -29,10 +32,12 @@ namespace auvplan::bench
 /** @brief One row of the benchmark (the JSON row format of `auvplan bench nmpc --json`). */
 struct NmpcBenchmarkRow
 {
-    std::string formulation;   ///< "auvplan", "seed" (thesis formulation on Ipopt) or "slsqp" (on SLSQP)
-    std::string options;       ///< the solver option set: "auvplan" or "default" (Ipopt's own)
-    std::string optionsDetail; ///< the options, spelled out
-    int horizon{0};            ///< N
+    std::string formulation;        ///< "auvplan", "seed" (thesis formulation on Ipopt) or "slsqp" (on SLSQP)
+    std::string options;            ///< the solver option set: "auvplan" or "default" (Ipopt's own)
+    std::string solver{"ipopt"};    ///< the NLP's solver: "fast" (issue 18, Ipopt its fallback), "ipopt", "slsqp"
+    std::string model{"kinematic"}; ///< the planning model: "kinematic" (the thesis) or "dynamic" (issue 15)
+    std::string optionsDetail;      ///< the options, spelled out
+    int horizon{0};                 ///< N
     int obstacles{0};
     int cycles{0};      ///< cycles measured (every cycle, or a sample; see sampleEvery)
     int sampleEvery{1}; ///< 1: every cycle; k: every k-th cycle (the slow rows at long horizons)
@@ -40,9 +45,11 @@ struct NmpcBenchmarkRow
     double p50Ms{0.0};
     double p95Ms{0.0};
     double meanMs{0.0};
-    double iterations{0.0};  ///< mean solver iterations per cycle
-    double successRate{0.0}; ///< cycles whose path passed the exact check
-    double solverShare{0.0}; ///< cycles that needed the solver (the rest were closed form)
+    double iterations{0.0};        ///< mean solver iterations per cycle
+    double successRate{0.0};       ///< cycles whose path passed the exact check
+    double solverShare{0.0};       ///< cycles that needed the solver (the rest were closed form)
+    double solverCycleMeanMs{0.0}; ///< mean time of the cycles that called the solver
+    int fallbacks{0};              ///< solves where the fast solver found no point and Ipopt ran
 };
 
 /** @brief What to measure. */
@@ -53,6 +60,9 @@ struct NmpcBenchmarkOptions
     int maxCycles{0};          ///< 0: the whole run to the goal
     double startDistance{0.0}; ///< m along the route where the run starts (a smoke run starts among the spheres)
     bool withSlsqp{true};      ///< also solve the thesis's formulation with NLopt's SLSQP
+    /** Also the dynamic formulation (a BlueROV2 Heavy in a 0.15 m/s cross current, the vehicle
+        flying each plan exactly at its ground speed), on the fast solver and on Ipopt. */
+    bool withDynamic{true};
 };
 
 /** @brief Length of the benchmark route (m). */
@@ -73,13 +83,21 @@ struct NmpcRatios
 {
     int horizon{0};
     int obstacles{0};
-    double likeForLikeMedian{0.0}; ///< seed / auvplan, both on auvplan's options
+    double likeForLikeMedian{0.0}; ///< seed (Ipopt) / auvplan (the fast solver), both on auvplan's options
     double likeForLikeMean{0.0};
     double defaultsMedian{0.0}; ///< seed / auvplan, both on Ipopt's default options
     double defaultsMean{0.0};
     double mixedMean{0.0};   ///< seed on Ipopt's defaults / auvplan on its own (the old headline)
     double slsqpMedian{0.0}; ///< SLSQP (seed formulation) / auvplan on its options; 0 when not run
     double slsqpMean{0.0};
+    /// Issue 18: Ipopt / the fast solver, auvplan's formulation and options, by median and p95;
+    /// the kinematic and (when run) the dynamic formulation.
+    double asWrittenMedian{0.0}; ///< the thesis's formulation as written (no skip) on auvplan's options / auvplan
+    double asWrittenMean{0.0};
+    double ipoptOverFastMedian{0.0};
+    double ipoptOverFastP95{0.0};
+    double dynamicIpoptOverFastMedian{0.0};
+    double dynamicIpoptOverFastP95{0.0};
 };
 
 /** @brief The ratios of every (N, obstacles) that has both formulations. */
