@@ -109,7 +109,13 @@ int runNmpcBench(const NmpcArguments &args)
                 r.formulation, r.model, r.solver, r.options, r.horizon, r.obstacles, r.states, r.cycles, r.p50Ms,
                 r.p95Ms, r.meanMs, r.iterations, 100.0 * r.successRate, r.fallbacks);
         });
-    const std::string table = bench::toMarkdown(rows);
+    std::string table = bench::toMarkdown(rows);
+    // How a solve's cost grows with n (issue 18), both solvers on one synthetic NLP per size.
+    const auto scaling = args.quick ? bench::runNmpcScaling({10, 20}, 5) : bench::runNmpcScaling();
+    table += "\nA solve's cost against the horizon: a straight leg of n 1 m segments past a sphere every 4 m "
+             "(alternately 0.3 m left and right of the line), solved cold from the straight line on auvplan's "
+             "options; medians of 30 solves (5 with --quick).\n\n" +
+             bench::scalingMarkdown(scaling);
     fmt::print("{}", table);
     if (!writeText(args.json, bench::toJson(rows)) || !writeText(args.markdown, table))
         return kExitInvalidInput;

@@ -1,6 +1,7 @@
 #include "bench/NmpcBenchmark.h"
 
 #include "dynamics/VehicleParameters.h"
+#include "local/FastSolver.h"
 #include "local/IpoptSolver.h"
 #include "local/NloptSolver.h"
 #include "local/NmpcPlanner.h"
@@ -381,6 +382,86 @@ std::vector<NmpcBenchmarkRow> runNmpcBenchmark(const NmpcBenchmarkOptions &optio
         }
     }
     return rows;
+}
+
+std::vector<NmpcScalingRow> runNmpcScaling(const std::vector<int> &intervals, int repeats)
+{
+    std::vector<NmpcScalingRow> rows;
+    local::FastSolver fast;
+    local::IpoptSolver ipopt;
+    local::SolveOptions options = local::NmpcOptions{}.solve;
+    options.wallTimeLimitS = 60.0;
+    for (const int n : intervals)
+    {
+        local::NmpcProblemSpec spec;
+        spec.start = Vec3(0, 0, 2);
+        spec.end = Vec3(n, 0, 2);
+        spec.intervals = n;
+        for (int i = 0; i <= n; ++i)
+            spec.initialGuess.push_back(spec.start + (spec.end - spec.start) * (static_cast<double>(i) / n));
+        for (int k = 0; 4 * k + 2 < n; ++k)
+        {
+            local::NlpObstacle o;
+            o.center = Vec3(4.0 * k + 2.0, k % 2 == 0 ? 0.3 : -0.3, 2.0);
+            o.keepOut = 1.3;
+            spec.obstacles.push_back(o);
+            for (int i = std::max(0, 4 * k - 1); i < std::min(n, 4 * k + 5); ++i)
+                for (const double a : {0.0, 0.5})
+                    if (i > 0 || a > 0.0)
+                        spec.clearanceTerms.push_back({static_cast<int>(spec.obstacles.size()) - 1, i, a});
+        }
+        spec.minSegmentLength = 0.5;
+        spec.maxSegmentLength = 1.5;
+        const local::NmpcProblem problem(spec);
+        NmpcScalingRow row;
+        row.intervals = n;
+        row.variables = problem.numVariables();
+        row.constraints = problem.numConstraints();
+        std::vector<double> fastMs, ipoptMs;
+        local::SolveReport a, b;
+        for (int r = 0; r < repeats; ++r)
+        {
+            auto started = Clock::now();
+            a = fast.solve(problem, options);
+            fastMs.push_back(millisecondsSince(started));
+            started = Clock::now();
+            b = ipopt.solve(problem, options);
+            ipoptMs.push_back(millisecondsSince(started));
+        }
+        row.fastMs = mission::percentiles(fastMs).p50;
+        row.ipoptMs = mission::percentiles(ipoptMs).p50;
+        row.fastIterations = a.iterations;
+        row.ipoptIterations = b.iterations;
+        row.sameObjective = local::isConverged(a.status) && local::isConverged(b.status) &&
+                            std::abs(a.objective - b.objective) <= 1e-3 * std::max(1.0, std::abs(b.objective));
+        rows.push_back(row);
+    }
+    return rows;
+}
+
+std::string scalingMarkdown(const std::vector<NmpcScalingRow> &rows)
+{
+    std::string out =
+        "| n | variables | constraints | fast: ms (iterations, us per iteration) | growth over the previous "
+        "n, per unit of n | Ipopt: ms (iterations) | Ipopt / fast | same objective |\n"
+        "|---|---|---|---|---|---|---|---|\n";
+    for (std::size_t i = 0; i < rows.size(); ++i)
+    {
+        const NmpcScalingRow &r = rows[i];
+        std::string growth = "-";
+        if (i > 0 && rows[i - 1].fastMs > 0.0)
+        {
+            const double time = r.fastMs / rows[i - 1].fastMs;
+            const double size = static_cast<double>(r.intervals) / rows[i - 1].intervals;
+            growth = fmt::format("{:.2f}x for {:.1f}x n ({:.2f})", time, size, time / size);
+        }
+        out +=
+            fmt::format("| {} | {} | {} | {:.3f} ({:.0f}, {:.1f}) | {} | {:.3f} ({:.0f}) | {:.1f}x | {} |\n",
+                        r.intervals, r.variables, r.constraints, r.fastMs, r.fastIterations,
+                        r.fastIterations > 0 ? 1000.0 * r.fastMs / r.fastIterations : 0.0, growth, r.ipoptMs,
+                        r.ipoptIterations, r.fastMs > 0.0 ? r.ipoptMs / r.fastMs : 0.0, r.sameObjective ? "yes" : "no");
+    }
+    return out;
 }
 
 std::string toJson(const std::vector<NmpcBenchmarkRow> &rows)

@@ -100,6 +100,30 @@ struct NmpcRatios
     double dynamicIpoptOverFastP95{0.0};
 };
 
+/** @brief How a solve's cost grows with the horizon (issue 18): one NLP size, both solvers. */
+struct NmpcScalingRow
+{
+    int intervals{0}; ///< n
+    int variables{0};
+    int constraints{0};
+    double fastMs{0.0}; ///< median over the repeats
+    double fastIterations{0.0};
+    double ipoptMs{0.0};
+    double ipoptIterations{0.0};
+    bool sameObjective{false}; ///< both converged to objectives within 1e-3 relative
+};
+
+/**
+ * @brief A straight leg of @p intervals 1 m segments past a sphere every 4 m (0.3 m off the
+ *        line, alternately left and right, keep-out 1.3 m, clearance at every state and
+ *        midpoint within reach, segments 0.5-1.5 m), solved cold from the straight line by the
+ *        fast solver and by Ipopt on auvplan's options, @p repeats times each.
+ */
+std::vector<NmpcScalingRow> runNmpcScaling(const std::vector<int> &intervals = {10, 20, 40, 80, 160}, int repeats = 30);
+
+/** @brief The scaling rows as Markdown, with the cost growth per doubling. */
+std::string scalingMarkdown(const std::vector<NmpcScalingRow> &rows);
+
 /** @brief The ratios of every (N, obstacles) that has both formulations. */
 std::vector<NmpcRatios> ratios(const std::vector<NmpcBenchmarkRow> &rows);
 

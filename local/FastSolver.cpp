@@ -277,6 +277,7 @@ struct FastSolver::Workspace
     std::vector<int> jacRows, jacCols, hessRows, hessCols;
     std::vector<int> rowStart; ///< Jacobian entries of row r: rowEntries[rowStart[r] .. rowStart[r + 1])
     std::vector<int> rowEntries;
+    std::vector<int> cursor;
     std::vector<double> xl, xu, gl, gu;
     std::vector<char> hasXl, hasXu, hasGl, hasGu;
     // Iterates and steps.
@@ -342,7 +343,8 @@ SolveReport FastSolver::solve(const NmpcProblem &problem, const SolveOptions &op
     w.rowEntries.resize(static_cast<std::size_t>(nnzJ));
     {
         std::vector<int> &next = w.rowEntries; // filled through a cursor per row
-        std::vector<int> cursor(w.rowStart.begin(), w.rowStart.end() - 1);
+        std::vector<int> &cursor = w.cursor;
+        cursor.assign(w.rowStart.begin(), w.rowStart.end() - 1);
         for (int k = 0; k < nnzJ; ++k)
             next[static_cast<std::size_t>(cursor[static_cast<std::size_t>(w.jacRows[static_cast<std::size_t>(k)])]++)] =
                 k;
@@ -472,8 +474,14 @@ SolveReport FastSolver::solve(const NmpcProblem &problem, const SolveOptions &op
         }
         else
         {
-            report.objective = problem.objective(report.x.data());
-            report.maxViolation = problem.maxViolation(report.x.data());
+            // NmpcProblem::maxViolation's measure, from g(x) at hand (no allocation).
+            double worst = 0.0;
+            for (std::size_t r = 0; r < um; ++r)
+                worst = std::max({worst, w.hasGl[r] ? w.gl[r] - w.g[r] : 0.0, w.hasGu[r] ? w.g[r] - w.gu[r] : 0.0});
+            for (std::size_t i = 0; i < un; ++i)
+                worst = std::max({worst, w.hasXl[i] ? w.xl[i] - w.x[i] : 0.0, w.hasXu[i] ? w.x[i] - w.xu[i] : 0.0});
+            report.objective = f;
+            report.maxViolation = finite(worst) ? worst : std::numeric_limits<double>::infinity();
         }
         report.wallTimeS = std::chrono::duration<double>(Clock::now() - started).count();
         report.message = "fast: " + std::move(message);

@@ -6,7 +6,35 @@
 
 #include <gtest/gtest.h>
 
+#include <atomic>
 #include <cmath>
+#include <cstdlib>
+#include <new>
+
+// Every allocation of this test binary is counted, so that a test can see what a solve allocates.
+namespace
+{
+std::atomic<long> gAllocations{0};
+}
+void *operator new(std::size_t size)
+{
+    ++gAllocations;
+    if (void *p = std::malloc(size == 0 ? 1 : size))
+        return p;
+    throw std::bad_alloc();
+}
+// GCC 12 cannot see that the replaced operator new above is what these free.
+#pragma GCC diagnostic push
+#pragma GCC diagnostic ignored "-Wmismatched-new-delete"
+void operator delete(void *p) noexcept
+{
+    std::free(p);
+}
+void operator delete(void *p, std::size_t) noexcept
+{
+    std::free(p);
+}
+#pragma GCC diagnostic pop
 
 namespace auvplan::local
 {
@@ -154,6 +182,40 @@ TEST(FastSolver, ReportsTheDeadlineAndTheIterationLimit)
     options.wallTimeLimitS = 1e-9;
     r = fast.solve(problem, options);
     EXPECT_EQ(r.status, SolverStatus::Timeout);
+}
+
+TEST(FastSolver, AllocatesOnlyItsReportOnceItsWorkspaceIsSized)
+{
+    // The first solve sizes the workspace; after it, what a solve allocates (its report, the
+    // problem's own checks) does not depend on how many iterations it takes.
+    NmpcProblemSpec spec = obstacleOnTheLine();
+    for (Vec3 &g : spec.initialGuess)
+        g.y() = -std::abs(g.y());
+    const NmpcProblem problem(spec);
+    FastSolver fast(fastTight());
+    ASSERT_EQ(fast.solve(problem, tight()).status, SolverStatus::Converged);
+    // The same problem from its solution (warm): the same size, far fewer iterations.
+    NmpcProblemSpec near = spec;
+    near.initialGuess = problem.states(fast.solve(problem, tight()).x.data());
+    const NmpcProblem again(near);
+    SolveOptions warm = tight();
+    warm.warmStart = true;
+    const auto allocationsOf = [&](const NmpcProblem &p, const SolveOptions &o, SolveReport &r)
+    {
+        const long before = gAllocations.load();
+        r = fast.solve(p, o);
+        return gAllocations.load() - before;
+    };
+    SolveReport cold;
+    SolveReport fromSolution;
+    const long many = allocationsOf(problem, tight(), cold);
+    const long few = allocationsOf(again, warm, fromSolution);
+    ASSERT_EQ(cold.status, SolverStatus::Converged);
+    ASSERT_EQ(fromSolution.status, SolverStatus::Converged);
+    EXPECT_GE(cold.iterations, fromSolution.iterations + 3);
+    EXPECT_EQ(many, few) << "allocations in " << cold.iterations << " and in " << fromSolution.iterations
+                         << " iterations";
+    EXPECT_LE(many, 3);
 }
 
 TEST(FastSolver, RefusesInvalidOptions)
