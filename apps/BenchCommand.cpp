@@ -25,6 +25,8 @@ struct NmpcArguments
     bool quick{false};
     bool noSlsqp{false};
     bool noDynamic{false};
+    std::vector<int> horizons;
+    std::vector<int> obstacles;
 };
 
 /// Arguments of the other benchmarks: a Markdown output and a quick (smoke) mode.
@@ -92,6 +94,10 @@ int runNmpcBench(const NmpcArguments &args)
         options.maxCycles = 20;
         options.startDistance = 18.0; // just before the first spheres (x = 22 and 27 m)
     }
+    if (!args.horizons.empty())
+        options.horizons = args.horizons;
+    if (!args.obstacles.empty())
+        options.obstacleCounts = args.obstacles;
     options.withSlsqp = !args.noSlsqp;
     options.withDynamic = !args.noDynamic;
     fmt::print(stderr,
@@ -259,6 +265,10 @@ void addBenchCommand(CLI::App &app, int &exitCode)
         "20 cycles of N = 10, 20 and 0, 9 obstacles from 18 m along the route, among the first spheres (a smoke test)");
     n->add_flag("--no-slsqp", nmpc->noSlsqp, "Leave out NLopt's SLSQP (the slowest column)");
     n->add_flag("--no-dynamic", nmpc->noDynamic, "Leave out the dynamic formulation's rows");
+    n->add_option("--horizons", nmpc->horizons, "Only these horizons N (default 10 20 50 100)")
+        ->check(CLI::Range(2, 200));
+    n->add_option("--obstacles", nmpc->obstacles, "Only these obstacle counts (default 0 1 4 9)")
+        ->check(CLI::Range(0, 9));
     n->callback([nmpc, &exitCode] { exitCode = runNmpcBench(*nmpc); });
 
     const auto suite = [bench](const char *name, const char *help)

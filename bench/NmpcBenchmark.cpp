@@ -421,12 +421,20 @@ std::vector<NmpcScalingRow> runNmpcScaling(const std::vector<int> &intervals, in
         local::SolveReport a, b;
         for (int r = 0; r < repeats; ++r)
         {
-            auto started = Clock::now();
-            a = fast.solve(problem, options);
-            fastMs.push_back(millisecondsSince(started));
-            started = Clock::now();
+            // They take turns to go first.
+            const auto onFast = [&]()
+            {
+                const auto started = Clock::now();
+                a = fast.solve(problem, options);
+                fastMs.push_back(millisecondsSince(started));
+            };
+            if (r % 2 == 0)
+                onFast();
+            const auto started = Clock::now();
             b = ipopt.solve(problem, options);
             ipoptMs.push_back(millisecondsSince(started));
+            if (r % 2 == 1)
+                onFast();
         }
         row.fastMs = mission::percentiles(fastMs).p50;
         row.ipoptMs = mission::percentiles(ipoptMs).p50;
@@ -526,11 +534,12 @@ std::vector<NmpcRatios> ratios(const std::vector<NmpcBenchmarkRow> &rows)
         NmpcRatios q;
         q.horizon = r.horizon;
         q.obstacles = r.obstacles;
-        q.likeForLikeMedian = ratio(seedOurs, &r, &NmpcBenchmarkRow::p50Ms);
-        q.likeForLikeMean = ratio(seedOurs, &r, &NmpcBenchmarkRow::meanMs);
+        // The formulation's gain alone: both formulations on Ipopt with auvplan's options.
+        q.likeForLikeMedian = ratio(seedOurs, oursIpopt, &NmpcBenchmarkRow::p50Ms);
+        q.likeForLikeMean = ratio(seedOurs, oursIpopt, &NmpcBenchmarkRow::meanMs);
         q.defaultsMedian = ratio(seedDefault, oursDefault, &NmpcBenchmarkRow::p50Ms);
         q.defaultsMean = ratio(seedDefault, oursDefault, &NmpcBenchmarkRow::meanMs);
-        q.mixedMean = ratio(seedDefault, &r, &NmpcBenchmarkRow::meanMs);
+        q.mixedMean = ratio(seedDefault, oursIpopt, &NmpcBenchmarkRow::meanMs);
         q.slsqpMedian = ratio(slsqp, &r, &NmpcBenchmarkRow::p50Ms);
         q.slsqpMean = ratio(slsqp, &r, &NmpcBenchmarkRow::meanMs);
         q.asWrittenMedian = ratio(asWritten, &r, &NmpcBenchmarkRow::p50Ms);
@@ -548,14 +557,18 @@ std::string toMarkdown(const std::vector<NmpcBenchmarkRow> &rows)
 {
     const auto x = [](double v) { return v > 0.0 ? fmt::format("{:.1f}x", v) : std::string("-"); };
     std::string out =
-        "Like-for-like first: the thesis's formulation (\"seed\", on Ipopt) over auvplan's (on the fast solver), both "
-        "on auvplan's solver options; then both formulations on Ipopt's default options; then the mixed ratio (seed on "
-        "Ipopt's defaults over auvplan on its own options, which mixes tuning into the formulation's gain); NLopt's "
-        "SLSQP on the seed formulation over auvplan; and (issue 18) Ipopt over the fast solver on auvplan's "
-        "formulation and options, the same requests, kinematic and dynamic. Ratios of p50 (median), mean or p95 per "
-        "cycle.\n\n"
-        "| N | obstacles | like-for-like, median / mean | the thesis as written (no skip), same options, median / "
-        "mean | both on Ipopt defaults, median / mean | mixed, mean | SLSQP (seed) / auvplan, median / mean | Ipopt "
+        "The formulation's gain first, like-for-like: the thesis's formulation (\"seed\") over auvplan's, both on "
+        "Ipopt "
+        "with auvplan's options; then the thesis's formulation as written (no closed-form skip, every cycle solved) "
+        "on Ipopt with auvplan's options over auvplan on the fast solver (the same tolerances: formulation and solver "
+        "together); both formulations on Ipopt's default options; the mixed ratio (seed on Ipopt's defaults over "
+        "auvplan on Ipopt with its own options, which mixes tuning into the formulation's gain); NLopt's SLSQP on the "
+        "seed formulation over auvplan on the fast solver; and the solver's gain alone (issue 18): Ipopt over the "
+        "fast solver on auvplan's formulation and options, the same requests, kinematic and dynamic. Ratios of p50 "
+        "(median), mean or p95 per cycle.\n\n"
+        "| N | obstacles | formulation (both on Ipopt), median / mean | the thesis as written on Ipopt / auvplan on "
+        "the fast solver, median / mean | both on Ipopt defaults, median / mean | mixed, mean | SLSQP (seed) / "
+        "auvplan, median / mean | Ipopt "
         "/ fast, median / p95 | dynamic: Ipopt / fast, median / p95 |\n|---|---|---|---|---|---|---|---|---|\n";
     for (const NmpcRatios &q : ratios(rows))
         out += fmt::format("| {} | {} | {} / {} | {} / {} | {} / {} | {} | {} / {} | {} / {} | {} / {} |\n", q.horizon,

@@ -83,7 +83,7 @@ struct NmpcRatios
 {
     int horizon{0};
     int obstacles{0};
-    double likeForLikeMedian{0.0}; ///< seed (Ipopt) / auvplan (the fast solver), both on auvplan's options
+    double likeForLikeMedian{0.0}; ///< seed / auvplan, both on Ipopt with auvplan's options (the formulation alone)
     double likeForLikeMean{0.0};
     double defaultsMedian{0.0}; ///< seed / auvplan, both on Ipopt's default options
     double defaultsMean{0.0};
@@ -92,7 +92,8 @@ struct NmpcRatios
     double slsqpMean{0.0};
     /// Issue 18: Ipopt / the fast solver, auvplan's formulation and options, by median and p95;
     /// the kinematic and (when run) the dynamic formulation.
-    double asWrittenMedian{0.0}; ///< the thesis's formulation as written (no skip) on auvplan's options / auvplan
+    double asWrittenMedian{
+        0.0}; ///< the thesis as written (no skip) on Ipopt, auvplan's options / auvplan on the fast solver
     double asWrittenMean{0.0};
     double ipoptOverFastMedian{0.0};
     double ipoptOverFastP95{0.0};

@@ -19,8 +19,10 @@ using Clock = std::chrono::steady_clock;
 constexpr double kInfinite = 1e19;
 /// The largest block: two states of three coordinates (bandwidth 2).
 constexpr int kMaxBlock = 6;
-/// Ipopt's slack_bound_push and slack_bound_frac (0.01, also when bound_push is smaller for a
-/// warm start): how far inside its bounds a row's slack starts.
+/// How far inside its bounds a row's slack starts, also in a warm start. Ipopt's
+/// slack_bound_push follows bound_push (1e-6 in auvplan's warm starts); with 1e-6, a warm start
+/// whose newly added (lazy) rows are violated leaves steps of about 1e-6 at first, which Ipopt's
+/// restoration phase gets out of and this solver, which has none, does not: 0.01 it is.
 constexpr double kSlackPush = 1e-2;
 /// Ipopt's s_max: the scaling of the dual and complementarity errors starts above it.
 constexpr double kScalingThreshold = 100.0;
@@ -36,7 +38,7 @@ constexpr double kDeltaMin = 1e-20;
 constexpr double kDeltaMax = 1e40;
 /// The filter line search, Ipopt's defaults (Wachter and Biegler 2006, Table 1 and section 3):
 /// theta_max and theta_min as factors of max(1, theta_0), gamma_theta, gamma_phi, delta, s_theta,
-/// s_phi, alpha_min_frac, p_max second-order corrections, kappa_soc.
+/// s_phi, alpha_min_frac, kappa_soc.
 constexpr double kThetaMaxFactor = 1e4;
 constexpr double kThetaMinFactor = 1e-4;
 constexpr double kGammaTheta = 1e-5;
@@ -45,7 +47,6 @@ constexpr double kDelta = 1.0;
 constexpr double kSTheta = 1.1;
 constexpr double kSPhi = 2.3;
 constexpr double kAlphaMinFrac = 0.05;
-constexpr int kMaxSoc = 4;
 constexpr double kSocDecrease = 0.99;
 
 using Block = Eigen::Matrix<double, Eigen::Dynamic, Eigen::Dynamic, Eigen::ColMajor, kMaxBlock, kMaxBlock>;
@@ -262,6 +263,8 @@ std::string FastSolverOptions::validate() const
         why << "minFractionToBoundary must be in (0, 1); ";
     if (!(armijo > 0.0 && armijo < 0.5))
         why << "armijo must be in (0, 0.5); ";
+    if (maxSecondOrderCorrections < 0)
+        why << "maxSecondOrderCorrections must be >= 0; ";
     if (maxBacktracks < 1)
         why << "maxBacktracks must be >= 1; ";
     std::string text = why.str();
@@ -403,6 +406,22 @@ SolveReport FastSolver::solve(const NmpcProblem &problem, const SolveOptions &op
     flags(w.hasXu, w.xu, false);
     flags(w.hasGl, w.gl, true);
     flags(w.hasGu, w.gu, false);
+    // Equal bounds (a fixed variable, an equality row) leave no interior for the barrier; the
+    // NMPC's NLP has none, and such a problem goes to the fallback.
+    const auto fixedBounds = [](const std::vector<double> &l, const std::vector<double> &u)
+    {
+        for (std::size_t i = 0; i < l.size(); ++i)
+            if (!(u[i] - l[i] > 1e-12))
+                return true;
+        return false;
+    };
+    if (fixedBounds(w.xl, w.xu) || fixedBounds(w.gl, w.gu))
+    {
+        report.status = SolverStatus::InvalidInput;
+        report.backendStatus = "invalid_structure";
+        report.message = "fast solver: equal (or crossed) bounds: no interior for the barrier";
+        return report;
+    }
 
     for (auto *v : {&w.x, &w.zxl, &w.zxu, &w.dx, &w.dzxl, &w.dzxu, &w.xTrial, &w.slackXl, &w.slackXu, &w.grad,
                     &w.sigmaX, &w.rx, &w.dxKeep})
@@ -454,6 +473,7 @@ SolveReport FastSolver::solve(const NmpcProblem &problem, const SolveOptions &op
     double thetaMax = 0.0;
     double thetaMin = 0.0;
     w.filter.clear();
+    w.filter.reserve(static_cast<std::size_t>(options.maxIterations) + 1); // at most one entry per iteration
     double lastDelta = 0.0;
     int acceptableCount = 0;
 
@@ -723,29 +743,6 @@ SolveReport FastSolver::solve(const NmpcProblem &problem, const SolveOptions &op
             if (!finite(v))
                 return finish(SolverStatus::Failure, "invalid_number", 4, "the Newton step is not finite");
 
-        // Bound multipliers' steps and their own fraction to the boundary.
-        double alphaDual = 1.0;
-        const auto dualStep = [&](bool has, double slack, double z, double sigma, double d, double sign, double &dz)
-        {
-            dz = has ? mu / slack - z - sign * sigma * d : 0.0;
-            if (has && dz < 0.0)
-                alphaDual = std::min(alphaDual, -tau * z / dz);
-        };
-        for (std::size_t i = 0; i < un; ++i)
-        {
-            dualStep(w.hasXl[i], w.slackXl[i], w.zxl[i], w.hasXl[i] ? w.zxl[i] / w.slackXl[i] : 0.0, w.dx[i], 1.0,
-                     w.dzxl[i]);
-            dualStep(w.hasXu[i], w.slackXu[i], w.zxu[i], w.hasXu[i] ? w.zxu[i] / w.slackXu[i] : 0.0, w.dx[i], -1.0,
-                     w.dzxu[i]);
-        }
-        for (std::size_t r = 0; r < um; ++r)
-        {
-            dualStep(w.hasGl[r], w.slackGl[r], w.zsl[r], w.hasGl[r] ? w.zsl[r] / w.slackGl[r] : 0.0, w.ds[r], 1.0,
-                     w.dzsl[r]);
-            dualStep(w.hasGu[r], w.slackGu[r], w.zsu[r], w.hasGu[r] ? w.zsu[r] / w.slackGu[r] : 0.0, w.ds[r], -1.0,
-                     w.dzsu[r]);
-        }
-
         // The filter line search (Wachter and Biegler 2006, section 2.3), with second-order
         // corrections; theta is the 1-norm of g - s, phi the barrier objective.
         double slope = 0.0; // of phi along (dx, ds)
@@ -823,7 +820,7 @@ SolveReport FastSolver::solve(const NmpcProblem &problem, const SolveOptions &op
                 std::copy(w.rc.begin(), w.rc.end(), w.rcSoc.begin());
                 double thetaOld = theta;
                 double alphaSoc = alpha;
-                for (int p = 0; p < kMaxSoc; ++p)
+                for (int p = 0; p < options_.maxSecondOrderCorrections; ++p)
                 {
                     for (std::size_t r = 0; r < um; ++r)
                         w.rcSoc[r] = alphaSoc * w.rcSoc[r] + (w.gTrial[r] - w.sTrial[r]);
@@ -855,6 +852,30 @@ SolveReport FastSolver::solve(const NmpcProblem &problem, const SolveOptions &op
                           "the step is too small for the filter (no restoration phase)");
         if (!fType)
             w.filter.emplace_back((1.0 - kGammaTheta) * theta, phi - kGammaPhi * theta);
+
+        // Bound multipliers' steps along the step taken (a second-order correction's when one
+        // was accepted), and their own fraction to the boundary.
+        double alphaDual = 1.0;
+        const auto dualStep = [&](bool has, double slack, double z, double sigma, double d, double sign, double &dz)
+        {
+            dz = has ? mu / slack - z - sign * sigma * d : 0.0;
+            if (has && dz < 0.0)
+                alphaDual = std::min(alphaDual, -tau * z / dz);
+        };
+        for (std::size_t i = 0; i < un; ++i)
+        {
+            dualStep(w.hasXl[i], w.slackXl[i], w.zxl[i], w.hasXl[i] ? w.zxl[i] / w.slackXl[i] : 0.0, w.dx[i], 1.0,
+                     w.dzxl[i]);
+            dualStep(w.hasXu[i], w.slackXu[i], w.zxu[i], w.hasXu[i] ? w.zxu[i] / w.slackXu[i] : 0.0, w.dx[i], -1.0,
+                     w.dzxu[i]);
+        }
+        for (std::size_t r = 0; r < um; ++r)
+        {
+            dualStep(w.hasGl[r], w.slackGl[r], w.zsl[r], w.hasGl[r] ? w.zsl[r] / w.slackGl[r] : 0.0, w.ds[r], 1.0,
+                     w.dzsl[r]);
+            dualStep(w.hasGu[r], w.slackGu[r], w.zsu[r], w.hasGu[r] ? w.zsu[r] / w.slackGu[r] : 0.0, w.ds[r], -1.0,
+                     w.dzsu[r]);
+        }
 
         // Take the step: primal and row multipliers by alpha, bound multipliers by their own.
         std::swap(w.x, w.xTrial);
@@ -912,7 +933,9 @@ SolveReport FallbackSolver::solve(const NmpcProblem &problem, const SolveOptions
     SolveReport first = primary_->solve(problem, options);
     if (first.status == SolverStatus::InvalidInput && first.backendStatus.empty())
         return first; // the problem or the options themselves: the fallback would refuse them too
-    if (first.hasFeasiblePoint())
+    // Converged: done. Out of time: no time is left for the fallback either (the primary's last
+    // point, still to be checked by the caller, is all there is).
+    if (isConverged(first.status) || first.status == SolverStatus::Timeout)
         return first;
     ++counts_.fallbacks;
     SolveOptions rest = options;
@@ -924,7 +947,18 @@ SolveReport FallbackSolver::solve(const NmpcProblem &problem, const SolveOptions
     second.iterations += first.iterations;
     second.wallTimeS += first.wallTimeS;
     if (second.hasFeasiblePoint())
+    {
         ++counts_.fallbackSuccesses;
+        return second;
+    }
+    // Neither converged: the primary's point when it is the feasible one.
+    if (first.hasFeasiblePoint())
+    {
+        first.iterations = second.iterations;
+        first.wallTimeS = second.wallTimeS;
+        first.fellBack = false;
+        return first;
+    }
     return second;
 }
 

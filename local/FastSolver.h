@@ -11,15 +11,12 @@
  *   minimise f(x)  s.t.  g(x) - s = 0,  g_l <= s <= g_u,  x_l <= x <= x_u
  *
  * with a log barrier on the bounds, a monotone (Fiacco-McCormick) barrier parameter, primal-dual
- * bound multipliers, the fraction-to-the-boundary rule, and inertia correction by a multiple of
- * the identity added to the Hessian of the Lagrangian. Two choices differ from Ipopt's and are
- * the usual ones of embedded interior-point solvers:
- *  - globalisation by the exact l1 penalty merit function f - mu sum log(slacks) + nu |g - s|_1
- *    with Armijo backtracking and one second-order correction (Nocedal and Wright 2006,
- *    Algorithm 19.2), instead of Ipopt's filter, and a slack reset: s_i = g_i(x) after a step
- *    wherever that lowers the merit (it only ever lowers it);
- *  - no restoration phase: when the line search fails the solve ends (NoConvergence), and the
- *    caller's fallback (FallbackSolver: Ipopt) takes over.
+ * bound multipliers, the fraction-to-the-boundary rule, inertia correction by a multiple of the
+ * identity added to the Hessian of the Lagrangian, and Ipopt's filter line search with
+ * second-order corrections. It has no restoration phase: when the filter rejects every step
+ * down to the smallest worth trying, the solve ends (NoConvergence, "line_search_failed") and
+ * the caller's fallback (FallbackSolver: Ipopt) takes over. docs/fast-solver.md lists where it
+ * differs from Ipopt.
  *
  * Every row of the NLP touches at most three consecutive states, so the Newton system reduced
  * to the primal step,
@@ -61,7 +58,8 @@ struct FastSolverOptions
     double barrierSuperlinear{1.5};        ///< theta_mu (mu_superlinear_decrease_power)
     double barrierTolerance{10.0};         ///< kappa_epsilon (barrier_tol_factor)
     double minFractionToBoundary{0.99};    ///< tau_min (tau_min)
-    double armijo{1e-4};                   ///< eta (Armijo's constant)
+    double armijo{1e-8};                   ///< eta_phi (Ipopt's Armijo constant)
+    int maxSecondOrderCorrections{4};      ///< p_max (Ipopt's max_soc; auvplan's Ipopt options use 0)
     int maxBacktracks{30};                 ///< halvings of the step before the line search fails
 
     /** @brief Empty when valid, else what is wrong. */
@@ -105,9 +103,10 @@ struct FallbackCounts
 };
 
 /**
- * @brief A primary solver (the fast one) with a fallback (Ipopt) for when it finds no feasible
- *        point: the fallback gets what is left of the deadline and the same options. The
- *        report is the one whose point is used; SolveReport::fellBack says which.
+ * @brief A primary solver (the fast one) with a fallback (Ipopt) for when it does not converge
+ *        (and has time left): the fallback gets what is left of the deadline and the same
+ *        options. The report is the one whose point is used (the fallback's when it has a
+ *        feasible point, else the primary's when that one has); SolveReport::fellBack says which.
  */
 class FallbackSolver final : public NlpSolver
 {

@@ -142,7 +142,7 @@ struct LocalPlanResult
     double planningTimeS{0.0};
     int iterations{0};      ///< iterations of the planner's solver or search, this cycle
     int solves{0};          ///< solver (or search) calls this cycle
-    int solverFallbacks{0}; ///< ... where the fast solver found no feasible point and Ipopt took over
+    int solverFallbacks{0}; ///< ... where the fast solver did not converge in time and Ipopt took over
     std::vector<PredictedCollision> predictedCollisions; ///< what collision prediction found
     std::optional<int> perceptionTarget;                 ///< point of interest the path was pulled to
     bool stuck{false}; ///< no progress for stuckTime: the global path should be replanned

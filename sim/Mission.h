@@ -177,7 +177,7 @@ struct VehicleOutcome
     std::map<std::string, int> cycleStatuses; ///< local plan status -> cycles
     int solverCalls{0};
     int solverIterations{0};
-    int solverFallbacks{0}; ///< solver calls where the fast solver found no feasible point and Ipopt ran
+    int solverFallbacks{0}; ///< solver calls where the fast solver did not converge in time and Ipopt ran
 };
 
 /** @brief The whole run. */

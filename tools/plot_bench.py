@@ -8,7 +8,9 @@ formulation side by side; and the solver iterations.
 BENCH.json is a list of rows (or {"rows": [...]}) with at least
 {"formulation": "auvplan" | "seed", "N": int, "obstacles": int, "p50_ms": float,
  "p95_ms": float, "iterations": float}, and "options" ("auvplan" | "default": the solver
-option set of the row); other keys are ignored. Only the rows of one option set are drawn
+option set of the row), "solver" ("fast" | "ipopt" | "slsqp") and "model" ("kinematic" |
+"dynamic"); other keys are ignored. The dynamic formulation's rows are not drawn (Figure 19 is
+the thesis's kinematic NLP); auvplan's rows are one curve per solver. Only the rows of one option set are drawn
 (--options, default auvplan: both formulations on the same solver options, like-for-like);
 rows without "options" are drawn whatever --options says. Writes
 DIR/planning_time_vs_horizon.{png,svg} (DIR: the JSON file's folder by default). The time
@@ -35,7 +37,8 @@ import matplotlib.pyplot as plt  # noqa: E402
 
 REQUIRED = {"formulation": str, "N": int, "obstacles": int, "p50_ms": float, "p95_ms": float, "iterations": float}
 STEM = "planning_time_vs_horizon"
-FORMULATION_STYLE = {"auvplan": {"ls": "-", "marker": "o"}, "seed": {"ls": "--", "marker": "s"}}
+FORMULATION_STYLE = {"auvplan": {"ls": "-", "marker": "o"}, "auvplan (fast)": {"ls": "-", "marker": "o"},
+                     "auvplan (ipopt)": {"ls": "-.", "marker": "D"}, "seed": {"ls": "--", "marker": "s"}}
 
 
 class BenchFileError(Exception):
@@ -64,6 +67,11 @@ def load_rows(path):
         try:
             checked = {key: kind(row[key]) for key, kind in REQUIRED.items()}
             checked["options"] = str(row["options"]) if "options" in row else None
+            if str(row.get("model", "kinematic")) != "kinematic":
+                continue
+            solver = row.get("solver")
+            checked["series"] = (f"{checked['formulation']} ({solver})"
+                                 if solver is not None and checked["formulation"] == "auvplan" else checked["formulation"])
             out.append(checked)
         except (TypeError, ValueError) as error:
             raise BenchFileError(f"{path}: row {k}: {error}") from error
@@ -90,11 +98,11 @@ def figure(rows, log=False, options="auvplan"):
     fig, (ax_time, ax_iter) = plt.subplots(1, 2, figsize=(12, 4.6), layout="constrained")
     counts = sorted({r["obstacles"] for r in rows})
     colours = {n: plt.get_cmap("viridis")(i / max(len(counts) - 1, 1) * 0.85) for i, n in enumerate(counts)}
-    formulations = sorted({r["formulation"] for r in rows}, key=lambda f: (f != "auvplan", f))
+    formulations = sorted({r["series"] for r in rows}, key=lambda f: (not f.startswith("auvplan"), f))
     for formulation in formulations:
         style = FORMULATION_STYLE.get(formulation, {"ls": ":", "marker": "^"})
         for n in counts:
-            sel = sorted((r for r in rows if r["formulation"] == formulation and r["obstacles"] == n),
+            sel = sorted((r for r in rows if r["series"] == formulation and r["obstacles"] == n),
                          key=lambda r: r["N"])
             if not sel:
                 continue

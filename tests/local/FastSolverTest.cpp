@@ -246,6 +246,40 @@ public:
 };
 } // namespace
 
+TEST(FastSolver, MatchesIpoptWithTheBorderAndWideBlocksTogether)
+{
+    // Active perception's slack (the border) on a band of 6 x 6 blocks (the turn limit), with an
+    // odd number of free states (the last block padded).
+    NmpcProblemSpec spec = straightProblem(10);
+    spec.maxSecondDifference = 2.0 * (1.0 - std::cos(0.4));
+    spec.minSegmentLength = 0.7;
+    spec.maxSegmentLength = 1.5;
+    PerceptionTerm p;
+    p.point = Vec3(5, 2.5, 2);
+    p.state = 5;
+    p.minDistance = 0.6;
+    p.maxDistance = 1.5;
+    spec.perception = p;
+    expectSameAsIpopt(spec);
+}
+
+TEST(FastSolver, LeavesEqualBoundsToTheFallback)
+{
+    // No interior for the barrier: refused with its structure named, and Ipopt solves it.
+    NmpcProblemSpec spec = straightProblem(4);
+    spec.hasStateBounds = true;
+    spec.stateBounds = {Vec3(-1, -1, 2), Vec3(11, 1, 2)}; // z fixed at 2
+    const NmpcProblem problem(spec);
+    FastSolver fast;
+    const SolveReport r = fast.solve(problem, tight());
+    EXPECT_EQ(r.status, SolverStatus::InvalidInput);
+    EXPECT_EQ(r.backendStatus, "invalid_structure");
+    FallbackSolver both(std::make_unique<FastSolver>(), std::make_unique<IpoptSolver>());
+    const SolveReport b = both.solve(problem, tight());
+    EXPECT_TRUE(b.fellBack);
+    EXPECT_TRUE(isConverged(b.status)) << b.message;
+}
+
 TEST(FallbackSolver, HandsOverToIpoptAndCountsIt)
 {
     FallbackSolver both(std::make_unique<NeverSolver>(), std::make_unique<IpoptSolver>());
@@ -263,6 +297,59 @@ TEST(FallbackSolver, HandsOverToIpoptAndCountsIt)
     EXPECT_FALSE(f.fellBack);
     EXPECT_EQ(f.status, SolverStatus::Converged);
     EXPECT_EQ(fastFirst.counts().fallbacks, 0);
+}
+
+namespace
+{
+/// A solver that stops early at its start, with a status and the problem's own violation there.
+class StopsAtStart final : public NlpSolver
+{
+public:
+    explicit StopsAtStart(SolverStatus status)
+      : status_(status)
+    {
+    }
+    std::string name() const override { return "stops"; }
+    SolveReport solve(const NmpcProblem &problem, const SolveOptions &) override
+    {
+        SolveReport r;
+        r.status = status_;
+        r.backendStatus = "stopped";
+        r.x.resize(static_cast<std::size_t>(problem.numVariables()));
+        problem.initialPoint(r.x.data());
+        r.maxViolation = problem.maxViolation(r.x.data());
+        return r;
+    }
+
+private:
+    SolverStatus status_;
+};
+} // namespace
+
+TEST(FallbackSolver, FallsBackFromAnUnconvergedFeasiblePointButNotAfterTheDeadline)
+{
+    // The straight problem's start is feasible: an unconverged stop there still goes to Ipopt
+    // (whose optimum replaces it); a timeout does not (no time is left).
+    const NmpcProblem problem(straightProblem(6));
+    FallbackSolver early(std::make_unique<StopsAtStart>(SolverStatus::NoConvergence), std::make_unique<IpoptSolver>());
+    const SolveReport a = early.solve(problem, tight());
+    EXPECT_TRUE(a.fellBack);
+    EXPECT_EQ(a.status, SolverStatus::Converged);
+    EXPECT_NEAR(a.objective, 100.0 / 6.0, 1e-6);
+    FallbackSolver late(std::make_unique<StopsAtStart>(SolverStatus::Timeout), std::make_unique<IpoptSolver>());
+    const SolveReport b = late.solve(problem, tight());
+    EXPECT_FALSE(b.fellBack);
+    EXPECT_EQ(b.status, SolverStatus::Timeout);
+    EXPECT_EQ(late.counts().fallbacks, 0);
+    // Neither converges and the fallback has no point: the primary's feasible one is kept.
+    FallbackSolver neither(std::make_unique<StopsAtStart>(SolverStatus::NoConvergence),
+                           std::make_unique<NeverSolver>());
+    const SolveReport c = neither.solve(problem, tight());
+    EXPECT_EQ(c.status, SolverStatus::NoConvergence);
+    EXPECT_FALSE(c.fellBack);
+    EXPECT_TRUE(c.hasFeasiblePoint());
+    EXPECT_EQ(neither.counts().fallbacks, 1);
+    EXPECT_EQ(neither.counts().fallbackSuccesses, 0);
 }
 
 } // namespace auvplan::local

@@ -813,6 +813,26 @@ TEST(ScenarioLoader, TheDisturbanceWeightLoadsDefaultsWithFishAndRoundTrips)
     expectSingleError(negative, lineOf(negative, "disturbance_weight"), "planner.local.disturbance_weight", "");
 }
 
+TEST(ScenarioLoader, TheNlpSolverDefaultsToFastLoadsIpoptRoundTripsAndRefusesOthers)
+{
+    const LoadResult plain = loadScenarioText(kValid, "x.yaml");
+    ASSERT_TRUE(plain.ok()) << plain.errorText();
+    EXPECT_FALSE(plain.scenario->planner.local.solver.has_value());
+    EXPECT_EQ(localSettingsFor(*plain.scenario, plain.scenario->vehicles.front()).solver, local::NlpBackend::Fast);
+    const std::string given = with("planner:", "planner:\n  local: {solver: ipopt}");
+    const LoadResult r = loadScenarioText(given, "x.yaml");
+    ASSERT_TRUE(r.ok()) << r.errorText();
+    EXPECT_EQ(localSettingsFor(*r.scenario, r.scenario->vehicles.front()).solver, local::NlpBackend::Ipopt);
+    const LoadResult again = loadScenarioText(writeScenarioText(*r.scenario), "again.yaml");
+    ASSERT_TRUE(again.ok()) << again.errorText();
+    ASSERT_TRUE(again.scenario->planner.local.solver.has_value());
+    EXPECT_EQ(*again.scenario->planner.local.solver, local::NlpBackend::Ipopt);
+    const std::string unknown = with("solver: ipopt", "solver: mumps", given);
+    expectSingleError(unknown, lineOf(unknown, "solver: mumps"), "planner.local.solver", "known: fast, ipopt");
+    const std::string notText = with("solver: ipopt", "solver: [fast]", given);
+    expectSingleError(notText, lineOf(notText, "solver: [fast]"), "planner.local.solver", "");
+}
+
 /// A small net-inspection scenario (planner.inspection: coverage, issue 17).
 const std::string kCoverage = R"(format: auvplan-scenario/1
 name: coverage_unit
