@@ -60,7 +60,7 @@ struct NmpcBenchmarkOptions
     int maxCycles{0};          ///< 0: the whole run to the goal
     double startDistance{0.0}; ///< m along the route where the run starts (a smoke run starts among the spheres)
     bool withSlsqp{true};      ///< also solve the thesis's formulation with NLopt's SLSQP
-    /** Also the dynamic formulation (a BlueROV2 Heavy in a 0.15 m/s cross current, the vehicle
+    /** Also the dynamic formulation (a BlueROV2 Heavy in a current of (0.05, 0.15, 0) m/s, the vehicle
         flying each plan exactly at its ground speed), on the fast solver and on Ipopt. */
     bool withDynamic{true};
 };

@@ -176,8 +176,8 @@ TEST(FastSolverReference, AgreesWithIpoptOnThousandsOfCampaignProblems)
             onlyIpopt += count;
     }
     const double n = static_cast<double>(all.size());
-    EXPECT_GE(same / n, 0.98);      // measured: 99.8 % (2,762 of 2,768)
-    EXPECT_LE(onlyIpopt / n, 0.01); // measured: 0.14 % (4), each a line search failure (no restoration phase)
+    EXPECT_GE(same / n, 0.98);      // measured at d3ce065: 99.8 % (2,761 of 2,767)
+    EXPECT_LE(onlyIpopt / n, 0.01); // measured: 0.22 % (6), each a line search failure (no restoration phase)
 }
 
 } // namespace auvplan::mission
