@@ -75,27 +75,39 @@ TEST(BenchSmoke, NmpcRowsAreLikeForLikeAndRecordTheirOptions)
     EXPECT_THAT(o.output, HasSubstr("like-for-like"));
     const nlohmann::json rows = nlohmann::json::parse(readFile(dir / "nmpc.json"));
     ASSERT_TRUE(rows.is_array());
-    std::map<std::tuple<int, int, std::string, std::string>, nlohmann::json> at;
+    using Key = std::tuple<int, int, std::string, std::string, std::string, std::string>;
+    std::map<Key, nlohmann::json> at;
     for (const auto &r : rows)
     {
         for (const char *key : {"formulation", "options", "options_detail", "N", "obstacles", "states", "p50_ms",
-                                "p95_ms", "mean_ms", "cycles", "success_rate"})
+                                "p95_ms", "mean_ms", "cycles", "success_rate", "solver", "model", "fallbacks"})
             ASSERT_TRUE(r.contains(key)) << key << " missing in " << r.dump();
         at[{r["N"].get<int>(), r["obstacles"].get<int>(), r["formulation"].get<std::string>(),
-            r["options"].get<std::string>()}] = r;
+            r["options"].get<std::string>(), r["solver"].get<std::string>(), r["model"].get<std::string>()}] = r;
     }
-    // --quick: N = 10 and 20, 0 and 9 obstacles, four rows each.
-    ASSERT_EQ(rows.size(), 16u);
+    // --quick: N = 10 and 20, 0 and 9 obstacles, eight rows each: auvplan's formulation on the
+    // fast solver and on Ipopt (auvplan's options), on Ipopt's defaults, the seed on both option
+    // sets, the thesis as written, and the dynamic formulation on both solvers.
+    ASSERT_EQ(rows.size(), 32u);
+    ASSERT_EQ(at.size(), 32u); // no two rows share a key
     for (const int n : {10, 20})
         for (const int obstacles : {0, 9})
         {
             SCOPED_TRACE("N = " + std::to_string(n) + ", obstacles = " + std::to_string(obstacles));
-            const auto ours = at.at({n, obstacles, "auvplan", "auvplan"});
-            for (const auto &[formulation, options] : std::vector<std::pair<std::string, std::string>>{
-                     {"auvplan", "auvplan"}, {"auvplan", "default"}, {"seed", "auvplan"}, {"seed", "default"}})
+            const auto ours = at.at({n, obstacles, "auvplan", "auvplan", "fast", "kinematic"});
+            for (const auto &[formulation, options, solver, model] :
+                 std::vector<std::tuple<std::string, std::string, std::string, std::string>>{
+                     {"auvplan", "auvplan", "fast", "kinematic"},
+                     {"auvplan", "auvplan", "ipopt", "kinematic"},
+                     {"auvplan", "default", "ipopt", "kinematic"},
+                     {"seed", "auvplan", "ipopt", "kinematic"},
+                     {"seed", "default", "ipopt", "kinematic"},
+                     {"thesis", "auvplan", "ipopt", "kinematic"},
+                     {"auvplan", "auvplan", "fast", "dynamic"},
+                     {"auvplan", "auvplan", "ipopt", "dynamic"}})
             {
-                SCOPED_TRACE(formulation + " on " + options + " options");
-                const auto it = at.find({n, obstacles, formulation, options});
+                SCOPED_TRACE(formulation + " on " + solver + " with " + options + " options, " + model);
+                const auto it = at.find({n, obstacles, formulation, options, solver, model});
                 ASSERT_NE(it, at.end());
                 const auto &r = it->second;
                 EXPECT_GT(r["cycles"].get<int>(), 0);
@@ -104,15 +116,23 @@ TEST(BenchSmoke, NmpcRowsAreLikeForLikeAndRecordTheirOptions)
                 // The option set is named and spelled out: Ipopt's defaults are tol 1e-8.
                 EXPECT_THAT(r["options_detail"].get<std::string>(),
                             HasSubstr(options == "default" ? "tol 1e-08" : "tol 0.0001"));
+                if (solver == "fast")
+                {
+                    EXPECT_THAT(r["options_detail"].get<std::string>(), HasSubstr("fallback"));
+                }
                 // The route is longer than the horizon: N is a real horizon, and both
                 // formulations solve problems of the same size in the same cycles.
                 EXPECT_GE(r["states"].get<double>(), n);
-                if (formulation == "seed")
+                if (formulation == "seed" || formulation == "thesis")
                 {
                     EXPECT_DOUBLE_EQ(r["states"].get<double>(), ours["states"].get<double>());
                 }
             }
         }
+    // The scaling table: both solvers on one NLP per n, to the same objective.
+    EXPECT_THAT(o.output, HasSubstr("growth over the previous n"));
+    EXPECT_THAT(o.output, HasSubstr("| yes |"));
+    EXPECT_THAT(o.output, ::testing::Not(HasSubstr("| no |"))) << o.output;
     std::filesystem::remove_all(dir);
 }
 
