@@ -10,6 +10,9 @@ PACKAGES=(
   libompl-dev libfcl-dev coinor-libipopt-dev libeigen3-dev libboost-dev
   libyaml-cpp-dev libgtest-dev libgmock-dev nlohmann-json3-dev libfmt-dev libcli11-dev
   libnlopt-cxx-dev
+  libassimp-dev liboctomap-dev
+  pybind11-dev python3-dev python3-pytest
+  slurm-wlm munge
   python3 python3-matplotlib python3-numpy python3-yaml
   chromium
   clang-format
