@@ -58,13 +58,14 @@ auvplan_set_warnings(auvplan_options)
 #   sim          the mission sequencer and the simulation
 #   report       a run's files and typed failure reasons
 #   campaign     the random scenario generator and the campaign engine
-set(AUVPLAN_LIBRARY_FOLDERS common environment fish coverage dynamics global local baselines planners scenario verify sim report campaign)
+set(AUVPLAN_LIBRARY_FOLDERS common environment assets fish coverage dynamics global local baselines planners scenario verify sim report campaign)
 # Programs, tests, examples and benchmarks see every library.
 add_library(auvplan_everything INTERFACE)
 auvplan_layout(auvplan_everything INTERFACE ${AUVPLAN_LIBRARY_FOLDERS} apps bench examples tests)
 target_link_libraries(auvplan_everything INTERFACE auvplan_options)
 
 add_subdirectory(environment)
+add_subdirectory(assets)
 add_subdirectory(fish)
 add_subdirectory(coverage)
 add_subdirectory(dynamics)

@@ -1,6 +1,7 @@
 # auvplan::environment: the world model and its collision queries (FCL broad phase).
 add_library(auvplan_environment
   Geometry.cpp
+  MeshShape.cpp
   Current.cpp
   MotionModel.cpp
   Net.cpp

@@ -83,6 +83,7 @@ bool collectCandidates(fcl::CollisionObjectd *treeObject, fcl::CollisionObjectd 
 struct PointDistanceData
 {
     const std::vector<StaticShape> *shapes;
+    ContactKind kind;
     Vec3 point;
     double radius;
     ClearanceResult *result;
@@ -94,7 +95,7 @@ bool pointDistanceCallback(fcl::CollisionObjectd *treeObject, fcl::CollisionObje
     auto *d = static_cast<PointDistanceData *>(data);
     const int index = fromUserData(treeObject);
     const double surface = signedDistance((*d->shapes)[static_cast<std::size_t>(index)], d->point);
-    d->result->consider(surface - d->radius, ContactKind::StaticObstacle, index);
+    d->result->consider(surface - d->radius, d->kind, index);
     // Prune with the surface distance of the best obstacle so far (a bound comparable to
     // the AABB distances FCL compares it with).
     distance = std::max(d->result->clearance + d->radius, kPruneFloor);
@@ -104,6 +105,7 @@ bool pointDistanceCallback(fcl::CollisionObjectd *treeObject, fcl::CollisionObje
 struct SegmentDistanceData
 {
     const std::vector<StaticShape> *shapes;
+    ContactKind kind;
     Vec3 a;
     Vec3 b;
     double radius;
@@ -116,7 +118,7 @@ bool segmentDistanceCallback(fcl::CollisionObjectd *treeObject, fcl::CollisionOb
     auto *d = static_cast<SegmentDistanceData *>(data);
     const int index = fromUserData(treeObject);
     const double surface = segmentDistance((*d->shapes)[static_cast<std::size_t>(index)], d->a, d->b);
-    d->result->consider(surface - d->radius, ContactKind::StaticObstacle, index);
+    d->result->consider(surface - d->radius, d->kind, index);
     distance = std::max(d->result->clearance + d->radius, kPruneFloor);
     return false;
 }
@@ -138,6 +140,10 @@ const char *toString(ContactKind kind)
         return "static obstacle";
     case ContactKind::MovingObstacle:
         return "moving obstacle";
+    case ContactKind::Mesh:
+        return "mesh";
+    case ContactKind::MapCell:
+        return "map cell box";
     }
     return "unknown";
 }
@@ -156,7 +162,50 @@ struct World::BroadPhase
 {
     std::vector<std::unique_ptr<fcl::CollisionObjectd>> objects;
     fcl::DynamicAABBTreeCollisionManagerd manager;
+    /// The shapes by index (for the callbacks): the obstacles', or boxes as shapes.
+    std::vector<StaticShape> shapes;
+
+    void build(std::vector<StaticShape> all)
+    {
+        shapes = std::move(all);
+        std::vector<fcl::CollisionObjectd *> raw;
+        raw.reserve(shapes.size());
+        for (std::size_t i = 0; i < shapes.size(); ++i)
+        {
+            auto object = makeFclObject(shapes[i]);
+            object->setUserData(toUserData(static_cast<int>(i)));
+            raw.push_back(object.get());
+            objects.push_back(std::move(object));
+        }
+        manager.registerObjects(raw);
+        manager.setup();
+    }
+
+    void near(const Aabb &region, std::vector<int> &indices)
+    {
+        indices.clear();
+        if (shapes.empty())
+            return;
+        fcl::CollisionObjectd query = makeRegionQuery(region);
+        manager.collide(&query, &indices, collectCandidates);
+        std::sort(indices.begin(), indices.end());
+    }
 };
+
+namespace
+{
+/// Distance from @p p to the box (0 inside): a lower bound on any distance to what it holds.
+double boxDistance(const Aabb &box, const Vec3 &p)
+{
+    return (box.min - p).cwiseMax(p - box.max).cwiseMax(0.0).norm();
+}
+
+/// Distance between two boxes (0 when they overlap).
+double boxBoxDistance(const Aabb &a, const Aabb &b)
+{
+    return (a.min - b.max).cwiseMax(b.min - a.max).cwiseMax(0.0).norm();
+}
+} // namespace
 
 struct World::MovingIndex
 {
@@ -285,17 +334,14 @@ World::World(WorldDescription description)
         else
             net_->fixed = NetShape::rigid(*description_.cage);
     }
-    std::vector<fcl::CollisionObjectd *> raw;
-    raw.reserve(description_.obstacles.size());
-    for (std::size_t i = 0; i < description_.obstacles.size(); ++i)
-    {
-        auto object = makeFclObject(description_.obstacles[i]);
-        object->setUserData(toUserData(static_cast<int>(i)));
-        raw.push_back(object.get());
-        broadPhase_->objects.push_back(std::move(object));
-    }
-    broadPhase_->manager.registerObjects(raw);
-    broadPhase_->manager.setup();
+    broadPhase_->build(description_.obstacles);
+    mapBroadPhase_ = std::make_unique<BroadPhase>();
+    mapBroadPhase_->build({description_.mapBoxes.begin(), description_.mapBoxes.end()});
+    for (const MeshObstacle &mesh : description_.meshes)
+        coverBoxes_.insert(coverBoxes_.end(), mesh.shape->cover().begin(), mesh.shape->cover().end());
+    coverBoxes_.insert(coverBoxes_.end(), description_.mapBoxes.begin(), description_.mapBoxes.end());
+    coverBroadPhase_ = std::make_unique<BroadPhase>();
+    coverBroadPhase_->build({coverBoxes_.begin(), coverBoxes_.end()});
     for (const auto &obstacle : description_.movingObstacles)
         maxMovingRadius_ = std::max(maxMovingRadius_, obstacle.radius);
 }
@@ -339,8 +385,24 @@ ClearanceResult World::staticWorldClearance(const Vec3 &p, double radius, unsign
     if ((scope & kScopeStatic) && !description_.obstacles.empty())
     {
         fcl::CollisionObjectd query = makeRegionQuery({p, p});
-        PointDistanceData data{&description_.obstacles, p, radius, &result};
+        PointDistanceData data{&broadPhase_->shapes, ContactKind::StaticObstacle, p, radius, &result};
         broadPhase_->manager.distance(&query, &data, pointDistanceCallback);
+    }
+    if ((scope & kScopeStatic) && !description_.mapBoxes.empty())
+    {
+        fcl::CollisionObjectd query = makeRegionQuery({p, p});
+        PointDistanceData data{&mapBroadPhase_->shapes, ContactKind::MapCell, p, radius, &result};
+        mapBroadPhase_->manager.distance(&query, &data, pointDistanceCallback);
+    }
+    if (scope & kScopeStatic)
+    {
+        for (std::size_t i = 0; i < description_.meshes.size(); ++i)
+        {
+            const MeshShape &mesh = *description_.meshes[i].shape;
+            if (boxDistance(mesh.bounds(), p) - radius >= result.clearance)
+                continue;
+            result.consider(mesh.signedDistance(p) - radius, ContactKind::Mesh, static_cast<int>(i));
+        }
     }
     return result;
 }
@@ -397,8 +459,25 @@ ClearanceResult World::segmentClearance(const Vec3 &a, const Vec3 &b, double rad
     if ((scope & kScopeStatic) && !description_.obstacles.empty())
     {
         fcl::CollisionObjectd query = makeRegionQuery(Aabb::fromPoints(a, b));
-        SegmentDistanceData data{&description_.obstacles, a, b, radius, &result};
+        SegmentDistanceData data{&broadPhase_->shapes, ContactKind::StaticObstacle, a, b, radius, &result};
         broadPhase_->manager.distance(&query, &data, segmentDistanceCallback);
+    }
+    if ((scope & kScopeStatic) && !description_.mapBoxes.empty())
+    {
+        fcl::CollisionObjectd query = makeRegionQuery(Aabb::fromPoints(a, b));
+        SegmentDistanceData data{&mapBroadPhase_->shapes, ContactKind::MapCell, a, b, radius, &result};
+        mapBroadPhase_->manager.distance(&query, &data, segmentDistanceCallback);
+    }
+    if (scope & kScopeStatic)
+    {
+        const Aabb span = Aabb::fromPoints(a, b);
+        for (std::size_t i = 0; i < description_.meshes.size(); ++i)
+        {
+            const MeshShape &mesh = *description_.meshes[i].shape;
+            if (boxBoxDistance(mesh.bounds(), span) - radius >= result.clearance)
+                continue;
+            result.consider(mesh.segmentDistance(a, b) - radius, ContactKind::Mesh, static_cast<int>(i));
+        }
     }
     return result;
 }
@@ -425,13 +504,22 @@ bool World::segmentIsFree(const Vec3 &a, const Vec3 &b, double radius, double ma
             s += c;
         }
     }
-    if (description_.obstacles.empty())
+    if (!hasStaticObstacles())
         return true;
+    const Aabb reach = Aabb::fromPoints(a, b).inflated(radius + margin);
     std::vector<int> candidates;
-    staticObstaclesNear(Aabb::fromPoints(a, b).inflated(radius + margin), candidates);
-    for (const int index : candidates)
+    for (BroadPhase *phase : {broadPhase_.get(), mapBroadPhase_.get()})
     {
-        if (segmentDistance(description_.obstacles[static_cast<std::size_t>(index)], a, b) - radius < margin)
+        phase->near(reach, candidates);
+        for (const int index : candidates)
+        {
+            if (segmentDistance(phase->shapes[static_cast<std::size_t>(index)], a, b) - radius < margin)
+                return false;
+        }
+    }
+    for (const MeshObstacle &mesh : description_.meshes)
+    {
+        if (mesh.shape->bounds().intersects(reach) && mesh.shape->segmentDistance(a, b) - radius < margin)
             return false;
     }
     return true;
@@ -451,12 +539,12 @@ bool World::pathIsFree(const std::vector<Vec3> &path, double radius, double marg
 
 void World::staticObstaclesNear(const Aabb &region, std::vector<int> &indices) const
 {
-    indices.clear();
-    if (description_.obstacles.empty())
-        return;
-    fcl::CollisionObjectd query = makeRegionQuery(region);
-    broadPhase_->manager.collide(&query, &indices, collectCandidates);
-    std::sort(indices.begin(), indices.end());
+    broadPhase_->near(region, indices);
+}
+
+void World::coverBoxesNear(const Aabb &region, std::vector<int> &indices) const
+{
+    coverBroadPhase_->near(region, indices);
 }
 
 void World::movingObstaclesNear(const Aabb &region, double t0, double t1, std::vector<int> &indices) const

@@ -12,13 +12,15 @@
  * Each is negative in violation. A query returns the smallest over its scope.
  *
  * Static geometry sits in an FCL dynamic AABB tree (broad phase); exact distances come
- * from the closed forms of Geometry.h. Moving obstacles are indexed by the boxes they
- * sweep over a time window, so that culling stays cheap with thousands of them.
- * A World is immutable once built and safe to query from several threads.
+ * from the closed forms of Geometry.h. Mesh obstacles (MeshShape.h) answer through their own
+ * BVH; an OctoMap's occupied cells come as boxes (mapBoxes) in a tree of their own. Moving obstacles are indexed by the
+ * boxes they sweep over a time window, so that culling stays cheap with thousands of them. A World is immutable once
+ * built and safe to query from several threads.
  */
 
 #include "environment/Current.h"
 #include "environment/Geometry.h"
+#include "environment/MeshShape.h"
 #include "environment/MotionModel.h"
 #include "environment/Net.h"
 
@@ -40,6 +42,8 @@ enum class ContactKind : std::uint8_t
     NetBottom,      ///< the cage net bottom
     StaticObstacle, ///< world.obstacles[index]
     MovingObstacle, ///< world.moving_obstacles[index]
+    Mesh,           ///< world.meshes[index]
+    MapCell,        ///< box index of world.octomap's occupied cells (WorldDescription::mapBoxes)
 };
 
 /** @brief Human-readable name of a contact kind ("static obstacle", "net wall", ...). */
@@ -93,12 +97,37 @@ enum class NetView : std::uint8_t
     Envelope,
 };
 
+/** @brief `world.meshes[i]`: a triangle-mesh solid placed in the world frame. */
+struct MeshObstacle
+{
+    std::string file; ///< where it was read from (for messages and the scenario writer)
+    Vec3 position{Vec3::Zero()};
+    Vec3 rotationDeg{Vec3::Zero()}; ///< roll, pitch, yaw (deg), applied as Rz(yaw) Ry(pitch) Rx(roll)
+    double scale{1.0};
+    std::shared_ptr<const MeshShape> shape; ///< in the world frame (placed and scaled)
+};
+
+/** @brief `world.octomap`: the map file, its threshold, and what it gave. */
+struct OctoMapSource
+{
+    std::string file;
+    double occupiedThreshold{0.5};
+    std::size_t occupiedCells{0}; ///< the map's occupied leaves (before merging)
+    double resolution{0.0};       ///< the map's finest cell size (m)
+};
+
 /** @brief Everything that makes up a world, as plain data. */
 struct WorldDescription
 {
     Aabb bounds;
     std::optional<Cage> cage;
     std::vector<StaticShape> obstacles;
+    /** `world.meshes`: solids (static obstacles for every query of kScopeStatic). */
+    std::vector<MeshObstacle> meshes;
+    /** `world.octomap`'s occupied cells, merged into boxes (their union is exactly the
+        occupied cells; static obstacles for every query of kScopeStatic). */
+    std::vector<Box> mapBoxes;
+    std::optional<OctoMapSource> octomap;
     std::vector<MovingObstacle> movingObstacles;
     std::vector<Vec3> pointsOfInterest;
     /** `world.current` (Current.h); absent: still water. It acts on dynamic vehicle models
@@ -131,6 +160,13 @@ public:
     const Aabb &bounds() const { return description_.bounds; }
     const std::optional<Cage> &cage() const { return description_.cage; }
     const std::vector<StaticShape> &obstacles() const { return description_.obstacles; }
+    const std::vector<MeshObstacle> &meshes() const { return description_.meshes; }
+    const std::vector<Box> &mapBoxes() const { return description_.mapBoxes; }
+    /** @brief True when there is any static obstacle: a shape, a mesh or an occupied map cell. */
+    bool hasStaticObstacles() const
+    {
+        return !description_.obstacles.empty() || !description_.meshes.empty() || !description_.mapBoxes.empty();
+    }
     const std::vector<MovingObstacle> &movingObstacles() const { return description_.movingObstacles; }
     const std::vector<Vec3> &pointsOfInterest() const { return description_.pointsOfInterest; }
     const WorldDescription &description() const { return description_; }
@@ -167,6 +203,14 @@ public:
     void staticObstaclesNear(const Aabb &region, std::vector<int> &indices) const;
 
     /**
+     * @brief The boxes the NMPC keeps clear of for meshes and the map: every mesh's cover
+     *        (MeshShape::cover(), conservative) and the map's boxes (exact), in one list.
+     */
+    const std::vector<Box> &coverBoxes() const { return coverBoxes_; }
+    /** @brief Indices into coverBoxes() of the boxes intersecting @p region (broad phase). */
+    void coverBoxesNear(const Aabb &region, std::vector<int> &indices) const;
+
+    /**
      * @brief Indices of moving obstacles whose swept boxes over [t0, t1] intersect @p region.
      */
     void movingObstaclesNear(const Aabb &region, double t0, double t1, std::vector<int> &indices) const;
@@ -200,6 +244,9 @@ private:
 
     WorldDescription description_;
     std::unique_ptr<BroadPhase> broadPhase_;
+    std::unique_ptr<BroadPhase> mapBroadPhase_;   ///< mapBoxes
+    std::unique_ptr<BroadPhase> coverBroadPhase_; ///< coverBoxes_
+    std::vector<Box> coverBoxes_;
     std::unique_ptr<MovingIndex> movingIndex_;
     std::unique_ptr<NetState> net_;
     bool netDeforms_{false};

@@ -111,6 +111,35 @@ void addObstacleTerms(NmpcProblemSpec &spec, const HorizonContext &ctx, const en
         }
         addObstacle(o, rule.keep, [&shape](const Vec3 &p) { return environment::signedDistance(shape, p); });
     }
+    // Meshes and the map: their boxes (a mesh's cover contains it, MeshShape::cover()).
+    if (!world.coverBoxes().empty())
+    {
+        if (rule.cull)
+        {
+            const Vec3 middle = 0.5 * (ctx.start + ctx.end);
+            const environment::Aabb region{middle.array() - (0.5 * rule.total + rule.keep),
+                                           middle.array() + (0.5 * rule.total + rule.keep)};
+            world.coverBoxesNear(region, candidates);
+        }
+        else
+        {
+            candidates.resize(world.coverBoxes().size());
+            for (std::size_t j = 0; j < candidates.size(); ++j)
+                candidates[j] = static_cast<int>(j);
+        }
+        const int offset = static_cast<int>(world.obstacles().size());
+        for (const int j : candidates)
+        {
+            const environment::Box &box = world.coverBoxes()[static_cast<std::size_t>(j)];
+            NlpObstacle o;
+            o.source = offset + j;
+            o.shape = NlpObstacle::Shape::Box;
+            o.min = box.min;
+            o.max = box.max;
+            o.keepOut = rule.keep;
+            addObstacle(o, rule.keep, [&box](const Vec3 &p) { return environment::signedDistance(box, p); });
+        }
+    }
     for (const NlpObstacle &predicted : ctx.predicted)
     {
         NlpObstacle o = predicted;

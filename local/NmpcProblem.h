@@ -64,7 +64,7 @@ struct NlpObstacle
     Vec3 min{Vec3::Zero()};    ///< box corner
     Vec3 max{Vec3::Zero()};    ///< box corner
     double keepOut{0.0};       ///< sphere: distance from the centre; box: distance from the surface
-    int source{-1};            ///< static obstacle index, or -(1 + moving obstacle id) for predicted ones
+    int source{-1}; ///< static obstacle index (then World::coverBoxes() after them), or -(1 + moving obstacle id)
 };
 
 /** @brief One clearance constraint: obstacle @c obstacle at p = (1 - alpha) s_i + alpha s_{i+1}. */

@@ -13,7 +13,7 @@ add_library(auvplan_scenario
   ScenarioLoader.cpp
   ScenarioWriter.cpp)
 add_library(auvplan::scenario ALIAS auvplan_scenario)
-auvplan_layout(auvplan_scenario PRIVATE common environment fish coverage dynamics global local planners scenario)
+auvplan_layout(auvplan_scenario PRIVATE common environment assets fish coverage dynamics global local planners scenario)
 target_link_libraries(auvplan_scenario
   PUBLIC auvplan_environment auvplan_fish auvplan_coverage auvplan_dynamics auvplan_local
-  PRIVATE auvplan_planners yaml-cpp fmt::fmt)
+  PRIVATE auvplan_assets auvplan_planners yaml-cpp fmt::fmt)

@@ -1,5 +1,7 @@
 #include "scenario/ScenarioLoader.h"
 
+#include "assets/MeshImport.h"
+#include "assets/OctoMapImport.h"
 #include "local/LocalPlanner.h"
 #include "planners/Planners.h"
 
@@ -1016,7 +1018,8 @@ private:
     void parseWorld(const Node &node, int line, WorldDescription &world, std::optional<fish::SchoolSpec> &school)
     {
         if (!check_.map(node, "world", line,
-                        {"bounds", "cage", "obstacles", "moving_obstacles", "points_of_interest", "current", "fish"}))
+                        {"bounds", "cage", "obstacles", "moving_obstacles", "points_of_interest", "current", "fish",
+                         "meshes", "octomap"}))
             return;
         if (const Node c = node["current"]; c.IsDefined())
             parseCurrent(c, Checker::keyLine(node, "current", line), world);
@@ -1053,6 +1056,13 @@ private:
             for (std::size_t i = 0; i < list.size(); ++i)
                 parseObstacle(list[i], fmt::format("world.obstacles[{}]", i), Checker::lineOf(list, line), world);
         }
+        if (const Node list = node["meshes"]; list.IsDefined() && check_.sequence(list, "world.meshes", line))
+        {
+            for (std::size_t i = 0; i < list.size(); ++i)
+                parseMesh(list[i], fmt::format("world.meshes[{}]", i), Checker::lineOf(list, line), world);
+        }
+        if (const Node m = node["octomap"]; m.IsDefined())
+            parseOctoMap(m, Checker::keyLine(node, "octomap", line), world);
         if (const Node list = node["moving_obstacles"];
             list.IsDefined() && check_.sequence(list, "world.moving_obstacles", line))
         {
@@ -1313,6 +1323,119 @@ private:
         }
     }
 
+    /// A file named in the scenario: relative paths are relative to the scenario file's folder
+    /// (to the working directory for a scenario given as text).
+    std::string resolvePath(const std::string &name) const
+    {
+        const std::filesystem::path path(name);
+        if (path.is_absolute())
+            return name;
+        std::error_code ec;
+        const std::filesystem::path source(file_);
+        if (std::filesystem::is_regular_file(source, ec))
+            return (source.parent_path() / path).lexically_normal().string();
+        return path.string();
+    }
+
+    /// `world.meshes[i]`: {file, position, rotation_deg, scale}; the mesh is read (assimp),
+    /// placed, checked to be a closed manifold solid and indexed.
+    void parseMesh(const Node &node, const std::string &key, int parentLine, WorldDescription &world)
+    {
+        const int line = Checker::lineOf(node, parentLine);
+        if (!check_.map(node, key, line, {"file", "position", "rotation_deg", "scale"}))
+            return;
+        environment::MeshObstacle mesh;
+        bool ok = true;
+        if (const Node n = node["position"]; n.IsDefined())
+        {
+            if (const auto p = check_.vec3(n, key + ".position", line))
+                mesh.position = *p;
+            else
+                ok = false;
+        }
+        if (const Node n = node["rotation_deg"]; n.IsDefined())
+        {
+            if (const auto r = check_.vec3(n, key + ".rotation_deg", line))
+                mesh.rotationDeg = *r;
+            else
+                ok = false;
+        }
+        if (const Node n = node["scale"]; n.IsDefined())
+        {
+            if (const auto v = check_.number(n, key + ".scale", line, Rule::Positive))
+                mesh.scale = *v;
+            else
+                ok = false;
+        }
+        const auto f = check_.required(node, key, "file", line);
+        const auto name = f ? check_.string(*f, key + ".file", line) : std::nullopt;
+        if (!name || !ok)
+            return;
+        const int fileLine = Checker::keyLine(node, "file", line);
+        mesh.file = resolvePath(*name);
+        assets::MeshImport imported = assets::importMesh(mesh.file);
+        if (!imported.ok())
+        {
+            check_.error(fileLine, key + ".file", imported.error);
+            return;
+        }
+        environment::TriangleMesh placed = std::move(*imported.mesh);
+        constexpr double kDeg = 3.14159265358979323846 / 180.0;
+        const Eigen::Matrix3d rotation = (Eigen::AngleAxisd(mesh.rotationDeg.z() * kDeg, Vec3::UnitZ()) *
+                                          Eigen::AngleAxisd(mesh.rotationDeg.y() * kDeg, Vec3::UnitY()) *
+                                          Eigen::AngleAxisd(mesh.rotationDeg.x() * kDeg, Vec3::UnitX()))
+                                             .toRotationMatrix();
+        for (Vec3 &v : placed.vertices)
+            v = mesh.position + rotation * (mesh.scale * v);
+        if (const std::string problem = environment::makeSolid(placed); !problem.empty())
+        {
+            check_.error(fileLine, key + ".file",
+                         fmt::format("'{}' {}: a mesh obstacle must be a closed "
+                                     "manifold surface",
+                                     *name, problem));
+            return;
+        }
+        mesh.shape = environment::MeshShape::create(std::move(placed));
+        world.meshes.push_back(std::move(mesh));
+    }
+
+    /// `world.octomap`: {file, occupied_threshold}; the map is read (liboctomap) into boxes.
+    void parseOctoMap(const Node &node, int line, WorldDescription &world)
+    {
+        const std::string key = "world.octomap";
+        if (!check_.map(node, key, line, {"file", "occupied_threshold"}))
+            return;
+        environment::OctoMapSource source;
+        if (const Node n = node["occupied_threshold"]; n.IsDefined())
+        {
+            const auto v = check_.number(n, key + ".occupied_threshold", line, Rule::Positive);
+            if (!v)
+                return;
+            if (*v >= 1.0)
+            {
+                check_.error(Checker::lineOf(n, line), key + ".occupied_threshold",
+                             fmt::format("must be a probability below 1, got {:g}", *v));
+                return;
+            }
+            source.occupiedThreshold = *v;
+        }
+        const auto f = check_.required(node, key, "file", line);
+        const auto name = f ? check_.string(*f, key + ".file", line) : std::nullopt;
+        if (!name)
+            return;
+        source.file = resolvePath(*name);
+        assets::OctoMapImport map = assets::importOctoMap(source.file, source.occupiedThreshold);
+        if (!map.ok)
+        {
+            check_.error(Checker::keyLine(node, "file", line), key + ".file", map.error);
+            return;
+        }
+        source.occupiedCells = map.occupiedCells;
+        source.resolution = map.resolution;
+        world.mapBoxes = std::move(map.boxes);
+        world.octomap = source;
+    }
+
     void parseMovingObstacle(const Node &node, const std::string &key, int parentLine, WorldDescription &world)
     {
         const int line = Checker::lineOf(node, parentLine);
@@ -1524,6 +1647,13 @@ private:
             return fmt::format(
                 "is in collision with world.moving_obstacles[{}] at t = 0 (clearance {:.2f} m for vehicle radius {:g})",
                 c.index, c.clearance, radius);
+        case ContactKind::Mesh:
+            return fmt::format("is in collision with world.meshes[{}] (clearance {:.2f} m for vehicle radius {:g})",
+                               c.index, c.clearance, radius);
+        case ContactKind::MapCell:
+            return fmt::format("is in collision with an occupied cell of world.octomap (clearance {:.2f} m for "
+                               "vehicle radius {:g})",
+                               c.clearance, radius);
         case ContactKind::None:
             break;
         }

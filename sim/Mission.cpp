@@ -1313,7 +1313,7 @@ private:
             const double fishRadius = scenario_.fish ? 0.25 * scenario_.fish->bodyLength : 0.0;
             const auto occlusion = [&](const Vec3 &a, const Vec3 &b)
             {
-                if (!world_.obstacles().empty() &&
+                if (world_.hasStaticObstacles() &&
                     world_.segmentClearance(a, b, 0.0, environment::kScopeStatic).clearance < 0.0)
                     return coverage::Gap::Obstacle;
                 for (const auto &m : world_.movingObstacles())

@@ -17,6 +17,7 @@ function(auvplan_add_test_suite name)
 endfunction()
 
 add_subdirectory(environment)
+add_subdirectory(assets)
 add_subdirectory(fish)
 add_subdirectory(coverage)
 add_subdirectory(dynamics)
@@ -38,6 +39,7 @@ if(AUVPLAN_CLANG_FORMAT)
   file(GLOB_RECURSE _auvplan_formatted CONFIGURE_DEPENDS
        ${PROJECT_SOURCE_DIR}/common/*.h
        ${PROJECT_SOURCE_DIR}/environment/*.cpp ${PROJECT_SOURCE_DIR}/environment/*.h
+       ${PROJECT_SOURCE_DIR}/assets/*.cpp ${PROJECT_SOURCE_DIR}/assets/*.h
        ${PROJECT_SOURCE_DIR}/fish/*.cpp ${PROJECT_SOURCE_DIR}/fish/*.h
        ${PROJECT_SOURCE_DIR}/coverage/*.cpp ${PROJECT_SOURCE_DIR}/coverage/*.h
        ${PROJECT_SOURCE_DIR}/global/*.cpp ${PROJECT_SOURCE_DIR}/global/*.h

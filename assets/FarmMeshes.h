@@ -1,0 +1,38 @@
+#pragma once
+/**
+ * @file FarmMeshes.h
+ * @brief Closed triangle meshes of fish-farm structures, made by the project: a floating
+ *        collar ring, a feed barge, and a box, for the shipped assets, the tests and the bench.
+ *
+ * Frame NED (z down); each mesh is a closed, outward-oriented solid (environment::makeSolid()
+ * accepts it unchanged). Dimensions are parameters; the defaults are the ones the shipped
+ * files use (scripts/make-farm-assets.sh), with their sources in docs/meshes-and-maps.md.
+ */
+
+#include "environment/MeshShape.h"
+
+namespace auvplan::assets
+{
+/**
+ * @brief A floating collar: a torus around the vertical axis through the origin, its pipe
+ *        centred at depth @p centreDepth (negative: above the water).
+ * @param ringRadius  radius of the pipe's centre line (m)
+ * @param pipeRadius  radius of the pipe (m)
+ * @param around      segments around the ring, >= 3
+ * @param aroundPipe  segments around the pipe, >= 3 (triangles: 2 * around * aroundPipe)
+ */
+environment::TriangleMesh collarRing(double ringRadius = 12.0, double pipeRadius = 0.25, double centreDepth = 0.0,
+                                     int around = 96, int aroundPipe = 16);
+
+/**
+ * @brief A feed barge: a hull of @p length x @p beam (x, y) from @p freeboard above the water to
+ *        @p draft below it, its bottom edges chamfered by @p chamfer, with a deckhouse on top.
+ *        Centred on the origin in x and y.
+ */
+environment::TriangleMesh feedBarge(double length = 24.0, double beam = 12.0, double draft = 2.5,
+                                    double freeboard = 1.5, double chamfer = 1.0);
+
+/** @brief An axis-aligned box with each face split into @p split x @p split quads. */
+environment::TriangleMesh boxMesh(const environment::Vec3 &min, const environment::Vec3 &max, int split = 1);
+
+} // namespace auvplan::assets
