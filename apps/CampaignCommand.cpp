@@ -7,6 +7,10 @@
  *   auvplan campaign --count N --seed S [--jobs J] [--shard I/K] --out DIR
  *   auvplan campaign merge DIR1 DIR2 ... --out DIR
  *
+ * Without --shard, a task of a Slurm job array (SLURM_ARRAY_TASK_ID and SLURM_ARRAY_TASK_COUNT
+ * set) runs its own shard (campaign/SlurmArray.h) and says so; an explicit --shard wins and the
+ * Slurm variables are then ignored (scripts/campaign.sbatch).
+ *
  * DIR gets campaign.csv, results.jsonl, summary.json, scenarios/, failures/ (with replay.sh)
  * and runs/ (campaign/CampaignDirectory.h). Exit status: 0 when the summary's targets are met,
  * 1 when not, 2 for invalid options or a directory that cannot be written or merged.
@@ -15,6 +19,7 @@
 #include "campaign/CampaignMerge.h"
 #include "campaign/CampaignRunner.h"
 #include "campaign/CampaignStatistics.h"
+#include "campaign/SlurmArray.h"
 
 #include <CLI/CLI.hpp>
 #include <fmt/format.h>
@@ -48,12 +53,28 @@ int finish(const campaign::CampaignResult &result, const char *program, bool qui
     return result.status == campaign::CampaignStatus::TargetsMet ? kExitSuccess : kExitMissionFailed;
 }
 
-int runCommand(campaign::CampaignOptions options)
+/// The campaign of @p options; without --shard (@p shardGiven false), the shard of the Slurm
+/// job-array task this process is, when it is one.
+int runCommand(campaign::CampaignOptions options, bool shardGiven)
 {
+    constexpr const char *program = "auvplan campaign";
+    const campaign::SlurmArrayShard slurm =
+        shardGiven ? campaign::SlurmArrayShard{} : campaign::slurmArrayShard(campaign::processEnvironment());
+    if (!slurm.error.empty())
+    {
+        fmt::print(stderr, "{}: {}; or give --shard I/K\n", program, slurm.error);
+        return kExitInvalidInput;
+    }
+    if (slurm.shard)
+    {
+        options.shard = fmt::format("{}/{}", slurm.shard->index, slurm.shard->count);
+        if (!options.quiet)
+            fmt::print(stderr, "{}: shard {} from the Slurm job array ({})\n", program, options.shard, slurm.origin);
+    }
     // The runs execute this very binary through /proc/self/exe, which stays valid even when
     // the file is rebuilt or replaced during a long campaign.
     options.executable = "/proc/self/exe";
-    return finish(campaign::runCampaign(options), "auvplan campaign", options.quiet);
+    return finish(campaign::runCampaign(options), program, options.quiet);
 }
 
 int mergeCommand(const CampaignArguments &args)
@@ -73,8 +94,10 @@ void addCampaignCommand(CLI::App &app, int &exitCode)
     command->add_option("--seed", o.seed, "Campaign seed: scenario i gets seed S + i (default 1)");
     command->add_option("--jobs", o.jobs, "Runs at a time, each a separate process (default 1)")
         ->check(CLI::Range(1, campaign::kMaxJobs));
-    command->add_option("--shard", o.shard,
-                        "Run only the scenarios with index % K == I - 1 (default 1/1); merge the shards' directories");
+    CLI::Option *shard = command->add_option(
+        "--shard", o.shard,
+        "Run only the scenarios with index % K == I - 1 (default 1/1, or in a Slurm job array the task's: "
+        "SLURM_ARRAY_TASK_ID, _MIN and _COUNT); merge the shards' directories");
     command->add_option("--out", o.out, "Output directory (required)");
     command->add_option("--global-planner", o.globalPlanner, "Global planner of every run (default: the scenario's)");
     command->add_flag("--wall-clock", o.wallClock,
@@ -115,8 +138,11 @@ void addCampaignCommand(CLI::App &app, int &exitCode)
     merge->add_option("DIRS", args->mergeDirs, "Campaign directories (one per shard)")->required();
     merge->add_option("--out", o.out, "Output directory")->required();
     merge->add_flag("--quiet", o.quiet, "No report");
-    command->callback([args, command, merge, &exitCode]
-                      { exitCode = command->got_subcommand(merge) ? mergeCommand(*args) : runCommand(args->options); });
+    command->callback(
+        [args, command, merge, shard, &exitCode] {
+            exitCode =
+                command->got_subcommand(merge) ? mergeCommand(*args) : runCommand(args->options, shard->count() > 0);
+        });
 }
 
 } // namespace auvplan::apps

@@ -1,5 +1,5 @@
 // The campaign engine as a library, without the auvplan binary: the statistics of hand-made
-// rows, campaign.csv and the replay script, shards and options, a run's summary.json into a
+// rows, campaign.csv and the replay script, shards and options, the shard of a Slurm task, a run's summary.json into a
 // row, the directory writer, merges of directories it wrote, and the process pool with a
 // stand-in for `auvplan run`.
 #include "campaign/CampaignDirectory.h"
@@ -7,7 +7,9 @@
 #include "campaign/CampaignRunner.h"
 #include "campaign/CampaignStatistics.h"
 #include "campaign/RunSummary.h"
+#include "campaign/SlurmArray.h"
 
+#include <fmt/format.h>
 #include <gmock/gmock.h>
 #include <gtest/gtest.h>
 #include <nlohmann/json.hpp>
@@ -17,10 +19,13 @@
 #include <filesystem>
 #include <fstream>
 #include <limits>
+#include <map>
+#include <optional>
 #include <set>
 #include <sstream>
 #include <string>
 #include <unistd.h>
+#include <utility>
 #include <vector>
 
 namespace auvplan::campaign
@@ -368,6 +373,123 @@ TEST(CampaignRunner, InvalidOptionsFailBeforeAnythingIsWritten)
     EXPECT_THAT(missing.error, StartsWith("cannot execute /nonexistent/auvplan: "));
     EXPECT_FALSE(fs::exists(fs::path(o.out) / "scenarios" / "random_1.yaml"));
     fs::remove_all(o.out);
+}
+
+// ---- the shard of a Slurm job-array task ----------------------------------------------------
+
+/// An environment holding exactly @p variables.
+Environment environmentOf(const std::map<std::string, std::string> &variables)
+{
+    return [variables](const std::string &name) -> std::optional<std::string>
+    {
+        const auto it = variables.find(name);
+        if (it == variables.end())
+            return std::nullopt;
+        return it->second;
+    };
+}
+
+/// The shard "I/K" of @p variables, or "error: ..." (with no shard).
+std::string slurmShardOf(const std::map<std::string, std::string> &variables)
+{
+    const SlurmArrayShard s = slurmArrayShard(environmentOf(variables));
+    EXPECT_TRUE(!s.shard || s.error.empty()) << "a shard and an error";
+    if (!s.error.empty())
+        return "error: " + s.error;
+    return s.shard ? fmt::format("{}/{}", s.shard->index, s.shard->count) : "none";
+}
+
+/// The variables Slurm sets in task @p id of `--array=MIN-MAX:STEP`.
+std::map<std::string, std::string> arrayTask(int id, int min, int max, int step = 1)
+{
+    return {{"SLURM_ARRAY_TASK_ID", std::to_string(id)},
+            {"SLURM_ARRAY_TASK_MIN", std::to_string(min)},
+            {"SLURM_ARRAY_TASK_MAX", std::to_string(max)},
+            {"SLURM_ARRAY_TASK_STEP", std::to_string(step)},
+            {"SLURM_ARRAY_TASK_COUNT", std::to_string((max - min) / step + 1)}};
+}
+
+TEST(SlurmArray, NotInAJobArrayThereIsNoShard)
+{
+    EXPECT_EQ(slurmShardOf({}), "none");
+    // A job that is not an array has SLURM_JOB_ID but no SLURM_ARRAY_ variables.
+    EXPECT_EQ(slurmShardOf({{"SLURM_JOB_ID", "11"}, {"SLURM_ARRAY_TASK_MIN", "0"}}), "none");
+}
+
+TEST(SlurmArray, TheTasksOfARangeAreTheShardsOneToK)
+{
+    // --array=0-3, --array=1-4 and --array=0-6:2 (as Slurm 22.05 sets them): shards 1/4 .. 4/4.
+    for (const auto &[min, step] : {std::pair{0, 1}, std::pair{1, 1}, std::pair{0, 2}, std::pair{10, 3}})
+        for (int t = 0; t < 4; ++t)
+            EXPECT_EQ(slurmShardOf(arrayTask(min + t * step, min, min + 3 * step, step)), fmt::format("{}/4", t + 1))
+                << "--array=" << min << "-" << min + 3 * step << ":" << step << " task " << min + t * step;
+    // Only ID and COUNT: MIN is 0 and STEP 1.
+    EXPECT_EQ(slurmShardOf({{"SLURM_ARRAY_TASK_ID", "0"}, {"SLURM_ARRAY_TASK_COUNT", "1"}}), "1/1");
+    EXPECT_EQ(slurmShardOf({{"SLURM_ARRAY_TASK_ID", "2"}, {"SLURM_ARRAY_TASK_COUNT", "3"}}), "3/3");
+    // The origin names the variables.
+    const SlurmArrayShard s = slurmArrayShard(environmentOf(arrayTask(2, 1, 4)));
+    EXPECT_EQ(s.origin, "SLURM_ARRAY_TASK_ID=2 of SLURM_ARRAY_TASK_COUNT=4, SLURM_ARRAY_TASK_MIN=1");
+}
+
+TEST(SlurmArray, BadValuesSayWhichVariableAndWhatItHolds)
+{
+    for (const char *bad : {"", "x", "1.5", "-1", "+1", " 1", "1 ", "0x2", "3e2", "99999999999"})
+    {
+        auto task = arrayTask(1, 0, 3);
+        task["SLURM_ARRAY_TASK_ID"] = bad;
+        EXPECT_EQ(slurmShardOf(task),
+                  fmt::format("error: SLURM_ARRAY_TASK_ID must be a non-negative integer, got \"{}\"", bad));
+        for (const char *other :
+             {"SLURM_ARRAY_TASK_COUNT", "SLURM_ARRAY_TASK_MIN", "SLURM_ARRAY_TASK_MAX", "SLURM_ARRAY_TASK_STEP"})
+        {
+            task = arrayTask(1, 0, 3);
+            task[other] = bad;
+            EXPECT_EQ(slurmShardOf(task),
+                      fmt::format("error: {} must be a non-negative integer, got \"{}\"", other, bad));
+        }
+    }
+    auto zero = arrayTask(0, 0, 3);
+    zero["SLURM_ARRAY_TASK_COUNT"] = "0";
+    zero.erase("SLURM_ARRAY_TASK_MAX");
+    EXPECT_EQ(slurmShardOf(zero), "error: SLURM_ARRAY_TASK_COUNT must be at least 1, got 0");
+    zero = arrayTask(0, 0, 3);
+    zero["SLURM_ARRAY_TASK_STEP"] = "0";
+    EXPECT_EQ(slurmShardOf(zero), "error: SLURM_ARRAY_TASK_STEP must be at least 1, got 0");
+    // One of the two without the other.
+    EXPECT_EQ(slurmShardOf({{"SLURM_ARRAY_TASK_ID", "1"}}),
+              "error: SLURM_ARRAY_TASK_ID is set but SLURM_ARRAY_TASK_COUNT is not (not a task of a Slurm job array?)");
+    EXPECT_EQ(slurmShardOf({{"SLURM_ARRAY_TASK_COUNT", "4"}}),
+              "error: SLURM_ARRAY_TASK_COUNT is set but SLURM_ARRAY_TASK_ID is not (not a task of a Slurm job array?)");
+}
+
+TEST(SlurmArray, AnIdOutsideTheArrayOrAListOfIdsIsRefused)
+{
+    // --array=1-4 seen without SLURM_ARRAY_TASK_MIN: task 4 is not one of 4 tasks from 0.
+    EXPECT_EQ(slurmShardOf({{"SLURM_ARRAY_TASK_ID", "4"}, {"SLURM_ARRAY_TASK_COUNT", "4"}}),
+              "error: SLURM_ARRAY_TASK_ID = 4 is not a task of the array of SLURM_ARRAY_TASK_COUNT = 4 tasks from "
+              "SLURM_ARRAY_TASK_MIN = 0 (SLURM_ARRAY_TASK_MIN is not set: 0)");
+    // Below MIN, between the steps, past the last task.
+    auto task = arrayTask(0, 1, 4);
+    EXPECT_EQ(slurmShardOf(task), "error: SLURM_ARRAY_TASK_ID = 0 is not a task of the array of "
+                                  "SLURM_ARRAY_TASK_COUNT = 4 tasks from SLURM_ARRAY_TASK_MIN = 1");
+    task = arrayTask(3, 0, 6, 2);
+    EXPECT_EQ(slurmShardOf(task), "error: SLURM_ARRAY_TASK_ID = 3 is not a task of the array of "
+                                  "SLURM_ARRAY_TASK_COUNT = 4 tasks from SLURM_ARRAY_TASK_MIN = 0 by "
+                                  "SLURM_ARRAY_TASK_STEP = 2");
+    task = arrayTask(5, 1, 4);
+    task.erase("SLURM_ARRAY_TASK_MAX");
+    EXPECT_THAT(slurmShardOf(task), StartsWith("error: SLURM_ARRAY_TASK_ID = 5 is not a task of the array"));
+    // --array=1,3,7 (Slurm sets COUNT 3, MIN 1, MAX 7, STEP 1): the IDs are not a range, the
+    // shards would not be 1/3 .. 3/3.
+    const std::map<std::string, std::string> list = {{"SLURM_ARRAY_TASK_ID", "3"},
+                                                     {"SLURM_ARRAY_TASK_COUNT", "3"},
+                                                     {"SLURM_ARRAY_TASK_MIN", "1"},
+                                                     {"SLURM_ARRAY_TASK_MAX", "7"},
+                                                     {"SLURM_ARRAY_TASK_STEP", "1"}};
+    EXPECT_EQ(slurmShardOf(list),
+              "error: the Slurm job array is not a range of SLURM_ARRAY_TASK_COUNT = 3 tasks from "
+              "SLURM_ARRAY_TASK_MIN = 1 by SLURM_ARRAY_TASK_STEP = 1 (SLURM_ARRAY_TASK_MAX = 7, not 3; a list such "
+              "as --array=1,3,7?): submit --array=0-2");
 }
 
 // ---- a run's summary.json into a row ------------------------------------------------------

@@ -1,6 +1,6 @@
 // `auvplan campaign` end to end (the binary, as users and batch schedulers call it): the
-// files it writes, shards and merge, failing scenarios saved for replay, stopped runs, and
-// usage errors.
+// files it writes, shards (also a Slurm job array's) and merge, failing scenarios saved for
+// replay, stopped runs, and usage errors.
 #include "support/RunAuvplan.h"
 
 #include <gmock/gmock.h>
@@ -17,6 +17,7 @@
 #include <string>
 #include <sys/wait.h>
 #include <unistd.h>
+#include <utility>
 
 namespace
 {
@@ -25,6 +26,7 @@ using auvplan::test::runAuvplan;
 namespace fs = std::filesystem;
 using nlohmann::json;
 using ::testing::HasSubstr;
+using ::testing::Not;
 
 fs::path scratch(const std::string &name)
 {
@@ -207,6 +209,53 @@ TEST(Campaign, RunsOverTheirWallTimeAreStoppedAndReported)
     EXPECT_EQ(summary["failures_by_reason"]["run_timeout"], summary["goals_total"]);
     EXPECT_FALSE(summary["targets"]["no_crash_or_hang"].get<bool>());
     fs::remove_all(dir);
+}
+
+TEST(Campaign, ATaskOfASlurmJobArrayRunsItsShardUnlessOneIsGiven)
+{
+    // Task 5 of --array=4-5 is shard 2/2: of a campaign of 3, only index 1 (seed 201).
+    const fs::path dir = scratch("slurm");
+    const std::string task =
+        "SLURM_ARRAY_TASK_ID=5 SLURM_ARRAY_TASK_MIN=4 SLURM_ARRAY_TASK_MAX=5 SLURM_ARRAY_TASK_COUNT=2";
+    Outcome o = runAuvplan("campaign --count 3 --seed 200 --out " + dir.string(), task);
+    ASSERT_LE(o.status, 1) << o.output;
+    EXPECT_THAT(o.output, HasSubstr("auvplan campaign: shard 2/2 from the Slurm job array (SLURM_ARRAY_TASK_ID=5 of "
+                                    "SLURM_ARRAY_TASK_COUNT=2, SLURM_ARRAY_TASK_MIN=4)"));
+    const json summary = readJson(dir / "summary.json");
+    EXPECT_EQ(summary["shards"], json::array({"2/2"}));
+    EXPECT_THAT(summary["command"].get<std::string>(), HasSubstr("--shard 2/2"));
+    const auto rows = rowsOf(dir);
+    ASSERT_EQ(rows.size(), 1u);
+    EXPECT_EQ(rows.begin()->first, 201u);
+    fs::remove_all(dir);
+
+    // An explicit --shard wins: the variables are not even read (here they are bad).
+    o = runAuvplan("campaign --count 1 --seed 200 --shard 2/2 --out " + dir.string(),
+                   "SLURM_ARRAY_TASK_ID=x SLURM_ARRAY_TASK_COUNT=4");
+    EXPECT_LE(o.status, 1) << o.output;
+    EXPECT_THAT(o.output, Not(HasSubstr("SLURM")));
+    EXPECT_EQ(readJson(dir / "summary.json")["shards"], json::array({"2/2"}));
+    fs::remove_all(dir);
+}
+
+TEST(Campaign, BadSlurmArrayVariablesExitTwoNamingThem)
+{
+    const fs::path dir = scratch("slurm-bad");
+    const std::pair<const char *, const char *> cases[] = {
+        {"SLURM_ARRAY_TASK_ID=x SLURM_ARRAY_TASK_COUNT=4",
+         "SLURM_ARRAY_TASK_ID must be a non-negative integer, got \"x\""},
+        {"SLURM_ARRAY_TASK_ID=4 SLURM_ARRAY_TASK_COUNT=4", "SLURM_ARRAY_TASK_ID = 4 is not a task of the array"},
+        {"SLURM_ARRAY_TASK_ID=1 SLURM_ARRAY_TASK_COUNT=3 SLURM_ARRAY_TASK_MIN=1 SLURM_ARRAY_TASK_MAX=7",
+         "the Slurm job array is not a range"},
+        {"SLURM_ARRAY_TASK_ID=1", "SLURM_ARRAY_TASK_ID is set but SLURM_ARRAY_TASK_COUNT is not"}};
+    for (const auto &[environment, error] : cases)
+    {
+        const Outcome o = runAuvplan("campaign --count 2 --quiet --out " + dir.string(), environment);
+        EXPECT_EQ(o.status, 2) << environment << "\n" << o.output;
+        EXPECT_THAT(o.output, HasSubstr(std::string("auvplan campaign: ") + error)) << environment;
+        EXPECT_THAT(o.output, HasSubstr("or give --shard I/K")) << environment;
+        EXPECT_FALSE(fs::exists(dir)) << environment; // refused before anything is written
+    }
 }
 
 TEST(Campaign, UsageErrorsExitTwo)
