@@ -30,6 +30,7 @@ add_subdirectory(report)
 add_subdirectory(campaign)
 add_subdirectory(apps)
 add_subdirectory(tools)
+add_subdirectory(slurm)
 
 # The sources are clang-format clean (.clang-format; Debian 12's clang-format 14, which
 # scripts/install-deps.sh installs): `clang-format -i FILE` fixes what this test finds.
