@@ -29,10 +29,21 @@ void addCheckCommand(CLI::App &app, int &exitCode)
                     std::size_t goals = 0;
                     for (const auto &v : s.vehicles)
                         goals += v.goals.size();
-                    fmt::print(
-                        "{}: ok ({}: {} vehicle(s), {} goal(s), {} obstacle(s), {} moving, {} point(s) of interest)\n",
-                        file, s.name, s.vehicles.size(), goals, s.world->obstacles().size(),
-                        s.world->movingObstacles().size(), s.world->pointsOfInterest().size());
+                    std::string geometry;
+                    if (!s.world->meshes().empty())
+                    {
+                        std::size_t triangles = 0;
+                        for (const auto &m : s.world->meshes())
+                            triangles += m.shape->triangleCount();
+                        geometry += fmt::format(", {} mesh(es) of {} triangles", s.world->meshes().size(), triangles);
+                    }
+                    if (const auto &map = s.world->description().octomap)
+                        geometry += fmt::format(", an OctoMap of {} occupied cells in {} boxes", map->occupiedCells,
+                                                s.world->mapBoxes().size());
+                    fmt::print("{}: ok ({}: {} vehicle(s), {} goal(s), {} obstacle(s){}, {} moving, {} point(s) of "
+                               "interest)\n",
+                               file, s.name, s.vehicles.size(), goals, s.world->obstacles().size(), geometry,
+                               s.world->movingObstacles().size(), s.world->pointsOfInterest().size());
                 }
                 else
                 {

@@ -14,3 +14,8 @@ target_include_directories(auvplan_assets SYSTEM PRIVATE ${OCTOMAP_INCLUDE_DIRS}
 target_link_libraries(auvplan_assets
   PUBLIC auvplan_environment
   PRIVATE assimp::assimp ${OCTOMAP_LIBRARIES})
+
+# The project's own farm geometry (scripts/make-farm-assets.sh writes scenarios/assets/ with it).
+add_executable(auvplan-make-assets make_farm_assets.cpp)
+target_link_libraries(auvplan-make-assets PRIVATE auvplan_assets auvplan_everything)
+set_target_properties(auvplan-make-assets PROPERTIES RUNTIME_OUTPUT_DIRECTORY ${PROJECT_BINARY_DIR})

@@ -95,6 +95,18 @@ TriangleMesh feedBarge(double length, double beam, double draft, double freeboar
     return mesh;
 }
 
+bool siteOccupied(const Vec3 &p, double seabedDepth)
+{
+    const double floor = seabedDepth + 2.0 * std::sin(p.x() / 15.0) * std::cos(p.y() / 11.0);
+    if (p.z() >= floor)
+        return true;
+    for (const double sx : {-22.0, 22.0})
+        for (const double sy : {-22.0, 22.0})
+            if (std::abs(p.x() - sx) <= 1.5 && std::abs(p.y() - sy) <= 1.5 && p.z() >= floor - 2.0)
+                return true;
+    return std::abs(p.x() + 6.0) <= 6.0 && std::abs(p.y() - 14.0) <= 0.5 && p.z() >= floor - 1.0;
+}
+
 TriangleMesh boxMesh(const Vec3 &min, const Vec3 &max, int split)
 {
     TriangleMesh mesh;

@@ -32,6 +32,16 @@ environment::TriangleMesh collarRing(double ringRadius = 12.0, double pipeRadius
 environment::TriangleMesh feedBarge(double length = 24.0, double beam = 12.0, double draft = 2.5,
                                     double freeboard = 1.5, double chamfer = 1.0);
 
+/**
+ * @brief A cage site's seabed as a sonar map would see it, for the shipped OctoMap and the
+ *        bench: true where @p p (a cell centre, NED) is occupied.
+ *
+ * The seabed at depth 30 m with a gentle relief (+-2 m), four concrete mooring blocks of
+ * 3 x 3 x 2 m on it at (+-22, +-22), and a lost feed pipe section lying on it (a box of
+ * 12 x 1 x 1 m). @p seabedDepth moves the whole floor.
+ */
+bool siteOccupied(const environment::Vec3 &p, double seabedDepth = 30.0);
+
 /** @brief An axis-aligned box with each face split into @p split x @p split quads. */
 environment::TriangleMesh boxMesh(const environment::Vec3 &min, const environment::Vec3 &max, int split = 1);
 

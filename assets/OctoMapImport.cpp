@@ -8,6 +8,7 @@
 #include <fstream>
 #include <limits>
 #include <octomap/OcTree.h>
+#include <sstream>
 
 namespace auvplan::assets
 {
@@ -23,29 +24,60 @@ OctoMapImport importOctoMap(const std::string &path, double occupiedThreshold)
         result.error = "cannot read '" + path + "': " + std::strerror(errno);
         return result;
     }
-    std::string first;
-    std::getline(in, first);
-    if (first.rfind("# Octomap OcTree binary file", 0) != 0)
+    // The header, read here (liboctomap's own reader prints to stderr as it goes):
+    // "# Octomap OcTree binary file", comment lines, then "id OcTree", "size N", "res R", "data".
+    std::string line;
+    std::getline(in, line);
+    if (line.rfind("# Octomap OcTree binary file", 0) != 0)
     {
         result.error = "'" + path +
                        "' is not an OctoMap binary file (.bt: its first line must be "
                        "\"# Octomap OcTree binary file\")";
         return result;
     }
-    in.seekg(0);
-    octomap::OcTree tree(0.1);
-    if (!tree.readBinary(in))
+    std::string id;
+    double res = 0.0;
+    long long size = -1;
+    bool data = false;
+    while (!data && std::getline(in, line))
     {
-        result.error = "cannot read '" + path + "' as an OctoMap binary file";
+        if (line.empty() || line[0] == '#')
+            continue;
+        std::istringstream fields(line);
+        std::string token;
+        fields >> token;
+        if (token == "id")
+            fields >> id;
+        else if (token == "size")
+            fields >> size;
+        else if (token == "res")
+            fields >> res;
+        else if (token == "data")
+            data = true;
+        else
+        {
+            result.error = "'" + path + "' has an unknown header line \"" + line + "\"";
+            return result;
+        }
+    }
+    if (!data || id != "OcTree" || size < 0 || !(res > 0.0) || !std::isfinite(res))
+    {
+        result.error = "'" + path +
+                       "' has no valid OctoMap header (needs id OcTree, size, res > 0 and data; got id \"" + id + "\")";
         return result;
     }
-    result.resolution = tree.getResolution();
-    const double res = result.resolution;
-    if (!(res > 0.0) || !std::isfinite(res))
+    octomap::OcTree tree(res);
+    if (size > 0)
     {
-        result.error = "'" + path + "' has no valid resolution";
-        return result;
+        tree.readBinaryData(in);
+        if (!in || static_cast<long long>(tree.size()) != size)
+        {
+            result.error = "'" + path + "' is truncated or corrupt: its header says " + std::to_string(size) +
+                           " nodes, the data has " + std::to_string(tree.size());
+            return result;
+        }
     }
+    result.resolution = res;
     struct Leaf
     {
         Vec3 centre;
@@ -104,7 +136,8 @@ bool writeOctoMapCells(const std::string &path, double resolution, const std::ve
             true);
     tree.updateInnerOccupancy();
     tree.prune();
-    if (!tree.writeBinary(path))
+    std::ofstream out(path, std::ios::binary);
+    if (!out || !tree.writeBinary(out) || !out.flush())
     {
         error = "cannot write '" + path + "'";
         return false;

@@ -402,7 +402,6 @@ public:
             return result;
         }
         Scenario scenario;
-        scenario.sourceText = std::move(sourceText);
         scenario.sourcePath = file_;
 
         if (const auto node = check_.required(root, "", "format", 1))
@@ -479,12 +478,21 @@ public:
             checkPlacement(scenario);
         }
         result.errors = std::move(check_.errors());
+        scenario.sourceText = withAbsoluteAssetPaths(sourceText);
         if (result.errors.empty())
             result.scenario = std::move(scenario);
         return result;
     }
 
 private:
+    struct AssetRewrite
+    {
+        int line;
+        std::string original;
+        std::string absolute;
+    };
+    std::vector<AssetRewrite> rewrites_; ///< relative asset paths (resolvePath())
+
     int localModelLine_{1};   ///< line of planner.local.model
     int coverageLine_{1};     ///< line of planner.inspection: coverage
     int coverageSpecLine_{0}; ///< line of planner.coverage (0: absent)
@@ -1325,16 +1333,63 @@ private:
 
     /// A file named in the scenario: relative paths are relative to the scenario file's folder
     /// (to the working directory for a scenario given as text).
-    std::string resolvePath(const std::string &name) const
+    /// The replay's copy of the scenario (scenario.yaml in a run's folder) names it by its
+    /// absolute path, so that it still resolves from there (rewrites_, applied in parse()).
+    std::string resolvePath(const std::string &name, int line)
     {
         const std::filesystem::path path(name);
         if (path.is_absolute())
             return name;
         std::error_code ec;
         const std::filesystem::path source(file_);
+        std::filesystem::path resolved = path;
         if (std::filesystem::is_regular_file(source, ec))
-            return (source.parent_path() / path).lexically_normal().string();
-        return path.string();
+            resolved = (source.parent_path() / path).lexically_normal();
+        const std::filesystem::path absolute = std::filesystem::absolute(resolved, ec);
+        if (!ec)
+            rewrites_.push_back({line, name, absolute.lexically_normal().string()});
+        return resolved.string();
+    }
+
+    /// @p text with each relative asset path replaced, on its line, by its absolute path.
+    std::string withAbsoluteAssetPaths(const std::string &text) const
+    {
+        if (rewrites_.empty())
+            return text;
+        std::vector<std::string> lines;
+        std::istringstream in(text);
+        for (std::string l; std::getline(in, l);)
+            lines.push_back(l);
+        for (const AssetRewrite &r : rewrites_)
+        {
+            if (r.line < 1 || static_cast<std::size_t>(r.line) > lines.size())
+                continue;
+            std::string &l = lines[static_cast<std::size_t>(r.line - 1)];
+            const std::size_t key = l.find("file");
+            const std::size_t at = l.find(r.original, key == std::string::npos ? 0 : key);
+            if (at == std::string::npos)
+                continue;
+            std::string quoted = "\"";
+            for (const char c : r.absolute)
+            {
+                if (c == '"' || c == '\\')
+                    quoted += '\\';
+                quoted += c;
+            }
+            quoted += '"';
+            // The scalar may be quoted in the source: replace the quotes with it.
+            std::size_t begin = at, end = at + r.original.size();
+            if (begin > 0 && end < l.size() && (l[begin - 1] == '"' || l[begin - 1] == '\'') && l[end] == l[begin - 1])
+            {
+                --begin;
+                ++end;
+            }
+            l.replace(begin, end - begin, quoted);
+        }
+        std::string out;
+        for (const std::string &l : lines)
+            out += l + "\n";
+        return out;
     }
 
     /// `world.meshes[i]`: {file, position, rotation_deg, scale}; the mesh is read (assimp),
@@ -1372,7 +1427,7 @@ private:
         if (!name || !ok)
             return;
         const int fileLine = Checker::keyLine(node, "file", line);
-        mesh.file = resolvePath(*name);
+        mesh.file = resolvePath(*name, Checker::lineOf(*f, fileLine));
         assets::MeshImport imported = assets::importMesh(mesh.file);
         if (!imported.ok())
         {
@@ -1423,7 +1478,7 @@ private:
         const auto name = f ? check_.string(*f, key + ".file", line) : std::nullopt;
         if (!name)
             return;
-        source.file = resolvePath(*name);
+        source.file = resolvePath(*name, Checker::lineOf(*f, Checker::keyLine(node, "file", line)));
         assets::OctoMapImport map = assets::importOctoMap(source.file, source.occupiedThreshold);
         if (!map.ok)
         {

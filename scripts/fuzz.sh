@@ -18,8 +18,8 @@ set -euo pipefail
 
 ROOT=$(cd "$(dirname "${BASH_SOURCE[0]}")/.." && pwd)
 SECONDS_TO_RUN=${1:-120}
-BUILD_DIR=${BUILD_DIR:-$ROOT/build-fuzz}
-CRASH_DIR=${CRASH_DIR:-$BUILD_DIR/fuzz-crashes}
+BUILD_DIR=$(realpath -m "${BUILD_DIR:-$ROOT/build-fuzz}")
+CRASH_DIR=$(realpath -m "${CRASH_DIR:-$BUILD_DIR/fuzz-crashes}")
 FUZZ_JOBS=${FUZZ_JOBS:-1}
 JOBS=${JOBS:-2}
 if ! [[ "$SECONDS_TO_RUN" =~ ^[0-9]+$ ]]; then
@@ -53,7 +53,9 @@ stamp="$BUILD_DIR/fuzz.stamp"
 touch "$stamp"
 
 echo "fuzz.sh: fuzzing the scenario loader for ${SECONDS_TO_RUN} s (corpus $corpus, crashes $CRASH_DIR)"
-cd "$BUILD_DIR"
+# From scenarios/: the relative asset paths of the seeds and the dictionary (assets/*.stl,
+# assets/site_map.bt) resolve, so mutated world.meshes and world.octomap entries reach the readers.
+cd "$ROOT/scenarios"
 set +e
 ASAN_OPTIONS=${ASAN_OPTIONS:-detect_leaks=1:abort_on_error=1} \
 UBSAN_OPTIONS=${UBSAN_OPTIONS:-print_stacktrace=1:halt_on_error=1} \

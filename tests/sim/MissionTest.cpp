@@ -6,7 +6,7 @@
 
 #include <gtest/gtest.h>
 
-#include <cmath>
+#include <limits>
 #include <set>
 
 namespace auvplan::mission
@@ -114,6 +114,40 @@ TEST(Mission, CaseStudy6MovingObstaclesAndPointsOfInterest)
     const MissionResult result = expectMissionSucceeds("scenarios/case6_obstacle_rich.yaml");
     expectEveryPointObserved(result, 2);
     EXPECT_EQ(result.vehicles[0].goals.size(), 3u);
+}
+
+TEST(Mission, CaseStudy9FarmSiteMeshesAndSonarMap)
+{
+    // Issue 19: a feed barge and a collar ring from STL, the seabed from an OctoMap.
+    const Scenario scenario = load("scenarios/case9_farm_site.yaml");
+    const MissionResult result = expectMissionSucceeds("scenarios/case9_farm_site.yaml");
+    ASSERT_EQ(result.vehicles.size(), 1u);
+    const VehicleOutcome &v = result.vehicles[0];
+    // Measured against the exact meshes and cells at every step: the whole way clear.
+    double closestMesh = std::numeric_limits<double>::infinity();
+    double closestMap = std::numeric_limits<double>::infinity();
+    bool crossedTheRing = false;
+    const environment::Vec3 ring(-4, 6, 0);
+    for (const auto &sample : v.trajectory)
+    {
+        const auto &p = sample.position;
+        for (const auto &mesh : scenario.world->meshes())
+            closestMesh = std::min(closestMesh, mesh.shape->signedDistance(p) - scenario.vehicles[0].radius);
+        closestMap = std::min(
+            closestMap,
+            scenario.world->clearance(p, scenario.vehicles[0].radius, 0.0, environment::kScopeStatic).clearance);
+        const double fromPipe = std::hypot(p.x() - ring.x(), p.y() - ring.y()) - 12.0;
+        if (std::abs(fromPipe) < 0.25)
+        {
+            crossedTheRing = true;
+            EXPECT_GT(p.z(), 0.25 + scenario.vehicles[0].radius) << "over the collar pipe at t = " << sample.time;
+        }
+    }
+    EXPECT_TRUE(crossedTheRing);
+    EXPECT_GT(closestMesh, 0.0);
+    EXPECT_GT(closestMap, 0.0);
+    // The last goal is 2 m above a mooring block: the map was near, and cleared.
+    EXPECT_LT(closestMap, 3.0);
 }
 
 TEST(Mission, DefaultMission)
