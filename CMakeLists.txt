@@ -21,6 +21,7 @@ option(AUVPLAN_BUILD_EXAMPLES "Build the examples" ON)
 option(AUVPLAN_SANITIZE "Build with AddressSanitizer and UndefinedBehaviorSanitizer" OFF)
 option(AUVPLAN_WERROR "Treat warnings as errors" OFF)
 option(AUVPLAN_FUZZ "Build the libFuzzer targets (clang only; instruments everything with ASan + UBSan)" OFF)
+option(AUVPLAN_BUILD_PYTHON "Build the Python module (python/, pybind11) into build/python/" ON)
 
 include(cmake/AuvplanTooling.cmake)
 include(cmake/AuvplanDependencies.cmake)
@@ -80,6 +81,12 @@ add_subdirectory(campaign)
 add_subdirectory(bench)   # the benchmark library is part of `auvplan bench`
 add_subdirectory(apps)
 add_subdirectory(tools)
+# The Python module (`import auvplan`, python/): over the libraries like apps/; not under the
+# sanitizers (python3 does not load an ASan-instrumented module).
+set(AUVPLAN_PYTHON_MODULE OFF)
+if(AUVPLAN_BUILD_PYTHON AND NOT AUVPLAN_SANITIZE AND NOT AUVPLAN_FUZZ)
+  add_subdirectory(python)
+endif()
 
 if(AUVPLAN_BUILD_EXAMPLES)
   add_subdirectory(examples)
