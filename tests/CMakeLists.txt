@@ -30,6 +30,7 @@ add_subdirectory(report)
 add_subdirectory(campaign)
 add_subdirectory(apps)
 add_subdirectory(tools)
+add_subdirectory(python)
 
 # The sources are clang-format clean (.clang-format; Debian 12's clang-format 14, which
 # scripts/install-deps.sh installs): `clang-format -i FILE` fixes what this test finds.
@@ -52,6 +53,7 @@ if(AUVPLAN_CLANG_FORMAT)
        ${PROJECT_SOURCE_DIR}/apps/*.cpp ${PROJECT_SOURCE_DIR}/apps/*.h
        ${PROJECT_SOURCE_DIR}/bench/*.cpp ${PROJECT_SOURCE_DIR}/bench/*.h
        ${PROJECT_SOURCE_DIR}/examples/*.cpp ${PROJECT_SOURCE_DIR}/examples/*.h
+       ${PROJECT_SOURCE_DIR}/python/*.cpp ${PROJECT_SOURCE_DIR}/python/*.h
        ${PROJECT_SOURCE_DIR}/tests/*.cpp ${PROJECT_SOURCE_DIR}/tests/*.h)
   add_test(NAME Style.ClangFormat
            COMMAND ${AUVPLAN_CLANG_FORMAT} --dry-run --Werror ${_auvplan_formatted}
