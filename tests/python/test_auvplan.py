@@ -1,10 +1,10 @@
 """Tests of the `auvplan` Python module (python/): run, check, Python global planners, the
 clearance query. Run by ctest (Python.Module) with build/python on PYTHONPATH."""
-import copy
 import csv
 import io
-import math
+import json
 import os
+import pathlib
 import re
 
 import numpy as np
@@ -74,7 +74,7 @@ def test_run_dict_returns_the_files_it_writes(tmp_path):
     assert r.global_planner == "RRTstar"
     # summary is summary.json as a dict
     with open(out / "summary.json") as f:
-        assert r.summary == __import__("json").load(f)
+        assert r.summary == json.load(f)
     assert r.summary["vehicles"][0]["goals_reached"] == 1
     assert r.summary["vehicles"][0]["collided"] is False
     # the arrays are the CSV files, column for column
@@ -116,7 +116,7 @@ def test_run_without_out_keeps_nothing_and_is_deterministic(tmp_path):
     np.testing.assert_array_equal(r.plans, kept.plans)
     assert r.files["trajectory.csv"] == kept.files["trajectory.csv"]
     # the temporary directory the files went to is gone (summary.json names it in the replay command)
-    match = re.search(r"auvplan run (\S*auvplan-run-[A-Za-z0-9]+)/scenario\.yaml", __import__("json").dumps(r.summary))
+    match = re.search(r"auvplan run (\S*auvplan-run-[A-Za-z0-9]+)/scenario\.yaml", json.dumps(r.summary))
     assert match, "the summary's replay command names the temporary directory"
     assert not os.path.exists(match.group(1))
 
@@ -156,6 +156,7 @@ def test_check_a_good_file_and_dict():
         "points_of_interest": 0,
     }
     assert auvplan.check(small_scenario())["name"] == "python_small"
+    assert auvplan.check(pathlib.Path(SOURCE) / "scenarios" / "case1_cluttered.yaml")["obstacles"] == 9
 
 
 def test_check_bad_dict_names_the_key():
