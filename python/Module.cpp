@@ -191,7 +191,7 @@ RunResult run(const py::object &scenarioArg, std::optional<std::uint64_t> seed, 
     if (outArg.is_none())
         out = temporary.path = makeTemporaryDirectory();
     else
-        out = py::str(py::module_::import("os").attr("fspath")(outArg)).cast<std::string>();
+        out = py::str(py::module_::import("os").attr("fsdecode")(outArg)).cast<std::string>();
 
     mission::MissionOptions options;
     options.seed = seed;

@@ -139,7 +139,7 @@ mission::LoadResult loadScenario(const py::handle &scenario)
             e.line = 0; // lines of the generated text: the key says where
         return result;
     }
-    const std::string path = py::str(py::module_::import("os").attr("fspath")(scenario)).cast<std::string>();
+    const std::string path = py::str(py::module_::import("os").attr("fsdecode")(scenario)).cast<std::string>();
     py::gil_scoped_release release;
     return mission::loadScenarioFile(path);
 }
