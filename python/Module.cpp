@@ -410,7 +410,11 @@ PYBIND11_MODULE(auvplan, m)
         .def_property_readonly("seed", [](const PlanRequestView &r) { return r.request.seed; })
         .def_property_readonly("via_points", [](const PlanRequestView &r) { return toArray(r.request.viaPoints); })
         .def_property_readonly("max_climb_angle", [](const PlanRequestView &r) { return r.request.maxClimbAngle; })
-        .def_property_readonly("world", [](const PlanRequestView &r) { return r.world; });
+        .def_property_readonly("world", [](const PlanRequestView &r) { return r.world; })
+        .def(
+            "should_stop", [](const PlanRequestView &r) { return !r.shouldStop || r.shouldStop(); },
+            "True when planning must stop: the caller's stop condition fired or time_limit_s has passed since the "
+            "call began (always, once the call has returned).");
 
     py::class_<RunResult>(m, "RunResult", "What run() returns: the run's files, read back.")
         .def_readonly("success", &RunResult::success)

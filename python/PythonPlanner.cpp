@@ -70,7 +70,7 @@ PythonPlanner::PythonPlanner(environment::WorldPtr world, std::string name)
 {
 }
 
-global::PlanResult PythonPlanner::solve(const global::PlanRequest &request, const global::StopCondition & /*stop*/)
+global::PlanResult PythonPlanner::solve(const global::PlanRequest &request, const global::StopCondition &stop)
 {
     global::PlanResult result;
     result.status = global::PlanStatus::NoSolution;
@@ -87,9 +87,19 @@ global::PlanResult PythonPlanner::solve(const global::PlanRequest &request, cons
                 return result;
             }
             const py::object callable = table[py::str(name_)];
-            const double radius = request.vehicleRadius;
-            const py::object answer = callable(toArray(request.start), toArray(request.goal),
-                                               PlanRequestView{request, WorldView{world(), radius}});
+            // should_stop() may be called only during the call (it refers to the caller's stop);
+            // a request kept after it says true.
+            const auto during = std::make_shared<bool>(true);
+            const global::StopCondition timeLimit = global::StopCondition::after(request.timeLimitS);
+            const auto shouldStop = [during, &stop, timeLimit] { return !*during || stop() || timeLimit(); };
+            struct EndOfCall
+            {
+                std::shared_ptr<bool> during;
+                ~EndOfCall() { *during = false; }
+            } endOfCall{during};
+            const py::object answer =
+                callable(toArray(request.start), toArray(request.goal),
+                         PlanRequestView{request, WorldView{world(), request.vehicleRadius}, shouldStop});
             if (answer.is_none())
             {
                 result.message = who + " returned None (no path)";

@@ -8,16 +8,16 @@
  *
  * The callable is called as `callable(start, goal, request)`: start and goal are numpy
  * arrays of 3, request an auvplan.PlanRequest (start, goal, vehicle_radius, clearance,
- * step, time_limit_s, cost_threshold, seed, via_points, max_climb_angle, and world, the
- * auvplan.World the planner plans in). It returns the waypoints from start to goal (an
- * (N, 3) array-like), or None for no path. The waypoints are subdivided at request.step
- * (every given point kept; a first or last point within 1e-6 m of the start or goal is
- * taken as it) and then go through GlobalPlanner::plan()'s exact check like every planner's:
- * a path that does not run from the start to the goal through free segments is refused
- * (NoSolution, saying which segment and why) and never flown. A Python exception, a
- * None or a result that is not (N, 3) numbers is a NoSolution with the reason; the leg's
- * goal then fails with it. The callable runs with the GIL held (taken for the call: the
- * mission runs with it released); it is not interrupted by the time limit.
+ * step, time_limit_s, cost_threshold, seed, via_points, max_climb_angle, world, the
+ * auvplan.World the planner plans in, and should_stop(), true once the caller's stop
+ * condition fires or time_limit_s has passed: an anytime planner asks it). It returns the waypoints from start to goal
+ * (an (N, 3) array-like), or None for no path. The waypoints are subdivided at request.step (every given point kept; a
+ * first or last point within 1e-6 m of the start or goal is taken as it) and then go through GlobalPlanner::plan()'s
+ * exact check like every planner's: a path that does not run from the start to the goal through free segments is
+ * refused (NoSolution, saying which segment and why) and never flown. A Python exception, a None or a result that is
+ * not (N, 3) numbers is a NoSolution with the reason; the leg's goal then fails with it. The callable runs with the GIL
+ * held (taken for the call: the mission runs with it released); nothing interrupts it (the time limit is
+ * should_stop()).
  */
 
 #include "global/GlobalPlanner.h"
@@ -39,6 +39,9 @@ struct PlanRequestView
 {
     global::PlanRequest request;
     WorldView world;
+    /** True when planning must stop: the caller's stop condition or request.timeLimitS since the
+        call began; always true once the call has returned (the request may be kept). */
+    std::function<bool()> shouldStop;
 };
 
 /** @brief Calls the Python callable registered under its name. */

@@ -227,11 +227,29 @@ def test_python_planner_registered_and_flown():
     assert np.max(np.linalg.norm(np.diff(path, axis=0), axis=1)) <= 1.0 + 1e-3
     # the vehicle went round by the detour's side
     assert np.max(r.trajectory[:, 3]) > 2.0
+    # should_stop() is the time limit during the call (0.3 s here); a request kept after it says stop
+    assert all(request.should_stop() for request in calls)
 
     # the override flies it too, for a scenario that names another planner
     r2 = auvplan.run(small_scenario("RRTstar"), global_planner="py_detour", deterministic=True)
     assert r2.success and r2.global_planner == "py_detour"
     np.testing.assert_array_equal(r2.global_path, r.global_path)
+
+
+def test_an_anytime_python_planner_stops_when_told():
+    improvements = []
+
+    def anytime(start, goal, request):
+        best = None
+        while not request.should_stop():  # the time limit (0.3 s) ends it
+            best = [start, DETOUR, goal]
+            improvements.append(1)
+        return best
+
+    auvplan.register_global_planner("py_anytime", anytime)
+    r = auvplan.run(small_scenario("py_anytime"), deterministic=False)
+    assert r.success, r.failure
+    assert improvements
 
 
 def test_python_planner_through_an_obstacle_is_refused():
