@@ -1,5 +1,6 @@
 #include "apps/Commands.h"
 #include "bench/CoverageBenchmark.h"
+#include "bench/GeometryBenchmark.h"
 #include "bench/NetBenchmark.h"
 #include "bench/NmpcBenchmark.h"
 #include "bench/SuiteBenchmarks.h"
@@ -135,6 +136,25 @@ int runNetBench(const SuiteArguments &args, const bench::NetBenchCage &cage)
     const std::string table = bench::toMarkdown(cage, loss, timing);
     fmt::print("{}", table);
     return writeText(args.markdown, table) ? kExitSuccess : kExitInvalidInput;
+}
+
+int runGeometryBench(const SuiteArguments &args, const std::vector<std::uint64_t> &seeds, int horizon)
+{
+    fmt::print(stderr, "auvplan bench geometry: {}\n", machineLine());
+    try
+    {
+        std::vector<bench::GeometryTimingRow> timing;
+        const auto rows = bench::runGeometryBenchmark(args.quick ? std::vector<std::uint64_t>{seeds.front()} : seeds,
+                                                      horizon, args.quick, timing);
+        const std::string table = bench::toMarkdown(rows, timing);
+        fmt::print("{}", table);
+        return writeText(args.markdown, table) ? kExitSuccess : kExitInvalidInput;
+    }
+    catch (const std::exception &e)
+    {
+        fmt::print(stderr, "auvplan bench geometry: {}\n", e.what());
+        return kExitInvalidInput;
+    }
 }
 
 int runCoverageBench(const SuiteArguments &args, const std::vector<std::string> &patterns,
@@ -327,6 +347,15 @@ void addBenchCommand(CLI::App &app, int &exitCode)
         c->add_option("--vehicles", *vehicles, "Numbers of vehicles")->delimiter(',')->check(CLI::Range(1, 8));
         c->callback([args = args, patterns, vehicles, &exitCode]
                     { exitCode = runCoverageBench(*args, *patterns, *vehicles); });
+    }
+    {
+        auto [c, args] = suite("geometry", "Missions among a 10,000-triangle mesh and a 100,000-cell OctoMap: global "
+                                           "planning against its time limit, the NMPC per cycle, query costs");
+        auto seeds = std::make_shared<std::vector<std::uint64_t>>(std::vector<std::uint64_t>{1, 2, 3, 4, 5});
+        auto horizon = std::make_shared<int>(20);
+        c->add_option("--seeds", *seeds, "Global planner seeds, one mission each per world")->delimiter(',');
+        c->add_option("--horizon", *horizon, "N of the NMPC")->check(CLI::Range(2, 200));
+        c->callback([args = args, seeds, horizon, &exitCode] { exitCode = runGeometryBench(*args, *seeds, *horizon); });
     }
     {
         auto [c, args] = suite("missions", "Whole missions: real-time factor and peak memory, each in its own process");

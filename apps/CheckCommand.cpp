@@ -38,7 +38,8 @@ void addCheckCommand(CLI::App &app, int &exitCode)
                         geometry += fmt::format(", {} mesh(es) of {} triangles", s.world->meshes().size(), triangles);
                     }
                     if (const auto &map = s.world->description().octomap)
-                        geometry += fmt::format(", an OctoMap of {} occupied cells in {} boxes", map->occupiedCells,
+                        geometry += fmt::format(", an OctoMap of {} occupied leaves ({} cells of {:g} m) in {} boxes",
+                                                map->occupiedCells, map->cellsAtResolution, map->resolution,
                                                 s.world->mapBoxes().size());
                     fmt::print("{}: ok ({}: {} vehicle(s), {} goal(s), {} obstacle(s){}, {} moving, {} point(s) of "
                                "interest)\n",

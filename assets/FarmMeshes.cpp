@@ -95,9 +95,10 @@ TriangleMesh feedBarge(double length, double beam, double draft, double freeboar
     return mesh;
 }
 
-bool siteOccupied(const Vec3 &p, double seabedDepth)
+bool siteOccupied(const Vec3 &p, double seabedDepth, double ripple)
 {
-    const double floor = seabedDepth + 2.0 * std::sin(p.x() / 15.0) * std::cos(p.y() / 11.0);
+    const double floor = seabedDepth + 2.0 * std::sin(p.x() / 15.0) * std::cos(p.y() / 11.0) +
+                         ripple * std::sin(1.9 * p.x() + 0.7 * p.y()) * std::cos(1.3 * p.y());
     if (p.z() >= floor)
         return true;
     for (const double sx : {-22.0, 22.0})

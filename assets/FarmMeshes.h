@@ -38,9 +38,10 @@ environment::TriangleMesh feedBarge(double length = 24.0, double beam = 12.0, do
  *
  * The seabed at depth 30 m with a gentle relief (+-2 m), four concrete mooring blocks of
  * 3 x 3 x 2 m on it at (+-22, +-22), and a lost feed pipe section lying on it (a box of
- * 12 x 1 x 1 m). @p seabedDepth moves the whole floor.
+ * 12 x 1 x 1 m). @p seabedDepth moves the whole floor; @p ripple adds ripples of that
+ * amplitude (m) and a few metres' wavelength (a rougher map, many more leaves: the bench's).
  */
-bool siteOccupied(const environment::Vec3 &p, double seabedDepth = 30.0);
+bool siteOccupied(const environment::Vec3 &p, double seabedDepth = 30.0, double ripple = 0.0);
 
 /** @brief An axis-aligned box with each face split into @p split x @p split quads. */
 environment::TriangleMesh boxMesh(const environment::Vec3 &min, const environment::Vec3 &max, int split = 1);

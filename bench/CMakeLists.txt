@@ -3,12 +3,13 @@
 # The benchmarks behind `auvplan bench` (always built: the command line links them).
 add_library(auvplan_bench
   CoverageBenchmark.cpp
+  GeometryBenchmark.cpp
   NetBenchmark.cpp
   NmpcBenchmark.cpp
   SuiteBenchmarks.cpp)
 target_link_libraries(auvplan_bench
   PUBLIC auvplan_options
-  PRIVATE auvplan_everything auvplan_local auvplan_planners auvplan_sim auvplan_report fmt::fmt nlohmann_json::nlohmann_json)
+  PRIVATE auvplan_everything auvplan_assets auvplan_local auvplan_planners auvplan_sim auvplan_report fmt::fmt nlohmann_json::nlohmann_json)
 
 if(NOT AUVPLAN_BUILD_BENCH)
   return()

@@ -112,8 +112,9 @@ struct OctoMapSource
 {
     std::string file;
     double occupiedThreshold{0.5};
-    std::size_t occupiedCells{0}; ///< the map's occupied leaves (before merging)
-    double resolution{0.0};       ///< the map's finest cell size (m)
+    std::size_t occupiedCells{0};     ///< the map's occupied leaves (before merging)
+    std::size_t cellsAtResolution{0}; ///< the same volume in cells of the finest size
+    double resolution{0.0};           ///< the map's finest cell size (m)
 };
 
 /** @brief Everything that makes up a world, as plain data. */

@@ -1486,6 +1486,7 @@ private:
             return;
         }
         source.occupiedCells = map.occupiedCells;
+        source.cellsAtResolution = map.cellsAtResolution;
         source.resolution = map.resolution;
         world.mapBoxes = std::move(map.boxes);
         world.octomap = source;

@@ -233,3 +233,27 @@ TEST(BenchSmoke, MissionsRunFasterThanRealTime)
     }
     EXPECT_GE(rows, 1) << o.output;
 }
+
+TEST(BenchSmoke, GeometryMissionsPlanAroundTheMeshAndTheMap)
+{
+    // Issue 19: a 10,000-triangle collar and a 100,000+ leaf OctoMap; every leg's straight line
+    // is blocked, so the global planner works, and the NMPC flies among the boxes.
+    const Outcome o = runAuvplan("bench geometry --quick");
+    ASSERT_EQ(o.status, 0) << o.output;
+    const auto mesh = tableRows(o.output, "mesh");
+    const auto map = tableRows(o.output, "octomap");
+    ASSERT_EQ(mesh.size(), 1u) << o.output;
+    ASSERT_EQ(map.size(), 1u) << o.output;
+    EXPECT_EQ(mesh[0][1], "10000 triangles");
+    EXPECT_GE(std::stol(map[0][1]), 100000L) << map[0][1]; // occupied leaves
+    for (const auto &row : {mesh[0], map[0]})
+    {
+        ASSERT_EQ(row.size(), 16u);
+        EXPECT_EQ(row[5], "3/3");                    // every leg planned, exactly
+        EXPECT_GT(std::stod(row[6]), 0.0) << row[6]; // by the global planner (the lines are blocked)
+        EXPECT_EQ(row[7], "yes");                    // every goal
+        EXPECT_EQ(row[8], "no");                     // no collision with the exact geometry
+        EXPECT_GT(std::stod(row[9]), 0.0);           // min clearance
+        EXPECT_GT(std::stoi(row[14]), 100);          // the NMPC saw the geometry's boxes
+    }
+}
