@@ -9,6 +9,7 @@
 #include <cerrno>
 #include <cstdint>
 #include <cstring>
+#include <filesystem>
 #include <fstream>
 #include <map>
 
@@ -42,7 +43,8 @@ private:
     std::map<std::array<double, 3>, int> index_;
 };
 
-void collect(const aiScene &scene, const aiNode &node, const aiMatrix4x4 &parent, Welder &welder, TriangleMesh &mesh)
+void collect(const aiScene &scene, const aiNode &node, const aiMatrix4x4 &parent, Welder &welder, TriangleMesh &mesh,
+             bool &notFinite)
 {
     const aiMatrix4x4 transform = parent * node.mTransformation;
     for (unsigned m = 0; m < node.mNumMeshes; ++m)
@@ -57,14 +59,24 @@ void collect(const aiScene &scene, const aiNode &node, const aiMatrix4x4 &parent
             for (unsigned c = 0; c < 3; ++c)
             {
                 const aiVector3D v = transform * part.mVertices[face.mIndices[c]];
-                triangle[c] = welder.add(Vec3(v.x, v.y, v.z));
+                const Vec3 p(v.x, v.y, v.z);
+                if (!p.allFinite())
+                {
+                    notFinite = true; // (a NaN would break the welder's ordering)
+                    return;
+                }
+                triangle[c] = welder.add(p);
             }
             if (triangle[0] != triangle[1] && triangle[1] != triangle[2] && triangle[0] != triangle[2])
                 mesh.triangles.push_back(triangle);
         }
     }
     for (unsigned c = 0; c < node.mNumChildren; ++c)
-        collect(scene, *node.mChildren[c], transform, welder, mesh);
+    {
+        collect(scene, *node.mChildren[c], transform, welder, mesh, notFinite);
+        if (notFinite)
+            return;
+    }
 }
 } // namespace
 
@@ -72,6 +84,18 @@ MeshImport importMesh(const std::string &path)
 {
     MeshImport result;
     {
+        std::error_code ec;
+        if (std::filesystem::exists(path, ec) && !std::filesystem::is_regular_file(path, ec))
+        {
+            result.error = "'" + path + "' is not a regular file";
+            return result;
+        }
+        if (const auto bytes = std::filesystem::file_size(path, ec); !ec && bytes > kMaxAssetBytes)
+        {
+            result.error = "'" + path + "' is " + std::to_string(bytes) + " bytes, larger than the " +
+                           std::to_string(kMaxAssetBytes) + " byte limit";
+            return result;
+        }
         std::ifstream probe(path, std::ios::binary);
         if (!probe)
         {
@@ -95,7 +119,13 @@ MeshImport importMesh(const std::string &path)
     }
     TriangleMesh mesh;
     Welder welder(mesh);
-    collect(*scene, *scene->mRootNode, aiMatrix4x4(), welder, mesh);
+    bool notFinite = false;
+    collect(*scene, *scene->mRootNode, aiMatrix4x4(), welder, mesh, notFinite);
+    if (notFinite)
+    {
+        result.error = "'" + path + "' has a vertex that is not finite";
+        return result;
+    }
     if (mesh.triangles.empty())
     {
         result.error = "'" + path + "' has no triangles";

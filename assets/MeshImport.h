@@ -11,6 +11,9 @@
 
 namespace auvplan::assets
 {
+/** @brief Mesh and map files larger than this are refused (512 MiB). */
+inline constexpr unsigned long long kMaxAssetBytes = 512ull << 20;
+
 /** @brief A mesh read from a file, or why not. */
 struct MeshImport
 {

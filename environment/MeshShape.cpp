@@ -74,6 +74,42 @@ std::unordered_map<std::uint64_t, EdgeFaces> edgeFaces(const TriangleMesh &mesh,
     }
     return edges;
 }
+/// The shell of each triangle: triangles connected through shared edges.
+std::vector<int> shellsOf(const TriangleMesh &mesh, const std::unordered_map<std::uint64_t, EdgeFaces> &edges)
+{
+    std::vector<int> shellOf(mesh.triangles.size(), -1);
+    std::vector<std::size_t> queue;
+    int shells = 0;
+    for (std::size_t seed = 0; seed < mesh.triangles.size(); ++seed)
+    {
+        if (shellOf[seed] >= 0)
+            continue;
+        shellOf[seed] = shells;
+        queue.assign(1, seed);
+        for (std::size_t q = 0; q < queue.size(); ++q)
+        {
+            const auto &t = mesh.triangles[queue[q]];
+            for (int e = 0; e < 3; ++e)
+            {
+                const auto found =
+                    edges.find(edgeKey(t[static_cast<std::size_t>(e)], t[static_cast<std::size_t>((e + 1) % 3)]));
+                if (found == edges.end())
+                    continue;
+                for (int c = 0; c < found->second.count; ++c)
+                {
+                    const auto other = static_cast<std::size_t>(found->second.face[c]);
+                    if (shellOf[other] < 0)
+                    {
+                        shellOf[other] = shells;
+                        queue.push_back(other);
+                    }
+                }
+            }
+        }
+        ++shells;
+    }
+    return shellOf;
+}
 } // namespace
 
 std::string makeSolid(TriangleMesh &mesh)
@@ -159,13 +195,20 @@ std::string makeSolid(TriangleMesh &mesh)
         if (flip[f])
             std::swap(mesh.triangles[f][1], mesh.triangles[f][2]);
     }
+    // Each shell's signed volume, about a point of the shell (about the world origin, rounding
+    // would swamp the volume of a small part placed far away, e.g. in UTM coordinates).
     std::vector<double> shellVolume(static_cast<std::size_t>(shells), 0.0);
+    std::vector<int> reference(static_cast<std::size_t>(shells), -1);
     for (std::size_t f = 0; f < n; ++f)
     {
         const auto &t = mesh.triangles[f];
-        const Vec3 &a = mesh.vertices[static_cast<std::size_t>(t[0])];
-        const Vec3 &b = mesh.vertices[static_cast<std::size_t>(t[1])];
-        const Vec3 &c = mesh.vertices[static_cast<std::size_t>(t[2])];
+        int &r = reference[static_cast<std::size_t>(shellOf[f])];
+        if (r < 0)
+            r = t[0];
+        const Vec3 &o = mesh.vertices[static_cast<std::size_t>(r)];
+        const Vec3 a = mesh.vertices[static_cast<std::size_t>(t[0])] - o;
+        const Vec3 b = mesh.vertices[static_cast<std::size_t>(t[1])] - o;
+        const Vec3 c = mesh.vertices[static_cast<std::size_t>(t[2])] - o;
         shellVolume[static_cast<std::size_t>(shellOf[f])] += a.dot(b.cross(c)) / 6.0;
     }
     for (std::size_t f = 0; f < n; ++f)
@@ -178,19 +221,21 @@ std::string makeSolid(TriangleMesh &mesh)
 
 struct MeshShape::Impl
 {
-    /// One closed shell: its own BVH (a point between two touching shells is inside the
-    /// solid whichever shell's face FCL finds nearest only if each shell answers alone).
+    /// One closed shell with its own vertices, normals and BVH: the sign at a vertex or an
+    /// edge comes from this shell's faces only (two shells touching at a point each keep
+    /// their own normal there), and each BVH holds only its shell's vertices.
     struct Shell
     {
+        std::vector<Vec3> vertices;
+        std::vector<std::array<int, 3>> triangles;           ///< local vertex indices
+        std::vector<Vec3> faceNormals;                       ///< unit, outwards
+        std::vector<Vec3> vertexNormals;                     ///< angle-weighted sums
+        std::unordered_map<std::uint64_t, Vec3> edgeNormals; ///< sums of the two faces' normals
         std::shared_ptr<fcl::BVHModel<fcl::OBBRSSd>> model;
         std::unique_ptr<fcl::CollisionObjectd> object;
-        std::vector<int> faces; ///< the shell's triangles, as indices into the mesh
         Aabb bounds;
     };
     std::vector<Shell> shells;
-    std::vector<Vec3> faceNormals;                       ///< unit, outwards
-    std::vector<Vec3> vertexNormals;                     ///< angle-weighted sums
-    std::unordered_map<std::uint64_t, Vec3> edgeNormals; ///< sums of the two faces' normals
 };
 
 MeshShape::MeshShape(TriangleMesh mesh)
@@ -213,82 +258,68 @@ std::shared_ptr<const MeshShape> MeshShape::create(TriangleMesh mesh)
     for (const Vec3 &v : m.vertices)
         shape->bounds_ = shape->bounds_.extended(v);
 
-    std::vector<fcl::Triangle> triangles;
-    triangles.reserve(m.triangles.size());
-    impl.faceNormals.reserve(m.triangles.size());
-    impl.vertexNormals.assign(m.vertices.size(), Vec3::Zero());
-    for (const auto &t : m.triangles)
-    {
-        triangles.emplace_back(static_cast<std::size_t>(t[0]), static_cast<std::size_t>(t[1]),
-                               static_cast<std::size_t>(t[2]));
-        const Vec3 normal = faceNormal(m, t).normalized();
-        impl.faceNormals.push_back(normal);
-        for (int e = 0; e < 3; ++e)
-        {
-            const auto i = static_cast<std::size_t>(t[static_cast<std::size_t>(e)]);
-            const auto j = static_cast<std::size_t>(t[static_cast<std::size_t>((e + 1) % 3)]);
-            const auto k = static_cast<std::size_t>(t[static_cast<std::size_t>((e + 2) % 3)]);
-            const Vec3 u = (m.vertices[j] - m.vertices[i]).normalized();
-            const Vec3 w = (m.vertices[k] - m.vertices[i]).normalized();
-            impl.vertexNormals[i] += std::acos(std::clamp(u.dot(w), -1.0, 1.0)) * normal;
-            // (Eigen's vectors are not zeroed by default construction: insert a zero first.)
-            impl.edgeNormals.try_emplace(edgeKey(static_cast<int>(i), static_cast<int>(j)), Vec3::Zero())
-                .first->second += normal;
-        }
-        const Vec3 &a = m.vertices[static_cast<std::size_t>(t[0])];
-        const Vec3 &b = m.vertices[static_cast<std::size_t>(t[1])];
-        const Vec3 &c = m.vertices[static_cast<std::size_t>(t[2])];
-        shape->volume_ += a.dot(b.cross(c)) / 6.0;
-    }
     // The shells: triangles connected through shared edges.
     std::string unused;
     const auto edges = edgeFaces(m, unused);
-    std::vector<int> shellOf(m.triangles.size(), -1);
-    std::vector<std::size_t> queue;
-    for (std::size_t seed = 0; seed < m.triangles.size(); ++seed)
+    const std::vector<int> shellOf = shellsOf(m, edges);
+    const int shellCount = shellOf.empty() ? 0 : 1 + *std::max_element(shellOf.begin(), shellOf.end());
+    impl.shells.resize(static_cast<std::size_t>(shellCount));
+    std::vector<int> local(m.vertices.size(), -1);
+    for (int id = 0; id < shellCount; ++id)
     {
-        if (shellOf[seed] >= 0)
-            continue;
-        const int id = static_cast<int>(impl.shells.size());
-        impl.shells.emplace_back();
-        shellOf[seed] = id;
-        queue.assign(1, seed);
-        for (std::size_t q = 0; q < queue.size(); ++q)
+        Impl::Shell &shell = impl.shells[static_cast<std::size_t>(id)];
+        std::fill(local.begin(), local.end(), -1);
+        for (std::size_t f = 0; f < m.triangles.size(); ++f)
         {
-            const auto &t = m.triangles[queue[q]];
+            if (shellOf[f] != id)
+                continue;
+            std::array<int, 3> t{};
+            for (int c = 0; c < 3; ++c)
+            {
+                const auto g = static_cast<std::size_t>(m.triangles[f][static_cast<std::size_t>(c)]);
+                if (local[g] < 0)
+                {
+                    local[g] = static_cast<int>(shell.vertices.size());
+                    shell.vertices.push_back(m.vertices[g]);
+                }
+                t[static_cast<std::size_t>(c)] = local[g];
+            }
+            shell.triangles.push_back(t);
+        }
+        shell.bounds = {shell.vertices.front(), shell.vertices.front()};
+        for (const Vec3 &v : shell.vertices)
+            shell.bounds = shell.bounds.extended(v);
+        shell.vertexNormals.assign(shell.vertices.size(), Vec3::Zero());
+        std::vector<fcl::Triangle> triangles;
+        triangles.reserve(shell.triangles.size());
+        // The volume about a point of the shell: exact to rounding wherever the shell is.
+        const Vec3 origin = shell.vertices.front();
+        for (const auto &t : shell.triangles)
+        {
+            triangles.emplace_back(static_cast<std::size_t>(t[0]), static_cast<std::size_t>(t[1]),
+                                   static_cast<std::size_t>(t[2]));
+            const Vec3 &a = shell.vertices[static_cast<std::size_t>(t[0])];
+            const Vec3 &b = shell.vertices[static_cast<std::size_t>(t[1])];
+            const Vec3 &c = shell.vertices[static_cast<std::size_t>(t[2])];
+            const Vec3 normal = (b - a).cross(c - a).normalized();
+            shell.faceNormals.push_back(normal);
             for (int e = 0; e < 3; ++e)
             {
-                const EdgeFaces &entry =
-                    edges.at(edgeKey(t[static_cast<std::size_t>(e)], t[static_cast<std::size_t>((e + 1) % 3)]));
-                for (const int other : entry.face)
-                {
-                    if (shellOf[static_cast<std::size_t>(other)] < 0)
-                    {
-                        shellOf[static_cast<std::size_t>(other)] = id;
-                        queue.push_back(static_cast<std::size_t>(other));
-                    }
-                }
+                const auto i = static_cast<std::size_t>(t[static_cast<std::size_t>(e)]);
+                const auto j = static_cast<std::size_t>(t[static_cast<std::size_t>((e + 1) % 3)]);
+                const auto k = static_cast<std::size_t>(t[static_cast<std::size_t>((e + 2) % 3)]);
+                const Vec3 u = (shell.vertices[j] - shell.vertices[i]).normalized();
+                const Vec3 w = (shell.vertices[k] - shell.vertices[i]).normalized();
+                shell.vertexNormals[i] += std::acos(std::clamp(u.dot(w), -1.0, 1.0)) * normal;
+                // (Eigen's vectors are not zeroed by default construction: insert a zero first.)
+                shell.edgeNormals.try_emplace(edgeKey(static_cast<int>(i), static_cast<int>(j)), Vec3::Zero())
+                    .first->second += normal;
             }
-        }
-    }
-    for (std::size_t f = 0; f < m.triangles.size(); ++f)
-        impl.shells[static_cast<std::size_t>(shellOf[f])].faces.push_back(static_cast<int>(f));
-    for (Impl::Shell &shell : impl.shells)
-    {
-        std::vector<fcl::Triangle> own;
-        own.reserve(shell.faces.size());
-        const Vec3 &first =
-            m.vertices[static_cast<std::size_t>(m.triangles[static_cast<std::size_t>(shell.faces[0])][0])];
-        shell.bounds = {first, first};
-        for (const int f : shell.faces)
-        {
-            own.push_back(triangles[static_cast<std::size_t>(f)]);
-            for (const int v : m.triangles[static_cast<std::size_t>(f)])
-                shell.bounds = shell.bounds.extended(m.vertices[static_cast<std::size_t>(v)]);
+            shape->volume_ += (a - origin).dot((b - origin).cross(c - origin)) / 6.0;
         }
         shell.model = std::make_shared<fcl::BVHModel<fcl::OBBRSSd>>();
-        shell.model->beginModel(static_cast<int>(own.size()), static_cast<int>(m.vertices.size()));
-        shell.model->addSubModel(m.vertices, own);
+        shell.model->beginModel(static_cast<int>(triangles.size()), static_cast<int>(shell.vertices.size()));
+        shell.model->addSubModel(shell.vertices, triangles);
         shell.model->endModel();
         shell.model->computeLocalAABB();
         shell.object = std::make_unique<fcl::CollisionObjectd>(shell.model, fcl::Transform3d::Identity());
@@ -296,11 +327,18 @@ std::shared_ptr<const MeshShape> MeshShape::create(TriangleMesh mesh)
 
     // The cover: cells whose centre is within half a diagonal of the solid, found by
     // refining blocks of cells (a block far outside or deep inside is decided at once).
-    const double h = kCoverResolution;
-    const Vec3 origin = shape->bounds_.min.array() - h;
+    // A very large mesh gets coarser cells, so that the grid stays within kMaxCoverCells.
     const Vec3 size = shape->bounds_.max - shape->bounds_.min;
+    double h = kCoverResolution;
+    const auto cellsAt = [&size](double cell) { return ((size.array() + 2.0 * cell) / cell).ceil().max(1.0).prod(); };
+    while (cellsAt(h) > static_cast<double>(kMaxCoverCells))
+        h *= 1.25;
+    shape->coverResolution_ = h;
+    const Vec3 origin = shape->bounds_.min.array() - h;
     const Eigen::Vector3i dims = ((size.array() + 2.0 * h) / h).ceil().cast<int>().max(1);
-    std::vector<unsigned char> occupied(static_cast<std::size_t>(dims.prod()), 0);
+    std::vector<unsigned char> occupied(static_cast<std::size_t>(dims.x()) * static_cast<std::size_t>(dims.y()) *
+                                            static_cast<std::size_t>(dims.z()),
+                                        0);
     const double halfDiagonal = 0.5 * std::sqrt(3.0) * h;
     const std::function<void(const Eigen::Vector3i &, const Eigen::Vector3i &)> refine =
         [&](const Eigen::Vector3i &lo, const Eigen::Vector3i &hi)
@@ -316,8 +354,6 @@ std::shared_ptr<const MeshShape> MeshShape::create(TriangleMesh mesh)
         const bool one = ((hi - lo).array() == 1).all();
         if (sd + reach <= halfDiagonal || one)
         {
-            if (!one && sd + reach > halfDiagonal)
-                return;
             for (int k = lo.z(); k < hi.z(); ++k)
                 for (int j = lo.y(); j < hi.y(); ++j)
                     for (int i = lo.x(); i < hi.x(); ++i)
@@ -382,22 +418,21 @@ double MeshShape::shellSignedDistance(std::size_t shell, const Vec3 &p) const
     fcl::DistanceResultd result;
     // The mesh goes first: FCL names its triangle in b1 (a shape-mesh pair is swapped inside).
     fcl::distance(own.object.get(), &query, request, result);
-    const auto local = static_cast<std::size_t>(result.b1);
-    if (local >= own.faces.size())
-        return 0.0; // within the query radius of the surface: FCL reports a contact, no triangle
-    const auto face = static_cast<std::size_t>(own.faces[local]);
+    const auto face = static_cast<std::size_t>(result.b1);
+    if (face >= own.triangles.size())
+        return 0.0; // no triangle named (not expected: FCL names one also on contact)
     // The nearest point of that triangle, exactly (Ericson's barycentric regions), and the
     // feature it lies on: the face, an edge or a vertex, whose pseudo-normal gives the sign.
-    const auto &t = mesh_.triangles[face];
-    const Vec3 &a = mesh_.vertices[static_cast<std::size_t>(t[0])];
-    const Vec3 &b = mesh_.vertices[static_cast<std::size_t>(t[1])];
-    const Vec3 &c = mesh_.vertices[static_cast<std::size_t>(t[2])];
+    const auto &t = own.triangles[face];
+    const Vec3 &a = own.vertices[static_cast<std::size_t>(t[0])];
+    const Vec3 &b = own.vertices[static_cast<std::size_t>(t[1])];
+    const Vec3 &c = own.vertices[static_cast<std::size_t>(t[2])];
     const Vec3 ab = b - a, ac = c - a, ap = p - a;
     const double d1 = ab.dot(ap), d2 = ac.dot(ap);
     Vec3 q;
     Vec3 normal;
-    const auto edge = [&](int i, int j) { return impl_->edgeNormals.at(edgeKey(t[i], t[j])); };
-    const auto vertex = [&](int i) { return impl_->vertexNormals[static_cast<std::size_t>(t[i])]; };
+    const auto edge = [&](int i, int j) { return own.edgeNormals.at(edgeKey(t[i], t[j])); };
+    const auto vertex = [&](int i) { return own.vertexNormals[static_cast<std::size_t>(t[i])]; };
     if (d1 <= 0.0 && d2 <= 0.0)
     {
         q = a;
@@ -441,7 +476,7 @@ double MeshShape::shellSignedDistance(std::size_t shell, const Vec3 &p) const
         {
             const double denominator = 1.0 / (va + vb + vc);
             q = a + ab * (vb * denominator) + ac * (vc * denominator);
-            normal = impl_->faceNormals[face];
+            normal = own.faceNormals[face];
         }
     }
     const Vec3 away = p - q;

@@ -51,6 +51,9 @@ class MeshShape
 public:
     /** @brief Cell size of the NMPC's box cover (m); see cover(). */
     static constexpr double kCoverResolution = 0.2;
+    /** @brief The cover's grid holds at most this many cells: a larger mesh gets cells
+        coarser than kCoverResolution, by steps of 25 % (coverResolution()). */
+    static constexpr double kMaxCoverCells = 1 << 24;
 
     /**
      * @brief Build the shape and its BVH. @p mesh must have passed makeSolid() (it throws
@@ -88,9 +91,11 @@ public:
      * centre's signed distance is at most half the cell's diagonal, so every point of the
      * solid lies in an occupied cell (the distance is 1-Lipschitz). Occupied cells are
      * merged greedily into boxes whose union is exactly the occupied cells. The cover
-     * reaches at most one cell diagonal (0.35 m) beyond the surface.
+     * reaches at most one cell diagonal (0.35 m at 0.2 m cells) beyond the surface.
      */
     const std::vector<Box> &cover() const { return cover_; }
+    /** @brief The cover's cell size: kCoverResolution, or coarser for a very large mesh. */
+    double coverResolution() const { return coverResolution_; }
 
 private:
     struct Impl;
@@ -102,6 +107,7 @@ private:
     double volume_{0.0};
     std::unique_ptr<Impl> impl_;
     std::vector<Box> cover_;
+    double coverResolution_{kCoverResolution};
 };
 
 /**

@@ -256,6 +256,8 @@ py::dict check(const py::object &scenarioArg)
     d["vehicles"] = s.vehicles.size();
     d["goals"] = goals;
     d["obstacles"] = s.world->obstacles().size();
+    d["meshes"] = s.world->meshes().size();
+    d["map_boxes"] = s.world->mapBoxes().size();
     d["moving_obstacles"] = s.world->movingObstacles().size();
     d["points_of_interest"] = s.world->pointsOfInterest().size();
     return d;
@@ -278,6 +280,10 @@ const char *kindCode(environment::ContactKind kind)
         return "static_obstacle";
     case ContactKind::MovingObstacle:
         return "moving_obstacle";
+    case ContactKind::Mesh:
+        return "mesh";
+    case ContactKind::MapCell:
+        return "map_cell";
     }
     return "unknown";
 }

@@ -487,7 +487,8 @@ public:
 private:
     struct AssetRewrite
     {
-        int line;
+        int line;   ///< 1-based
+        int column; ///< 0-based, where the scalar starts
         std::string original;
         std::string absolute;
     };
@@ -1335,7 +1336,7 @@ private:
     /// (to the working directory for a scenario given as text).
     /// The replay's copy of the scenario (scenario.yaml in a run's folder) names it by its
     /// absolute path, so that it still resolves from there (rewrites_, applied in parse()).
-    std::string resolvePath(const std::string &name, int line)
+    std::string resolvePath(const std::string &name, const Node &scalar)
     {
         const std::filesystem::path path(name);
         if (path.is_absolute())
@@ -1347,11 +1348,14 @@ private:
             resolved = (source.parent_path() / path).lexically_normal();
         const std::filesystem::path absolute = std::filesystem::absolute(resolved, ec);
         if (!ec)
-            rewrites_.push_back({line, name, absolute.lexically_normal().string()});
+            rewrites_.push_back(
+                {scalar.Mark().line + 1, scalar.Mark().column, name, absolute.lexically_normal().string()});
         return resolved.string();
     }
 
-    /// @p text with each relative asset path replaced, on its line, by its absolute path.
+    /// @p text with each relative asset path replaced, where its scalar starts (yaml-cpp's
+    /// mark), by its absolute path in double quotes: a plain or quoted scalar, several on a line
+    /// (right to left), one scalar named twice through an alias (once).
     std::string withAbsoluteAssetPaths(const std::string &text) const
     {
         if (rewrites_.empty())
@@ -1360,15 +1364,52 @@ private:
         std::istringstream in(text);
         for (std::string l; std::getline(in, l);)
             lines.push_back(l);
-        for (const AssetRewrite &r : rewrites_)
+        std::vector<AssetRewrite> order = rewrites_;
+        std::sort(order.begin(), order.end(),
+                  [](const AssetRewrite &a, const AssetRewrite &b)
+                  { return a.line != b.line ? a.line < b.line : a.column > b.column; });
+        order.erase(std::unique(order.begin(), order.end(),
+                                [](const AssetRewrite &a, const AssetRewrite &b)
+                                { return a.line == b.line && a.column == b.column; }),
+                    order.end());
+        for (const AssetRewrite &r : order)
         {
-            if (r.line < 1 || static_cast<std::size_t>(r.line) > lines.size())
+            if (r.line < 1 || static_cast<std::size_t>(r.line) > lines.size() || r.column < 0)
                 continue;
             std::string &l = lines[static_cast<std::size_t>(r.line - 1)];
-            const std::size_t key = l.find("file");
-            const std::size_t at = l.find(r.original, key == std::string::npos ? 0 : key);
-            if (at == std::string::npos)
+            auto begin = static_cast<std::size_t>(r.column);
+            // The mark of an anchored or tagged scalar is at its anchor or tag: step over them.
+            while (begin < l.size() && (l[begin] == '&' || l[begin] == '!'))
+            {
+                begin = l.find_first_of(" \t", begin);
+                begin = begin == std::string::npos ? l.size() : l.find_first_not_of(" \t", begin);
+                if (begin == std::string::npos)
+                    begin = l.size();
+            }
+            if (begin >= l.size())
                 continue;
+            std::size_t end = std::string::npos;
+            if (l[begin] == '"' || l[begin] == '\'')
+            {
+                // A quoted scalar: up to its closing quote ("\"" escapes in double quotes, '' in single).
+                const char quote = l[begin];
+                for (std::size_t i = begin + 1; i < l.size(); ++i)
+                {
+                    if (quote == '"' && l[i] == '\\')
+                        ++i;
+                    else if (l[i] == quote && quote == '\'' && i + 1 < l.size() && l[i + 1] == '\'')
+                        ++i;
+                    else if (l[i] == quote)
+                    {
+                        end = i + 1;
+                        break;
+                    }
+                }
+            }
+            else if (l.compare(begin, r.original.size(), r.original) == 0)
+                end = begin + r.original.size();
+            if (end == std::string::npos)
+                continue; // a scalar over several lines: left as it is
             std::string quoted = "\"";
             for (const char c : r.absolute)
             {
@@ -1377,13 +1418,6 @@ private:
                 quoted += c;
             }
             quoted += '"';
-            // The scalar may be quoted in the source: replace the quotes with it.
-            std::size_t begin = at, end = at + r.original.size();
-            if (begin > 0 && end < l.size() && (l[begin - 1] == '"' || l[begin - 1] == '\'') && l[end] == l[begin - 1])
-            {
-                --begin;
-                ++end;
-            }
             l.replace(begin, end - begin, quoted);
         }
         std::string out;
@@ -1427,7 +1461,7 @@ private:
         if (!name || !ok)
             return;
         const int fileLine = Checker::keyLine(node, "file", line);
-        mesh.file = resolvePath(*name, Checker::lineOf(*f, fileLine));
+        mesh.file = resolvePath(*name, *f);
         assets::MeshImport imported = assets::importMesh(mesh.file);
         if (!imported.ok())
         {
@@ -1478,7 +1512,7 @@ private:
         const auto name = f ? check_.string(*f, key + ".file", line) : std::nullopt;
         if (!name)
             return;
-        source.file = resolvePath(*name, Checker::lineOf(*f, Checker::keyLine(node, "file", line)));
+        source.file = resolvePath(*name, *f);
         assets::OctoMapImport map = assets::importOctoMap(source.file, source.occupiedThreshold);
         if (!map.ok)
         {

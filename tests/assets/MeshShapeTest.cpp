@@ -132,7 +132,8 @@ TEST(MeshShape, CoverContainsTheSolidAndStaysNearIt)
     std::mt19937 rng(5);
     const Aabb around = shape->bounds().inflated(1.0);
     int solid = 0;
-    const double h = MeshShape::kCoverResolution;
+    const double h = shape->coverResolution();
+    EXPECT_DOUBLE_EQ(h, MeshShape::kCoverResolution);
     for (int i = 0; i < 4000; ++i)
     {
         const Vec3 p = randomIn(rng, around.min, around.max);
@@ -151,6 +152,26 @@ TEST(MeshShape, CoverContainsTheSolidAndStaysNearIt)
     // Merged: far fewer boxes than cells.
     const Vec3 size = shape->bounds().max - shape->bounds().min;
     EXPECT_LT(static_cast<double>(cover.size()), size.prod() / (h * h * h) / 20.0);
+}
+
+TEST(MeshShape, AVeryLargeMeshGetsACoarserCoverNotAHugeGrid)
+{
+    // 2 km x 2 km x 40 m at 0.2 m would be 2e10 cells: the cover's cells grow instead.
+    const auto shape = MeshShape::create(assets::boxMesh(Vec3(-1000, -1000, 0), Vec3(1000, 1000, 40), 4));
+    EXPECT_GT(shape->coverResolution(), MeshShape::kCoverResolution);
+    const Vec3 size = shape->bounds().max - shape->bounds().min;
+    EXPECT_LE(((size.array() + 2.0 * shape->coverResolution()) / shape->coverResolution()).ceil().prod(),
+              MeshShape::kMaxCoverCells);
+    // Still a cover: points of the solid are in it.
+    std::mt19937 rng(2);
+    for (int i = 0; i < 200; ++i)
+    {
+        const Vec3 p = randomIn(rng, Vec3(-1000, -1000, 0), Vec3(1000, 1000, 40));
+        bool in = false;
+        for (const Box &b : shape->cover())
+            in = in || ((p.array() >= b.min.array()).all() && (p.array() <= b.max.array()).all());
+        ASSERT_TRUE(in) << p.transpose();
+    }
 }
 
 TEST(MergeOccupiedCells, BoxesAreExactlyTheOccupiedCells)

@@ -152,9 +152,13 @@ def test_check_a_good_file_and_dict():
         "vehicles": 1,
         "goals": 1,
         "obstacles": 9,
+        "meshes": 0,
+        "map_boxes": 0,
         "moving_obstacles": 0,
         "points_of_interest": 0,
     }
+    site = auvplan.check(os.path.join(SOURCE, "scenarios", "case9_farm_site.yaml"))
+    assert site["meshes"] == 2 and site["map_boxes"] > 100
     assert auvplan.check(small_scenario())["name"] == "python_small"
     assert auvplan.check(pathlib.Path(SOURCE) / "scenarios" / "case1_cluttered.yaml")["obstacles"] == 9
 
@@ -295,6 +299,19 @@ def test_register_refuses_a_cpp_name_and_a_non_callable():
 
 
 # --- clearance ----------------------------------------------------------------------------
+
+
+def test_clearance_sees_the_meshes_and_the_map_of_the_farm_site():
+    # case 9: the barge (world.meshes[0]) and the seabed map; a file path with relative assets
+    world = auvplan.World(os.path.join(SOURCE, "scenarios", "case9_farm_site.yaml"))
+    c = world.clearance((18.0, -14.0, 4.5), radius=0.5, scope="static")  # 2 m under the keel
+    assert c.kind == "mesh" and c.index == 0 and c.value == pytest.approx(2.0 - 0.5, abs=1e-6)
+    assert world.clearance((18.0, -14.0, 1.0), scope="static").value < 0.0  # inside the hull
+    near_floor = world.clearance((-22.0, 22.0, 25.0), radius=0.5, scope="static")  # above a mooring block
+    assert near_floor.kind == "map_cell" and 0.0 < near_floor.value < 4.0
+    assert world.segment_is_free((-4.0, -10.0, 1.5), (-4.0, 0.0, 1.5))  # under the collar
+    assert not world.segment_is_free((-4.0, -10.0, 0.0), (-4.0, 0.0, 0.0))  # through its pipe
+
 
 
 def test_clearance_of_a_sphere_is_distance_minus_radii():

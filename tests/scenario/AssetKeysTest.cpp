@@ -103,6 +103,25 @@ TEST_F(AssetKeys, RelativePathsAreRelativeToTheScenarioFile)
     EXPECT_NEAR(r.scenario->world->clearance(environment::Vec3(3, 0, 2), 0.5).clearance, 0.5, 1e-9);
 }
 
+TEST_F(AssetKeys, TheReplayCopyRewritesEachPathWhereItStands)
+{
+    // Twice on one line (plain and quoted), and once through an alias.
+    const std::string file = scenario("  meshes: [{file: assets/block.stl}, {file: \"assets/block.stl\", scale: 1}]\n"
+                                      "  octomap: {file: &map assets/floor.bt, occupied_threshold: 0.5}\n");
+    const LoadResult r = loadScenarioFile(file);
+    ASSERT_TRUE(r.ok()) << r.errorText();
+    const std::string absolute = (dir_ / "assets").string();
+    EXPECT_THAT(r.scenario->sourceText, HasSubstr("[{file: \"" + absolute + "/block.stl\"}, {file: \"" + absolute +
+                                                  "/block.stl\", scale: 1}]"));
+    EXPECT_THAT(r.scenario->sourceText, HasSubstr("{file: &map \"" + absolute + "/floor.bt\","));
+    fs::create_directories(dir_ / "elsewhere");
+    std::ofstream(path("elsewhere/copy.yaml")) << r.scenario->sourceText;
+    const LoadResult again = loadScenarioFile(path("elsewhere/copy.yaml"));
+    ASSERT_TRUE(again.ok()) << again.errorText() << "\n" << r.scenario->sourceText;
+    EXPECT_EQ(again.scenario->world->meshes().size(), 2u);
+    EXPECT_TRUE(again.scenario->world->description().octomap.has_value());
+}
+
 TEST_F(AssetKeys, MeshFileProblemsAreNamedWithTheirLineAndKey)
 {
     expectError(scenario("  meshes:\n    - file: assets/nowhere.stl\n"), "world.meshes[0].file", "cannot read",
