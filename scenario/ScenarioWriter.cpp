@@ -4,6 +4,7 @@
 #include <yaml-cpp/yaml.h>
 
 #include <cmath>
+#include <filesystem>
 #include <sstream>
 #include <stdexcept>
 #include <type_traits>
@@ -290,6 +291,28 @@ void writeWorld(Writer &w, const environment::World &world, const ScenarioCommen
             out << YAML::EndMap;
         }
         out << YAML::EndSeq;
+    }
+    if (!world.meshes().empty())
+    {
+        // The files by absolute path, so that the text loads from wherever it is written.
+        out << YAML::Key << "meshes" << YAML::Value << YAML::BeginSeq;
+        for (const auto &mesh : world.meshes())
+        {
+            out << YAML::Flow << YAML::BeginMap;
+            w.entry("file", std::filesystem::absolute(mesh.file).lexically_normal().string());
+            w.entry("position", mesh.position);
+            w.entry("rotation_deg", mesh.rotationDeg);
+            w.entry("scale", mesh.scale);
+            out << YAML::EndMap;
+        }
+        out << YAML::EndSeq;
+    }
+    if (const auto &map = world.description().octomap)
+    {
+        out << YAML::Key << "octomap" << YAML::Value << YAML::Flow << YAML::BeginMap;
+        w.entry("file", std::filesystem::absolute(map->file).lexically_normal().string());
+        w.entry("occupied_threshold", map->occupiedThreshold);
+        out << YAML::EndMap;
     }
     if (!world.movingObstacles().empty())
     {

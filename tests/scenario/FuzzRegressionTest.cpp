@@ -36,6 +36,12 @@ TEST(FuzzRegression, EveryInputGivesACleanResult)
             const std::string written = writeScenarioText(*r.scenario);
             const LoadResult again = loadScenarioText(written, "written.yaml");
             EXPECT_TRUE(again.ok()) << again.errorText() << written;
+            if (again.ok())
+            {
+                // The geometry from files survives the round trip (issue 19).
+                EXPECT_EQ(again.scenario->world->meshes().size(), r.scenario->world->meshes().size());
+                EXPECT_EQ(again.scenario->world->mapBoxes().size(), r.scenario->world->mapBoxes().size());
+            }
         }
     }
     EXPECT_GE(files, 10);
