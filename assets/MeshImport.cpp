@@ -80,22 +80,23 @@ void collect(const aiScene &scene, const aiNode &node, const aiMatrix4x4 &parent
 }
 } // namespace
 
+std::string assetFileProblem(const std::string &path)
+{
+    std::error_code ec;
+    if (std::filesystem::exists(path, ec) && !std::filesystem::is_regular_file(path, ec))
+        return "'" + path + "' is not a regular file";
+    if (const auto bytes = std::filesystem::file_size(path, ec); !ec && bytes > kMaxAssetBytes)
+        return "'" + path + "' is " + std::to_string(bytes) + " bytes, larger than the " +
+               std::to_string(kMaxAssetBytes) + " byte limit";
+    return {};
+}
+
 MeshImport importMesh(const std::string &path)
 {
     MeshImport result;
     {
-        std::error_code ec;
-        if (std::filesystem::exists(path, ec) && !std::filesystem::is_regular_file(path, ec))
-        {
-            result.error = "'" + path + "' is not a regular file";
+        if (result.error = assetFileProblem(path); !result.error.empty())
             return result;
-        }
-        if (const auto bytes = std::filesystem::file_size(path, ec); !ec && bytes > kMaxAssetBytes)
-        {
-            result.error = "'" + path + "' is " + std::to_string(bytes) + " bytes, larger than the " +
-                           std::to_string(kMaxAssetBytes) + " byte limit";
-            return result;
-        }
         std::ifstream probe(path, std::ios::binary);
         if (!probe)
         {

@@ -14,6 +14,13 @@ namespace auvplan::assets
 /** @brief Mesh and map files larger than this are refused (512 MiB). */
 inline constexpr unsigned long long kMaxAssetBytes = 512ull << 20;
 
+/**
+ * @brief Why @p path cannot be an asset file (mesh or map), or empty: it must be a regular
+ *        file (not a folder, a device or a FIFO) of at most kMaxAssetBytes. A missing file is
+ *        left to the reader (its message names the system's reason).
+ */
+std::string assetFileProblem(const std::string &path);
+
 /** @brief A mesh read from a file, or why not. */
 struct MeshImport
 {

@@ -6,7 +6,6 @@
 #include <cerrno>
 #include <cmath>
 #include <cstring>
-#include <filesystem>
 #include <fstream>
 #include <limits>
 #include <octomap/OcTree.h>
@@ -20,18 +19,8 @@ using environment::Vec3;
 OctoMapImport importOctoMap(const std::string &path, double occupiedThreshold)
 {
     OctoMapImport result;
-    std::error_code ec;
-    if (std::filesystem::exists(path, ec) && !std::filesystem::is_regular_file(path, ec))
-    {
-        result.error = "'" + path + "' is not a regular file";
+    if (result.error = assetFileProblem(path); !result.error.empty())
         return result;
-    }
-    if (const auto bytes = std::filesystem::file_size(path, ec); !ec && bytes > kMaxAssetBytes)
-    {
-        result.error = "'" + path + "' is " + std::to_string(bytes) + " bytes, larger than the " +
-                       std::to_string(kMaxAssetBytes) + " byte limit";
-        return result;
-    }
     std::ifstream in(path, std::ios::binary);
     if (!in)
     {

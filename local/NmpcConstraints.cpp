@@ -76,20 +76,25 @@ void addObstacleTerms(NmpcProblemSpec &spec, const HorizonContext &ctx, const en
             spec.obstacles.push_back(o);
     };
 
+    // The candidates: from the broad phase over what any path of the horizon can reach when
+    // culling, else all @p count of them.
     std::vector<int> candidates;
-    if (rule.cull)
+    const auto near = [&](std::size_t count, const auto &query)
     {
-        const Vec3 middle = 0.5 * (ctx.start + ctx.end);
-        const environment::Aabb region{middle.array() - (0.5 * rule.total + rule.keep),
-                                       middle.array() + (0.5 * rule.total + rule.keep)};
-        world.staticObstaclesNear(region, candidates);
-    }
-    else
-    {
-        candidates.resize(world.obstacles().size());
-        for (std::size_t j = 0; j < candidates.size(); ++j)
+        if (rule.cull)
+        {
+            const Vec3 middle = 0.5 * (ctx.start + ctx.end);
+            query(environment::Aabb{middle.array() - (0.5 * rule.total + rule.keep),
+                                    middle.array() + (0.5 * rule.total + rule.keep)},
+                  candidates);
+            return;
+        }
+        candidates.resize(count);
+        for (std::size_t j = 0; j < count; ++j)
             candidates[j] = static_cast<int>(j);
-    }
+    };
+    near(world.obstacles().size(),
+         [&world](const environment::Aabb &region, std::vector<int> &out) { world.staticObstaclesNear(region, out); });
     for (const int j : candidates)
     {
         const environment::StaticShape &shape = world.obstacles()[static_cast<std::size_t>(j)];
@@ -114,19 +119,8 @@ void addObstacleTerms(NmpcProblemSpec &spec, const HorizonContext &ctx, const en
     // Meshes and the map: their boxes (a mesh's cover contains it, MeshShape::cover()).
     if (!world.coverBoxes().empty())
     {
-        if (rule.cull)
-        {
-            const Vec3 middle = 0.5 * (ctx.start + ctx.end);
-            const environment::Aabb region{middle.array() - (0.5 * rule.total + rule.keep),
-                                           middle.array() + (0.5 * rule.total + rule.keep)};
-            world.coverBoxesNear(region, candidates);
-        }
-        else
-        {
-            candidates.resize(world.coverBoxes().size());
-            for (std::size_t j = 0; j < candidates.size(); ++j)
-                candidates[j] = static_cast<int>(j);
-        }
+        near(world.coverBoxes().size(),
+             [&world](const environment::Aabb &region, std::vector<int> &out) { world.coverBoxesNear(region, out); });
         const int offset = static_cast<int>(world.obstacles().size());
         for (const int j : candidates)
         {
