@@ -15,7 +15,7 @@
 # Exit status: 0 when both exit 0, 1 otherwise (also when the chroot cannot be made), 2 for
 # a usage error.
 #
-# The chroot has proc, sysfs, its own /dev (a tmpfs with the usual device nodes, a new devpts
+# The chroot has proc, sysfs (with the host's cgroup file systems bound in), its own /dev (a tmpfs with the usual device nodes, a new devpts
 # instance and a tmpfs /dev/shm, which headless Chromium needs), the host's resolv.conf and
 # the host's locally added CA certificates (/usr/local/share/ca-certificates: on a network
 # whose HTTPS goes through an intercepting proxy, npm cannot reach the registry without its CA;
@@ -404,6 +404,13 @@ fi
 # What a real machine has mounted.
 mount_in "$ROOTFS/proc" -t proc -o nosuid,nodev,noexec proc
 mount_in "$ROOTFS/sys" -t sysfs -o nosuid,nodev,noexec sysfs
+# The cgroup file systems, which systemd mounts on a real machine (Slurm's slurmd needs them:
+# 22.05 always loads its cgroup plugin). A recursive bind of the host's, made a slave at once so
+# that unmounting them here never unmounts the host's.
+if mountpoint -q /sys/fs/cgroup; then
+  mount_in "$ROOTFS/sys/fs/cgroup" --rbind /sys/fs/cgroup
+  mount --make-rslave "$ROOTFS/sys/fs/cgroup"
+fi
 mount_in "$ROOTFS/dev" -t tmpfs -o nosuid,mode=0755,size=64m dev
 for node in "null c 1 3" "zero c 1 5" "full c 1 7" "random c 1 8" "urandom c 1 9" "tty c 5 0"; do
   read -r name type major minor <<<"$node"

@@ -47,6 +47,11 @@ local_pid=""
 # Slurm could not start: a failure as root or in CI, else a skip.
 cannot_start() {
     say "Slurm cannot start: $*"
+    # Slurm 22.05's slurmd always loads its cgroup plugin: it needs the cgroup file system that
+    # systemd mounts on a real machine (a bare chroot or a container may not have it).
+    if ! mountpoint -q /sys/fs/cgroup 2>/dev/null; then
+        say "hint: /sys/fs/cgroup is not mounted here; slurmd needs it"
+    fi
     if [ -n "$dir" ]; then
         for log in "$dir"/log/*; do
             [ -f "$log" ] && { echo "---- $log (tail)"; tail -n 20 "$log"; }
