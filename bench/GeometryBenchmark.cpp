@@ -3,6 +3,7 @@
 #include "assets/FarmMeshes.h"
 #include "assets/MeshImport.h"
 #include "assets/OctoMapImport.h"
+#include "report/RunOutput.h"
 #include "scenario/ScenarioLoader.h"
 #include "sim/Mission.h"
 
@@ -26,17 +27,6 @@ using Clock = std::chrono::steady_clock;
 double seconds(Clock::time_point since)
 {
     return std::chrono::duration<double>(Clock::now() - since).count();
-}
-
-double percentile(std::vector<double> v, double q)
-{
-    if (v.empty())
-        return 0.0;
-    std::sort(v.begin(), v.end());
-    const double at = q * static_cast<double>(v.size() - 1);
-    const auto lo = static_cast<std::size_t>(at);
-    const std::size_t hi = std::min(lo + 1, v.size() - 1);
-    return v[lo] + (at - static_cast<double>(lo)) * (v[hi] - v[lo]);
 }
 
 /// The two worlds' files, written once into a temporary folder.
@@ -100,7 +90,7 @@ template <class F> double timeQueries(const std::vector<Vec3> &points, int round
     }
     if (sink == 42.0)
         fmt::print(stderr, " ");
-    return percentile(perCall, 0.5);
+    return mission::percentiles(perCall).p50;
 }
 } // namespace
 
@@ -152,9 +142,10 @@ std::vector<GeometryRow> runGeometryBenchmark(const std::vector<std::uint64_t> &
             row.collided = v.collided;
             row.minClearance = v.minClearance;
             row.cycles = v.cycles;
-            row.p50Ms = percentile(v.planningMs, 0.5);
-            row.p95Ms = percentile(v.planningMs, 0.95);
-            row.maxMs = v.planningMs.empty() ? 0.0 : *std::max_element(v.planningMs.begin(), v.planningMs.end());
+            const mission::Percentiles cycle = mission::percentiles(v.planningMs);
+            row.p50Ms = cycle.p50;
+            row.p95Ms = cycle.p95;
+            row.maxMs = cycle.max;
             row.realTimeFactor = wall > 0.0 ? result.simulatedTime / wall : 0.0;
             rows.push_back(row);
         }
