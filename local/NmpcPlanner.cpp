@@ -32,6 +32,15 @@ constexpr double kFeasibleTolerance = 1e-6;
 constexpr double kAcceptedViolation = 1e-4;
 /// Predicted collision points closer than this to an existing one are the same conflict (m).
 constexpr double kSameConflictDistance = 0.5;
+/// A climbing arc keeps to this share of the climb limit's slope: its chords are a little
+/// steeper than the arc (by at most 5 % at the turn limit's 60 degrees a knot).
+constexpr double kClimbArcShare = 0.85;
+/// How much steeper than the climb limit the way to the horizon's end, and the route to it, must
+/// be for a climbing arc (rad).
+constexpr double kClimbArcTrigger = 3.0 * M_PI / 180.0;
+/// How much steeper than the climb limit a warm route's chords may be before the horizon takes
+/// more of them (rad; the solver's own tolerance is well inside it).
+constexpr double kClimbSlack = 0.1 * M_PI / 180.0;
 
 /// Distance of a clearance term from its bound at @p states (negative: violated).
 double termSlack(const NmpcProblemSpec &spec, const ClearanceTerm &term, const Path &states)
@@ -503,7 +512,114 @@ HorizonContext NmpcPlanner::prepareHorizon(const LocalPlanRequest &request, Loca
     // Algorithm 2: n intervals spaced |k| along the route.
     const int maxIntervals = std::max(1, options_.maxResolutionFactor * std::max(1, extended));
     ctx.intervals = std::clamp(resolutionIntervals(ctx.route, s.step), 1, maxIntervals);
+    fitToLimits(ctx);
     return ctx;
+}
+
+void NmpcPlanner::fitToLimits(HorizonContext &ctx) const
+{
+    const LocalPlannerSettings &s = settings_;
+    // The end well above or below the vehicle, more steeply than the limit (the last step to a
+    // goal, typically): no path along the route meets the limit. (A route only a little steeper,
+    // a chord across a bend of a path at the limit, or a start beside the global path, the
+    // solver bends within the horizon; a vehicle less than a quarter step above or below its
+    // goal holds there, a loop would not bring it closer.)
+    if (s.maxClimbAngle && std::abs(ctx.end.z() - ctx.start.z()) >= 0.25 * s.step &&
+        climbAngle(ctx.end - ctx.start) > *s.maxClimbAngle + kClimbArcTrigger &&
+        maxClimbAngle(ctx.route) > *s.maxClimbAngle + kClimbArcTrigger)
+        climbToEnd(ctx);
+    // Within a step of its end the vehicle holds or creeps: a straight step, or the hold that
+    // the plan check falls back to, does (and an NLP over millimetres would not converge).
+    if (ctx.climbing || !s.maxTurnAngle || pathLength(ctx.route) < s.step)
+        return;
+    const int cap = std::max(ctx.intervals, std::max(2, 2 * s.horizon));
+    if (options_.warmStart && ctx.warm)
+    {
+        // Resolved too coarsely, a route that turns (the previous solution round a corner or up
+        // an arc) is cut by chords that turn more than the limit at a knot, or climb more: one
+        // interval more than its turning needs at the limit, up to 2 N.
+        double turning = 0.0;
+        Vec3 previous = Vec3::Zero();
+        for (std::size_t i = 1; i < ctx.route.size(); ++i)
+        {
+            const Vec3 d = ctx.route[i] - ctx.route[i - 1];
+            if (d.norm() < 1e-3)
+                continue;
+            turning += angleBetween(previous, d);
+            previous = d;
+        }
+        if (turning > *s.maxTurnAngle)
+            ctx.intervals = std::max(ctx.intervals,
+                                     std::min(cap, 1 + static_cast<int>(std::ceil(turning / *s.maxTurnAngle - 1e-9))));
+        // A last chord straight to the end that climbs more steeply than the route (a goal below
+        // the arc the vehicle is on): a knot or two on the route instead.
+        if (s.maxClimbAngle)
+            for (int more = 0; more < 2 && ctx.intervals < cap &&
+                               maxClimbAngle(resolveAlong(ctx.route, ctx.intervals)) > *s.maxClimbAngle + kClimbSlack;
+                 ++more)
+                ++ctx.intervals;
+        return;
+    }
+    if (!ctx.heading || ctx.heading->norm() < 0.5 || (ctx.end - ctx.start).norm() < s.step)
+        return;
+    // The straight guess to an end further round from the heading than the turn limit (a goal
+    // the vehicle is passing): a circle from the heading to it turns twice that angle, so the
+    // horizon needs 2 alpha / theta intervals or more to keep each knot within it. (Closer than a
+    // step, the vehicle holds instead, and sets off straight once nearly at rest.)
+    const double alpha = angleBetween(*ctx.heading, ctx.end - ctx.start);
+    if (alpha > *s.maxTurnAngle)
+        ctx.intervals =
+            std::max(ctx.intervals, std::min(cap, static_cast<int>(std::ceil(2.0 * alpha / *s.maxTurnAngle))));
+}
+
+void NmpcPlanner::climbToEnd(HorizonContext &ctx) const
+{
+    const LocalPlannerSettings &s = settings_;
+    // The route climbs or dives more steeply than the vehicle may (the last step to a goal above
+    // or below it, typically): no path spaced along it meets the climb limit, and the straight
+    // initial guess gives the solver no side to turn to. The guess goes round instead, on the
+    // side with the most room (and, when the vehicle moves, the one it turns to least).
+    const double tangent = kClimbArcShare * std::tan(*s.maxClimbAngle);
+    const double turn = s.maxTurnAngle ? *s.maxTurnAngle : M_PI / 3.0;
+    const Vec3 chord(ctx.end.x() - ctx.start.x(), ctx.end.y() - ctx.start.y(), 0.0);
+    std::vector<Vec3> sides;
+    if (chord.norm() > 1e-3 * s.step)
+    {
+        const Vec3 across(-chord.y(), chord.x(), 0.0);
+        sides = {across, -across};
+    }
+    else
+        for (int k = 0; k < 8; ++k)
+            sides.emplace_back(std::cos(k * M_PI / 4.0), std::sin(k * M_PI / 4.0), 0.0);
+    std::optional<Path> best;
+    double bestScore = -std::numeric_limits<double>::infinity();
+    for (const Vec3 &side : sides)
+    {
+        const auto arc = climbingArc(ctx.start, ctx.end, tangent, 0.5 * s.step, side);
+        if (!arc)
+            return;
+        const int n = std::clamp(std::max({2, static_cast<int>(std::ceil(arc->sweep / turn - 1e-9)),
+                                           resolutionIntervals(arc->points(16), s.step)}),
+                                 2, std::max(2, 2 * s.horizon));
+        const Path path = arc->points(n);
+        double room = std::numeric_limits<double>::infinity();
+        for (const Vec3 &p : path)
+            room = std::min(room, world_->clearance(p, s.vehicleRadius).clearance);
+        double score = std::min(room, 2.0 * s.step);
+        if (ctx.heading && ctx.heading->norm() > 0.5)
+            score += 0.5 * s.step * (path[1] - path[0]).normalized().dot(ctx.heading->normalized());
+        if (score > bestScore)
+        {
+            bestScore = score;
+            best = path;
+        }
+    }
+    if (!best)
+        return;
+    ctx.route = *best;
+    ctx.intervals = static_cast<int>(best->size()) - 1;
+    ctx.climbing = true;
+    ctx.warm = false; // the solver starts on the arc, not on the previous solution
 }
 
 NmpcProblemSpec NmpcPlanner::buildProblem(const HorizonContext &ctx, const NmpcOptions &options) const
@@ -515,8 +631,8 @@ NmpcProblemSpec NmpcPlanner::buildProblem(const HorizonContext &ctx, const NmpcO
     spec.end = ctx.end;
     spec.intervals = std::max(1, ctx.intervals);
     const int n = spec.intervals;
-    spec.initialGuess =
-        options.warmStart && ctx.warm ? resolveAlong(ctx.route, n) : straightPath(ctx.start, ctx.end, n);
+    spec.initialGuess = (options.warmStart && ctx.warm) || ctx.climbing ? resolveAlong(ctx.route, n)
+                                                                        : straightPath(ctx.start, ctx.end, n);
 
     const CullingRule rule = cullingRuleFor(options, s, n);
     if (rule.bounded)

@@ -139,6 +139,7 @@ struct HorizonContext
     Path route;                         ///< what the warm start follows (x_0 .. x_N)
     Path reference;                     ///< the global path's part the horizon covers (x_0 .. x_N)
     bool warm{false};                   ///< route comes from the previous solution
+    bool climbing{false};               ///< route is a climbing arc (climbingArc): the initial guess follows it
     std::vector<NlpObstacle> predicted; ///< spheres from collision prediction
     std::optional<Vec3> heading;
     std::vector<PointOfInterestTarget> pointsOfInterest;
@@ -242,6 +243,13 @@ private:
                                  double travelS = 0.0, double judgedS = 0.0) const;
 
     HorizonContext prepareHorizon(const LocalPlanRequest &request, LocalPlanResult &result);
+    /** @brief Room in @p ctx for the vehicle's limits: a climbing arc when its route is steeper
+     *         than the climb limit (climbToEnd), enough intervals to turn to an end behind the
+     *         heading. */
+    void fitToLimits(HorizonContext &ctx) const;
+    /** @brief A climbing arc to @p ctx's end as its route (ClimbingArc), with the intervals it
+     *         needs to keep to the turn limit, on the side with the most room. */
+    void climbToEnd(HorizonContext &ctx) const;
     std::optional<Path> solveHorizon(HorizonContext &context, const LocalPlanRequest &request,
                                      const NmpcOptions &options, double deadlineS, LocalPlanResult &result,
                                      NmpcCycle &cycle);

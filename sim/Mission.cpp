@@ -941,7 +941,14 @@ private:
         local::LocalPlanRequest request;
         request.time = t;
         request.position = v.believed;
-        if (v.lastStep.norm() > 1e-9)
+        // The turn limit holds from the way the vehicle moves: nearly at rest it may set off in
+        // any direction. Nearly at rest is half the share of its speed limit the independent
+        // check judges turns from (kMovingStepFraction), so that a vehicle turning as it sets off
+        // has turned before it is judged.
+        const double atRest = 0.5 * kMovingStepFraction *
+                              motionLimitsFor(scenario_, *v.spec, options_.simulationStep).speed.value_or(0.0) *
+                              options_.simulationStep;
+        if (v.lastStep.norm() > std::max(atRest, 1e-9))
             request.heading = v.lastStep.normalized();
         // A dynamic vehicle measures its velocity and estimates the current (the planner's dynamic model).
         request.velocity = v.vehicle->velocity();

@@ -619,6 +619,34 @@ TEST(NmpcPlanner, TheClimbLimitShapesTheWayOver)
     EXPECT_GT(freeRun.maxClimb, 0.26 + 0.05);
 }
 
+TEST(NmpcPlanner, AGoalSteeperThanTheClimbLimitIsReachedRoundAnArc)
+{
+    // The last metre to a goal 1 m below and 1 m beside a vehicle at rest, with a climb limit of
+    // 35 degrees: one step straight to it dives 45 degrees, which the plan check refuses, so the
+    // vehicle held where it was. Now the horizon goes round, and each plan keeps to the limits.
+    const auto world = worldWith({});
+    for (const bool dynamic : {false, true})
+    {
+        LocalPlannerSettings s = dynamic ? dynamicSettings(0.4) : testSettings();
+        s.maxTurnAngle = 1.05;
+        s.maxClimbAngle = 0.61;
+        NmpcPlanner planner(world, s);
+        const Vec3 start(10, 0, 4), goal(11, 0, 5);
+        planner.setReference({start, goal});
+        LocalPlanRequest request;
+        request.position = start;
+        const LocalPlanResult first = planner.plan(request);
+        EXPECT_FALSE(first.isFallback()) << (dynamic ? "dynamic: " : "kinematic: ") << first.reason;
+        EXPECT_TRUE(checkPlan(*world, first.path, request, s).ok());
+        EXPECT_LE(maxClimbAngle(first.path, 1e-3), 0.61 + 1e-3);
+        NmpcPlanner flying(world, s);
+        const RunResult run = fly(flying, *world, start, goal, 60.0);
+        EXPECT_TRUE(run.reached) << (dynamic ? "dynamic" : "kinematic");
+        EXPECT_LE(run.maxClimb, 0.61 + 1e-3);
+        EXPECT_LE(run.fallbacks, 5); // a few holds within a step of the goal, where it creeps
+    }
+}
+
 TEST(NmpcPlanner, ReportsStuckWhenThereIsNoProgress)
 {
     const auto world = worldWith({Box{Vec3(1, -10, 0), Vec3(2, 10, 10)}});

@@ -3,6 +3,8 @@
 
 #include <gtest/gtest.h>
 
+#include <cmath>
+
 namespace auvplan::local
 {
 TEST(PathResolution, MoreStatesWhenTheOptimalPathBends)
@@ -33,5 +35,64 @@ TEST(PathResolution, WarmStartStatesFollowThePreviousSolution)
     ASSERT_EQ(p.size(), 5u);
     EXPECT_TRUE(p[2].isApprox(Vec3(2, 2, 0)));
     EXPECT_NEAR((p[1] - p[0]).norm(), (p[2] - p[1]).norm(), 1e-12);
+}
+
+/// The chords of @p path climb or dive no steeper than atan(@p tangent).
+double steepestChordTangent(const Path &path)
+{
+    double worst = 0.0;
+    for (std::size_t i = 0; i + 1 < path.size(); ++i)
+    {
+        const Vec3 d = path[i + 1] - path[i];
+        worst = std::max(worst, std::abs(d.z()) / std::hypot(d.x(), d.y()));
+    }
+    return worst;
+}
+
+TEST(ClimbingArc, AGoalSteeplyBelowIsReachedRoundAnArcThatKeepsToTheSlope)
+{
+    // 1 m down over 1 m: 45 degrees, against a slope of 0.6 (31 degrees).
+    const Vec3 from(0, 0, 5), to(1, 0, 6);
+    const auto arc = climbingArc(from, to, 0.6, 0.5, Vec3(0, 1, 0));
+    ASSERT_TRUE(arc);
+    EXPECT_GE(arc->radius, 0.5 - 1e-12);
+    EXPECT_GE(arc->horizontalLength(), 1.0 / 0.6 - 1e-9);
+    // At the turn limit of 60 degrees a knot, the chords are steeper than the arc by at most 5 %.
+    const int n = static_cast<int>(std::ceil(arc->sweep / (M_PI / 3.0)));
+    const Path path = arc->points(n);
+    EXPECT_EQ(path.front(), from);
+    EXPECT_EQ(path.back(), to);
+    EXPECT_LE(steepestChordTangent(path), 0.6 * 1.05);
+    EXPECT_LE(maxTurnAngle(path), M_PI / 3.0 + 1e-9);
+    // It bulges to the side it is given.
+    EXPECT_GT(arc->point(0.5).y(), 0.1);
+    EXPECT_LT(climbingArc(from, to, 0.6, 0.5, Vec3(0, -1, 0))->point(0.5).y(), -0.1);
+}
+
+TEST(ClimbingArc, AGoalStraightBelowIsAHelixAndAShallowOneNeedsNone)
+{
+    // 3 m straight down at a slope of 0.5 with a radius of at least 1 m: 6 m of horizontal way,
+    // one full turn (6.28 m) round a centre 1 m to the side.
+    const Vec3 from(2, 3, 1), to(2, 3, 4);
+    const auto helix = climbingArc(from, to, 0.5, 1.0, Vec3(1, 0, 0));
+    ASSERT_TRUE(helix);
+    EXPECT_NEAR(helix->radius, 1.0, 1e-12);
+    EXPECT_NEAR(helix->sweep, 2.0 * M_PI, 1e-9);
+    const Path path = helix->points(12);
+    for (const Vec3 &p : path)
+        EXPECT_NEAR(std::hypot(p.x() - helix->center.x(), p.y() - helix->center.y()), 1.0, 1e-9);
+    EXPECT_TRUE(path.back().isApprox(to));
+    EXPECT_LE(steepestChordTangent(path), 0.5 * 1.05);
+    // 9 m down needs 18 m: one turn of the natural radius, 18 / (2 pi).
+    const auto deep = climbingArc(from, Vec3(2, 3, 10), 0.5, 1.0, Vec3(1, 0, 0));
+    EXPECT_NEAR(deep->sweep, 2.0 * M_PI, 1e-9);
+    EXPECT_NEAR(deep->radius, 18.0 / (2.0 * M_PI), 1e-9);
+    // Within the slope already: no arc.
+    EXPECT_FALSE(climbingArc(Vec3(0, 0, 5), Vec3(5, 0, 6), 0.6, 0.5, Vec3(0, 1, 0)));
+    // Room for the natural arc: exactly the length the slope needs.
+    const auto natural = climbingArc(Vec3(0, 0, 5), Vec3(3, 0, 6), 0.3, 0.5, Vec3(0, 1, 0));
+    ASSERT_TRUE(natural);
+    EXPECT_GT(natural->radius, 0.5);
+    EXPECT_NEAR(natural->horizontalLength(), 1.0 / 0.3, 1e-6);
 }
 } // namespace auvplan::local

@@ -287,7 +287,11 @@ INSTANTIATE_TEST_SUITE_P(Seeds, CampaignRegression,
 // over the limit while gathering way after a goal (the vertical speed it took to get going came on
 // top of the limit's share of its horizontal speed), and random_100039, which lost a goal when
 // that speed was only the larger of the two (left too steep under its goal to reach it); belief_rising_tide, where a
-// rising tide moved the net a vehicle believes in onto it and the plan check refused every way out (see the file).
+// rising tide moved the net a vehicle believes in onto it and the plan check refused every way out (see the file);
+// random_100067 and random_100346, where a vehicle held a metre from a goal steeply below it (the last step to it
+// broke the climb limit; the horizon now goes round a climbing arc) until its global planner gave up, and
+// random_100246, where a vehicle set off from rest and turned 64 degrees while the check judged its turns (it is
+// given no heading only below half the speed the check judges turns from).
 class SeaRegression : public ::testing::TestWithParam<const char *>
 {
 };
@@ -305,7 +309,8 @@ TEST_P(SeaRegression, EveryGoalWithNoCollisionAndWithinTheMotionLimits)
 
 INSTANTIATE_TEST_SUITE_P(Seeds, SeaRegression,
                          ::testing::Values("random_100767.yaml", "random_100117.yaml", "random_100961.yaml",
-                                           "random_100039.yaml", "belief_rising_tide.yaml"));
+                                           "random_100039.yaml", "belief_rising_tide.yaml", "random_100067.yaml",
+                                           "random_100346.yaml", "random_100246.yaml"));
 
 /// Route inspection in random scenarios: every point of interest that has a free viewpoint is
 /// observed (random_2035: viewpoint detours shorter than the horizon; random_16: points on the
