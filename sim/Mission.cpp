@@ -75,6 +75,7 @@ struct VehicleRun
     std::unique_ptr<global::GlobalPlanner> globalPlanner;
     std::unique_ptr<local::LocalPlanner> localPlanner;
     local::LocalPlannerSettings settings;
+    double atRestStep{1e-9}; ///< m: a simulation step no longer than this is nearly at rest (requestAt)
     VehicleOutcome outcome;
     environment::WorldPtr world;        ///< what its planners see: the truth, or its belief of the net
     std::optional<NetBelief> netBelief; ///< world.cage.net.belief: current_estimate, with a deforming net
@@ -336,6 +337,14 @@ private:
                 v.globalPlanner->configure(globalOptions);
             v.settings = localSettingsFor(scenario_, *v.spec);
             v.settings.deterministic = options_.deterministic;
+            // Nearly at rest: half the share of its speed limit the independent check judges turns
+            // from (kMovingStepFraction), so that a vehicle turning as it sets off has turned
+            // before it is judged.
+            v.atRestStep =
+                std::max(0.5 * kMovingStepFraction *
+                             motionLimitsFor(scenario_, *v.spec, options_.simulationStep).speed.value_or(0.0) *
+                             options_.simulationStep,
+                         1e-9);
             if (const std::string why = v.settings.validate(); !why.empty())
             {
                 fail(FailureReason::InvalidInput, "invalid local planner settings: " + why);
@@ -942,13 +951,8 @@ private:
         request.time = t;
         request.position = v.believed;
         // The turn limit holds from the way the vehicle moves: nearly at rest it may set off in
-        // any direction. Nearly at rest is half the share of its speed limit the independent
-        // check judges turns from (kMovingStepFraction), so that a vehicle turning as it sets off
-        // has turned before it is judged.
-        const double atRest = 0.5 * kMovingStepFraction *
-                              motionLimitsFor(scenario_, *v.spec, options_.simulationStep).speed.value_or(0.0) *
-                              options_.simulationStep;
-        if (v.lastStep.norm() > std::max(atRest, 1e-9))
+        // any direction.
+        if (v.lastStep.norm() > v.atRestStep)
             request.heading = v.lastStep.normalized();
         // A dynamic vehicle measures its velocity and estimates the current (the planner's dynamic model).
         request.velocity = v.vehicle->velocity();
