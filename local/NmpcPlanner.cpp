@@ -523,10 +523,15 @@ void NmpcPlanner::fitToLimits(HorizonContext &ctx) const
     // goal, typically): no path along the route meets the limit. (A route only a little steeper,
     // a chord across a bend of a path at the limit, or a start beside the global path, the
     // solver bends within the horizon; a vehicle less than a quarter step above or below its
-    // goal holds there, a loop would not bring it closer.)
+    // goal holds there, a loop would not bring it closer.) A horizon of one interval has no knot
+    // to bend at: its one chord is the way to the end, and a chord any steeper than the limit
+    // (the vehicle drifted below the last step of a plan at the limit, or a warm route round the
+    // end of an arc resolved to a single step) needs the arc.
+    const bool single = ctx.intervals == 1;
+    const double trigger = single ? kClimbSlack : kClimbArcTrigger;
     if (s.maxClimbAngle && std::abs(ctx.end.z() - ctx.start.z()) >= 0.25 * s.step &&
-        climbAngle(ctx.end - ctx.start) > *s.maxClimbAngle + kClimbArcTrigger &&
-        maxClimbAngle(ctx.route) > *s.maxClimbAngle + kClimbArcTrigger)
+        climbAngle(ctx.end - ctx.start) > *s.maxClimbAngle + trigger &&
+        (single || maxClimbAngle(ctx.route) > *s.maxClimbAngle + trigger))
         climbToEnd(ctx);
     // Within a step of its end the vehicle holds or creeps: a straight step, or the hold that
     // the plan check falls back to, does (and an NLP over millimetres would not converge).

@@ -647,6 +647,35 @@ TEST(NmpcPlanner, AGoalSteeperThanTheClimbLimitIsReachedRoundAnArc)
     }
 }
 
+// The last step of a plan at the climb limit, with the vehicle drifted a little below it: the
+// goal 0.7 m ahead and 0.61 m below is 41 degrees down, 1.7 degrees steeper than the limit. The
+// route is within a step, one interval, which no solver can bend; the vehicle held there until
+// its global planner gave up (random_100063 of the net-and-fish campaign). Now it goes round.
+TEST(NmpcPlanner, ASingleStepJustSteeperThanTheClimbLimitGoesRoundAnArc)
+{
+    const auto world = worldWith({});
+    for (const bool dynamic : {false, true})
+    {
+        LocalPlannerSettings s = dynamic ? dynamicSettings(0.4) : testSettings();
+        s.maxTurnAngle = 1.05;
+        s.maxClimbAngle = 0.686; // 39.3 degrees
+        const Vec3 start(10, 0, 4), goal(10.7, 0, 4 - 0.7 * std::tan(41.0 * M_PI / 180.0));
+        ASSERT_GT(climbAngle(goal - start), *s.maxClimbAngle + 0.02);
+        NmpcPlanner planner(world, s);
+        planner.setReference({start, goal});
+        LocalPlanRequest request;
+        request.position = start;
+        const LocalPlanResult first = planner.plan(request);
+        EXPECT_FALSE(first.isFallback()) << (dynamic ? "dynamic: " : "kinematic: ") << first.reason;
+        EXPECT_TRUE(checkPlan(*world, first.path, request, s).ok());
+        EXPECT_GE(first.path.size(), 3U); // round, not straight down
+        NmpcPlanner flying(world, s);
+        const RunResult run = fly(flying, *world, start, goal, 60.0);
+        EXPECT_TRUE(run.reached) << (dynamic ? "dynamic" : "kinematic");
+        EXPECT_LE(run.maxClimb, *s.maxClimbAngle + 1e-3);
+    }
+}
+
 TEST(NmpcPlanner, ReportsStuckWhenThereIsNoProgress)
 {
     const auto world = worldWith({Box{Vec3(1, -10, 0), Vec3(2, 10, 10)}});

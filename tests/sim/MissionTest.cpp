@@ -291,7 +291,9 @@ INSTANTIATE_TEST_SUITE_P(Seeds, CampaignRegression,
 // random_100067 and random_100346, where a vehicle held a metre from a goal steeply below it (the last step to it
 // broke the climb limit; the horizon now goes round a climbing arc) until its global planner gave up, and
 // random_100246, where a vehicle set off from rest and turned 64 degrees while the check judged its turns (it is
-// given no heading only below half the speed the check judges turns from).
+// given no heading only below half the speed the check judges turns from); random_100063_net_fish (`--sea --net
+// --fish`), where a vehicle held just beside a goal below it, a single interval to it 1-2 degrees steeper than the
+// climb limit (now a climbing arc too), until its global planner gave up.
 class SeaRegression : public ::testing::TestWithParam<const char *>
 {
 };
@@ -310,7 +312,7 @@ TEST_P(SeaRegression, EveryGoalWithNoCollisionAndWithinTheMotionLimits)
 INSTANTIATE_TEST_SUITE_P(Seeds, SeaRegression,
                          ::testing::Values("random_100767.yaml", "random_100117.yaml", "random_100961.yaml",
                                            "random_100039.yaml", "belief_rising_tide.yaml", "random_100067.yaml",
-                                           "random_100346.yaml", "random_100246.yaml"));
+                                           "random_100346.yaml", "random_100246.yaml", "random_100063_net_fish.yaml"));
 
 /// Route inspection in random scenarios: every point of interest that has a free viewpoint is
 /// observed (random_2035: viewpoint detours shorter than the horizon; random_16: points on the
