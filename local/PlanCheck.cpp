@@ -2,6 +2,8 @@
 
 #include <Eigen/Geometry>
 
+#include <algorithm>
+#include <array>
 #include <cmath>
 #include <limits>
 #include <sstream>
@@ -213,9 +215,19 @@ std::optional<Path> evadePath(const environment::World &world, const LocalPlanRe
     // within the commit time, then by the clearance after it (where a myopic choice gets cornered).
     const double travel = travelS > 0.0 ? travelS : 2.0 * settings.commitTime;
     const double lookahead = judgedS > 0.0 ? judgedS : 2.0 * settings.commitTime;
+    // How far a direction leaves the turn and climb limits (rad; 0 within them).
+    const auto excess = [&](const Vec3 &u)
+    {
+        double e = 0.0;
+        if (settings.maxTurnAngle && request.heading && request.heading->norm() > 1e-9)
+            e += std::max(0.0, angleBetween(*request.heading, u) - *settings.maxTurnAngle);
+        if (settings.maxClimbAngle)
+            e += std::max(0.0, climbAngle(u) - *settings.maxClimbAngle);
+        return e;
+    };
     std::optional<Path> best;
-    std::pair<double, double> bestScore{-std::numeric_limits<double>::infinity(),
-                                        -std::numeric_limits<double>::infinity()};
+    constexpr double kWorst = -std::numeric_limits<double>::infinity();
+    std::array<double, 4> bestScore{kWorst, kWorst, kWorst, kWorst};
     const auto choose = [&](const std::vector<Vec3> &among)
     {
         for (const Vec3 &u : among)
@@ -228,8 +240,11 @@ std::optional<Path> evadePath(const environment::World &world, const LocalPlanRe
                                                    settings.vehicleRadius, kPredictionTimeStep, settings.commitTime);
             const double later = predictedClearance(candidate, request.time, speed, request.movingObstacles,
                                                     settings.vehicleRadius, kPredictionTimeStep, lookahead);
-            // Within the commit time only the sign and a margin matter; beyond that, more is better.
-            const std::pair<double, double> score{std::min(soon, settings.movingObstacleMargin), later};
+            // Within the commit time only the sign and a margin matter; beyond that, more is
+            // better. Of the directions that keep the margin throughout, an emergency takes the
+            // one that leaves the limits least (a turn the vehicle can nearly make).
+            const double margin = settings.movingObstacleMargin;
+            const std::array<double, 4> score{std::min(soon, margin), std::min(later, margin), -excess(u), later};
             if (score > bestScore)
             {
                 bestScore = score;
@@ -245,7 +260,7 @@ std::optional<Path> evadePath(const environment::World &world, const LocalPlanRe
             if (limitViolation({request.position, request.position + u}, request.heading, settings).empty())
                 withinLimits.push_back(u);
         choose(withinLimits);
-        if (best && bestScore.first >= 0.0)
+        if (best && bestScore[0] >= 0.0)
             return best;
     }
     choose(directions);

@@ -82,7 +82,9 @@ Vec3 clearanceGradient(const environment::World &world, const Vec3 &p, double ra
  *        when given (the ground speed the vehicle makes that way in a current), else at
  *        settings.speed, for @p travelS seconds, and judged over @p judgedS seconds (holding at
  *        its end after it): first by the clearance within the commit time, then by the
- *        clearance over judgedS. Both default (0) to twice the commit time.
+ *        clearance over judgedS. Both default (0) to twice the commit time. In an emergency,
+ *        of the directions that keep the moving-obstacle margin over both, the one that leaves
+ *        the limits least.
  */
 std::optional<Path> evadePath(const environment::World &world, const LocalPlanRequest &request,
                               const LocalPlannerSettings &settings,

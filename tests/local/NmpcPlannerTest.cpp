@@ -676,6 +676,56 @@ TEST(NmpcPlanner, ASingleStepJustSteeperThanTheClimbLimitGoesRoundAnArc)
     }
 }
 
+// An emergency evade (no direction within the turn limit is predicted safe) takes, of the
+// directions predicted to keep the moving-obstacle margin, the one that turns least from the
+// heading, not the one that keeps furthest from the threat (straight back, 180 degrees: the
+// vehicle cannot turn that fast, and the independent motion check fails it).
+TEST(NmpcPlanner, AnEmergencyEvadeTurnsNoMoreThanItMust)
+{
+    const auto world = worldWith({});
+    LocalPlannerSettings s = testSettings();
+    s.maxTurnAngle = 0.63; // 36 degrees
+    s.maxClimbAngle = 0.7;
+    LocalPlanRequest request;
+    request.position = Vec3(10, 0, 5);
+    request.heading = Vec3(1, 0, 0);
+    MovingObstacleEstimate school;
+    school.radius = 0.8;
+    school.position = Vec3(12.5, 0, 5); // head-on, slower than the vehicle
+    school.velocity = Vec3(-0.3, 0, 0);
+    request.movingObstacles = {school};
+    const std::optional<Path> aside = evadePath(*world, request, s);
+    ASSERT_TRUE(aside);
+    const Vec3 chosen = (aside->back() - aside->front()).normalized();
+    const double travel = 2.0 * s.commitTime;
+    const auto clearance = [&](const Vec3 &u, double over)
+    {
+        return predictedClearance(Path{request.position, request.position + s.speed * travel * u}, 0.0, s.speed,
+                                  request.movingObstacles, s.vehicleRadius, kPredictionTimeStep, over);
+    };
+    // Nothing within the limit keeps clear: the straight line is the only grid direction there.
+    EXPECT_LT(clearance(Vec3(1, 0, 0), s.commitTime), 0.0);
+    EXPECT_GE(clearance(chosen, travel), s.movingObstacleMargin);
+    const Vec3 back(-1, 0, 0);
+    EXPECT_GT(clearance(back, travel), clearance(chosen, travel)); // the old choice, further away
+    EXPECT_LT(angleBetween(*request.heading, chosen), 0.5 * M_PI + 1e-9);
+    // No grid direction that keeps the margin turns less.
+    for (int x = -1; x <= 1; ++x)
+        for (int y = -1; y <= 1; ++y)
+            for (int z = -1; z <= 1; ++z)
+            {
+                const Vec3 u = Vec3(x, y, z).normalized();
+                const bool keeps = (x != 0 || y != 0 || z != 0) &&
+                                   clearance(u, s.commitTime) >= s.movingObstacleMargin &&
+                                   clearance(u, travel) >= s.movingObstacleMargin;
+                if (keeps)
+                {
+                    EXPECT_GE(angleBetween(*request.heading, u) + 1e-9, angleBetween(*request.heading, chosen))
+                        << u.transpose();
+                }
+            }
+}
+
 TEST(NmpcPlanner, ReportsStuckWhenThereIsNoProgress)
 {
     const auto world = worldWith({Box{Vec3(1, -10, 0), Vec3(2, 10, 10)}});
