@@ -52,6 +52,8 @@ std::string PlanRequest::validate() const
     // +infinity is allowed: the caller's stop condition then ends planning.
     if (!(timeLimitS > 0.0))
         complain("timeLimitS must be > 0, got " + formatNumber(timeLimitS));
+    if (iterationLimit && *iterationLimit == 0)
+        complain("iterationLimit must be > 0 when set, got 0");
     if (costThreshold && !(*costThreshold > 0.0))
         complain("costThreshold must be > 0 (or +infinity to stop at the first solution), got " +
                  formatNumber(*costThreshold));

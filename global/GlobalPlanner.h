@@ -52,6 +52,11 @@ struct PlanRequest
     double step{1.0};
     /** Planning time limit (s), on top of any caller stop condition. */
     double timeLimitS{1.0};
+    /** Planner iterations (termination-condition evaluations, about one per iteration) after
+        which planning stops as at the time limit; unset: none. Unlike the time limit, the
+        machine's load cannot move it: deterministic runs stop on it (planners that count
+        iterations, the OMPL adapter; others ignore it). */
+    std::optional<std::size_t> iterationLimit;
     /** Stop as soon as a path at most this long is found; unset: run to the time limit
         (anytime planners) or to the first solution (single-query planners). */
     std::optional<double> costThreshold;

@@ -59,6 +59,7 @@ enum class StopReason : int
 {
     None = 0,
     TimeLimit,
+    IterationLimit,
     StopCondition,
     Converged,
 };
@@ -71,6 +72,8 @@ const char *describe(StopReason reason)
         return "planner returned";
     case StopReason::TimeLimit:
         return "time limit";
+    case StopReason::IterationLimit:
+        return "iteration limit";
     case StopReason::StopCondition:
         return "stop condition";
     case StopReason::Converged:
@@ -219,9 +222,11 @@ ob::ProblemDefinitionPtr problemFor(const ob::SpaceInformationPtr &si, const Pla
 class Termination
 {
 public:
-    Termination(Clock::time_point deadline, const StopCondition &stop, std::function<std::string()> bestCost,
-                SolutionMonitor &monitor, std::atomic<std::size_t> &iterations)
+    Termination(Clock::time_point deadline, std::optional<std::size_t> iterationLimit, const StopCondition &stop,
+                std::function<std::string()> bestCost, SolutionMonitor &monitor,
+                std::atomic<std::size_t> &iterations)
       : deadline_(deadline)
+      , iterationLimit_(iterationLimit)
       , stop_(stop)
       , bestCost_(std::move(bestCost))
       , monitor_(monitor)
@@ -240,6 +245,8 @@ private:
     bool shouldStop()
     {
         const std::size_t iteration = ++iterations_;
+        if (iterationLimit_ && iteration > *iterationLimit_)
+            return fire(StopReason::IterationLimit);
         if (Clock::now() >= deadline_)
             return fire(StopReason::TimeLimit);
         {
@@ -266,6 +273,7 @@ private:
     }
 
     Clock::time_point deadline_;
+    std::optional<std::size_t> iterationLimit_;
     const StopCondition &stop_;
     std::function<std::string()> bestCost_;
     SolutionMonitor &monitor_;
@@ -461,7 +469,8 @@ PlanResult OmplPlanner::solve(const PlanRequest &request, const StopCondition &s
         planner->setProblemDefinition(pdef);
         planner->setup();
 
-        Termination termination(deadlineAfter(started, request.timeLimitS), stop, bestCost, monitor, iterations);
+        Termination termination(deadlineAfter(started, request.timeLimitS), request.iterationLimit, stop, bestCost,
+                                monitor, iterations);
         monitor.start();
         const Clock::time_point solveStarted = Clock::now();
         const ob::PlannerStatus status = planner->solve(termination.condition());
@@ -480,13 +489,17 @@ PlanResult OmplPlanner::solve(const PlanRequest &request, const StopCondition &s
         }
 
         const auto omplSays = " (OMPL: " + status.asString() + ", " + statistics_.stopReason + " after " +
-                              formatNumber(statistics_.solveTimeS) + " s)";
-        const bool stoppedFromOutside = reason == StopReason::TimeLimit || reason == StopReason::StopCondition;
+                              formatNumber(statistics_.solveTimeS) + " s, " + std::to_string(statistics_.iterations) +
+                              " iterations)";
+        const bool stoppedFromOutside = reason == StopReason::TimeLimit || reason == StopReason::IterationLimit ||
+                                        reason == StopReason::StopCondition;
         const auto limitText = [&]
         {
-            return reason == StopReason::TimeLimit
-                       ? "within the time limit of " + formatNumber(request.timeLimitS) + " s"
-                       : std::string("before the stop condition fired");
+            if (reason == StopReason::TimeLimit)
+                return "within the time limit of " + formatNumber(request.timeLimitS) + " s";
+            if (reason == StopReason::IterationLimit)
+                return "within the iteration limit of " + std::to_string(*request.iterationLimit);
+            return std::string("before the stop condition fired");
         };
 
         if (const auto failed = unsolved(status, stoppedFromOutside, limitText(), omplSays, request))

@@ -29,8 +29,13 @@ namespace
 {
 using Clock = std::chrono::steady_clock;
 
-/// The global planner's time limit in deterministic runs (a safety net; convergence ends them).
-constexpr double kDeterministicGlobalLimitS = 10.0;
+/// Deterministic runs: the global planner's iteration limit (convergence ends most plans far
+/// sooner; RRT* failing to reach a goal in a generated sea scenario made 100,000 iterations in
+/// 6.0 s on a core of the 2-core development machine, so this is about 9 s of it there), and a
+/// wall-clock safety net far above that, so that the machine's load cannot decide a plan (a
+/// planner that counts no iterations stops on the net).
+constexpr std::size_t kDeterministicGlobalIterations = 150000;
+constexpr double kDeterministicGlobalLimitS = 60.0;
 /// Global replans per leg before the goal is given up.
 constexpr int kMaxGlobalReplans = 8;
 /// Share of the speed a vehicle can hold through the water that holding station may need: the
@@ -582,6 +587,8 @@ private:
         r.timeLimitS = options_.deterministic
                            ? std::max(scenario_.planner.global.timeLimitS, kDeterministicGlobalLimitS)
                            : scenario_.planner.global.timeLimitS;
+        if (options_.deterministic)
+            r.iterationLimit = kDeterministicGlobalIterations;
         r.seed = result_.seed + 7919u * v.index + 104729u * static_cast<std::uint64_t>(v.outcome.globalReplans);
         return r;
     }

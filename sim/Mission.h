@@ -85,7 +85,8 @@ struct MissionOptions
     double safetySubStep{0.01};        ///< s, the independent check's sampling step
     /** No wall-clock limit decides anything: the local planner has no deadline (see
         LocalPlannerSettings::deterministic) and the global planner stops on its own rule
-        (first solution or cost convergence) with a 10 s safety net instead of its time limit. */
+        (first solution or cost convergence) or at an iteration limit (PlanRequest::iterationLimit),
+        with a 60 s wall-clock safety net instead of its time limit. */
     bool deterministic{false};
     /** When set, makes every vehicle's local planner instead of the registry (tests, fault
         injection, a planner that is not registered). */

@@ -12,6 +12,7 @@
 #include <gmock/gmock.h>
 #include <gtest/gtest.h>
 
+#include <chrono>
 #include <cstdio>
 #include <cstdlib>
 #include <ctime>
@@ -324,6 +325,42 @@ TEST(OmplTimeLimitTest, TheCallersStopConditionEndsPlanning)
     EXPECT_EQ(result.status, PlanStatus::Timeout);
     EXPECT_THAT(result.message, HasSubstr("stop condition"));
     EXPECT_EQ(planner->lastStatistics().stopReason, "stop condition");
+}
+
+// An iteration limit ends planning where the time limit would have, but at the same point on
+// any machine under any load: a solve slowed down (the caller's stop condition sleeps on every
+// iteration) ends with the same partial path as one at full speed (deterministic runs, where
+// a 10 s time limit had let the machine's load decide whether a leg was planned).
+TEST(OmplTimeLimitTest, AnIterationLimitStopsPlanningAtTheSamePointUnderAnyLoad)
+{
+    const auto world = test::trapWorld();
+    OmplPlannerOptions options;
+    options.approximateSolutions = true;
+    const auto planner = makeOmplPlanner("RRTstar", world, options);
+    PlanRequest request = test::trapRequest();
+    request.timeLimitS = 60.0;
+    request.iterationLimit = 3000;
+    const PlanResult fast = planner->plan(request);
+    EXPECT_EQ(planner->lastStatistics().stopReason, "iteration limit") << fast.message;
+    EXPECT_EQ(planner->lastStatistics().iterations, 3001u);
+    EXPECT_THAT(fast.message, HasSubstr("3001 iterations"));
+    const double fastS = planner->lastStatistics().solveTimeS;
+    const PlanResult slow = planner->plan(request, StopCondition(
+                                                       []
+                                                       {
+                                                           std::this_thread::sleep_for(std::chrono::microseconds(100));
+                                                           return false;
+                                                       }));
+    EXPECT_EQ(planner->lastStatistics().stopReason, "iteration limit") << slow.message;
+    EXPECT_GT(planner->lastStatistics().solveTimeS, fastS); // slowed down, and still
+    EXPECT_EQ(slow.status, fast.status);
+    EXPECT_EQ(slow.waypoints, fast.waypoints);
+    // Without approximate solutions it is a timeout that names the limit.
+    const PlanResult timeout = makeOmplPlanner("RRTstar", world)->plan(request);
+    EXPECT_EQ(timeout.status, PlanStatus::Timeout);
+    EXPECT_THAT(timeout.message, HasSubstr("within the iteration limit of 3000"));
+    request.iterationLimit = 0;
+    EXPECT_THAT(request.validate(), HasSubstr("iterationLimit"));
 }
 
 TEST(OmplRequestTest, InvalidStartsAndGoalsSayWhatTheyHit)
