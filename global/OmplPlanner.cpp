@@ -223,8 +223,7 @@ class Termination
 {
 public:
     Termination(Clock::time_point deadline, std::optional<std::size_t> iterationLimit, const StopCondition &stop,
-                std::function<std::string()> bestCost, SolutionMonitor &monitor,
-                std::atomic<std::size_t> &iterations)
+                std::function<std::string()> bestCost, SolutionMonitor &monitor, std::atomic<std::size_t> &iterations)
       : deadline_(deadline)
       , iterationLimit_(iterationLimit)
       , stop_(stop)
