@@ -412,6 +412,10 @@ PYBIND11_MODULE(auvplan, m)
         .def_property_readonly("clearance", [](const PlanRequestView &r) { return r.request.clearance; })
         .def_property_readonly("step", [](const PlanRequestView &r) { return r.request.step; })
         .def_property_readonly("time_limit_s", [](const PlanRequestView &r) { return r.request.timeLimitS; })
+        .def_property_readonly(
+            "iteration_limit", [](const PlanRequestView &r) { return r.request.iterationLimit; },
+            "Iterations after which an anytime planner should stop, or None (deterministic runs set it: unlike "
+            "time_limit_s, the machine's load cannot move it).")
         .def_property_readonly("cost_threshold", [](const PlanRequestView &r) { return r.request.costThreshold; })
         .def_property_readonly("seed", [](const PlanRequestView &r) { return r.request.seed; })
         .def_property_readonly("via_points", [](const PlanRequestView &r) { return toArray(r.request.viaPoints); })

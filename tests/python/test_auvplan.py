@@ -224,6 +224,8 @@ def test_python_planner_registered_and_flown():
     np.testing.assert_array_equal(calls[0].start, START)
     np.testing.assert_array_equal(calls[0].goal, GOAL)
     assert calls[0].vehicle_radius == VEHICLE_RADIUS and calls[0].step == 1.0
+    # deterministic runs give an iteration limit, and a wall-clock safety net of 60 s
+    assert calls[0].iteration_limit == 150000 and calls[0].time_limit_s >= 60.0
     # its waypoints are the leg's global path (subdivided at the step, every point kept)
     path = r.global_path[r.global_path[:, 1] == 0][:, 3:6]
     for point in (START, DETOUR, GOAL):
@@ -251,9 +253,18 @@ def test_an_anytime_python_planner_stops_when_told():
         return best
 
     auvplan.register_global_planner("py_anytime", anytime)
+    limits = []
+
+    def recording(start, goal, request):
+        limits.append(request.iteration_limit)
+        return [start, DETOUR, goal]
+
+    auvplan.register_global_planner("py_anytime_limits", recording)
     r = auvplan.run(small_scenario("py_anytime"), deterministic=False)
     assert r.success, r.failure
     assert improvements
+    assert auvplan.run(small_scenario("py_anytime_limits"), deterministic=False).success
+    assert limits and all(limit is None for limit in limits)  # only the time limit without --deterministic
 
 
 def test_python_planner_through_an_obstacle_is_refused():
