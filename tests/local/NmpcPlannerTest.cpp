@@ -619,6 +619,27 @@ TEST(NmpcPlanner, TheClimbLimitShapesTheWayOver)
     EXPECT_GT(freeRun.maxClimb, 0.26 + 0.05);
 }
 
+/// The first plan from @p start at rest towards @p goal, and a flight there by a fresh planner.
+struct ToAGoal
+{
+    LocalPlanRequest request;
+    LocalPlanResult first;
+    RunResult run;
+};
+
+ToAGoal planAndFly(const environment::WorldPtr &world, const LocalPlannerSettings &s, const Vec3 &start,
+                   const Vec3 &goal)
+{
+    ToAGoal out;
+    NmpcPlanner planner(world, s);
+    planner.setReference({start, goal});
+    out.request.position = start;
+    out.first = planner.plan(out.request);
+    NmpcPlanner flying(world, s);
+    out.run = fly(flying, *world, start, goal, 60.0);
+    return out;
+}
+
 TEST(NmpcPlanner, AGoalSteeperThanTheClimbLimitIsReachedRoundAnArc)
 {
     // The last metre to a goal 1 m below and 1 m beside a vehicle at rest, with a climb limit of
@@ -630,17 +651,13 @@ TEST(NmpcPlanner, AGoalSteeperThanTheClimbLimitIsReachedRoundAnArc)
         LocalPlannerSettings s = dynamic ? dynamicSettings(0.4) : testSettings();
         s.maxTurnAngle = 1.05;
         s.maxClimbAngle = 0.61;
-        NmpcPlanner planner(world, s);
         const Vec3 start(10, 0, 4), goal(11, 0, 5);
-        planner.setReference({start, goal});
-        LocalPlanRequest request;
-        request.position = start;
-        const LocalPlanResult first = planner.plan(request);
+        const ToAGoal to = planAndFly(world, s, start, goal);
+        const LocalPlanResult &first = to.first;
+        const RunResult &run = to.run;
         EXPECT_FALSE(first.isFallback()) << (dynamic ? "dynamic: " : "kinematic: ") << first.reason;
-        EXPECT_TRUE(checkPlan(*world, first.path, request, s).ok());
+        EXPECT_TRUE(checkPlan(*world, first.path, to.request, s).ok());
         EXPECT_LE(maxClimbAngle(first.path, 1e-3), 0.61 + 1e-3);
-        NmpcPlanner flying(world, s);
-        const RunResult run = fly(flying, *world, start, goal, 60.0);
         EXPECT_TRUE(run.reached) << (dynamic ? "dynamic" : "kinematic");
         EXPECT_LE(run.maxClimb, 0.61 + 1e-3);
         EXPECT_LE(run.fallbacks, 5); // a few holds within a step of the goal, where it creeps
@@ -661,16 +678,12 @@ TEST(NmpcPlanner, ASingleStepJustSteeperThanTheClimbLimitGoesRoundAnArc)
         s.maxClimbAngle = 0.686; // 39.3 degrees
         const Vec3 start(10, 0, 4), goal(10.7, 0, 4 - 0.7 * std::tan(41.0 * M_PI / 180.0));
         ASSERT_GT(climbAngle(goal - start), *s.maxClimbAngle + 0.02);
-        NmpcPlanner planner(world, s);
-        planner.setReference({start, goal});
-        LocalPlanRequest request;
-        request.position = start;
-        const LocalPlanResult first = planner.plan(request);
+        const ToAGoal to = planAndFly(world, s, start, goal);
+        const LocalPlanResult &first = to.first;
+        const RunResult &run = to.run;
         EXPECT_FALSE(first.isFallback()) << (dynamic ? "dynamic: " : "kinematic: ") << first.reason;
-        EXPECT_TRUE(checkPlan(*world, first.path, request, s).ok());
+        EXPECT_TRUE(checkPlan(*world, first.path, to.request, s).ok());
         EXPECT_GE(first.path.size(), 3U); // round, not straight down
-        NmpcPlanner flying(world, s);
-        const RunResult run = fly(flying, *world, start, goal, 60.0);
         EXPECT_TRUE(run.reached) << (dynamic ? "dynamic" : "kinematic");
         EXPECT_LE(run.maxClimb, *s.maxClimbAngle + 1e-3);
     }
