@@ -43,7 +43,8 @@ struct SuiteArguments
     std::vector<std::string> models; ///< bench local: compare planning models instead of planners
     double maxCurrent{0.5};
     int horizon{0};
-    std::vector<double> disturbance; ///< bench local: compare disturbance weights instead of planners
+    std::vector<double> disturbance;      ///< bench local: compare disturbance weights instead of planners
+    std::vector<double> routeDisturbance; ///< ... with these route weights (planner.global.disturbance_weight)
 };
 
 bool writeText(const std::string &path, const std::string &text)
@@ -190,6 +191,14 @@ int runScalingBench(const SuiteArguments &args)
 
 int runDisturbanceBench(const SuiteArguments &args)
 {
+    if (!args.routeDisturbance.empty() && args.routeDisturbance.size() != args.disturbance.size())
+    {
+        fmt::print(stderr,
+                   "auvplan bench local: --route-disturbance has {} weights for the {} of --disturbance: give "
+                   "one each, or none\n",
+                   args.routeDisturbance.size(), args.disturbance.size());
+        return kExitInvalidInput;
+    }
     fmt::print(stderr, "auvplan bench local --disturbance: {}\n", machineLine());
     std::vector<std::string> files =
         args.scenarios.empty()
@@ -197,12 +206,14 @@ int runDisturbanceBench(const SuiteArguments &args)
             : args.scenarios;
     const int random = args.quick ? 1 : args.random;
     const auto rows = bench::runDisturbanceBenchmark(
-        args.disturbance, files, random, args.seed,
+        args.disturbance, args.routeDisturbance, files, random, args.seed,
         [](const bench::DisturbanceRow &r)
         {
-            fmt::print(stderr, "  {:28} weight {:<5g} {} goals {}/{} contacts {} disturbance {:.1f} fish-s {:.1f} s\n",
-                       r.scenario, r.weight, r.success ? "ok    " : "FAILED", r.goalsReached, r.goalsTotal, r.contacts,
-                       r.disturbance, r.missionTimeS);
+            fmt::print(
+                stderr,
+                "  {:28} weight {:<5g} route {:<5g} {} goals {}/{} contacts {} disturbance {:.1f} fish-s {:.1f} s\n",
+                r.scenario, r.weight, r.routeWeight, r.success ? "ok    " : "FAILED", r.goalsReached, r.goalsTotal,
+                r.contacts, r.disturbance, r.missionTimeS);
         });
     const std::string table = bench::toMarkdown(rows);
     fmt::print("{}", table);
@@ -322,6 +333,11 @@ void addBenchCommand(CLI::App &app, int &exitCode)
         c->add_option("--disturbance", args->disturbance,
                       "Compare the NMPC's fish disturbance weights instead (planner.local.disturbance_weight, e.g. "
                       "0,0.5): on the default mission with a school and --random sea scenarios with fish")
+            ->delimiter(',')
+            ->check(CLI::NonNegativeNumber);
+        c->add_option("--route-disturbance", args->routeDisturbance,
+                      "With --disturbance: the global route's disturbance weight beside each of them "
+                      "(planner.global.disturbance_weight, one each, e.g. 0,0,10; default 0)")
             ->delimiter(',')
             ->check(CLI::NonNegativeNumber);
         c->callback([args = args, &exitCode] { exitCode = runLocalBench(*args); });

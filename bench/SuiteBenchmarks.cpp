@@ -323,10 +323,14 @@ std::vector<PlanningModelRow> runPlanningModelBenchmark(const std::vector<std::s
 }
 
 std::vector<DisturbanceRow> runDisturbanceBenchmark(const std::vector<double> &weights,
+                                                    const std::vector<double> &routeWeights,
                                                     const std::vector<std::string> &scenarioFiles, int randomCount,
                                                     std::uint64_t randomSeed,
                                                     const std::function<void(const DisturbanceRow &)> &progress)
 {
+    if (!routeWeights.empty() && routeWeights.size() != weights.size())
+        throw std::invalid_argument(fmt::format("{} route weights for {} disturbance weights: give one each, or none",
+                                                routeWeights.size(), weights.size()));
     mission::GeneratorOptions generator;
     generator.sea.enabled = true;
     generator.fish = true;
@@ -337,16 +341,19 @@ std::vector<DisturbanceRow> runDisturbanceBenchmark(const std::vector<double> &w
             continue;
         if (!scenario.fish)
             scenario.fish = fish::SchoolSpec{};
-        for (const double weight : weights)
+        for (std::size_t k = 0; k < weights.size(); ++k)
         {
+            const double weight = weights[k], routeWeight = routeWeights.empty() ? 0.0 : routeWeights[k];
             mission::Scenario flown = scenario;
             flown.planner.local.disturbanceWeight = weight;
+            flown.planner.global.disturbanceWeight = routeWeight;
             mission::MissionOptions options;
             options.deterministic = true;
             const mission::MissionResult result = mission::runMission(flown, options);
             DisturbanceRow row;
             row.scenario = scenario.name;
             row.weight = weight;
+            row.routeWeight = routeWeight;
             row.success = result.success;
             row.failure = result.failure;
             if (result.fish)
@@ -374,27 +381,27 @@ std::vector<DisturbanceRow> runDisturbanceBenchmark(const std::vector<double> &w
 
 std::string toMarkdown(const std::vector<DisturbanceRow> &rows)
 {
-    std::string out =
-        "| scenario | weight | success | goals | collided | fish contacts | disturbance fish-s | mission s | "
-        "cycle p95 ms | why it failed |\n|---|---|---|---|---|---|---|---|---|---|\n";
+    std::string out = "| scenario | weight (NMPC / route) | success | goals | collided | fish contacts | disturbance "
+                      "fish-s | mission s | "
+                      "cycle p95 ms | why it failed |\n|---|---|---|---|---|---|---|---|---|---|\n";
     for (const DisturbanceRow &r : rows)
-        out += fmt::format("| {} | {:g} | {} | {}/{} | {} | {} | {:.1f} | {:.1f} | {:.2f} | {} |\n", r.scenario,
-                           r.weight, r.success ? "yes" : "no", r.goalsReached, r.goalsTotal, r.collided ? "YES" : "no",
-                           r.contacts, r.disturbance, r.missionTimeS, r.p95Ms, r.failure);
-    std::vector<double> weights;
+        out += fmt::format("| {} | {:g} / {:g} | {} | {}/{} | {} | {} | {:.1f} | {:.1f} | {:.2f} | {} |\n", r.scenario,
+                           r.weight, r.routeWeight, r.success ? "yes" : "no", r.goalsReached, r.goalsTotal,
+                           r.collided ? "YES" : "no", r.contacts, r.disturbance, r.missionTimeS, r.p95Ms, r.failure);
+    std::vector<std::pair<double, double>> weights;
     for (const auto &r : rows)
-        if (std::find(weights.begin(), weights.end(), r.weight) == weights.end())
-            weights.push_back(r.weight);
-    out +=
-        "\n| weight | missions succeeded | goals reached | collisions | fish contacts | disturbance fish-s (total) | "
-        "vs the first weight | mission s (total) | vs the first weight |\n|---|---|---|---|---|---|---|---|---|\n";
+        if (std::find(weights.begin(), weights.end(), std::pair{r.weight, r.routeWeight}) == weights.end())
+            weights.emplace_back(r.weight, r.routeWeight);
+    out += "\n| weight (NMPC / route) | missions succeeded | goals reached | collisions | fish contacts | disturbance "
+           "fish-s (total) | vs the first weight | mission s (total) | vs the first weight |\n"
+           "|---|---|---|---|---|---|---|---|---|\n";
     double baseDisturbance = 0.0, baseTime = 0.0;
     for (std::size_t k = 0; k < weights.size(); ++k)
     {
         int runs = 0, ok = 0, goals = 0, total = 0, collisions = 0, contacts = 0;
         double disturbance = 0.0, time = 0.0;
         for (const auto &r : rows)
-            if (r.weight == weights[k])
+            if (std::pair{r.weight, r.routeWeight} == weights[k])
             {
                 ++runs;
                 ok += r.success;
@@ -412,9 +419,9 @@ std::string toMarkdown(const std::vector<DisturbanceRow> &rows)
         }
         const auto change = [](double value, double base)
         { return base > 0.0 ? fmt::format("{:+.1f} %", 100.0 * (value / base - 1.0)) : std::string("-"); };
-        out += fmt::format("| {:g} | {}/{} | {}/{} | {} | {} | {:.1f} | {} | {:.1f} | {} |\n", weights[k], ok, runs,
-                           goals, total, collisions, contacts, disturbance, change(disturbance, baseDisturbance), time,
-                           change(time, baseTime));
+        out += fmt::format("| {:g} / {:g} | {}/{} | {}/{} | {} | {} | {:.1f} | {} | {:.1f} | {} |\n", weights[k].first,
+                           weights[k].second, ok, runs, goals, total, collisions, contacts, disturbance,
+                           change(disturbance, baseDisturbance), time, change(time, baseTime));
     }
     return out;
 }

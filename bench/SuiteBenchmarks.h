@@ -105,7 +105,8 @@ std::string toMarkdown(const std::vector<PlanningModelRow> &rows);
 struct DisturbanceRow
 {
     std::string scenario;
-    double weight{0.0}; ///< planner.local.disturbance_weight
+    double weight{0.0};      ///< planner.local.disturbance_weight
+    double routeWeight{0.0}; ///< planner.global.disturbance_weight
     bool success{false};
     int goalsReached{0};
     int goalsTotal{0};
@@ -118,12 +119,14 @@ struct DisturbanceRow
 };
 
 /**
- * @brief The nmpc local planner with each of @p weights as its disturbance weight, on the same
- *        scenarios: the files (a school of the contract's defaults added where they have none)
- *        and @p randomCount generated sea scenarios with fish (seeds from @p randomSeed);
- *        deterministic, in this process.
+ * @brief The nmpc local planner with each of @p weights as its disturbance weight, and the
+ *        global route with the same element of @p routeWeights (empty: 0 for all; else as many
+ *        as @p weights, or std::invalid_argument), on the same scenarios: the files (a school of
+ *        the contract's defaults added where they have none) and @p randomCount generated sea
+ *        scenarios with fish (seeds from @p randomSeed); deterministic, in this process.
  */
 std::vector<DisturbanceRow> runDisturbanceBenchmark(const std::vector<double> &weights,
+                                                    const std::vector<double> &routeWeights,
                                                     const std::vector<std::string> &scenarioFiles, int randomCount,
                                                     std::uint64_t randomSeed,
                                                     const std::function<void(const DisturbanceRow &)> &progress = {});

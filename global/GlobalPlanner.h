@@ -67,6 +67,12 @@ struct PlanRequest
     /** The vehicle's climb limit (rad from the horizontal): the sampling planners keep every
         segment within it; a given route ("waypoints") is flown as given. */
     std::optional<double> maxClimbAngle;
+    /** A cost per metre of route on top of its length, where the route passes (>= 0; e.g. the
+        fish a route would disturb, planner.global.disturbance_weight): the planners that optimise
+        minimise the integral of 1 + costPerMetre along the route instead of its length, and a free
+        straight line is taken only where it costs nothing extra (the OMPL adapter; planners that
+        follow a given route, and Python planners, ignore it). Unset: the length alone. */
+    std::function<double(const Vec3 &)> costPerMetre;
 
     /** @brief Empty when the request is well formed, else what is wrong. */
     std::string validate() const;

@@ -9,6 +9,7 @@
 #include <ompl/base/ProblemDefinition.h>
 #include <ompl/base/ScopedState.h>
 #include <ompl/base/objectives/PathLengthOptimizationObjective.h>
+#include <ompl/base/objectives/StateCostIntegralObjective.h>
 #include <ompl/geometric/PathGeometric.h>
 #include <ompl/geometric/PathSimplifier.h>
 
@@ -194,8 +195,71 @@ bool everySegmentFree(const std::vector<Vec3> &points, const PlanningClearance &
     return true;
 }
 
-/// Shortens and smooths @p path; every change goes through the exact motion validator.
-/// Start, goal (within kGoalThreshold) and the path-length objective; its cost threshold is
+/**
+ * The route's cost with PlanRequest::costPerMetre: the integral of 1 + costPerMetre along the
+ * route, OMPL's state-cost integral (trapezoids at the state space's segment resolution). Never
+ * below the length, so the length is an admissible heuristic.
+ */
+class RouteCostObjective final : public ob::StateCostIntegralObjective
+{
+public:
+    RouteCostObjective(const ob::SpaceInformationPtr &si, std::function<double(const Vec3 &)> costPerMetre)
+      : ob::StateCostIntegralObjective(si, true)
+      , costPerMetre_(std::move(costPerMetre))
+    {
+        description_ = "route length plus PlanRequest::costPerMetre";
+    }
+
+    ob::Cost stateCost(const ob::State *s) const override
+    {
+        const double extra = costPerMetre_(toVec3(s));
+        return ob::Cost(1.0 + (std::isfinite(extra) && extra > 0.0 ? extra : 0.0));
+    }
+
+    ob::Cost motionCostHeuristic(const ob::State *s1, const ob::State *s2) const override
+    {
+        return ob::Cost(si_->distance(s1, s2));
+    }
+
+private:
+    std::function<double(const Vec3 &)> costPerMetre_;
+};
+
+/// The request's objective: the length, or the length and the cost per metre.
+ob::OptimizationObjectivePtr objectiveFor(const ob::SpaceInformationPtr &si, const PlanRequest &request)
+{
+    if (request.costPerMetre)
+        return std::make_shared<RouteCostObjective>(si, request.costPerMetre);
+    return std::make_shared<ob::PathLengthOptimizationObjective>(si);
+}
+
+/// The request's objective along @p points.
+double routeCost(const ob::SpaceInformationPtr &si, const ob::OptimizationObjective &objective,
+                 const std::vector<Vec3> &points)
+{
+    ob::ScopedState<> a(si->getStateSpace()), b(si->getStateSpace());
+    double cost = 0.0;
+    for (std::size_t i = 0; i + 1 < points.size(); ++i)
+    {
+        setState(a.get(), points[i]);
+        setState(b.get(), points[i + 1]);
+        cost += objective.motionCost(a.get(), b.get()).value();
+    }
+    return cost;
+}
+
+/// Whether @p costPerMetre adds nothing along the segment a-b (sampled at a tenth of @p step).
+bool costsNothingExtra(const std::function<double(const Vec3 &)> &costPerMetre, const Vec3 &a, const Vec3 &b,
+                       double step)
+{
+    const int n = std::max(1, static_cast<int>(std::ceil((b - a).norm() / (0.1 * step))));
+    for (int i = 0; i <= n; ++i)
+        if (costPerMetre(a + (b - a) * (static_cast<double>(i) / n)) > 0.0)
+            return false;
+    return true;
+}
+
+/// Start, goal (within kGoalThreshold) and the request's objective; its cost threshold is
 /// the request's, or any cost for a planner that does not optimise (its first solution).
 ob::ProblemDefinitionPtr problemFor(const ob::SpaceInformationPtr &si, const PlanRequest &request, bool optimizing)
 {
@@ -205,7 +269,7 @@ ob::ProblemDefinitionPtr problemFor(const ob::SpaceInformationPtr &si, const Pla
     setState(start.get(), request.start);
     setState(goal.get(), request.goal);
     pdef->setStartAndGoalStates(start, goal, kGoalThreshold);
-    auto objective = std::make_shared<ob::PathLengthOptimizationObjective>(si);
+    const ob::OptimizationObjectivePtr objective = objectiveFor(si, request);
     if (request.costThreshold)
         objective->setCostThreshold(ob::Cost(*request.costThreshold));
     else if (!optimizing)
@@ -322,15 +386,21 @@ std::optional<std::pair<PlanStatus, std::string>> unsolved(const ob::PlannerStat
     }
 }
 
-og::PathGeometric simplifyPath(const ob::SpaceInformationPtr &si, const og::PathGeometric &path, bool smooth)
+/// Shortens and smooths @p path; every change goes through the exact motion validator. Under a
+/// cost per metre (@p objective not the length) only OMPL's cost-aware shortcuts are used:
+/// reduceVertices() keeps any valid shortcut, however much it costs.
+og::PathGeometric simplifyPath(const ob::SpaceInformationPtr &si, const og::PathGeometric &path, bool smooth,
+                               const ob::OptimizationObjectivePtr &objective, bool lengthOnly)
 {
     og::PathGeometric work(path);
-    og::PathSimplifier simplifier(si);
-    simplifier.reduceVertices(work);
+    og::PathSimplifier simplifier(si, ob::GoalPtr(), objective);
+    if (lengthOnly)
+        simplifier.reduceVertices(work);
     for (int round = 0; round < kShortcutRounds && simplifier.shortcutPath(work); ++round)
     {
     }
-    simplifier.reduceVertices(work);
+    if (lengthOnly)
+        simplifier.reduceVertices(work);
     simplifier.collapseCloseVertices(work);
     if (smooth)
         simplifier.smoothBSpline(work, kSmoothingSteps, work.length() / 100.0);
@@ -338,16 +408,19 @@ og::PathGeometric simplifyPath(const ob::SpaceInformationPtr &si, const og::Path
 }
 
 /// The solution's points, simplified (and smoothed) when the options ask and the result still
-/// runs between the same ends through free segments; @p kept says whether it was used.
+/// runs between the same ends through free segments, at no more cost under a cost per metre;
+/// @p kept says whether it was used.
 std::vector<Vec3> simplified(const ob::SpaceInformationPtr &si, const og::PathGeometric &solution,
-                             const PlanningClearance &rule, const OmplPlannerOptions &options, bool &kept)
+                             const PlanningClearance &rule, const OmplPlannerOptions &options,
+                             const ob::OptimizationObjectivePtr &objective, bool lengthOnly, bool &kept)
 {
     std::vector<Vec3> points = toPoints(solution);
     if (!options.simplify || solution.getStateCount() <= 2)
         return points;
-    std::vector<Vec3> shorter = toPoints(simplifyPath(si, solution, options.smooth));
+    std::vector<Vec3> shorter = toPoints(simplifyPath(si, solution, options.smooth, objective, lengthOnly));
     if (shorter.size() >= 2 && shorter.front() == points.front() && shorter.back() == points.back() &&
-        everySegmentFree(shorter, rule))
+        everySegmentFree(shorter, rule) &&
+        (lengthOnly || routeCost(si, *objective, shorter) <= routeCost(si, *objective, points)))
     {
         kept = true;
         return shorter;
@@ -435,7 +508,9 @@ PlanResult OmplPlanner::solve(const PlanRequest &request, const StopCondition &s
 
     // A free straight segment is the shortest path: no need to sample for it.
     const bool startIsGoal = request.start == request.goal;
-    if (startIsGoal || (options_.tryStraightLine && rule.segmentIsFree(request.start, request.goal)))
+    if (startIsGoal ||
+        (options_.tryStraightLine && rule.segmentIsFree(request.start, request.goal) &&
+         (!request.costPerMetre || costsNothingExtra(request.costPerMetre, request.start, request.goal, request.step))))
     {
         statistics_.stopReason = "straight line";
         statistics_.rawCost = (request.goal - request.start).norm();
@@ -529,7 +604,8 @@ PlanResult OmplPlanner::solve(const PlanRequest &request, const StopCondition &s
         }
 
         const Clock::time_point simplifyStarted = Clock::now();
-        std::vector<Vec3> points = simplified(si, *solution, rule, options_, statistics_.simplificationKept);
+        std::vector<Vec3> points = simplified(si, *solution, rule, options_, pdef->getOptimizationObjective(),
+                                              !request.costPerMetre, statistics_.simplificationKept);
         PlanRequest checkedAs = request;
         if (exact)
             points.back() = request.goal; // within kGoalThreshold of it
@@ -541,7 +617,8 @@ PlanResult OmplPlanner::solve(const PlanRequest &request, const StopCondition &s
 
         std::string message = std::string(exact ? "exact solution" : "approximate solution") + ", " +
                               formatNumber(pathLength(waypoints)) + " m in " + std::to_string(waypoints.size()) +
-                              " waypoints; first solution " + formatNumber(*statistics_.firstCost) + " m after " +
+                              " waypoints; first solution " + formatNumber(*statistics_.firstCost) +
+                              (request.costPerMetre ? " (cost)" : " m") + " after " +
                               formatNumber(*statistics_.firstSolutionS) + " s, OMPL's best " +
                               formatNumber(*statistics_.rawCost) + " m";
         if (!exact)

@@ -38,6 +38,11 @@ struct GlobalPlannerSpec
     double timeLimitS{global::PlanRequest{}.timeLimitS};  ///< planning time per leg
     std::uint64_t seed{global::PlanRequest{}.seed};       ///< seed of the sampling planners
     double clearance{global::PlanRequest{}.clearance};    ///< extra clearance beyond the vehicle radius
+    /** `disturbance_weight` (issue 16, auvplan extension, >= 0): seconds of route a vehicle may
+        give for each fish-second of disturbance it avoids; the route's cost is its length plus this
+        weight times the fish expected within the reaction distance along it (fish::RingDensity).
+        none = 0 (the length alone). */
+    std::optional<double> disturbanceWeight;
     PlannerOptions options; ///< `planner.global.options`: the planner's own (OmplPlannerOptions::read)
 };
 

@@ -850,7 +850,8 @@ private:
         if (const Node g = node["global"]; g.IsDefined())
         {
             const int gLine = Checker::keyLine(node, "global", line);
-            if (check_.map(g, "planner.global", gLine, {"algorithm", "time_limit_s", "seed", "clearance", "options"}))
+            if (check_.map(g, "planner.global", gLine,
+                           {"algorithm", "time_limit_s", "seed", "clearance", "disturbance_weight", "options"}))
             {
                 if (const Node n = g["algorithm"]; n.IsDefined())
                 {
@@ -877,6 +878,9 @@ private:
                 if (const Node n = g["clearance"]; n.IsDefined())
                     planner.global.clearance = check_.number(n, "planner.global.clearance", gLine, Rule::NonNegative)
                                                    .value_or(planner.global.clearance);
+                if (const Node n = g["disturbance_weight"]; n.IsDefined())
+                    planner.global.disturbanceWeight =
+                        check_.number(n, "planner.global.disturbance_weight", gLine, Rule::NonNegative);
                 if (const Node n = g["options"]; n.IsDefined())
                     planner.global.options = parsePlannerOptions(
                         n, Checker::keyLine(g, "options", gLine), "planner.global.options",

@@ -151,6 +151,8 @@ void writePlanner(Writer &w, const PlannerSpec &planner)
     w.entry("time_limit_s", planner.global.timeLimitS);
     out << YAML::Key << "seed" << YAML::Value << std::to_string(planner.global.seed);
     w.entry("clearance", planner.global.clearance);
+    if (planner.global.disturbanceWeight)
+        w.entry("disturbance_weight", *planner.global.disturbanceWeight);
     w.options(planner.global.options);
     out << YAML::EndMap;
     out << YAML::Key << "local" << YAML::Value << YAML::Flow << YAML::BeginMap;

@@ -1,5 +1,6 @@
 #include "sim/Mission.h"
 
+#include "fish/Ring.h"
 #include "local/ActivePerception.h"
 #include "local/PlanCheck.h"
 #include "planners/Planners.h"
@@ -590,7 +591,31 @@ private:
         if (options_.deterministic)
             r.iterationLimit = kDeterministicGlobalIterations;
         r.seed = result_.seed + 7919u * v.index + 104729u * static_cast<std::uint64_t>(v.outcome.globalReplans);
+        if (const double weight = scenario_.planner.global.disturbanceWeight.value_or(0.0);
+            school_ && weight > 0.0 && world_.cage())
+        {
+            const auto ring = fishRing(v);
+            r.costPerMetre = [ring, weight](const Vec3 &p) { return weight * ring->within(p); };
+        }
         return r;
+    }
+
+    /// Where @p v expects the school it perceives to pass (fish::RingDensity): the fish within
+    /// its sensors' range of where it believes it is (all without `sensors`), round the cage's
+    /// axis, within the reaction distance (what the disturbance metric counts).
+    std::shared_ptr<const fish::RingDensity> fishRing(const VehicleRun &v) const
+    {
+        const environment::Cage &cage = *world_.cage();
+        std::vector<Vec3> seen;
+        std::optional<fish::Viewpoint> from;
+        if (scenario_.sensors)
+            from = fish::Viewpoint{v.believed, scenario_.sensors->range};
+        for (const Vec3 &p : school_->positions())
+            if (!from || (p - v.believed).norm() <= from->range)
+                seen.push_back(p);
+        const double reach = scenario_.fish->reactionDistance;
+        return std::make_shared<const fish::RingDensity>(seen, Vec3(cage.center.x(), cage.center.y(), 0.0), cage.radius,
+                                                         cage.depth, reach, from);
     }
 
     /// Plans start -> via -> target, retrying without the extra clearance when the ends are

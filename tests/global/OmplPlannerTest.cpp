@@ -423,6 +423,54 @@ TEST(OmplRequestTest, AFreeStraightLineIsReturnedWithoutSampling)
     EXPECT_EQ(stay.length, 0.0);
 }
 
+TEST(OmplRequestTest, ACostPerMetreTakesTheRouteRoundWhereItIsDear)
+{
+    // The straight line from (2, 10, 5) to (18, 10, 5) is free, but crosses a slab (8 <= x <= 12,
+    // |y - 10| < 3) where each metre costs 50 more. RRT* under the cost goes round it: what it
+    // returns costs less than the straight line, and keeps (nearly) out of the slab.
+    const auto planner = makeOmplPlanner("RRTstar", test::emptyWorld());
+    PlanRequest request;
+    request.start = {2, 10, 5};
+    request.goal = {18, 10, 5};
+    request.timeLimitS = 60.0;
+    request.iterationLimit = 20000;
+    const auto inSlab = [](const Vec3 &p) { return p.x() >= 8.0 && p.x() <= 12.0 && std::abs(p.y() - 10.0) < 3.0; };
+    request.costPerMetre = [&inSlab](const Vec3 &p) { return inSlab(p) ? 50.0 : 0.0; };
+    const auto cost = [&](const std::vector<Vec3> &points, double *inside)
+    {
+        double c = 0.0;
+        *inside = 0.0;
+        for (std::size_t i = 0; i + 1 < points.size(); ++i)
+            for (int k = 0; k < 1000; ++k)
+            {
+                const Vec3 p = points[i] + (points[i + 1] - points[i]) * ((k + 0.5) / 1000.0);
+                const double ds = (points[i + 1] - points[i]).norm() / 1000.0;
+                c += ds * (1.0 + request.costPerMetre(p));
+                *inside += inSlab(p) ? ds : 0.0;
+            }
+        return c;
+    };
+    const PlanResult round = planner->plan(request);
+    test::expectFlyable(*planner->world(), request, round, "round the slab");
+    EXPECT_NE(planner->lastStatistics().stopReason, "straight line");
+    double inside = 0.0;
+    const double roundCost = cost(round.waypoints, &inside);
+    double straightInside = 0.0;
+    const double straightCost = cost({request.start, request.goal}, &straightInside);
+    EXPECT_NEAR(straightCost, 16.0 + 50.0 * 4.0, 1.0);
+    EXPECT_LT(roundCost, 0.25 * straightCost);
+    EXPECT_LT(inside, 0.2); // m of the route in the slab
+    EXPECT_GT(round.length, 16.5);
+
+    // Without the cost, or with one that costs nothing along the line: the straight line.
+    request.costPerMetre = {};
+    EXPECT_DOUBLE_EQ(planner->plan(request).length, 16.0);
+    EXPECT_EQ(planner->lastStatistics().stopReason, "straight line");
+    request.costPerMetre = [](const Vec3 &p) { return p.z() > 8.0 ? 50.0 : 0.0; };
+    EXPECT_DOUBLE_EQ(planner->plan(request).length, 16.0);
+    EXPECT_EQ(planner->lastStatistics().stopReason, "straight line");
+}
+
 TEST(OmplRequestTest, ACostThresholdEndsPlanningOnceMet)
 {
     const auto world = test::loadScenario("case1_cluttered").world;

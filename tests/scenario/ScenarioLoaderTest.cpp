@@ -842,6 +842,24 @@ TEST(ScenarioLoader, TheDisturbanceWeightLoadsDefaultsWithFishAndRoundTrips)
     expectSingleError(negative, lineOf(negative, "disturbance_weight"), "planner.local.disturbance_weight", "");
 }
 
+TEST(ScenarioLoader, TheRouteDisturbanceWeightLoadsRoundTripsAndRefusesANegativeOne)
+{
+    const std::string cage = "  cage: {center: [15, 0], radius: 30, depth: 10}\n  fish: {reaction_distance: 2.5}\n";
+    const std::string fishText = with("  points_of_interest:", cage + "  points_of_interest:");
+    const LoadResult plain = loadScenarioText(fishText, "x.yaml");
+    ASSERT_TRUE(plain.ok()) << plain.errorText();
+    EXPECT_FALSE(plain.scenario->planner.global.disturbanceWeight.has_value());
+    const std::string given = with("seed: 1}", "seed: 1, disturbance_weight: 0.25}", fishText);
+    const LoadResult r = loadScenarioText(given, "x.yaml");
+    ASSERT_TRUE(r.ok()) << r.errorText();
+    EXPECT_DOUBLE_EQ(*r.scenario->planner.global.disturbanceWeight, 0.25);
+    const LoadResult again = loadScenarioText(writeScenarioText(*r.scenario), "again.yaml");
+    ASSERT_TRUE(again.ok()) << again.errorText();
+    EXPECT_DOUBLE_EQ(*again.scenario->planner.global.disturbanceWeight, 0.25);
+    const std::string negative = with("disturbance_weight: 0.25", "disturbance_weight: -1", given);
+    expectSingleError(negative, lineOf(negative, "disturbance_weight"), "planner.global.disturbance_weight", "");
+}
+
 TEST(ScenarioLoader, TheNlpSolverDefaultsToFastLoadsIpoptRoundTripsAndRefusesOthers)
 {
     const LoadResult plain = loadScenarioText(kValid, "x.yaml");

@@ -95,3 +95,89 @@ TEST(Fish, SnapshotsEverySecondOfEveryStrideThFish)
     EXPECT_EQ(r.fish->withinReaction.size(), r.fish->snapshots.size());
 }
 } // namespace auvplan::mission
+
+namespace auvplan::mission
+{
+namespace
+{
+/// A leg from above the school's band to below it, a quarter of the way round the cage: the
+/// straight line runs through the ring (1,500 fish, 4 to 9 m deep, circling 4.5-10 m from the
+/// axis).
+std::string throughTheRing(double routeWeight)
+{
+    return R"(format: auvplan-scenario/1
+name: fish_route
+vehicle: {radius: 0.4, speed: 0.5}
+planner:
+  global: {algorithm: RRTstar, seed: 4, disturbance_weight: )" +
+           std::to_string(routeWeight) + R"(}
+  local: {disturbance_weight: 0}
+world:
+  bounds: {min: [-11, -11, 0], max: [11, 11, 20]}
+  cage: {center: [0, 0], radius: 10, depth: 20, net_clearance: 0.5}
+  fish: {count: 1500, body_length: 0.5, speed_bl_s: 0.6, depth: [4, 9], reaction_distance: 2.0}
+vehicles:
+  - name: auv
+    start: [-7, 0, 1]
+    goals: [[0, -7, 15]]
+limits: {time_s: 200}
+)";
+}
+
+/// m of @p path inside the school's ring (4.5-10 m from the axis, 2-11 m deep: its band and
+/// the reaction distance round it).
+double inTheRing(const std::vector<Vec3> &path)
+{
+    double inside = 0.0;
+    for (std::size_t i = 0; i + 1 < path.size(); ++i)
+        for (int k = 0; k < 50; ++k)
+        {
+            const Vec3 p = path[i] + (path[i + 1] - path[i]) * ((k + 0.5) / 50.0);
+            const double r = std::hypot(p.x(), p.y());
+            if (r >= 4.5 && p.z() >= 2.0 && p.z() <= 11.0)
+                inside += (path[i + 1] - path[i]).norm() / 50.0;
+        }
+    return inside;
+}
+} // namespace
+
+TEST(Fish, ARouteDisturbanceWeightTakesTheLegRoundTheSchoolsRing)
+{
+    // Without the weight the global path is the straight line through the ring (11 m of it
+    // inside); with it, the route goes in towards the axis, where salmon do not swim, to pass the
+    // band (the school the vehicle sees at the start, spread round the axis: fish::RingDensity):
+    // 20.0 m instead of 16.6, none of it inside (measured at this commit).
+    const auto fly = [](double weight)
+    {
+        const LoadResult loaded = loadScenarioText(throughTheRing(weight), "route.yaml");
+        EXPECT_TRUE(loaded.ok()) << loaded.errorText();
+        MissionOptions options;
+        options.deterministic = true;
+        options.seed = 5;
+        return runMission(*loaded.scenario, options);
+    };
+    const MissionResult straight = fly(0.0), round = fly(2.0);
+    for (const MissionResult *r : {&straight, &round})
+    {
+        ASSERT_EQ(r->vehicles.size(), 1u);
+        EXPECT_TRUE(r->success) << r->failure;
+        ASSERT_FALSE(r->vehicles[0].globalPlans.empty());
+    }
+    const std::vector<Vec3> &direct = straight.vehicles[0].globalPlans.front().result.waypoints;
+    const std::vector<Vec3> &avoiding = round.vehicles[0].globalPlans.front().result.waypoints;
+    EXPECT_GT(inTheRing(direct), 5.0);
+    EXPECT_LT(inTheRing(avoiding), 0.35 * inTheRing(direct));
+    EXPECT_LT(environment::pathLength(avoiding), 2.0 * environment::pathLength(direct));
+    // What the vehicle really flew keeps out of the ring too (the NMPC rounds the route's corners).
+    const auto flown = [](const MissionResult &r)
+    {
+        std::vector<Vec3> path;
+        for (const TrajectorySample &s : r.vehicles[0].trajectory)
+            path.push_back(s.position);
+        return path;
+    };
+    EXPECT_LT(inTheRing(flown(round)), 0.35 * inTheRing(flown(straight)));
+    EXPECT_TRUE(round.vehicles[0].globalPlans.front().request.costPerMetre);
+    EXPECT_FALSE(straight.vehicles[0].globalPlans.front().request.costPerMetre);
+}
+} // namespace auvplan::mission
