@@ -135,9 +135,10 @@ void addCampaignCommand(CLI::App &app, int &exitCode)
         ->check(CLI::IsMember({"fast", "ipopt"}));
     command
         ->add_option("--prediction", o.prediction,
-                     "With --sea: how the planners predict moving obstacles, planner.prediction (default: as drawn, "
-                     "constant_velocity with sensors; coordinated_turn: tracks that estimate a rate of turn)")
-        ->check(CLI::IsMember({"constant_velocity", "coordinated_turn"}));
+                     "With --sea: how the planners predict moving obstacles, planner.prediction (default: "
+                     "coordinated_turn, tracks that estimate a rate of turn; constant_velocity; drawn: as the "
+                     "generator draws it without --sea)")
+        ->check(CLI::IsMember({"constant_velocity", "coordinated_turn", "drawn"}));
     command->add_flag("--quiet", o.quiet, "No progress and no report");
     CLI::App *merge = command->add_subcommand("merge", "Combine the directories of campaign shards into one");
     merge->add_option("DIRS", args->mergeDirs, "Campaign directories (one per shard)")->required();

@@ -234,6 +234,32 @@ TEST(ScenarioGenerator, FishComeFromTheirOwnStreamInsideTheCage)
     }
 }
 
+TEST(ScenarioGenerator, SeaScenariosPredictWithCoordinatedTurnsUnlessAskedOtherwise)
+{
+    // The sea's planners track schools with a rate of turn (docs/benchmarks.md section 7); the
+    // rest of the scenario is the seed's, and without --sea the prediction is drawn as before.
+    GeneratorOptions sea;
+    sea.sea.enabled = true;
+    GeneratorOptions drawn = sea;
+    drawn.sea.prediction.reset();
+    GeneratorOptions plain;
+    int known = 0;
+    for (std::uint64_t seed = 1; seed <= 20; ++seed)
+    {
+        SCOPED_TRACE(seed);
+        const GeneratedScenario s = generateScenario(seed, sea);
+        const GeneratedScenario d = generateScenario(seed, drawn);
+        const GeneratedScenario p = generateScenario(seed, plain);
+        EXPECT_EQ(s.scenario.planner.prediction, Prediction::CoordinatedTurn);
+        EXPECT_EQ(d.scenario.planner.prediction, p.scenario.planner.prediction);
+        EXPECT_NE(d.scenario.planner.prediction, Prediction::CoordinatedTurn);
+        known += p.scenario.planner.prediction == Prediction::KnownMotion;
+        EXPECT_EQ(s.scenario.vehicles.front().goals, d.scenario.vehicles.front().goals);
+        EXPECT_EQ(reload(s.scenario).planner.prediction, Prediction::CoordinatedTurn);
+    }
+    EXPECT_GT(known, 0); // drawn: known_motion now and then
+}
+
 TEST(ScenarioGenerator, ANetIsWeightedForItsSiteAndStartsAndGoalsKeepToItsEnvelope)
 {
     GeneratorOptions options;
