@@ -74,12 +74,33 @@ RingDensity::RingDensity(const std::vector<Vec3> &seen, const Vec3 &axisXY, doub
                 grid_[static_cast<std::size_t>(i + nr_ * j)] +=
                     sum.second * shareWithin(i * cell, j * cell, ringR, ringZ, reach);
     }
+    int iLo = nr_, jLo = nz_, jHi = -1;
+    for (int j = 0; j < nz_; ++j)
+        for (int i = 0; i < nr_; ++i)
+            if (grid_[static_cast<std::size_t>(i + nr_ * j)] > 0.0)
+            {
+                iLo = std::min(iLo, i);
+                jLo = std::min(jLo, j);
+                jHi = std::max(jHi, j);
+            }
+    if (jHi >= 0) // a node's neighbours (one cell) read it bilinearly
+    {
+        zLo_ = (jLo - 1) * cell;
+        zHi_ = (jHi + 1) * cell;
+        const double rLo = std::max(0.0, (iLo - 1) * cell);
+        rLo2_ = rLo * rLo;
+    }
 }
 
 double RingDensity::within(const Vec3 &p) const
 {
-    const double r = std::hypot(p.x() - axis_.x(), p.y() - axis_.y());
-    if (!(r <= radius_) || !(p.z() >= 0.0 && p.z() <= depth_))
+    if (!(p.z() > zLo_ && p.z() < zHi_ && p.z() >= 0.0 && p.z() <= depth_))
+        return 0.0;
+    const double dx = p.x() - axis_.x(), dy = p.y() - axis_.y(), r2 = dx * dx + dy * dy;
+    if (!(r2 > rLo2_))
+        return 0.0;
+    const double r = std::sqrt(r2);
+    if (!(r <= radius_))
         return 0.0;
     const double u = r / cell_, v = p.z() / cell_;
     const int i = std::min(nr_ - 2, static_cast<int>(u)), j = std::min(nz_ - 2, static_cast<int>(v));

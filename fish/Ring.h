@@ -72,6 +72,8 @@ private:
     int nr_, nz_;
     std::vector<double> grid_; ///< N_R at (i * cell, j * cell), i + nr_ * j
     double fish_{0.0};
+    /// Where the grid is not 0: depths [zLo_, zHi_], radii from rLo_ (a query outside is 0 at once).
+    double zLo_{1.0}, zHi_{-1.0}, rLo2_{0.0};
 };
 
 } // namespace auvplan::fish

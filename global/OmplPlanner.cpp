@@ -195,10 +195,15 @@ bool everySegmentFree(const std::vector<Vec3> &points, const PlanningClearance &
     return true;
 }
 
+/// Spacing (m) of the trapezoids that integrate PlanRequest::costPerMetre along a motion.
+constexpr double kCostSpacing = 0.5;
+
 /**
  * The route's cost with PlanRequest::costPerMetre: the integral of 1 + costPerMetre along the
- * route, OMPL's state-cost integral (trapezoids at the state space's segment resolution). Never
- * below the length, so the length is an admissible heuristic.
+ * route, OMPL's state-cost integral. A motion's integral is taken by trapezoids at most
+ * kCostSpacing long on the straight segment itself (no OMPL state is allocated or interpolated:
+ * RRT* asks it for every neighbour it considers, twice). Never below the length, so the length is
+ * an admissible heuristic.
  */
 class RouteCostObjective final : public ob::StateCostIntegralObjective
 {
@@ -210,10 +215,17 @@ public:
         description_ = "route length plus PlanRequest::costPerMetre";
     }
 
-    ob::Cost stateCost(const ob::State *s) const override
+    ob::Cost stateCost(const ob::State *s) const override { return ob::Cost(1.0 + extra(toVec3(s))); }
+
+    ob::Cost motionCost(const ob::State *s1, const ob::State *s2) const override
     {
-        const double extra = costPerMetre_(toVec3(s));
-        return ob::Cost(1.0 + (std::isfinite(extra) && extra > 0.0 ? extra : 0.0));
+        const Vec3 a = toVec3(s1), b = toVec3(s2);
+        const double length = (b - a).norm();
+        const int n = std::max(1, static_cast<int>(std::ceil(length / kCostSpacing)));
+        double sum = 0.5 * (extra(a) + extra(b));
+        for (int i = 1; i < n; ++i)
+            sum += extra(a + (b - a) * (static_cast<double>(i) / n));
+        return ob::Cost(length * (1.0 + sum / n));
     }
 
     ob::Cost motionCostHeuristic(const ob::State *s1, const ob::State *s2) const override
@@ -222,6 +234,12 @@ public:
     }
 
 private:
+    double extra(const Vec3 &p) const
+    {
+        const double e = costPerMetre_(p);
+        return std::isfinite(e) && e > 0.0 ? e : 0.0;
+    }
+
     std::function<double(const Vec3 &)> costPerMetre_;
 };
 

@@ -591,8 +591,9 @@ private:
         if (options_.deterministic)
             r.iterationLimit = kDeterministicGlobalIterations;
         r.seed = result_.seed + 7919u * v.index + 104729u * static_cast<std::uint64_t>(v.outcome.globalReplans);
+        // Fish that do not react (reaction distance 0) cannot be disturbed: nothing to avoid.
         if (const double weight = scenario_.planner.global.disturbanceWeight.value_or(0.0);
-            school_ && weight > 0.0 && world_.cage())
+            school_ && weight > 0.0 && world_.cage() && scenario_.fish->reactionDistance > 0.0)
         {
             const auto ring = fishRing(v);
             r.costPerMetre = [ring, weight](const Vec3 &p) { return weight * ring->within(p); };
