@@ -4,6 +4,7 @@
 #include <cmath>
 #include <map>
 #include <stdexcept>
+#include <string>
 #include <utility>
 
 namespace auvplan::fish
@@ -15,7 +16,14 @@ constexpr double kOnAxis = 1e-6;
 /// A fish whose circle is seen less than this share is weighted as if seen this much (bounds
 /// the weight of a fish glimpsed at the edge of the range).
 constexpr double kLeastShareSeen = 0.05;
+/// The most grid nodes a density may have (RingDensity::cellFor keeps within it).
+constexpr double kMostNodes = 4e6;
 } // namespace
+
+double RingDensity::cellFor(double radius, double depth, double finest)
+{
+    return std::max(finest, std::sqrt(radius * depth / (0.25 * kMostNodes)));
+}
 
 double RingDensity::shareWithin(double r, double z, double ringRadius, double ringDepth, double distance)
 {
@@ -39,6 +47,10 @@ RingDensity::RingDensity(const std::vector<Vec3> &seen, const Vec3 &axisXY, doub
         (from && (!positive(from->range) || !from->position.allFinite())))
         throw std::invalid_argument("RingDensity: the axis must be finite and the radius, depth, reach, cell and "
                                     "range finite and > 0");
+    if (radius / cell * (depth / cell) > kMostNodes)
+        throw std::invalid_argument("RingDensity: a grid of " + std::to_string(radius / cell) + " x " +
+                                    std::to_string(depth / cell) + " cells is too fine (cell " + std::to_string(cell) +
+                                    " m); at most " + std::to_string(kMostNodes) + " nodes");
     nr_ = static_cast<int>(std::ceil(radius / cell)) + 1;
     nz_ = static_cast<int>(std::ceil(depth / cell)) + 1;
     grid_.assign(static_cast<std::size_t>(nr_) * static_cast<std::size_t>(nz_), 0.0);
@@ -97,7 +109,7 @@ double RingDensity::within(const Vec3 &p) const
     if (!(p.z() > zLo_ && p.z() < zHi_ && p.z() >= 0.0 && p.z() <= depth_))
         return 0.0;
     const double dx = p.x() - axis_.x(), dy = p.y() - axis_.y(), r2 = dx * dx + dy * dy;
-    if (!(r2 > rLo2_))
+    if (r2 < rLo2_)
         return 0.0;
     const double r = std::sqrt(r2);
     if (!(r <= radius_))

@@ -50,7 +50,7 @@ public:
      *        @p axisXY, for points within @p radius of the axis and between depth 0 and
      *        @p depth, within @p reach of them; the fish seen from @p from (none: every fish
      *        was seen). @p cell is the grid's spacing. Throws std::invalid_argument on a
-     *        non-finite or non-positive size.
+     *        non-finite or non-positive size, or a grid of more than 4 million nodes (cellFor).
      */
     RingDensity(const std::vector<Vec3> &seen, const Vec3 &axisXY, double radius, double depth, double reach,
                 std::optional<Viewpoint> from = std::nullopt, double cell = 0.25);
@@ -61,6 +61,10 @@ public:
     /** @brief The fish the estimate stands for (the sum of the weights). */
     double fish() const { return fish_; }
     double reach() const { return reach_; }
+
+    /** @brief A grid spacing for a cage @p radius by @p depth: @p finest, or coarser where that
+     *         would make more than a million nodes (a quarter of what the constructor accepts). */
+    static double cellFor(double radius, double depth, double finest = 0.25);
 
     /** @brief The share of the horizontal circle (radius @p ringRadius round the axis, depth
      *         @p ringDepth) within @p distance of the point at @p r from the axis and depth @p z. */

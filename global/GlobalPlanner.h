@@ -57,8 +57,9 @@ struct PlanRequest
         machine's load cannot move it: deterministic runs stop on it (planners that count
         iterations, the OMPL adapter; others ignore it). */
     std::optional<std::size_t> iterationLimit;
-    /** Stop as soon as a path at most this long is found; unset: run to the time limit
-        (anytime planners) or to the first solution (single-query planners). */
+    /** Stop as soon as a path at most this long is found (with costPerMetre: a route of at most
+        this cost); unset: run to the time limit (anytime planners) or to the first solution
+        (single-query planners). */
     std::optional<double> costThreshold;
     /** Seed of every random choice; the same seed gives the same path. */
     std::uint64_t seed{1};
@@ -70,8 +71,10 @@ struct PlanRequest
     /** A cost per metre of route on top of its length, where the route passes (>= 0; e.g. the
         fish a route would disturb, planner.global.disturbance_weight): the planners that optimise
         minimise the integral of 1 + costPerMetre along the route instead of its length, and a free
-        straight line is taken only where it costs nothing extra (the OMPL adapter; planners that
-        follow a given route, and Python planners, ignore it). Unset: the length alone. */
+        straight line is taken at once only where it costs nothing extra, else when it costs no more
+        than the route found (the OMPL adapter; planners that follow a given route, and Python
+        planners, ignore it). NaN counts as 0 and +infinity as 1e9. Multi-threaded planners
+        (PRM*, SPARS) may call it from several threads at once. Unset: the length alone. */
     std::function<double(const Vec3 &)> costPerMetre;
 
     /** @brief Empty when the request is well formed, else what is wrong. */

@@ -197,6 +197,8 @@ bool everySegmentFree(const std::vector<Vec3> &points, const PlanningClearance &
 
 /// Spacing (m) of the trapezoids that integrate PlanRequest::costPerMetre along a motion.
 constexpr double kCostSpacing = 0.5;
+/// The largest cost per metre counted (+infinity, "keep out", counts as this: sums stay finite).
+constexpr double kMostCostPerMetre = 1e9;
 
 /**
  * The route's cost with PlanRequest::costPerMetre: the integral of 1 + costPerMetre along the
@@ -213,6 +215,7 @@ public:
       , costPerMetre_(std::move(costPerMetre))
     {
         description_ = "route length plus PlanRequest::costPerMetre";
+        setCostToGoHeuristic(ob::goalRegionCostToGo); // a lower bound: the cost is never below the length
     }
 
     ob::Cost stateCost(const ob::State *s) const override { return ob::Cost(1.0 + extra(toVec3(s))); }
@@ -237,7 +240,7 @@ private:
     double extra(const Vec3 &p) const
     {
         const double e = costPerMetre_(p);
-        return std::isfinite(e) && e > 0.0 ? e : 0.0;
+        return e > 0.0 ? std::min(e, kMostCostPerMetre) : 0.0; // NaN and <= 0: nothing; +inf: the most
     }
 
     std::function<double(const Vec3 &)> costPerMetre_;
@@ -271,9 +274,16 @@ bool costsNothingExtra(const std::function<double(const Vec3 &)> &costPerMetre, 
                        double step)
 {
     const int n = std::max(1, static_cast<int>(std::ceil((b - a).norm() / (0.1 * step))));
-    for (int i = 0; i <= n; ++i)
-        if (costPerMetre(a + (b - a) * (static_cast<double>(i) / n)) > 0.0)
-            return false;
+    try
+    {
+        for (int i = 0; i <= n; ++i)
+            if (costPerMetre(a + (b - a) * (static_cast<double>(i) / n)) > 0.0)
+                return false;
+    }
+    catch (const std::exception &)
+    {
+        return false; // planning then meets it again, inside solve()'s handler, and says so
+    }
     return true;
 }
 
@@ -524,11 +534,13 @@ PlanResult OmplPlanner::solve(const PlanRequest &request, const StopCondition &s
         return finish(status, std::move(message));
     };
 
-    // A free straight segment is the shortest path: no need to sample for it.
+    // A free straight segment is the shortest path: no need to sample for it. Under a cost per
+    // metre it is the answer at once only where that adds nothing; otherwise it is the answer
+    // when it costs no more than what the planner finds (below).
     const bool startIsGoal = request.start == request.goal;
-    if (startIsGoal ||
-        (options_.tryStraightLine && rule.segmentIsFree(request.start, request.goal) &&
-         (!request.costPerMetre || costsNothingExtra(request.costPerMetre, request.start, request.goal, request.step))))
+    const bool straightFree = options_.tryStraightLine && rule.segmentIsFree(request.start, request.goal);
+    if (startIsGoal || (straightFree && (!request.costPerMetre || costsNothingExtra(request.costPerMetre, request.start,
+                                                                                    request.goal, request.step))))
     {
         statistics_.stopReason = "straight line";
         statistics_.rawCost = (request.goal - request.start).norm();
@@ -629,6 +641,10 @@ PlanResult OmplPlanner::solve(const PlanRequest &request, const StopCondition &s
             points.back() = request.goal; // within kGoalThreshold of it
         else
             checkedAs.goal = points.back();
+        if (exact && straightFree &&
+            routeCost(si, *pdef->getOptimizationObjective(), {request.start, request.goal}) <=
+                routeCost(si, *pdef->getOptimizationObjective(), points))
+            points = {request.start, request.goal}; // e.g. a first-solution planner's detour
         std::vector<Vec3> waypoints =
             resample(points, request.step, [&rule](const Vec3 &a, const Vec3 &b) { return rule.segmentIsFree(a, b); });
         statistics_.simplifyTimeS = secondsSince(simplifyStarted);

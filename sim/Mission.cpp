@@ -616,7 +616,8 @@ private:
                 seen.push_back(p);
         const double reach = scenario_.fish->reactionDistance;
         return std::make_shared<const fish::RingDensity>(seen, Vec3(cage.center.x(), cage.center.y(), 0.0), cage.radius,
-                                                         cage.depth, reach, from);
+                                                         cage.depth, reach, from,
+                                                         fish::RingDensity::cellFor(cage.radius, cage.depth));
     }
 
     /// Plans start -> via -> target, retrying without the extra clearance when the ends are

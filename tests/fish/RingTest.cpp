@@ -54,7 +54,10 @@ TEST(RingDensity, FishEvenlyRoundTheAxisAreCountedAsTheyAre)
         EXPECT_NEAR(ring.within(p), counted, 0.08 * counted + 3.0) << offset.transpose();
         EXPECT_NEAR(fine.within(p), counted, 0.02 * counted + 3.0) << offset.transpose();
     }
-    EXPECT_DOUBLE_EQ(ring.within(kAxis + Vec3(0.5, 0.0, 1.0)), 0.0);  // near the axis, shallow
+    EXPECT_DOUBLE_EQ(ring.within(kAxis + Vec3(0.5, 0.0, 1.0)), 0.0); // near the axis, shallow
+    // On the axis itself, a ring within reach counts (all of it or none).
+    const std::vector<Vec3> small = circle(360, 1.5, 5.0);
+    EXPECT_NEAR(RingDensity(small, kAxis, 10.0, 12.0, 2.0).within(kAxis + Vec3(0.0, 0.0, 5.0)), 360.0, 1e-9);
     EXPECT_DOUBLE_EQ(ring.within(kAxis + Vec3(11.0, 0.0, 5.0)), 0.0); // outside the cage
     EXPECT_DOUBLE_EQ(ring.within(kAxis + Vec3(6.0, 0.0, -1.0)), 0.0); // above the surface
 }
@@ -98,6 +101,10 @@ TEST(RingDensity, RefusesSizesThatMakeNoGrid)
     EXPECT_THROW(RingDensity(fish, kAxis, 10.0, 10.0, -1.0), std::invalid_argument);
     EXPECT_THROW(RingDensity(fish, kAxis, 10.0, 10.0, 2.0, Viewpoint{kAxis, 0.0}), std::invalid_argument);
     EXPECT_THROW(RingDensity(fish, Vec3(NAN, 0.0, 0.0), 10.0, 10.0, 2.0), std::invalid_argument);
+    // A grid too fine to hold is refused, and cellFor keeps any cage within it.
+    EXPECT_THROW(RingDensity(fish, kAxis, 1e5, 1e3, 2.0), std::invalid_argument);
+    EXPECT_NO_THROW(RingDensity(fish, kAxis, 1e5, 1e3, 2.0, std::nullopt, RingDensity::cellFor(1e5, 1e3)));
+    EXPECT_DOUBLE_EQ(RingDensity::cellFor(25.0, 40.0), 0.25);
 }
 
 } // namespace

@@ -471,6 +471,29 @@ TEST(OmplRequestTest, ACostPerMetreTakesTheRouteRoundWhereItIsDear)
     EXPECT_EQ(planner->lastStatistics().stopReason, "straight line");
 }
 
+TEST(OmplRequestTest, UnderACostPerMetreAFreeStraightLineBeatsADearerDetour)
+{
+    // The same cost everywhere: the free straight line is the cheapest route. A first-solution
+    // planner's path, not simplified, is a detour; the straight line is returned instead. An
+    // infinite cost ("keep out") is counted as a large finite one, so costs still compare.
+    OmplPlannerOptions options;
+    options.simplify = false;
+    const auto planner = makeOmplPlanner("RRTConnect", test::emptyWorld(), options);
+    PlanRequest request;
+    request.start = {2, 10, 5};
+    request.goal = {18, 10, 5};
+    request.iterationLimit = 20000;
+    request.costPerMetre = [](const Vec3 &) { return 3.0; };
+    const PlanResult flat = planner->plan(request);
+    test::expectFlyable(*planner->world(), request, flat, "flat cost");
+    EXPECT_NE(planner->lastStatistics().stopReason, "straight line"); // it did plan
+    EXPECT_NEAR(flat.length, 16.0, 1e-9);
+    request.costPerMetre = [](const Vec3 &p) { return p.y() > 12.0 ? std::numeric_limits<double>::infinity() : 3.0; };
+    const PlanResult walled = planner->plan(request);
+    test::expectFlyable(*planner->world(), request, walled, "infinite beside");
+    EXPECT_NEAR(walled.length, 16.0, 1e-9);
+}
+
 TEST(OmplRequestTest, ACostThresholdEndsPlanningOnceMet)
 {
     const auto world = test::loadScenario("case1_cluttered").world;

@@ -151,6 +151,8 @@ TEST(Fish, ARouteDisturbanceWeightTakesTheLegRoundTheSchoolsRing)
     {
         const LoadResult loaded = loadScenarioText(throughTheRing(weight), "route.yaml");
         EXPECT_TRUE(loaded.ok()) << loaded.errorText();
+        if (!loaded.ok())
+            return MissionResult{}; // no vehicles: the checks below fail without a crash
         MissionOptions options;
         options.deterministic = true;
         options.seed = 5;
