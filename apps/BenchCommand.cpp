@@ -330,16 +330,18 @@ void addBenchCommand(CLI::App &app, int &exitCode)
             ->check(CLI::Range(0.0, 3.0));
         c->add_option("--horizon", args->horizon, "With --models: N for every scenario (default: the scenario's)")
             ->check(CLI::PositiveNumber);
-        c->add_option("--disturbance", args->disturbance,
-                      "Compare the NMPC's fish disturbance weights instead (planner.local.disturbance_weight, e.g. "
-                      "0,0.5): on the default mission with a school and --random sea scenarios with fish")
-            ->delimiter(',')
-            ->check(CLI::NonNegativeNumber);
+        CLI::Option *disturbance =
+            c->add_option("--disturbance", args->disturbance,
+                          "Compare the NMPC's fish disturbance weights instead (planner.local.disturbance_weight, e.g. "
+                          "0,0.5): on the default mission with a school and --random sea scenarios with fish")
+                ->delimiter(',')
+                ->check(CLI::NonNegativeNumber);
         c->add_option("--route-disturbance", args->routeDisturbance,
                       "With --disturbance: the global route's disturbance weight beside each of them "
                       "(planner.global.disturbance_weight, one each, e.g. 0,0,10; default 0)")
             ->delimiter(',')
-            ->check(CLI::NonNegativeNumber);
+            ->check(CLI::NonNegativeNumber)
+            ->needs(disturbance);
         c->callback([args = args, &exitCode] { exitCode = runLocalBench(*args); });
     }
     {

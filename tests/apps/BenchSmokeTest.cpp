@@ -177,6 +177,18 @@ TEST(BenchSmoke, LocalPlannersAreComparedOnTheSameMissions)
     }
 }
 
+// Route weights pair with the NMPC's disturbance weights, one each: anything else is refused
+// before a mission is flown.
+TEST(BenchSmoke, RouteDisturbanceWeightsAreRefusedUnlessOnePerDisturbanceWeight)
+{
+    const Outcome alone = runAuvplan("bench local --route-disturbance 1");
+    EXPECT_EQ(alone.status, 2) << alone.output;
+    EXPECT_NE(alone.output.find("--route-disturbance requires --disturbance"), std::string::npos) << alone.output;
+    const Outcome uneven = runAuvplan("bench local --disturbance 0,1 --route-disturbance 1");
+    EXPECT_EQ(uneven.status, 2) << uneven.output;
+    EXPECT_NE(uneven.output.find("1 weights for the 2 of --disturbance"), std::string::npos) << uneven.output;
+}
+
 // The planning models side by side on the default mission (in the sea): both fly it, the
 // summary has a row per model with its collisions and the dynamic model's cycle time.
 TEST(BenchSmoke, PlanningModelsAreComparedOnTheSameMission)
