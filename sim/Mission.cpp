@@ -612,7 +612,7 @@ private:
         if (scenario_.sensors)
             from = fish::Viewpoint{v.believed, scenario_.sensors->range};
         for (const Vec3 &p : school_->positions())
-            if (!from || (p - v.believed).norm() <= from->range)
+            if (perceives(v, p))
                 seen.push_back(p);
         const double reach = scenario_.fish->reactionDistance;
         return std::make_shared<const fish::RingDensity>(seen, Vec3(cage.center.x(), cage.center.y(), 0.0), cage.radius,
@@ -1023,15 +1023,20 @@ private:
         return request;
     }
 
-    /// The fish @p v perceives: those within its sensors' range of where it believes it is (all
-    /// without `sensors`), gathered by 1 m cell (their mean position and how many).
+    /// Whether @p v perceives a fish at @p p: within its sensors' range of where it believes it
+    /// is (every fish without `sensors`).
+    bool perceives(const VehicleRun &v, const Vec3 &p) const
+    {
+        return !scenario_.sensors || (p - v.believed).norm() <= scenario_.sensors->range;
+    }
+
+    /// The fish @p v perceives (perceives()), gathered by 1 m cell (their mean position and how many).
     std::vector<local::FishCell> perceivedFish(const VehicleRun &v) const
     {
-        const double range = scenario_.sensors ? scenario_.sensors->range : std::numeric_limits<double>::infinity();
         std::map<std::array<long, 3>, std::pair<Vec3, int>> cells;
         for (const Vec3 &p : school_->positions())
         {
-            if ((p - v.believed).norm() > range)
+            if (!perceives(v, p))
                 continue;
             const std::array<long, 3> key{std::lround(std::floor(p.x() / kFishCell)),
                                           std::lround(std::floor(p.y() / kFishCell)),
