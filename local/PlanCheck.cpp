@@ -252,7 +252,8 @@ std::optional<Path> evadePath(const environment::World &world, const LocalPlanRe
             }
         }
     };
-    // Within the limits first; only when no such direction is predicted safe, any.
+    // Within the limits first; only when no such direction is predicted clear over both windows
+    // (clear for the commit time and inside the threat after it is no escape), any.
     if (settings.maxTurnAngle || settings.maxClimbAngle)
     {
         std::vector<Vec3> withinLimits;
@@ -260,7 +261,7 @@ std::optional<Path> evadePath(const environment::World &world, const LocalPlanRe
             if (limitViolation({request.position, request.position + u}, request.heading, settings).empty())
                 withinLimits.push_back(u);
         choose(withinLimits);
-        if (best && bestScore[0] >= 0.0)
+        if (best && bestScore[0] >= 0.0 && bestScore[1] >= 0.0)
             return best;
     }
     choose(directions);

@@ -77,7 +77,8 @@ Vec3 clearanceGradient(const environment::World &world, const Vec3 &p, double ra
  * @brief A short straight motion away from predicted danger: the statically free
  *        direction (26 grid directions and the one straight away from the nearest threat)
  *        with the largest predicted clearance over the commit time, among those within the
- *        vehicle's turn and climb limits when any is (else among all: an emergency). Nothing
+ *        vehicle's turn and climb limits when any is predicted clear over both the commit time
+ *        and @p judgedS (else among all: an emergency). Nothing
  *        when no direction is statically free. Each direction u is flown at @p speedAlong(u)
  *        when given (the ground speed the vehicle makes that way in a current), else at
  *        settings.speed, for @p travelS seconds, and judged over @p judgedS seconds (holding at

@@ -689,6 +689,44 @@ TEST(NmpcPlanner, ASingleStepJustSteeperThanTheClimbLimitGoesRoundAnArc)
     }
 }
 
+// The within-limits stage of the evade accepts a direction only when it is predicted to keep
+// clear over the whole look-ahead, not only over the commit time: random_100398 of the sea
+// campaign flew, cycle after cycle, the only directions within its turn limit (upstream, at 0.2
+// m/s) that were clear for 2 s and 0.25-0.42 m inside a school 1.1 m/s fast within 4 s, until it
+// was caught; an emergency direction (downstream, up) kept 0.7 m.
+TEST(NmpcPlanner, AnEvadeWithinTheLimitsMustKeepClearOverItsWholeLookahead)
+{
+    const auto world = worldWith({});
+    LocalPlannerSettings s = testSettings();
+    s.maxTurnAngle = 0.63; // 36 degrees: of the grid, only straight on
+    s.maxClimbAngle = 0.7;
+    LocalPlanRequest request;
+    request.position = Vec3(10, 0, 5);
+    request.heading = Vec3(1, 0, 0);
+    MovingObstacleEstimate school;
+    school.radius = 0.8;
+    school.velocity = Vec3(-1.0, 0, 0); // head-on
+    // Met going straight on after three seconds: clear within the commit time, not within twice it.
+    const double closing = s.speed + 1.0;
+    school.position = Vec3(10.0 + s.vehicleRadius + school.radius + 1.5 * s.commitTime * closing, 0, 5);
+    request.movingObstacles = {school};
+    const double travel = 2.0 * s.commitTime;
+    const auto clearance = [&](const Vec3 &u, double over)
+    {
+        return predictedClearance(Path{request.position, request.position + s.speed * travel * u}, 0.0, s.speed,
+                                  request.movingObstacles, s.vehicleRadius, kPredictionTimeStep, over);
+    };
+    ASSERT_GE(clearance(Vec3(1, 0, 0), s.commitTime), 0.0);
+    ASSERT_LT(clearance(Vec3(1, 0, 0), travel), 0.0);
+
+    const std::optional<Path> aside = evadePath(*world, request, s);
+    ASSERT_TRUE(aside);
+    const Vec3 chosen = (aside->back() - aside->front()).normalized();
+    EXPECT_GT(angleBetween(*request.heading, chosen), *s.maxTurnAngle); // an emergency: out of the limit
+    EXPECT_GE(clearance(chosen, s.commitTime), s.movingObstacleMargin);
+    EXPECT_GE(clearance(chosen, travel), s.movingObstacleMargin);
+}
+
 // An emergency evade (no direction within the turn limit is predicted safe) takes, of the
 // directions predicted to keep the moving-obstacle margin, the one that turns least from the
 // heading, not the one that keeps furthest from the threat (straight back, 180 degrees: the
