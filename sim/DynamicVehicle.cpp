@@ -65,13 +65,11 @@ void DynamicVehicle::estimateCurrent(double t)
     if (!estimating_)
     {
         currentEstimate_ = measured;
-        estimateVariance_ = e.noise * e.noise;
         estimating_ = true;
         return;
     }
     const double k = 1.0 - std::exp(-period / e.timeConstantS);
     currentEstimate_ += k * (measured - currentEstimate_);
-    estimateVariance_ = (1.0 - k) * (1.0 - k) * estimateVariance_ + k * k * e.noise * e.noise;
 }
 
 void DynamicVehicle::step(double t, double dt, const Vec3 &navigationError)
@@ -96,17 +94,12 @@ void DynamicVehicle::step(double t, double dt, const Vec3 &navigationError)
             // horizontally: on top of the limit's share at 0.13 m/s it was a climb 1 degree
             // steeper than a 63 degree limit; with only the larger of the two, vehicles slowing
             // near a goal below or above them were left too steep under it to reach it (held-out
-            // sea seeds 100039, 100489, 100685 and 100842 lost a goal so). Less twice the standard
-            // error of the current estimate's vertical part: the controller flies the water
-            // velocity the command gives through the estimate, so its error is climb over ground
-            // (random_100962: the first ping 0.019 m/s off vertically made a descent 0.6 degree
-            // steeper than the limit while setting off).
+            // sea seeds 100039, 100489, 100685 and 100842 lost a goal so).
             constexpr double kStartingClimb = 0.02, kStartingSpeed = 0.05; // m/s
             const Vec3 ground = dynamics::bodyToNed(state_.eta(3), state_.eta(4), state_.eta(5)) * state_.nu.head<3>();
             const double horizontal = ground.head<2>().norm();
-            const double cap =
-                std::max(0.0, std::tan(*options_.maxClimbAngle) * horizontal - 2.0 * std::sqrt(estimateVariance_)) +
-                kStartingClimb * std::max(0.0, 1.0 - horizontal / kStartingSpeed);
+            const double cap = std::tan(*options_.maxClimbAngle) * horizontal +
+                               kStartingClimb * std::max(0.0, 1.0 - horizontal / kStartingSpeed);
             if (std::abs(command.velocity.z()) > cap)
                 command.velocity.z() = std::copysign(cap, command.velocity.z());
         }

@@ -90,9 +90,6 @@ private:
     Vec3 lastStep_{Vec3::Zero()};
     Vec3 currentEstimate_{Vec3::Zero()};
     bool estimating_{false}; ///< the first DVL ping has set the estimate
-    /// Variance of each component of the estimate's error from the water-track noise (m^2/s^2):
-    /// the noise's at the first ping, then what the first-order filter leaves of it.
-    double estimateVariance_{0.0};
     double time_{0.0};
     double nextPing_{0.0};
     double energy_{0.0};
