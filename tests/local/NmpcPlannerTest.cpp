@@ -689,6 +689,37 @@ TEST(NmpcPlanner, ASingleStepJustSteeperThanTheClimbLimitGoesRoundAnArc)
     }
 }
 
+namespace
+{
+/// Settings with a turn limit of 36 degrees (of the evade's grid, only straight on is within it)
+/// and a climb limit, for the evade tests.
+LocalPlannerSettings turnLimitedSettings()
+{
+    LocalPlannerSettings s = testSettings();
+    s.maxTurnAngle = 0.63;
+    s.maxClimbAngle = 0.7;
+    return s;
+}
+
+/// A vehicle at (10, 0, 5) heading along x.
+LocalPlanRequest headingAlongX()
+{
+    LocalPlanRequest request;
+    request.position = Vec3(10, 0, 5);
+    request.heading = Vec3(1, 0, 0);
+    return request;
+}
+
+/// The predicted clearance over @p over seconds of the evade's straight motion along @p u (flown
+/// at the cruise speed for twice the commit time), as evadePath judges it.
+double evadeClearance(const LocalPlanRequest &request, const LocalPlannerSettings &s, const Vec3 &u, double over)
+{
+    const double travel = 2.0 * s.commitTime;
+    return predictedClearance(Path{request.position, request.position + s.speed * travel * u}, 0.0, s.speed,
+                              request.movingObstacles, s.vehicleRadius, kPredictionTimeStep, over);
+}
+} // namespace
+
 // The within-limits stage of the evade accepts a direction only when it is predicted to keep
 // clear over the whole look-ahead, not only over the commit time: random_100398 of the sea
 // campaign flew, cycle after cycle, the only directions within its turn limit (upstream, at 0.2
@@ -697,12 +728,8 @@ TEST(NmpcPlanner, ASingleStepJustSteeperThanTheClimbLimitGoesRoundAnArc)
 TEST(NmpcPlanner, AnEvadeWithinTheLimitsMustKeepClearOverItsWholeLookahead)
 {
     const auto world = worldWith({});
-    LocalPlannerSettings s = testSettings();
-    s.maxTurnAngle = 0.63; // 36 degrees: of the grid, only straight on
-    s.maxClimbAngle = 0.7;
-    LocalPlanRequest request;
-    request.position = Vec3(10, 0, 5);
-    request.heading = Vec3(1, 0, 0);
+    const LocalPlannerSettings s = turnLimitedSettings();
+    LocalPlanRequest request = headingAlongX();
     MovingObstacleEstimate school;
     school.radius = 0.8;
     school.velocity = Vec3(-1.0, 0, 0); // head-on
@@ -711,11 +738,7 @@ TEST(NmpcPlanner, AnEvadeWithinTheLimitsMustKeepClearOverItsWholeLookahead)
     school.position = Vec3(10.0 + s.vehicleRadius + school.radius + 1.5 * s.commitTime * closing, 0, 5);
     request.movingObstacles = {school};
     const double travel = 2.0 * s.commitTime;
-    const auto clearance = [&](const Vec3 &u, double over)
-    {
-        return predictedClearance(Path{request.position, request.position + s.speed * travel * u}, 0.0, s.speed,
-                                  request.movingObstacles, s.vehicleRadius, kPredictionTimeStep, over);
-    };
+    const auto clearance = [&](const Vec3 &u, double over) { return evadeClearance(request, s, u, over); };
     ASSERT_GE(clearance(Vec3(1, 0, 0), s.commitTime), 0.0);
     ASSERT_LT(clearance(Vec3(1, 0, 0), travel), 0.0);
 
@@ -734,12 +757,8 @@ TEST(NmpcPlanner, AnEvadeWithinTheLimitsMustKeepClearOverItsWholeLookahead)
 TEST(NmpcPlanner, AnEmergencyEvadeTurnsNoMoreThanItMust)
 {
     const auto world = worldWith({});
-    LocalPlannerSettings s = testSettings();
-    s.maxTurnAngle = 0.63; // 36 degrees
-    s.maxClimbAngle = 0.7;
-    LocalPlanRequest request;
-    request.position = Vec3(10, 0, 5);
-    request.heading = Vec3(1, 0, 0);
+    const LocalPlannerSettings s = turnLimitedSettings();
+    LocalPlanRequest request = headingAlongX();
     MovingObstacleEstimate school;
     school.radius = 0.8;
     school.position = Vec3(12.5, 0, 5); // head-on, slower than the vehicle
@@ -749,11 +768,7 @@ TEST(NmpcPlanner, AnEmergencyEvadeTurnsNoMoreThanItMust)
     ASSERT_TRUE(aside);
     const Vec3 chosen = (aside->back() - aside->front()).normalized();
     const double travel = 2.0 * s.commitTime;
-    const auto clearance = [&](const Vec3 &u, double over)
-    {
-        return predictedClearance(Path{request.position, request.position + s.speed * travel * u}, 0.0, s.speed,
-                                  request.movingObstacles, s.vehicleRadius, kPredictionTimeStep, over);
-    };
+    const auto clearance = [&](const Vec3 &u, double over) { return evadeClearance(request, s, u, over); };
     // Nothing within the limit keeps clear: the straight line is the only grid direction there.
     EXPECT_LT(clearance(Vec3(1, 0, 0), s.commitTime), 0.0);
     EXPECT_GE(clearance(chosen, travel), s.movingObstacleMargin);
