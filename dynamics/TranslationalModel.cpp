@@ -1,6 +1,7 @@
 #include "dynamics/TranslationalModel.h"
 
 #include "dynamics/Actuators.h"
+#include "dynamics/RigidBodyDynamics.h"
 
 #include <algorithm>
 #include <sstream>
@@ -30,6 +31,8 @@ std::string TranslationalModel::validate() const
     if (fullyActuated)
         positive("maxVerticalForce", maxVerticalForce);
     positive("maxWaterSpeed", maxWaterSpeed);
+    if (turnRadius && !(std::isfinite(*turnRadius) && *turnRadius > 0.0))
+        why << "turnRadius must be finite and > 0; ";
     if (!std::isfinite(buoyancyMinusWeight))
         why << "buoyancyMinusWeight must be finite; ";
     std::string text = why.str();
@@ -58,6 +61,43 @@ TranslationalModel translationalModel(const VehicleParameters &p, std::optional<
     m.maxVerticalForce = m.fullyActuated ? actuators.maxForce(2) : actuators.maxForce(0);
     m.maxWaterSpeed = maxThrustSpeed ? *maxThrustSpeed : maxSurgeSpeed(p);
     return m;
+}
+
+std::optional<double> fullRudderTurningRadius(const VehicleParameters &p, double speed)
+{
+    if (p.fullyActuated() || !(speed > 0.0) || !(p.propeller.maxFinAngle > 0.0))
+        return std::nullopt;
+    const RigidBodyDynamics model(p);
+    const Actuators actuators(p);
+    constexpr double kStep = 0.01, kSeconds = 90.0, kAveraged = 10.0;
+    const double surgeMass = p.totalMass()(0, 0);
+    RigidBodyState s;
+    s.eta(2) = 10.0;
+    s.nu(0) = speed;
+    double radius = 0.0;
+    int samples = 0;
+    const int steps = static_cast<int>(kSeconds / kStep);
+    for (int k = 0; k < steps; ++k)
+    {
+        const double u = s.nu(0);
+        Vector6 demand = Vector6::Zero();
+        // Thrust: the drag at the speed asked for and a first-order loop (1/s) on the surge speed.
+        demand(0) = (p.linearDamping(0) + p.quadraticDamping(0, 0) * speed) * speed + surgeMass * (speed - u);
+        demand(4) = -p.totalMass()(4, 4) * (4.0 * s.eta(4) + 4.0 * s.nu(4)); // level (stern planes)
+        demand(5) = 1e6;                                                     // full rudder
+        const Actuation a = actuators.deliver(demand, s.nu);
+        s = model.step(s, a.force, Eigen::Vector3d::Zero(), kStep);
+        if (!s.eta.allFinite())
+            return std::nullopt;
+        if ((steps - k) * kStep <= kAveraged)
+        {
+            if (std::abs(s.nu(5)) < 1e-6)
+                return std::nullopt;
+            radius += s.nu.head<2>().norm() / std::abs(s.nu(5));
+            ++samples;
+        }
+    }
+    return samples > 0 ? std::optional<double>(radius / samples) : std::nullopt;
 }
 
 } // namespace auvplan::dynamics

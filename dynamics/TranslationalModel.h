@@ -53,6 +53,10 @@ struct TranslationalModel
     double maxHorizontalForce{0};  ///< Fh, N
     double maxVerticalForce{0};    ///< Fv, N (fully actuated)
     double maxWaterSpeed{0};       ///< m/s through the water it can hold
+    /** m, a finned vehicle: the tightest turn through the water a plan may ask of its fins
+        (mission::planningTurnRadius: its full-rudder turning circle with a margin); none: it
+        turns on the spot, or no limit. */
+    std::optional<double> turnRadius;
 
     static constexpr double kSmoothing = 0.01; ///< m/s, eps of the smoothed |.|
 
@@ -98,5 +102,16 @@ struct TranslationalModel
  */
 TranslationalModel translationalModel(const VehicleParameters &parameters,
                                       std::optional<double> maxThrustSpeed = std::nullopt);
+
+/**
+ * @brief The radius (m) of the steady turn of a finned vehicle at full rudder, @p speed
+ *        through the water: its 6-DOF model flown open loop from straight and level flight for
+ *        90 s, the propeller holding the speed, the stern planes holding it level, the radius
+ *        the ground speed over the yaw rate of the last 10 s. Fin forces and the hull's damping
+ *        and lift all grow with u^2, so the radius barely depends on the speed (the REMUS 100:
+ *        4.2 m at 0.8 m/s, 20 degree fins). None for a fully actuated vehicle (it turns on the
+ *        spot) or one whose fins do not turn it (no steady turn within 90 s).
+ */
+std::optional<double> fullRudderTurningRadius(const VehicleParameters &parameters, double speed);
 
 } // namespace auvplan::dynamics

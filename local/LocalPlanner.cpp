@@ -36,6 +36,8 @@ std::string LocalPlannerSettings::validate() const
         why << "solverTimeFraction must be in (0, 1], got " << solverTimeFraction << "; ";
     if (maxTurnAngle && !(*maxTurnAngle > 0.0 && *maxTurnAngle <= M_PI))
         why << "maxTurnAngle must be in (0, pi]; ";
+    if (minTurnRadius && !(std::isfinite(*minTurnRadius) && *minTurnRadius > 0.0))
+        why << "minTurnRadius must be finite and > 0; ";
     if (maxClimbAngle && !(*maxClimbAngle > 0.0 && *maxClimbAngle <= M_PI / 2))
         why << "maxClimbAngle must be in (0, pi/2]; ";
     if (model == PlanningModel::Dynamic)
@@ -49,6 +51,17 @@ std::string LocalPlannerSettings::validate() const
     if (text.size() >= 2)
         text.resize(text.size() - 2);
     return text;
+}
+
+std::optional<double> LocalPlannerSettings::turnLimit(double segmentLength) const
+{
+    std::optional<double> limit = maxTurnAngle;
+    if (minTurnRadius)
+    {
+        const double chord = 2.0 * std::asin(std::clamp(segmentLength / (2.0 * *minTurnRadius), 0.0, 1.0));
+        limit = limit ? std::min(*limit, chord) : chord;
+    }
+    return limit;
 }
 
 const char *toString(NlpBackend backend)

@@ -51,17 +51,22 @@ const char *toString(NlpBackend backend);
 /** @brief Settings every local planner shares. Aggregate with defaults; validate() explains. */
 struct LocalPlannerSettings
 {
-    int horizon{10};                     ///< N, states in the prediction horizon
-    double step{1.0};                    ///< |k|, desired distance between path states (m)
-    double rateHz{5.0};                  ///< fz, replanning rate
-    double observationDistance{2.0};     ///< d_obsrv
-    double vehicleRadius{0.5};           ///< r_robot
-    double speed{1.0};                   ///< cruise speed along the plan (m/s over ground)
-    double safetyMargin{0.05};           ///< clearance kept beyond the vehicle radius (m)
-    double movingObstacleMargin{0.3};    ///< extra clearance to predicted moving obstacles (m)
-    double boundsMargin{0.0};            ///< the NMPC's states keep this far inside world.bounds (m)
-    double commitTime{2.0};              ///< a plan must be predicted free of moving obstacles this long (s)
-    std::optional<double> maxTurnAngle;  ///< rad, between consecutive segments
+    int horizon{10};                    ///< N, states in the prediction horizon
+    double step{1.0};                   ///< |k|, desired distance between path states (m)
+    double rateHz{5.0};                 ///< fz, replanning rate
+    double observationDistance{2.0};    ///< d_obsrv
+    double vehicleRadius{0.5};          ///< r_robot
+    double speed{1.0};                  ///< cruise speed along the plan (m/s over ground)
+    double safetyMargin{0.05};          ///< clearance kept beyond the vehicle radius (m)
+    double movingObstacleMargin{0.3};   ///< extra clearance to predicted moving obstacles (m)
+    double boundsMargin{0.0};           ///< the NMPC's states keep this far inside world.bounds (m)
+    double commitTime{2.0};             ///< a plan must be predicted free of moving obstacles this long (s)
+    std::optional<double> maxTurnAngle; ///< rad, between consecutive segments
+    /** m: the tightest radius the vehicle can turn at (a finned vehicle; mission::localSettingsFor
+        sets it from its full-rudder turning circle); none: it turns on the spot. With it the
+        turn between consecutive segments is held to what a circle of that radius through
+        their ends turns (turnLimit). */
+    std::optional<double> minTurnRadius;
     std::optional<double> maxClimbAngle; ///< rad, from the horizontal
     double solverTimeFraction{0.5};      ///< share of the cycle period the solver may use
     double stuckTime{8.0};               ///< no progress along the reference this long: report stuck (s)
@@ -88,6 +93,13 @@ struct LocalPlannerSettings
     PlannerOptions options;
 
     double cyclePeriod() const { return 1.0 / rateHz; }
+    /**
+     * @brief The largest turn (rad) between consecutive segments the shorter of which is
+     *        @p segmentLength long: maxTurnAngle, and with minTurnRadius R the chord angle
+     *        2 asin(l / 2R) of a circle of radius R (so a polyline of such chords, each at least
+     *        l long, never turns tighter than R), whichever is less; none when neither is set.
+     */
+    std::optional<double> turnLimit(double segmentLength) const;
     /** @brief Empty when valid, else what is wrong. */
     std::string validate() const;
 };

@@ -232,13 +232,14 @@ void addDisturbance(NmpcProblemSpec &spec, const HorizonContext &ctx, const Loca
 
 void addVehicleLimits(NmpcProblemSpec &spec, const HorizonContext &ctx, const LocalPlannerSettings &s)
 {
-    if (s.maxTurnAngle)
+    const double l = std::max(1e-6, pathLength(spec.initialGuess) / spec.intervals);
+    // With every segment at least lmin long the second-difference bound limits the angle
+    // exactly (NmpcProblem.h); lmin leaves the segments room around the nominal l. A turn
+    // radius limits the angle at lmin (turnLimit), so no corner turns tighter than it.
+    const double lmin = kTurnSpacing * l;
+    if (const std::optional<double> turn = s.turnLimit(lmin))
     {
-        const double l = std::max(1e-6, pathLength(spec.initialGuess) / spec.intervals);
-        // With every segment at least lmin long the second-difference bound limits the angle
-        // exactly (NmpcProblem.h); lmin leaves the segments room around the nominal l.
-        const double lmin = kTurnSpacing * l;
-        spec.maxSecondDifference = 2.0 * (1.0 - std::cos(*s.maxTurnAngle)) * lmin * lmin;
+        spec.maxSecondDifference = 2.0 * (1.0 - std::cos(*turn)) * lmin * lmin;
         spec.minSegmentLength = lmin;
         spec.nominalSegmentLength = l;
         if (ctx.heading && ctx.heading->norm() > 0.5)
@@ -274,6 +275,11 @@ void addDynamicTerms(NmpcProblemSpec &spec, const HorizonContext &ctx, const Loc
     if (spec.initialGuess.size() >= 2)
         d.firstThrustUse = std::max(d.maxThrustUse, 1.001 * d.thrustUse(true, spec.initialGuess[0],
                                                                         spec.initialGuess[0], spec.initialGuess[1]));
+    d.maxFinUse = options.finUse * options.finUse; // the row is the square of the share
+    d.firstFinUse = d.maxFinUse;
+    if (d.model.turnRadius && spec.initialGuess.size() >= 2)
+        d.firstFinUse = std::max(
+            d.maxFinUse, 1.001 * d.finUse(true, spec.initialGuess[0], spec.initialGuess[0], spec.initialGuess[1]));
     spec.dynamic = d;
 }
 

@@ -10,7 +10,8 @@
  *
  *   w_i = v d_i / |d_i| - c                   (c: the current it estimates, NED)
  *
- * Two rows per segment, on the states the thesis's NLP already has (the Hessian stays banded):
+ * Two rows per segment (three for a finned vehicle), on the states the thesis's NLP already
+ * has (the Hessian stays banded):
  *  - water speed: |w_i|^2 <= U^2, U what it can hold through the water (a share of it);
  *  - thrust: the force of the reduced model (dynamics/TranslationalModel.h) for the
  *    acceleration a_i = (w_i - w_{i-1}) / tau_i between segment midpoints,
@@ -21,7 +22,9 @@
  *    limit (the rest is the tracking controller's, for what the model leaves out). The first
  *    row is relaxed to what the initial guess needs when that is more (the vehicle may be
  *    moving in a way no plan can undo at once; never below the share).
- * Both are smooth where |d_i| > 0; the minimum segment length keeps them so.
+ *  - fins (a finned vehicle, model.turnRadius R): its acceleration across its water velocity
+ *    at that corner within what a turn of radius R through the water needs (finUse <= 1).
+ * All are smooth where |d_i| > 0; the minimum segment length keeps them so.
  *
  * Exact first and second derivatives by forward-mode automatic differentiation (Eigen's
  * AutoDiffScalar, nested for the Hessian) of these templates: the formulas are the single
@@ -47,6 +50,8 @@ struct DynamicTerms
     double maxWaterSpeed{0.0};               ///< U
     double maxThrustUse{0.7};                ///< share of the thrust limit the plan may use
     double firstThrustUse{0.7};              ///< the first row's bound (>= maxThrustUse)
+    double maxFinUse{0.49};                  ///< the fin rows' bound (the square of the share of the tightest turn)
+    double firstFinUse{0.49};                ///< the first fin row's bound (>= maxFinUse)
 
     /** @brief w for segment @p d (any scalar type). */
     template <class T> Eigen::Matrix<T, 3, 1> waterVelocity(const Eigen::Matrix<T, 3, 1> &d) const
@@ -101,6 +106,50 @@ struct DynamicTerms
         const Eigen::Matrix<T, 3, 1> f = cornerForce(first, before, at, after, middle);
         return model.thrustUse(f, middle);
     }
+
+    /**
+     * @brief How much of its fins' turn a finned vehicle needs at that corner (the NLP's row,
+     *        <= 1 within the limit): its acceleration across its water velocity at the
+     *        interval's middle, over what a turn of model.turnRadius R at that speed needs,
+     *        squared: |a_perp|^2 R^2 / |w|^4 (a = (w_i - w_{i-1}) / tau_i as for the thrust).
+     *        The turn is judged through the water, where the fins turn the vehicle: over ground
+     *        a current bends the same turn into a trochoid. Slower through the water, a finned
+     *        vehicle turns no tighter (fin force and damping both grow with |w|^2), and at no
+     *        speed through the water it does not turn at all.
+     */
+    template <class T>
+    T finUse(bool first, const Eigen::Matrix<T, 3, 1> &before, const Eigen::Matrix<T, 3, 1> &at,
+             const Eigen::Matrix<T, 3, 1> &after) const
+    {
+        const Eigen::Matrix<T, 3, 1> dNext = after - at;
+        const Eigen::Matrix<T, 3, 1> wNext = waterVelocity(dNext);
+        Eigen::Matrix<T, 3, 1> wPrevious;
+        T tau;
+        using std::sqrt;
+        const T lNext = sqrt(dNext.squaredNorm() + T(1e-12));
+        if (first)
+        {
+            wPrevious = initialWaterVelocity.cast<T>();
+            tau = lNext / T(2.0 * groundSpeed);
+        }
+        else
+        {
+            const Eigen::Matrix<T, 3, 1> dPrevious = at - before;
+            wPrevious = waterVelocity(dPrevious);
+            tau = (sqrt(dPrevious.squaredNorm() + T(1e-12)) + lNext) / T(2.0 * groundSpeed);
+        }
+        const Eigen::Matrix<T, 3, 1> middle = T(0.5) * (wPrevious + wNext);
+        const Eigen::Matrix<T, 3, 1> a = (wNext - wPrevious) / tau;
+        const T speed2 = middle.squaredNorm() + T(kFinSpeedFloor * kFinSpeedFloor);
+        const T along = a.dot(middle);
+        const T across2 = a.squaredNorm() - along * along / speed2;
+        const double r = model.turnRadius ? *model.turnRadius : 0.0;
+        return across2 * T(r * r) / (speed2 * speed2);
+    }
+
+    /** m/s: the fin row's |w| never below this (a vehicle at rest in the water cannot turn,
+        and the row stays finite). */
+    static constexpr double kFinSpeedFloor = 0.05;
 
     /** @brief The force (NED, N) at that corner (diagnostics, tests). */
     Vec3 force(bool first, const Vec3 &before, const Vec3 &at, const Vec3 &after) const

@@ -216,6 +216,7 @@ NmpcOptions NmpcOptions::read(const PlannerOptions &given, std::vector<OptionPro
     r.number("viewpoint_stop", o.viewpointStop, 0.0, 1.0);
     r.number("thrust_use", o.thrustUse, 1e-3, 1.0);
     r.number("water_speed_use", o.waterSpeedUse, 1e-3, 1.0);
+    r.number("fin_use", o.finUse, 1e-3, 1.0);
     r.number("tracking_margin", o.trackingMargin, 0.0, inf);
     r.number("station_lookahead", o.stationLookahead, 0.0, inf);
     r.number("prediction_spread", o.predictionSpread, 0.0, inf);
@@ -263,6 +264,8 @@ std::string NmpcOptions::validate() const
     nonNegative("speedMarginCap", speedMarginCap);
     if (!(thrustUse > 0.0 && thrustUse <= 1.0))
         complain(fmt::format("thrustUse must be in (0, 1], got {}", thrustUse));
+    if (!(finUse > 0.0 && finUse <= 1.0))
+        complain(fmt::format("finUse must be in (0, 1], got {}", finUse));
     if (!(waterSpeedUse > 0.0 && waterSpeedUse <= 1.0))
         complain(fmt::format("waterSpeedUse must be in (0, 1], got {}", waterSpeedUse));
     if (!(viewpointStop >= 0.0 && viewpointStop <= 1.0))
@@ -535,7 +538,8 @@ void NmpcPlanner::fitToLimits(HorizonContext &ctx) const
         climbToEnd(ctx);
     // Within a step of its end the vehicle holds or creeps: a straight step, or the hold that
     // the plan check falls back to, does (and an NLP over millimetres would not converge).
-    if (ctx.climbing || !s.maxTurnAngle || pathLength(ctx.route) < s.step)
+    const std::optional<double> turnLimit = s.turnLimit(s.step);
+    if (ctx.climbing || !turnLimit || pathLength(ctx.route) < s.step)
         return;
     const int cap = std::max(ctx.intervals, std::max(2, 2 * s.horizon));
     if (options_.warmStart && ctx.warm)
@@ -553,9 +557,9 @@ void NmpcPlanner::fitToLimits(HorizonContext &ctx) const
             turning += angleBetween(previous, d);
             previous = d;
         }
-        if (turning > *s.maxTurnAngle)
-            ctx.intervals = std::max(ctx.intervals,
-                                     std::min(cap, 1 + static_cast<int>(std::ceil(turning / *s.maxTurnAngle - 1e-9))));
+        if (turning > *turnLimit)
+            ctx.intervals =
+                std::max(ctx.intervals, std::min(cap, 1 + static_cast<int>(std::ceil(turning / *turnLimit - 1e-9))));
         // A last chord straight to the end that climbs more steeply than the route (a goal below
         // the arc the vehicle is on): a knot or two on the route instead.
         if (s.maxClimbAngle)
@@ -572,9 +576,8 @@ void NmpcPlanner::fitToLimits(HorizonContext &ctx) const
     // horizon needs 2 alpha / theta intervals or more to keep each knot within it. (Closer than a
     // step, the vehicle holds instead, and sets off straight once nearly at rest.)
     const double alpha = angleBetween(*ctx.heading, ctx.end - ctx.start);
-    if (alpha > *s.maxTurnAngle)
-        ctx.intervals =
-            std::max(ctx.intervals, std::min(cap, static_cast<int>(std::ceil(2.0 * alpha / *s.maxTurnAngle))));
+    if (alpha > *turnLimit)
+        ctx.intervals = std::max(ctx.intervals, std::min(cap, static_cast<int>(std::ceil(2.0 * alpha / *turnLimit))));
 }
 
 void NmpcPlanner::climbToEnd(HorizonContext &ctx) const
@@ -585,7 +588,7 @@ void NmpcPlanner::climbToEnd(HorizonContext &ctx) const
     // initial guess gives the solver no side to turn to. The guess goes round instead, on the
     // side with the most room (and, when the vehicle moves, the one it turns to least).
     const double tangent = kClimbArcShare * std::tan(*s.maxClimbAngle);
-    const double turn = s.maxTurnAngle ? *s.maxTurnAngle : M_PI / 3.0;
+    const double turn = s.turnLimit(s.step).value_or(M_PI / 3.0);
     const Vec3 chord(ctx.end.x() - ctx.start.x(), ctx.end.y() - ctx.start.y(), 0.0);
     std::vector<Vec3> sides;
     if (chord.norm() > 1e-3 * s.step)

@@ -69,6 +69,9 @@ struct NmpcOptions
     /// may use (the rest is the tracking controller's) and of the speed through the water.
     double thrustUse{0.7};
     double waterSpeedUse{0.9};
+    /// Dynamic formulation, finned vehicle: the share of its fins' tightest turn
+    /// (TranslationalModel::turnRadius) a plan may use (the rest is the tracking controller's).
+    double finUse{0.7};
     /// Dynamic formulation: the clearance added to the safety margins (static and moving) for
     /// what the vehicle strays from its plans (tracking error; m).
     double trackingMargin{0.15};

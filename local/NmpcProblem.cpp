@@ -264,6 +264,13 @@ void NmpcProblem::buildRows()
             thrust.lower = -kInfinity;
             thrust.upper = thrust.first ? std::max(d.maxThrustUse, d.firstThrustUse) : d.maxThrustUse;
             addRow(thrust);
+            if (d.model.turnRadius)
+            {
+                Row fin = thrust;
+                fin.kind = RowKind::Fin;
+                fin.upper = fin.first ? std::max(d.maxFinUse, d.firstFinUse) : d.maxFinUse;
+                addRow(fin);
+            }
         }
     }
     if (spec_.perception)
@@ -578,6 +585,7 @@ double NmpcProblem::phi(const Row &row, const Vec3 &p, Vec3 *gradient, Eigen::Ma
         return differentiate<3>([&terms](const auto &d) { return terms.waterSpeedSquared(d); }, p, gradient, hessian);
     }
     case RowKind::Thrust:
+    case RowKind::Fin:
         return 0.0; // stacked: thrustPhi
     case RowKind::PerceptionNear:
     case RowKind::PerceptionFar:
@@ -605,12 +613,14 @@ double NmpcProblem::thrustPhi(const Row &row, const double *x, Eigen::Matrix<dou
     const Vec3 at = state(x, row.state[1]);
     const Vec3 after = state(x, row.state[2]);
     const DynamicTerms &terms = *spec_.dynamic;
+    const bool fin = row.kind == RowKind::Fin;
     if (row.first)
     {
-        const auto use = [&terms](const auto &dNext)
+        const auto use = [&terms, fin](const auto &dNext)
         {
             using V3 = std::decay_t<decltype(dNext)>;
-            return terms.thrustUse(true, V3(V3::Zero()), V3(V3::Zero()), V3(dNext));
+            return fin ? terms.finUse(true, V3(V3::Zero()), V3(V3::Zero()), V3(dNext))
+                       : terms.thrustUse(true, V3(V3::Zero()), V3(V3::Zero()), V3(dNext));
         };
         Eigen::Matrix<double, 3, 1> g3;
         Eigen::Matrix3d h3;
@@ -631,13 +641,14 @@ double NmpcProblem::thrustPhi(const Row &row, const double *x, Eigen::Matrix<dou
         }
         return value;
     }
-    const auto use = [&terms](const auto &d)
+    const auto use = [&terms, fin](const auto &d)
     {
         using Scalar = typename std::decay_t<decltype(d)>::Scalar;
         using V3 = Eigen::Matrix<Scalar, 3, 1>;
         const V3 dPrevious(d.template segment<3>(0));
         const V3 dNext(d.template segment<3>(3));
-        return terms.thrustUse(false, V3(V3::Zero()), dPrevious, V3(dPrevious + dNext));
+        return fin ? terms.finUse(false, V3(V3::Zero()), dPrevious, V3(dPrevious + dNext))
+                   : terms.thrustUse(false, V3(V3::Zero()), dPrevious, V3(dPrevious + dNext));
     };
     Eigen::Matrix<double, 6, 1> d;
     d << at - before, after - at;
@@ -662,7 +673,7 @@ void NmpcProblem::constraints(const double *x, double *g) const
     for (std::size_t r = 0; r < rows_.size(); ++r)
     {
         const Row &row = rows_[r];
-        if (row.kind == RowKind::Thrust)
+        if (row.kind == RowKind::Thrust || row.kind == RowKind::Fin)
         {
             g[r] = thrustPhi(row, x, nullptr, nullptr);
             continue;
@@ -684,7 +695,7 @@ void NmpcProblem::jacobianValues(const double *x, double *values) const
     std::size_t k = 0;
     for (const Row &row : rows_)
     {
-        if (row.kind == RowKind::Thrust)
+        if (row.kind == RowKind::Thrust || row.kind == RowKind::Fin)
         {
             Eigen::Matrix<double, 9, 1> stacked;
             thrustPhi(row, x, &stacked, nullptr);
@@ -757,7 +768,7 @@ void NmpcProblem::hessianValues(const double *x, double objectiveFactor, const d
         if (lambda[r] == 0.0)
             continue;
         const Row &row = rows_[r];
-        if (row.kind == RowKind::Thrust)
+        if (row.kind == RowKind::Thrust || row.kind == RowKind::Fin)
         {
             Eigen::Matrix<double, 9, 9> h;
             thrustPhi(row, x, nullptr, &h);
@@ -832,6 +843,8 @@ std::string DynamicTerms::validate() const
         complain("maxThrustUse must be in (0, 1]");
     if (!std::isfinite(firstThrustUse))
         complain("firstThrustUse must be finite");
+    if (!(maxFinUse > 0.0 && maxFinUse <= 1.0) || !std::isfinite(firstFinUse))
+        complain("maxFinUse must be in (0, 1] and firstFinUse finite");
     return why;
 }
 } // namespace auvplan::local

@@ -167,6 +167,7 @@ public:
         PerceptionFar,
         WaterSpeed, ///< dynamic: |w_i|^2 <= U^2
         Thrust,     ///< dynamic: the thrust the reduced model needs at a corner
+        Fin,        ///< dynamic, finned vehicle: the turn through the water its fins must give at a corner
     };
 
     explicit NmpcProblem(NmpcProblemSpec spec);

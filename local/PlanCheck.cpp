@@ -115,7 +115,7 @@ PlanCheckResult checkPlan(const environment::World &world, const Path &path, con
 
 std::string limitViolation(const Path &path, const std::optional<Vec3> &heading, const LocalPlannerSettings &settings)
 {
-    if (!settings.maxTurnAngle && !settings.maxClimbAngle)
+    if (!settings.turnLimit(settings.step) && !settings.maxClimbAngle)
         return "";
     constexpr double kMinSegment = 1e-3;
     constexpr double kDeg = 180.0 / M_PI;
@@ -123,6 +123,9 @@ std::string limitViolation(const Path &path, const std::optional<Vec3> &heading,
     why << std::fixed;
     why.precision(1);
     std::optional<Vec3> previous;
+    // The length the turn into a segment is judged at (turnLimit): the shorter of the two
+    // segments; from the heading, the segment's own.
+    double previousLength = std::numeric_limits<double>::infinity();
     if (heading && heading->norm() > 0.5)
         previous = heading->normalized();
     for (std::size_t i = 1; i < path.size(); ++i)
@@ -140,17 +143,21 @@ std::string limitViolation(const Path &path, const std::optional<Vec3> &heading,
                 return why.str();
             }
         }
-        if (settings.maxTurnAngle && previous)
+        const std::optional<double> turnLimit = settings.turnLimit(std::min(previousLength, d.norm()));
+        if (turnLimit && previous)
         {
             const double turn = angleBetween(*previous, d);
-            if (turn > *settings.maxTurnAngle + kLimitTolerance)
+            if (turn > *turnLimit + kLimitTolerance)
             {
                 why << "segment " << i - 1 << " turns " << turn * kDeg << " deg" << (i == 1 ? " from the heading" : "")
-                    << ", above the " << *settings.maxTurnAngle * kDeg << " deg limit";
+                    << ", above the " << *turnLimit * kDeg << " deg limit";
+                if (settings.minTurnRadius)
+                    why << " (a " << *settings.minTurnRadius << " m turn radius)";
                 return why.str();
             }
         }
         previous = d;
+        previousLength = d.norm();
     }
     return "";
 }
@@ -215,12 +222,14 @@ std::optional<Path> evadePath(const environment::World &world, const LocalPlanRe
     // within the commit time, then by the clearance after it (where a myopic choice gets cornered).
     const double travel = travelS > 0.0 ? travelS : 2.0 * settings.commitTime;
     const double lookahead = judgedS > 0.0 ? judgedS : 2.0 * settings.commitTime;
-    // How far a direction leaves the turn and climb limits (rad; 0 within them).
+    // How far a direction leaves the turn and climb limits (rad; 0 within them; the turn judged
+    // over a step).
+    const std::optional<double> turnLimit = settings.turnLimit(settings.step);
     const auto excess = [&](const Vec3 &u)
     {
         double e = 0.0;
-        if (settings.maxTurnAngle && request.heading && request.heading->norm() > 1e-9)
-            e += std::max(0.0, angleBetween(*request.heading, u) - *settings.maxTurnAngle);
+        if (turnLimit && request.heading && request.heading->norm() > 1e-9)
+            e += std::max(0.0, angleBetween(*request.heading, u) - *turnLimit);
         if (settings.maxClimbAngle)
             e += std::max(0.0, climbAngle(u) - *settings.maxClimbAngle);
         return e;
@@ -254,7 +263,7 @@ std::optional<Path> evadePath(const environment::World &world, const LocalPlanRe
     };
     // Within the limits first; only when no such direction is predicted clear over both windows
     // (clear for the commit time and inside the threat after it is no escape), any.
-    if (settings.maxTurnAngle || settings.maxClimbAngle)
+    if (turnLimit || settings.maxClimbAngle)
     {
         std::vector<Vec3> withinLimits;
         for (const Vec3 &u : directions)

@@ -61,6 +61,15 @@ local::LocalPlannerSettings localSettingsFor(const Scenario &scenario, const Veh
                                                                : local::PlanningModel::Dynamic);
     if (s.model == local::PlanningModel::Dynamic && vehicle.model.dynamics)
         s.dynamics = dynamics::translationalModel(*vehicle.model.dynamics, vehicle.model.maxThrustSpeed);
+    // A finned vehicle's turn: through the water, by its fins, in the dynamic formulation (the
+    // NLP's fin rows); the kinematic one knows no water and limits the turn of its path.
+    if (!vehicle.model.dynamics)
+        return s;
+    const std::optional<double> fullRudder = dynamics::fullRudderTurningRadius(*vehicle.model.dynamics, vehicle.speed);
+    if (s.dynamics)
+        s.dynamics->turnRadius = fullRudder; // the NLP keeps a share of it (fin_use)
+    else if (fullRudder)
+        s.minTurnRadius = kTurnRadiusMargin * *fullRudder;
     return s;
 }
 

@@ -176,6 +176,12 @@ struct Scenario
  */
 std::optional<double> planningClimbAngle(const Scenario &scenario, const VehicleSpec &vehicle);
 
+/** @brief The kinematic formulation keeps a finned vehicle's turns this much wider than its
+ *         full-rudder turning circle (dynamics::fullRudderTurningRadius; the REMUS 100: 1.4 x
+ *         4.25 = 6 m): at full rudder the guidance has nothing left to correct with. (The dynamic
+ *         formulation judges the turn through the water and keeps the share fin_use of it.) */
+inline constexpr double kTurnRadiusMargin = 1.4;
+
 /** @brief The local-planner settings a scenario's vehicle gets: the scenario's planner
  *         settings, the vehicle's radius and speed, the planner's defaults for the rest. */
 local::LocalPlannerSettings localSettingsFor(const Scenario &scenario, const VehicleSpec &vehicle);

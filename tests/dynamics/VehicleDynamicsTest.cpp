@@ -2,6 +2,7 @@
 #include "dynamics/Actuators.h"
 #include "dynamics/RigidBodyDynamics.h"
 #include "dynamics/TrackingController.h"
+#include "dynamics/TranslationalModel.h"
 #include "dynamics/VehicleParameters.h"
 
 #include <gtest/gtest.h>
@@ -333,6 +334,37 @@ TEST(TrackingController, RemusFollowsACornerAndADive)
     EXPECT_LT(f.worstAfterSettling, 1.0);
     EXPECT_GT(f.end.y(), 40.0);
     EXPECT_NEAR(f.end.z(), 2.0 + 8.0 * f.end.y() / 80.0, 1.0);
+}
+
+// The REMUS 100's turning circle at full rudder (20 degree fins): fin force and the hull's
+// damping and lift all grow with u^2, so the radius hardly depends on the speed; a fully
+// actuated vehicle has none. Flown with guidance and the controller, it follows a circle
+// twice as wide within a metre and cannot follow one tighter.
+TEST(Remus100, ItsFullRudderTurningCircleBoundsTheTurnsItCanFollow)
+{
+    const std::optional<double> slow = fullRudderTurningRadius(remus100(), 0.8);
+    const std::optional<double> fast = fullRudderTurningRadius(remus100(), 1.5);
+    ASSERT_TRUE(slow && fast);
+    EXPECT_GT(*fast, 3.5);
+    EXPECT_LT(*fast, 5.0);
+    EXPECT_NEAR(*slow, *fast, 0.03 * *fast);
+    EXPECT_FALSE(fullRudderTurningRadius(blueRov2Heavy(), 0.8));
+    const auto circle = [](double rho)
+    {
+        std::vector<Eigen::Vector3d> path;
+        for (int k = 0; k <= 200; ++k)
+            path.emplace_back(rho * std::sin(0.05 * k), rho * (1.0 - std::cos(0.05 * k)), 5.0);
+        return path;
+    };
+    // (Measured at 1.2 m/s, worst distance after 15 s: 3.2 m at 0.6 R, 1.6 m at R, 0.8 m at 2 R,
+    // 0.54 m at 3 R: the guidance's turns are loose, docs/vehicle-models.md.)
+    const double wide = 2.0 * *fast, tight = 0.6 * *fast;
+    const Flight followed =
+        flyPath(remus100(), circle(wide), 1.2, Eigen::Vector3d::Zero(), 40.0, 15.0, Eigen::Vector3d::Zero(), 1.5);
+    const Flight missed =
+        flyPath(remus100(), circle(tight), 1.2, Eigen::Vector3d::Zero(), 40.0, 15.0, Eigen::Vector3d::Zero(), 1.5);
+    EXPECT_LT(followed.worstAfterSettling, 1.0);
+    EXPECT_GT(missed.worstAfterSettling, 2.5);
 }
 
 } // namespace

@@ -731,6 +731,51 @@ TEST(NmpcPlanner, AGuidedVehicleStepsBackToItsGoalThoughTheStepIsSteep)
     EXPECT_NE(limitViolation({off, off + 10.0 * d}, std::nullopt, s).find("climbs"), std::string::npos);
 }
 
+// A turn radius limits each corner to the chord angle of a circle of that radius, judged at
+// the shorter of its two segments (the first from the heading at its own length): a polyline on
+// a circle of 5 m passes at R = 5 m and is refused at R = 6 m with the radius named; the same
+// corners on shorter chords are tighter turns and are refused.
+TEST(NmpcPlanner, ATurnRadiusLimitsEveryCornerOfAPlan)
+{
+    LocalPlannerSettings s = testSettings();
+    s.minTurnRadius = 5.0;
+    ASSERT_EQ(s.validate(), "");
+    EXPECT_NEAR(*s.turnLimit(1.0), 2.0 * std::asin(0.1), 1e-12);
+    s.maxTurnAngle = 0.1;
+    EXPECT_NEAR(*s.turnLimit(1.0), 0.1, 1e-12); // the tighter of the two
+    EXPECT_NEAR(*s.turnLimit(100.0), 0.1, 1e-12);
+    s.maxTurnAngle.reset();
+    EXPECT_NEAR(*s.turnLimit(100.0), M_PI, 1e-12); // a chord across the whole circle
+    const auto arc = [](double rho, double chord, int n)
+    {
+        const double step = 2.0 * std::asin(0.5 * chord / rho) * 0.999;
+        Path p;
+        for (int k = 0; k <= n; ++k)
+            p.emplace_back(rho * std::sin(step * k), rho * (1.0 - std::cos(step * k)), 5.0);
+        return p;
+    };
+    const Path onFive = arc(5.0, 1.0, 8);
+    const std::optional<Vec3> heading = Vec3(1.0, 0.0, 0.0);
+    EXPECT_EQ(limitViolation(onFive, heading, s), "");
+    s.minTurnRadius = 6.0;
+    const std::string why = limitViolation(onFive, heading, s);
+    EXPECT_NE(why.find("turns"), std::string::npos) << why;
+    EXPECT_NE(why.find("6.0 m turn radius"), std::string::npos) << why;
+    s.minTurnRadius = 5.0;
+    // The corners of the 1 m chords on 0.5 m chords: twice the turn per length.
+    Path doubled;
+    const double corner = 2.0 * std::asin(0.1) * 0.999;
+    for (int k = 0; k <= 8; ++k)
+        doubled.emplace_back(0.5 * k, 0.0, 5.0);
+    for (std::size_t k = 1; k < doubled.size(); ++k)
+        doubled[k] = doubled[k - 1] + 0.5 * Vec3(std::cos(corner * static_cast<double>(k - 1)),
+                                                 std::sin(corner * static_cast<double>(k - 1)), 0.0);
+    EXPECT_NE(limitViolation(doubled, heading, s), "");
+    LocalPlannerSettings bad = testSettings();
+    bad.minTurnRadius = -1.0;
+    EXPECT_NE(bad.validate().find("minTurnRadius"), std::string::npos);
+}
+
 namespace
 {
 /// Settings with a turn limit of 36 degrees (of the evade's grid, only straight on is within it)

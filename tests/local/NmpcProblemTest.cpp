@@ -73,6 +73,8 @@ NmpcProblemSpec withDynamics(const dynamics::VehicleParameters &vehicle)
     spec.minSegmentLength = 0.3;
     DynamicTerms d;
     d.model = dynamics::translationalModel(vehicle);
+    if (!d.model.fullyActuated)
+        d.model.turnRadius = 4.25; // the fin rows too
     d.groundSpeed = 0.4;
     d.current = Vec3(0.1, -0.25, 0.02);
     d.initialWaterVelocity = Vec3(0.3, 0.2, -0.05);
@@ -243,24 +245,64 @@ TEST(NmpcProblem, DerivativesMatchFiniteDifferences)
     expectDerivativesMatchFiniteDifferences(NmpcProblem(everyRowKind()));
 }
 
-// The dynamic formulation's rows (water speed, thrust through the reduced model; automatic
-// differentiation) for a fully actuated vehicle and a finned one.
+// The dynamic formulation's rows (water speed, thrust through the reduced model, the fins'
+// turn of a finned vehicle; automatic differentiation) for a fully actuated vehicle and a
+// finned one.
 TEST(NmpcProblem, DynamicDerivativesMatchFiniteDifferences)
 {
     for (const auto &vehicle : {dynamics::blueRov2Heavy(), dynamics::remus100()})
     {
         SCOPED_TRACE(vehicle.name);
         const NmpcProblem problem(withDynamics(vehicle));
-        int water = 0, thrust = 0;
+        int water = 0, thrust = 0, fin = 0;
         for (int r = 0; r < problem.numConstraints(); ++r)
         {
             water += problem.rowKind(r) == NmpcProblem::RowKind::WaterSpeed;
             thrust += problem.rowKind(r) == NmpcProblem::RowKind::Thrust;
+            fin += problem.rowKind(r) == NmpcProblem::RowKind::Fin;
         }
         EXPECT_EQ(water, problem.intervals()); // one per segment
         EXPECT_EQ(thrust, problem.intervals());
+        EXPECT_EQ(fin, vehicle.fullyActuated() ? 0 : problem.intervals());
         expectDerivativesMatchFiniteDifferences(problem);
+        IpoptSolver solver;
+        EXPECT_EQ(solver.derivativeCheckErrors(problem), 0);
     }
+}
+
+// The fin row of a finned vehicle is its turn through the water over the tightest one,
+// squared: a plan on a circle of radius rho through still water at constant speed needs
+// (R / rho)^2 of it at every corner; the same circle flown over ground in a current is a
+// different turn through the water; a straight plan needs none, whatever the current.
+TEST(NmpcDynamics, TheFinRowIsTheTurnThroughTheWater)
+{
+    DynamicTerms d;
+    d.model = dynamics::translationalModel(dynamics::remus100());
+    d.model.turnRadius = 4.25;
+    d.groundSpeed = 1.2;
+    const auto circle = [](double rho, int k) // chords of 0.1 rad
+    { return Vec3(rho * std::sin(0.1 * k), rho * (1.0 - std::cos(0.1 * k)), 5.0); };
+    for (const double rho : {4.25, 8.5, 20.0})
+    {
+        const double use = d.finUse(false, circle(rho, 3), circle(rho, 4), circle(rho, 5));
+        // A chord polygon's corner is the circle's turn to within the chord's sagitta.
+        EXPECT_NEAR(use, std::pow(4.25 / rho, 2), 0.02 * std::pow(4.25 / rho, 2)) << rho;
+    }
+    const Vec3 a(0, 0, 5), b(1, 0.2, 5), c(2, 0.4, 5);
+    d.current = Vec3(0.3, -0.4, 0.0);
+    EXPECT_NEAR(d.finUse(false, a, b, c), 0.0, 1e-9);
+    // A circle of 8.5 m over ground with a 0.4 m/s current across: tighter through the water
+    // at the corner where the current helps (the vehicle is slower through the water there)...
+    d.current = Vec3(0.4, 0.0, 0.0);
+    const double helped = d.finUse(false, circle(8.5, -1), circle(8.5, 0), circle(8.5, 1)); // heading +x
+    d.current = Vec3(-0.4, 0.0, 0.0);
+    const double opposed = d.finUse(false, circle(8.5, -1), circle(8.5, 0), circle(8.5, 1));
+    EXPECT_GT(helped, std::pow(4.25 / 8.5, 2) * 1.5);
+    EXPECT_LT(opposed, std::pow(4.25 / 8.5, 2));
+    // ...and the first corner turns from the vehicle's own water velocity.
+    d.current = Vec3::Zero();
+    d.initialWaterVelocity = Vec3(0.0, 1.2, 0.0); // heading +y, the plan sets off along +x
+    EXPECT_GT(d.finUse(true, a, a, Vec3(1.0, 0.0, 5.0)), 1.0);
 }
 
 /// everyRowKind() with a fish disturbance term whose cells sit by the initial guess.
