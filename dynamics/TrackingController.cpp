@@ -122,6 +122,19 @@ GuidanceCommand LineOfSightGuidance::command(const Eigen::Vector3d &position, do
         }
     }
     c.velocity = speed * direction;
+    // The path's bend over the lookahead ahead of the projection: the tangent turns by the
+    // angle between the two ends' tangents over that length.
+    const auto tangent = [this](double s)
+    {
+        const Eigen::Vector3d d = pointAt(s + 0.05) - pointAt(s - 0.05);
+        return d.norm() > 1e-9 ? Eigen::Vector3d(d.normalized()) : Eigen::Vector3d::Zero();
+    };
+    const Eigen::Vector3d t0 = tangent(progress_), t1 = tangent(progress_ + lookahead);
+    if (t0.norm() > 0.0 && t1.norm() > 0.0 && (t1 - t0).norm() > 1e-9)
+    {
+        const double bend = std::acos(std::clamp(t0.dot(t1), -1.0, 1.0));
+        c.turning = speed * speed * bend / lookahead * (t1 - t0).normalized();
+    }
     const Eigen::Vector2d horizontal = toAim.head<2>();
     if (horizontal.norm() > 0.25 * lookahead)
         heldYaw_ = std::atan2(horizontal.y(), horizontal.x());
@@ -184,7 +197,15 @@ Vector6 TrackingController::force(const GuidanceCommand &asked, const RigidBodyS
         a(0) = g.velocity * (speed - nuRelative(0));
         wantedRelative(0) = speed;
         a(4) = angleLoop(pitch - eta(4), nu(4), g.attitude, 1.0);
-        a(5) = angleLoop(wrapAngle(yaw - eta(5)), nu(5), g.yaw, g.maxYawRate);
+        // The turn rate of the water velocity asked for, w x dw/dt / |w|^2 (the current held
+        // constant, dw/dt is the turning of the ground velocity), fed forward to the rate loop.
+        const double turnRate =
+            horizontal > 1e-6 ? (throughWater.x() * command.turning.y() - throughWater.y() * command.turning.x()) /
+                                    (horizontal * horizontal)
+                              : 0.0;
+        const double rateSetPoint =
+            std::clamp(turnRate + g.yaw / (2.0 * g.damping) * wrapAngle(yaw - eta(5)), -g.maxYawRate, g.maxYawRate);
+        a(5) = 2.0 * g.damping * g.yaw * (rateSetPoint - nu(5));
     }
     const VehicleParameters &p = model_.parameters();
     return model_.mass() * a + coriolisFromMass(model_.rigidBodyMass(), nu) * nu +

@@ -37,6 +37,10 @@ struct GuidanceCommand
 {
     Eigen::Vector3d velocity{Eigen::Vector3d::Zero()}; ///< NED, over ground, m/s
     double yaw{0.0};                                   ///< rad
+    /** NED m/s^2: how the velocity asked for turns where the path bends (speed^2 x the path's
+        curvature over the lookahead, towards the bend); a finned vehicle's heading loop feeds
+        the turn rate it makes forward, so that it turns with the path instead of after it. */
+    Eigen::Vector3d turning{Eigen::Vector3d::Zero()};
 };
 
 /** @brief Lookahead LOS along a polyline. */

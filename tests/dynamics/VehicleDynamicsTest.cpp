@@ -338,8 +338,8 @@ TEST(TrackingController, RemusFollowsACornerAndADive)
 
 // The REMUS 100's turning circle at full rudder (20 degree fins): fin force and the hull's
 // damping and lift all grow with u^2, so the radius hardly depends on the speed; a fully
-// actuated vehicle has none. Flown with guidance and the controller, it follows a circle
-// twice as wide within a metre and cannot follow one tighter.
+// actuated vehicle has none. Flown with guidance and the controller (the path's turn rate fed
+// forward), it follows a circle twice as wide within 0.45 m and cannot follow one tighter.
 TEST(Remus100, ItsFullRudderTurningCircleBoundsTheTurnsItCanFollow)
 {
     const std::optional<double> slow = fullRudderTurningRadius(remus100(), 0.8);
@@ -356,14 +356,15 @@ TEST(Remus100, ItsFullRudderTurningCircleBoundsTheTurnsItCanFollow)
             path.emplace_back(rho * std::sin(0.05 * k), rho * (1.0 - std::cos(0.05 * k)), 5.0);
         return path;
     };
-    // (Measured at 1.2 m/s, worst distance after 15 s: 3.2 m at 0.6 R, 1.6 m at R, 0.8 m at 2 R,
-    // 0.54 m at 3 R: the guidance's turns are loose, docs/vehicle-models.md.)
+    // (Measured at 1.2 m/s, worst distance after 15 s: 4.2 m at 0.6 R, 1.8 m at R, 0.71 m at
+    // 1.3 R, 0.29 m at 2 R, 0.19 m at 3 R; without the turn rate fed forward to the heading loop
+    // 1.2 m at 1.3 R, 0.80 m at 2 R, 0.54 m at 3 R.)
     const double wide = 2.0 * *fast, tight = 0.6 * *fast;
     const Flight followed =
         flyPath(remus100(), circle(wide), 1.2, Eigen::Vector3d::Zero(), 40.0, 15.0, Eigen::Vector3d::Zero(), 1.5);
     const Flight missed =
         flyPath(remus100(), circle(tight), 1.2, Eigen::Vector3d::Zero(), 40.0, 15.0, Eigen::Vector3d::Zero(), 1.5);
-    EXPECT_LT(followed.worstAfterSettling, 1.0);
+    EXPECT_LT(followed.worstAfterSettling, 0.45);
     EXPECT_GT(missed.worstAfterSettling, 2.5);
 }
 
