@@ -7,6 +7,7 @@
 
 #include "campaign/RunSummary.h"
 #include "campaign/ScenarioGenerator.h"
+#include "dynamics/VehicleParameters.h"
 #include "sim/FailureReason.h"
 
 #include <fmt/format.h>
@@ -89,6 +90,8 @@ public:
         if (args.sea)
         {
             const mission::GeneratorOptions g = generatorOptions();
+            dynamics::VehicleParameters model;
+            const bool finned = dynamics::vehicleByName(g.sea.vehicleModel, model) && !model.fullyActuated();
             info_.command +=
                 fmt::format(" --sea --max-current {:g} --sea-vehicle {}{}{}", g.sea.maxCurrent, g.sea.vehicleModel,
                             args.planningModel.empty() ? "" : " --planning-model " + args.planningModel,
@@ -97,7 +100,9 @@ public:
                                     "{:g}-{:g} m/s, sensors (range 10-30 m, noise 0-0.2 m, 2/5/10 Hz, navigation "
                                     "0-0.1 m)",
                                     g.sea.maxCurrent, 100.0 * g.sea.profileShare, 100.0 * g.sea.tidalShare,
-                                    100.0 * g.sea.gaussMarkovShare, g.sea.vehicleModel, g.sea.minSpeed, g.sea.maxSpeed);
+                                    100.0 * g.sea.gaussMarkovShare, g.sea.vehicleModel,
+                                    finned ? g.sea.finnedMinSpeed : g.sea.minSpeed,
+                                    finned ? g.sea.finnedMaxSpeed : g.sea.maxSpeed);
         }
         if (args.fish)
         {

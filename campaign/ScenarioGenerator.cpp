@@ -832,7 +832,9 @@ private:
             throw std::invalid_argument("scenario generator: unknown sea vehicle model " + sea.vehicleModel);
         for (VehicleSpec &v : vehicles_)
         {
-            v.speed = cm(r.uniform(sea.minSpeed, sea.maxSpeed));
+            const bool finned = !model.fullyActuated();
+            v.speed =
+                cm(r.uniform(finned ? sea.finnedMinSpeed : sea.minSpeed, finned ? sea.finnedMaxSpeed : sea.maxSpeed));
             v.model.name = sea.vehicleModel;
             v.model.dynamics = model;
         }

@@ -60,6 +60,11 @@ struct SeaOptions
     std::string vehicleModel{"bluerov2_heavy"}; ///< every vehicle's model
     double minSpeed{0.3};                       ///< m/s, cruise speeds uniform in [min, max]
     double maxSpeed{0.6};
+    /// m/s, a finned vehicle's (the REMUS 100's) cruise speeds instead: its fins steer only
+    /// above about 0.5 m/s through the water (dynamics::ControlGains::minimumSpeed), and a
+    /// torpedo cruises near its nominal speed (1.54 m/s for the REMUS 100, Prestero 2001).
+    double finnedMinSpeed{1.0};
+    double finnedMaxSpeed{1.5};
     bool sensors{true}; ///< range 10-30 m, position noise 0-0.2 m, 2/5/10 Hz, navigation noise 0-0.1 m
     /// planner.local.model of every scenario; none: the default (dynamic for these vehicles)
     std::optional<local::PlanningModel> planningModel;

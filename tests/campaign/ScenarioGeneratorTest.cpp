@@ -261,6 +261,32 @@ TEST(ScenarioGenerator, SeaScenariosPredictPeriodicallyUnlessAskedOtherwise)
     EXPECT_GT(known, 0); // drawn: known_motion now and then
 }
 
+// A torpedo cruises at 1-1.5 m/s (its fins steer only above about 0.5 m/s); a thruster vehicle
+// at 0.3-0.6 m/s. The rest of the scenario is the seed's either way.
+TEST(ScenarioGenerator, AFinnedVehicleCruisesFastEnoughToSteer)
+{
+    GeneratorOptions rov;
+    rov.sea.enabled = true;
+    GeneratorOptions torpedo = rov;
+    torpedo.sea.vehicleModel = "remus100";
+    for (std::uint64_t seed = 1; seed <= 20; ++seed)
+    {
+        SCOPED_TRACE(seed);
+        const GeneratedScenario a = generateScenario(seed, rov);
+        const GeneratedScenario b = generateScenario(seed, torpedo);
+        ASSERT_EQ(a.scenario.vehicles.size(), b.scenario.vehicles.size());
+        for (std::size_t k = 0; k < a.scenario.vehicles.size(); ++k)
+        {
+            EXPECT_GE(a.scenario.vehicles[k].speed, 0.3);
+            EXPECT_LE(a.scenario.vehicles[k].speed, 0.6);
+            EXPECT_GE(b.scenario.vehicles[k].speed, 1.0);
+            EXPECT_LE(b.scenario.vehicles[k].speed, 1.5);
+            EXPECT_EQ(a.scenario.vehicles[k].goals, b.scenario.vehicles[k].goals);
+            EXPECT_EQ(a.scenario.vehicles[k].start, b.scenario.vehicles[k].start);
+        }
+    }
+}
+
 TEST(ScenarioGenerator, ANetIsWeightedForItsSiteAndStartsAndGoalsKeepToItsEnvelope)
 {
     GeneratorOptions options;
