@@ -4,6 +4,7 @@
 #include "dynamics/RigidBodyDynamics.h"
 
 #include <algorithm>
+#include <limits>
 #include <sstream>
 
 namespace auvplan::dynamics
@@ -63,10 +64,11 @@ TranslationalModel translationalModel(const VehicleParameters &p, std::optional<
     return m;
 }
 
-std::optional<double> fullRudderTurningRadius(const VehicleParameters &p, double speed)
+namespace
 {
-    if (p.fullyActuated() || !(speed > 0.0) || !(p.propeller.maxFinAngle > 0.0))
-        return std::nullopt;
+/// One steady full-rudder turn, to starboard (+1) or port (-1); none if it does not settle.
+std::optional<double> turningCircle(const VehicleParameters &p, double speed, double side)
+{
     const RigidBodyDynamics model(p);
     const Actuators actuators(p);
     constexpr double kStep = 0.01, kSeconds = 90.0, kAveraged = 10.0;
@@ -74,7 +76,7 @@ std::optional<double> fullRudderTurningRadius(const VehicleParameters &p, double
     RigidBodyState s;
     s.eta(2) = 10.0;
     s.nu(0) = speed;
-    double radius = 0.0;
+    double radius = 0.0, lowest = std::numeric_limits<double>::infinity(), highest = 0.0;
     int samples = 0;
     const int steps = static_cast<int>(kSeconds / kStep);
     for (int k = 0; k < steps; ++k)
@@ -84,7 +86,7 @@ std::optional<double> fullRudderTurningRadius(const VehicleParameters &p, double
         // Thrust: the drag at the speed asked for and a first-order loop (1/s) on the surge speed.
         demand(0) = (p.linearDamping(0) + p.quadraticDamping(0, 0) * speed) * speed + surgeMass * (speed - u);
         demand(4) = -p.totalMass()(4, 4) * (4.0 * s.eta(4) + 4.0 * s.nu(4)); // level (stern planes)
-        demand(5) = 1e6;                                                     // full rudder
+        demand(5) = side * 1e6;                                              // full rudder
         const Actuation a = actuators.deliver(demand, s.nu);
         s = model.step(s, a.force, Eigen::Vector3d::Zero(), kStep);
         if (!s.eta.allFinite())
@@ -93,11 +95,33 @@ std::optional<double> fullRudderTurningRadius(const VehicleParameters &p, double
         {
             if (std::abs(s.nu(5)) < 1e-6)
                 return std::nullopt;
-            radius += s.nu.head<2>().norm() / std::abs(s.nu(5));
+            // The horizontal speed over ground (NED) over the yaw rate.
+            const Eigen::Vector3d velocity = bodyToNed(s.eta(3), s.eta(4), s.eta(5)) * s.nu.head<3>();
+            const double r = velocity.head<2>().norm() / std::abs(s.nu(5));
+            radius += r;
+            lowest = std::min(lowest, r);
+            highest = std::max(highest, r);
             ++samples;
         }
     }
-    return samples > 0 ? std::optional<double>(radius / samples) : std::nullopt;
+    // Not a steady turn: the radius still changing by more than 5 % over the last 10 s.
+    if (samples == 0 || highest > 1.05 * lowest)
+        return std::nullopt;
+    return radius / samples;
+}
+} // namespace
+
+std::optional<double> fullRudderTurningRadius(const VehicleParameters &p, double speed)
+{
+    if (p.fullyActuated() || !(speed > 0.0) || !(p.propeller.maxFinAngle > 0.0))
+        return std::nullopt;
+    // The wider of the two ways round (the propeller's torque makes them differ): a plan may
+    // turn either way.
+    const std::optional<double> starboard = turningCircle(p, speed, 1.0);
+    const std::optional<double> port = turningCircle(p, speed, -1.0);
+    if (!starboard || !port)
+        return std::nullopt;
+    return std::max(*starboard, *port);
 }
 
 } // namespace auvplan::dynamics

@@ -54,7 +54,7 @@ struct TranslationalModel
     double maxVerticalForce{0};    ///< Fv, N (fully actuated)
     double maxWaterSpeed{0};       ///< m/s through the water it can hold
     /** m, a finned vehicle: the tightest turn through the water a plan may ask of its fins
-        (mission::planningTurnRadius: its full-rudder turning circle with a margin); none: it
+        (mission::localSettingsFor: its full-rudder turning circle, fullRudderTurningRadius); none: it
         turns on the spot, or no limit. */
     std::optional<double> turnRadius;
 
@@ -107,10 +107,12 @@ TranslationalModel translationalModel(const VehicleParameters &parameters,
  * @brief The radius (m) of the steady turn of a finned vehicle at full rudder, @p speed
  *        through the water: its 6-DOF model flown open loop from straight and level flight for
  *        90 s, the propeller holding the speed, the stern planes holding it level, the radius
- *        the ground speed over the yaw rate of the last 10 s. Fin forces and the hull's damping
- *        and lift all grow with u^2, so the radius barely depends on the speed (the REMUS 100:
- *        4.2 m at 0.8 m/s, 20 degree fins). None for a fully actuated vehicle (it turns on the
- *        spot) or one whose fins do not turn it (no steady turn within 90 s).
+ *        its horizontal speed over ground over its yaw rate over the last 10 s, the wider of the
+ *        two ways round (the propeller's torque makes them differ; a plan may turn either way).
+ *        Fin forces and the hull's damping and lift all grow with u^2, so the radius barely
+ *        depends on the speed (the REMUS 100: 4.25 m at 0.8 m/s to starboard, 20 degree fins).
+ *        None for a fully actuated vehicle (it turns on the spot) or when either turn does not
+ *        settle (its radius still changing by more than 5 % over those 10 s).
  */
 std::optional<double> fullRudderTurningRadius(const VehicleParameters &parameters, double speed);
 

@@ -64,6 +64,17 @@ std::optional<double> LocalPlannerSettings::turnLimit(double segmentLength) cons
     return limit;
 }
 
+std::optional<double> LocalPlannerSettings::headingTurnLimit(double segmentLength) const
+{
+    std::optional<double> limit = maxTurnAngle;
+    if (minTurnRadius)
+    {
+        const double tangent = std::asin(std::clamp(segmentLength / (2.0 * *minTurnRadius), 0.0, 1.0));
+        limit = limit ? std::min(*limit, tangent) : tangent;
+    }
+    return limit;
+}
+
 const char *toString(NlpBackend backend)
 {
     return backend == NlpBackend::Ipopt ? "ipopt" : "fast";

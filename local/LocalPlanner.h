@@ -100,6 +100,10 @@ struct LocalPlannerSettings
      *        l long, never turns tighter than R), whichever is less; none when neither is set.
      */
     std::optional<double> turnLimit(double segmentLength) const;
+    /** @brief The largest turn (rad) of a segment @p segmentLength long from the vehicle's
+     *         heading: maxTurnAngle, and with minTurnRadius R the tangent-chord angle
+     *         asin(l / 2R) (the vehicle is on the circle, tangent to it: half a chord's corner). */
+    std::optional<double> headingTurnLimit(double segmentLength) const;
     /** @brief Empty when valid, else what is wrong. */
     std::string validate() const;
 };

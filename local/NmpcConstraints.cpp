@@ -243,7 +243,11 @@ void addVehicleLimits(NmpcProblemSpec &spec, const HorizonContext &ctx, const Lo
         spec.minSegmentLength = lmin;
         spec.nominalSegmentLength = l;
         if (ctx.heading && ctx.heading->norm() > 0.5)
+        {
             spec.initialDirection = ctx.heading->normalized();
+            if (const std::optional<double> fromHeading = s.headingTurnLimit(lmin); fromHeading && *fromHeading < *turn)
+                spec.maxInitialDifference = 2.0 * (1.0 - std::cos(*fromHeading)) * lmin * lmin;
+        }
     }
     if (s.maxClimbAngle)
         spec.maxClimbTangent = std::tan(*s.maxClimbAngle);

@@ -214,7 +214,7 @@ void NmpcProblem::buildRows()
             row.weight = {1.0, -1.0, 0.0};
             row.offset = -spec_.nominalSegmentLength * *spec_.initialDirection;
             row.lower = -kInfinity;
-            row.upper = *spec_.maxSecondDifference;
+            row.upper = spec_.maxInitialDifference.value_or(*spec_.maxSecondDifference);
             addRow(row);
         }
         for (int i = 1; i < n; ++i)

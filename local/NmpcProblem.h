@@ -133,9 +133,12 @@ struct NmpcProblemSpec
     std::optional<double> maxSegmentLength;    ///< L
     std::optional<double> minSegmentLength;    ///< keeps segments long enough for the turn limit to hold
     std::optional<double> maxSecondDifference; ///< T (turn limit), see the file comment
-    std::optional<Vec3> initialDirection;      ///< unit heading at s_0 for the first turn term
-    double nominalSegmentLength{1.0};          ///< l used with initialDirection
-    std::optional<double> maxClimbTangent;     ///< tan(phi_max)
+    /** The first turn term's bound (from initialDirection) when it differs from T: a turn radius
+        limits the turn from a heading to half a chord's corner (LocalPlannerSettings::headingTurnLimit). */
+    std::optional<double> maxInitialDifference;
+    std::optional<Vec3> initialDirection;  ///< unit heading at s_0 for the first turn term
+    double nominalSegmentLength{1.0};      ///< l used with initialDirection
+    std::optional<double> maxClimbTangent; ///< tan(phi_max)
 
     std::optional<PerceptionTerm> perception;
 

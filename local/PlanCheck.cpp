@@ -143,7 +143,9 @@ std::string limitViolation(const Path &path, const std::optional<Vec3> &heading,
                 return why.str();
             }
         }
-        const std::optional<double> turnLimit = settings.turnLimit(std::min(previousLength, d.norm()));
+        const bool fromHeading = previousLength == std::numeric_limits<double>::infinity();
+        const std::optional<double> turnLimit =
+            fromHeading ? settings.headingTurnLimit(d.norm()) : settings.turnLimit(std::min(previousLength, d.norm()));
         if (turnLimit && previous)
         {
             const double turn = angleBetween(*previous, d);
@@ -224,7 +226,7 @@ std::optional<Path> evadePath(const environment::World &world, const LocalPlanRe
     const double lookahead = judgedS > 0.0 ? judgedS : 2.0 * settings.commitTime;
     // How far a direction leaves the turn and climb limits (rad; 0 within them; the turn judged
     // over a step).
-    const std::optional<double> turnLimit = settings.turnLimit(settings.step);
+    const std::optional<double> turnLimit = settings.headingTurnLimit(settings.step);
     const auto excess = [&](const Vec3 &u)
     {
         double e = 0.0;

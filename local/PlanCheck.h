@@ -18,7 +18,7 @@ struct PlanCheckResult
 {
     bool staticFree{false};      ///< every segment free by the world's exact check
     bool movingFree{false};      ///< predicted clear of moving obstacles over the commit time
-    bool withinLimits{true};     ///< turns and climbs within settings.maxTurnAngle / maxClimbAngle
+    bool withinLimits{true};     ///< turns and climbs within settings.turnLimit / maxClimbAngle
     double staticClearance{0.0}; ///< smallest exact static clearance along the path (m)
     double movingClearance{0.0}; ///< smallest predicted clearance to moving obstacles (m)
     std::string reason;          ///< what fails, in words
@@ -48,7 +48,7 @@ PlanCheckResult checkPlan(const environment::World &world, const Path &path, con
 /**
  * @brief Why @p path breaks the vehicle's limits, empty when it does not: a segment climbing
  *        or diving more than settings.maxClimbAngle from the horizontal, or turning more than
- *        settings.maxTurnAngle from the previous segment (the first one from @p heading, when
+ *        settings.turnLimit from the previous segment (the first one headingTurnLimit from @p heading, when
  *        the vehicle is moving). Segments shorter than 1 mm are left out; kLimitTolerance of slack.
  *        With settings.guidedClimb, the climb of a segment shorter than kStationSegmentFraction x
  *        settings.step is not judged: it is a station-keeping correction (a vehicle at a goal a few

@@ -732,7 +732,7 @@ TEST(NmpcPlanner, AGuidedVehicleStepsBackToItsGoalThoughTheStepIsSteep)
 }
 
 // A turn radius limits each corner to the chord angle of a circle of that radius, judged at
-// the shorter of its two segments (the first from the heading at its own length): a polyline on
+// the shorter of its two segments (the first, from the heading, to half that): a polyline on
 // a circle of 5 m passes at R = 5 m and is refused at R = 6 m with the radius named; the same
 // corners on shorter chords are tighter turns and are refused.
 TEST(NmpcPlanner, ATurnRadiusLimitsEveryCornerOfAPlan)
@@ -771,6 +771,12 @@ TEST(NmpcPlanner, ATurnRadiusLimitsEveryCornerOfAPlan)
         doubled[k] = doubled[k - 1] + 0.5 * Vec3(std::cos(corner * static_cast<double>(k - 1)),
                                                  std::sin(corner * static_cast<double>(k - 1)), 0.0);
     EXPECT_NE(limitViolation(doubled, heading, s), "");
+    // From the heading the vehicle is on the circle, tangent to it: a first segment may turn
+    // half a chord's corner, asin(l / 2R).
+    EXPECT_NEAR(*s.headingTurnLimit(1.0), std::asin(0.1), 1e-12);
+    const auto first = [](double angle) { return Path{Vec3(0, 0, 5), Vec3(std::cos(angle), std::sin(angle), 5)}; };
+    EXPECT_EQ(limitViolation(first(0.99 * std::asin(0.1)), heading, s), "");
+    EXPECT_NE(limitViolation(first(1.1 * std::asin(0.1)), heading, s).find("from the heading"), std::string::npos);
     LocalPlannerSettings bad = testSettings();
     bad.minTurnRadius = -1.0;
     EXPECT_NE(bad.validate().find("minTurnRadius"), std::string::npos);
