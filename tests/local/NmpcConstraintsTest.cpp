@@ -182,3 +182,39 @@ TEST(NmpcConstraints, WithoutASegmentBoundNothingIsCulled)
 }
 } // namespace
 } // namespace auvplan::local
+
+namespace auvplan::local
+{
+// A turn radius reaches the NLP: its second-difference row holds each corner to the chord angle
+// of the radius at the minimum segment length, and its first turn row, from the heading, to half
+// of it; without a radius (or with max_turn_angle tighter) the rows are what they were.
+TEST(NmpcConstraints, ATurnRadiusBoundsTheNlpsTurnRows)
+{
+    NmpcProblemSpec spec;
+    spec.intervals = 10;
+    for (int k = 0; k <= 10; ++k)
+        spec.initialGuess.emplace_back(static_cast<double>(k), 0.0, 5.0);
+    HorizonContext ctx;
+    ctx.heading = Vec3(1.0, 0.0, 0.0);
+    LocalPlannerSettings s;
+    s.minTurnRadius = 5.0;
+    addVehicleLimits(spec, ctx, s);
+    const double lmin = 0.8; // kTurnSpacing x the guess's 1 m segments
+    ASSERT_TRUE(spec.maxSecondDifference && spec.maxInitialDifference && spec.minSegmentLength);
+    EXPECT_NEAR(*spec.minSegmentLength, lmin, 1e-12);
+    EXPECT_NEAR(*spec.maxSecondDifference, 2.0 * (1.0 - std::cos(2.0 * std::asin(lmin / 10.0))) * lmin * lmin, 1e-12);
+    EXPECT_NEAR(*spec.maxInitialDifference, 2.0 * (1.0 - std::cos(std::asin(lmin / 10.0))) * lmin * lmin, 1e-12);
+    NmpcProblemSpec angle = spec;
+    angle.maxSecondDifference.reset();
+    angle.maxInitialDifference.reset();
+    s.maxTurnAngle = 0.05; // tighter than either
+    addVehicleLimits(angle, ctx, s);
+    EXPECT_NEAR(*angle.maxSecondDifference, 2.0 * (1.0 - std::cos(0.05)) * lmin * lmin, 1e-12);
+    EXPECT_FALSE(angle.maxInitialDifference);
+    NmpcProblemSpec none = spec;
+    none.maxSecondDifference.reset();
+    none.maxInitialDifference.reset();
+    addVehicleLimits(none, ctx, LocalPlannerSettings{});
+    EXPECT_FALSE(none.maxSecondDifference);
+}
+} // namespace auvplan::local
