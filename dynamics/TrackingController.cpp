@@ -165,10 +165,11 @@ Vector6 TrackingController::force(const GuidanceCommand &asked, const RigidBodyS
     nuCurrent.head<3>() = r.transpose() * currentNed;
     const Vector6 nuRelative = nu - nuCurrent;
 
-    // A second-order loop on an angle: a rate set-point (limited), then the rate loop.
-    const auto angleLoop = [&](double error, double rate, double omega, double maxRate)
+    // A second-order loop on an angle: a rate set-point (limited; with a rate fed forward),
+    // then the rate loop.
+    const auto angleLoop = [&](double error, double rate, double omega, double maxRate, double feedForward = 0.0)
     {
-        const double rateSetPoint = std::clamp(omega / (2.0 * g.damping) * error, -maxRate, maxRate);
+        const double rateSetPoint = std::clamp(feedForward + omega / (2.0 * g.damping) * error, -maxRate, maxRate);
         return 2.0 * g.damping * omega * (rateSetPoint - rate);
     };
     Vector6 a = Vector6::Zero();
@@ -203,9 +204,7 @@ Vector6 TrackingController::force(const GuidanceCommand &asked, const RigidBodyS
             horizontal > 1e-6 ? (throughWater.x() * command.turning.y() - throughWater.y() * command.turning.x()) /
                                     (horizontal * horizontal)
                               : 0.0;
-        const double rateSetPoint =
-            std::clamp(turnRate + g.yaw / (2.0 * g.damping) * wrapAngle(yaw - eta(5)), -g.maxYawRate, g.maxYawRate);
-        a(5) = 2.0 * g.damping * g.yaw * (rateSetPoint - nu(5));
+        a(5) = angleLoop(wrapAngle(yaw - eta(5)), nu(5), g.yaw, g.maxYawRate, turnRate);
     }
     const VehicleParameters &p = model_.parameters();
     return model_.mass() * a + coriolisFromMass(model_.rigidBodyMass(), nu) * nu +

@@ -53,26 +53,27 @@ std::string LocalPlannerSettings::validate() const
     return text;
 }
 
+namespace
+{
+/// maxTurnAngle and the angle a turn radius allows, whichever is less.
+std::optional<double> tighter(const std::optional<double> &maxTurnAngle, double fromRadius)
+{
+    return maxTurnAngle ? std::min(*maxTurnAngle, fromRadius) : fromRadius;
+}
+} // namespace
+
 std::optional<double> LocalPlannerSettings::turnLimit(double segmentLength) const
 {
-    std::optional<double> limit = maxTurnAngle;
-    if (minTurnRadius)
-    {
-        const double chord = 2.0 * std::asin(std::clamp(segmentLength / (2.0 * *minTurnRadius), 0.0, 1.0));
-        limit = limit ? std::min(*limit, chord) : chord;
-    }
-    return limit;
+    if (!minTurnRadius)
+        return maxTurnAngle;
+    return tighter(maxTurnAngle, 2.0 * std::asin(std::clamp(segmentLength / (2.0 * *minTurnRadius), 0.0, 1.0)));
 }
 
 std::optional<double> LocalPlannerSettings::headingTurnLimit(double segmentLength) const
 {
-    std::optional<double> limit = maxTurnAngle;
-    if (minTurnRadius)
-    {
-        const double tangent = std::asin(std::clamp(segmentLength / (2.0 * *minTurnRadius), 0.0, 1.0));
-        limit = limit ? std::min(*limit, tangent) : tangent;
-    }
-    return limit;
+    if (!minTurnRadius)
+        return maxTurnAngle;
+    return tighter(maxTurnAngle, std::asin(std::clamp(segmentLength / (2.0 * *minTurnRadius), 0.0, 1.0)));
 }
 
 const char *toString(NlpBackend backend)

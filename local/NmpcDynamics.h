@@ -76,6 +76,18 @@ struct DynamicTerms
                                        const Eigen::Matrix<T, 3, 1> &at, const Eigen::Matrix<T, 3, 1> &after,
                                        Eigen::Matrix<T, 3, 1> &middle) const
     {
+        Eigen::Matrix<T, 3, 1> acceleration;
+        corner(first, before, at, after, acceleration, middle);
+        return model.force(acceleration, middle);
+    }
+
+    /** @brief The corner's acceleration a = (w_i - w_{i-1}) / tau_i and its middle water
+     *         velocity (w_{i-1} + w_i) / 2 (the arguments as for cornerForce). */
+    template <class T>
+    void corner(bool first, const Eigen::Matrix<T, 3, 1> &before, const Eigen::Matrix<T, 3, 1> &at,
+                const Eigen::Matrix<T, 3, 1> &after, Eigen::Matrix<T, 3, 1> &acceleration,
+                Eigen::Matrix<T, 3, 1> &middle) const
+    {
         using std::sqrt;
         const Eigen::Matrix<T, 3, 1> dNext = after - at;
         const T lNext = sqrt(dNext.squaredNorm() + T(1e-12));
@@ -94,7 +106,7 @@ struct DynamicTerms
             tau = (sqrt(dPrevious.squaredNorm() + T(1e-12)) + lNext) / T(2.0 * groundSpeed);
         }
         middle = T(0.5) * (wPrevious + wNext);
-        return model.force(Eigen::Matrix<T, 3, 1>((wNext - wPrevious) / tau), middle);
+        acceleration = (wNext - wPrevious) / tau;
     }
 
     /** @brief The share of its thrust limit the vehicle needs at that corner (the NLP's row). */
@@ -121,25 +133,8 @@ struct DynamicTerms
     T finUse(bool first, const Eigen::Matrix<T, 3, 1> &before, const Eigen::Matrix<T, 3, 1> &at,
              const Eigen::Matrix<T, 3, 1> &after) const
     {
-        const Eigen::Matrix<T, 3, 1> dNext = after - at;
-        const Eigen::Matrix<T, 3, 1> wNext = waterVelocity(dNext);
-        Eigen::Matrix<T, 3, 1> wPrevious;
-        T tau;
-        using std::sqrt;
-        const T lNext = sqrt(dNext.squaredNorm() + T(1e-12));
-        if (first)
-        {
-            wPrevious = initialWaterVelocity.cast<T>();
-            tau = lNext / T(2.0 * groundSpeed);
-        }
-        else
-        {
-            const Eigen::Matrix<T, 3, 1> dPrevious = at - before;
-            wPrevious = waterVelocity(dPrevious);
-            tau = (sqrt(dPrevious.squaredNorm() + T(1e-12)) + lNext) / T(2.0 * groundSpeed);
-        }
-        const Eigen::Matrix<T, 3, 1> middle = T(0.5) * (wPrevious + wNext);
-        const Eigen::Matrix<T, 3, 1> a = (wNext - wPrevious) / tau;
+        Eigen::Matrix<T, 3, 1> a, middle;
+        corner(first, before, at, after, a, middle);
         const T speed2 = middle.squaredNorm() + T(kFinSpeedFloor * kFinSpeedFloor);
         const T along = a.dot(middle);
         const T across2 = a.squaredNorm() - along * along / speed2;
