@@ -117,6 +117,8 @@ json summaryJson(const MissionResult &result, const Scenario &scenario, const st
             entry["energy_j"] = rounded(*v.energyJ, 1e-1);
         if (v.currentEstimate)
             entry["current_estimate"] = point(*v.currentEstimate);
+        if (v.unsafeFlightCycles)
+            entry["unsafe_flight_cycles"] = *v.unsafeFlightCycles;
         if (const auto &b = v.netBelief)
             entry["net_belief"] = {{"rebuilds", b->rebuilds},
                                    {"speeds_m_s", {rounded(b->speeds.low, 1e-4), rounded(b->speeds.high, 1e-4)}},

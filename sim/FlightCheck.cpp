@@ -21,8 +21,11 @@ FlightRequirements flightRequirements(const environment::World &world, const loc
     for (const local::MovingObstacleEstimate &o : request.movingObstacles)
         movingHere = std::min(movingHere,
                               (request.position - o.predict(request.time)).norm() - o.radiusAt(request.time) - radius);
-    return {std::min(local::kStaticAcceptanceFraction * settings.safetyMargin + navigationError, here) - 1e-9,
-            std::min(local::kMovingAcceptanceFraction * settings.movingObstacleMargin, movingHere) - 1e-9};
+    FlightRequirements r;
+    r.staticClearance =
+        std::min(local::kStaticAcceptanceFraction * settings.safetyMargin + navigationError, here) - 1e-9;
+    r.movingClearance = std::min(local::kMovingAcceptanceFraction * settings.movingObstacleMargin, movingHere) - 1e-9;
+    return r;
 }
 
 bool breaksStatic(const environment::World &world, const Vec3 &a, const Vec3 &b, double vehicleRadius,
@@ -50,6 +53,7 @@ FlightJudgement judgeFlight(const environment::World &world, const std::vector<V
     const unsigned obstacles = environment::kScopeNet | environment::kScopeStatic;
     const double radius = settings.vehicleRadius;
     const double requiredStatic = required.staticClearance, requiredMoving = required.movingClearance;
+    const double movingHorizon = required.movingHorizon.value_or(settings.commitTime);
     double bounds = kInf;
     // When the flight first breaks each requirement (s from request.time), and what it meets.
     double staticAt = -1.0, movingAt = -1.0, boundsAt = -1.0;
@@ -69,7 +73,7 @@ FlightJudgement judgeFlight(const environment::World &world, const std::vector<V
         bounds = std::min(bounds, b);
         if (b < 0.0 && boundsAt < 0.0)
             boundsAt = t;
-        if (t <= settings.commitTime + 1e-9)
+        if (t <= movingHorizon + 1e-9)
             for (const local::MovingObstacleEstimate &o : request.movingObstacles)
             {
                 const double m =

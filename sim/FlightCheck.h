@@ -13,8 +13,9 @@
  * guidance and controller, the current it estimates) is what it will do; the flight is judged
  * as a plan is: the static clearance (obstacles and the net, exact between the samples) at
  * least half the safety margin, or no less than the vehicle has now; the centre inside the
- * bounds; and the predicted clearance to the moving obstacles over the commit time at least
- * half their margin, or no less than now.
+ * bounds; and the predicted clearance to the moving obstacles over the commit time (or the
+ * longer horizon a caller sets, FlightRequirements::movingHorizon) at least half their margin,
+ * or no less than now.
  *
  * The escapes are turns the vehicle can fly: arcs from its heading to either side at radii
  * wider than its full-rudder circle, and straight on, level, climbing or diving; the mission
@@ -37,7 +38,7 @@ struct FlightJudgement
 {
     bool safe{false};
     double staticClearance{0.0}; ///< smallest clearance to obstacles and the net along it (m)
-    double movingClearance{0.0}; ///< smallest predicted clearance to moving obstacles over the commit time (m)
+    double movingClearance{0.0}; ///< smallest predicted clearance to moving obstacles over the horizon (m)
     /** How far the flight keeps beyond what it must (m): the least of the static and moving
         clearances less what each needs, and the bounds margin; < 0 when it is not safe. */
     double room{0.0};
@@ -45,11 +46,14 @@ struct FlightJudgement
 };
 
 /** @brief What an expected flight must keep (m): from static obstacles and the net, and from
- *         the moving obstacles over the commit time. */
+ *         the moving obstacles over the horizon. */
 struct FlightRequirements
 {
     double staticClearance{0.0};
     double movingClearance{0.0};
+    /** s after the request's time over which the moving obstacles are judged; none: the
+        planner's commit time (settings.commitTime), as the plan check. */
+    std::optional<double> movingHorizon;
 };
 
 /** @brief As the plan check: half of each margin of @p settings, or no less than the vehicle
@@ -69,7 +73,7 @@ bool breaksStatic(const environment::World &world, const Vec3 &a, const Vec3 &b,
  * @brief Judge the expected flight @p samples (positions every @p sampleS seconds from
  *        @p request.time + @p startS) in @p world against @p required: the static clearance
  *        exact between the samples, the bounds, and the moving obstacles @p request perceives
- *        up to settings.commitTime after request.time.
+ *        up to @p required.movingHorizon (or settings.commitTime) after request.time.
  */
 FlightJudgement judgeFlight(const environment::World &world, const std::vector<Vec3> &samples, double sampleS,
                             double startS, const FlightRequirements &required, const local::LocalPlanRequest &request,

@@ -69,6 +69,11 @@ constexpr double kFlightCommitS = 1.0;
 /// ... and then over the time half its full-rudder circle takes at its cruise speed and this
 /// much more (s) along an escape turn: it can still turn away from what lies ahead.
 constexpr double kFlightExtraS = 1.0;
+/// Its flights are judged against the moving obstacles over this long from now (s), not the
+/// planners' commit time (2 s): a torpedo cannot stop and needs longer to get out of the way
+/// (random_100009 of the REMUS campaign: a 1.1 m/s school caught two of them); over the whole
+/// flight (13 s) the predictions of where they go weigh on every choice (docs/vehicle-models.md).
+constexpr double kFlightMovingS = 5.0;
 /// Its flights keep this many standard deviations of its navigation's error more from
 /// obstacles and the net than the plan check asks of a path.
 constexpr double kFlightNavigationSigmas = 2.0;
@@ -122,6 +127,7 @@ struct VehicleRun
     /// m: a finned vehicle's full-rudder turning circle at its cruise speed; with it, every plan
     /// is judged by the flight the vehicle expects to make of it (checkFlight)
     std::optional<double> turningRadius;
+    bool flightUnsafe{false};                            ///< its flight check found no safe flight in its last cycle
     std::optional<DynamicVehicleOptions> dynamicOptions; ///< what its DynamicVehicle was made with
     double trackingSquares{0.0};                         ///< sum of squared tracking errors over the steps
     long trackingSamples{0};
@@ -1179,7 +1185,14 @@ private:
         if (const std::string why = local::planStartProblem(r.path, v.believed); !why.empty())
             fallBackFromRefusedPlan(v, request, why, r);
         if (v.turningRadius)
-            checkFlight(v, request, r);
+        {
+            // A run of cycles with no safe flight is reported once, when it starts.
+            const std::string unsafe = checkFlight(v, request, r);
+            if (!unsafe.empty() && !v.flightUnsafe)
+                event(t, v.outcome.name, EventType::UnsafeFlight, unsafe);
+            v.flightUnsafe = !unsafe.empty();
+            v.outcome.unsafeFlightCycles = v.outcome.unsafeFlightCycles.value_or(0) + (v.flightUnsafe ? 1 : 0);
+        }
         const double ms = recordCycle(v, t, r);
         reportCycle(v, t, r);
         if (v.done)
@@ -1347,14 +1360,20 @@ private:
      * flight over kFlightCommitS must be safe, and from where that ends one of its escape turns
      * must be safe for half its turning circle and kFlightExtraS (it can still turn away from
      * whatever lies ahead). When the plan fails, the rest of the previous plan when it passes,
-     * else the escape turn from here whose flight over both keeps the most room (the plan itself
-     * when nothing keeps more).
+     * else the escape turn from here whose flight over both keeps the most room, safe or not: an
+     * unsafe plan is never kept for the room it would have if the vehicle turned away a second
+     * on, since each cycle would then put the turn off by another (random_100001 of the REMUS
+     * campaign flew through the net so, random_100008 into a box). Returns empty when what @p r
+     * now holds passed, else what fails (no flight the vehicle can make is safe: it flies the
+     * least unsafe).
      */
-    void checkFlight(const VehicleRun &v, const local::LocalPlanRequest &request, local::LocalPlanResult &r) const
+    std::string checkFlight(const VehicleRun &v, const local::LocalPlanRequest &request,
+                            local::LocalPlanResult &r) const
     {
         const double cruise = v.spec->speed;
         const double escapeS = M_PI * *v.turningRadius / cruise + kFlightExtraS;
-        const FlightRequirements required = flightRequirementsFor(v, request);
+        FlightRequirements required = flightRequirementsFor(v, request);
+        required.movingHorizon = kFlightMovingS;
         const auto judge = [&](const ExpectedFlight &f, double startS)
         { return judgeFlight(*v.world, f.positions, kFlightSampleS, startS, required, request, v.settings); };
         // A flight that meets an obstacle or leaves the bounds is not safe, whatever follows: a
@@ -1400,7 +1419,7 @@ private:
         };
         const FlightJudgement planned = passes(r.path, r.speed);
         if (planned.safe)
-            return;
+            return {};
         const std::string why = fmt::format("flight check: the {} plan: {}", local::toString(r.status), planned.reason);
         // The rest of the previous plan when the planner's plan is not already that. (A review
         // found the premise wrong: a planner's "previous plan" is what it remembers, which may
@@ -1417,13 +1436,13 @@ private:
                 r.reason = why + "; the rest of the previous plan";
                 r.path = std::move(rest);
                 r.speed = speed;
-                return;
+                return {};
             }
         }
         const std::optional<VehicleState> state = v.vehicle->state();
         const std::vector<local::Path> escapes =
             escapesFrom(v, v.believed, state ? state->eta[5] : 0.0, kFlightCommitS + escapeS);
-        double bestRoom = planned.room;
+        double bestRoom = -std::numeric_limits<double>::infinity();
         std::optional<std::size_t> best;
         bool bestSafe = false;
         // The safe escape with the most room (a safe flight never stops early); when none is
@@ -1448,8 +1467,8 @@ private:
             if (bestSafe)
                 break;
         }
-        if (!best)
-            return; // nothing the vehicle can fly does better: the plan stands
+        if (!best) // no escape's flight could be predicted: the plan stands
+            return fmt::format("no flight is safe; the {} plan stands: {}", local::toString(r.status), planned.reason);
         // escapeArcs' order: per climb, straight on, then each radius to starboard and to port.
         constexpr std::size_t kPerClimb = 1 + 2 * kEscapeRadii.size();
         const std::size_t way = *best % kPerClimb, level = *best / kPerClimb;
@@ -1461,6 +1480,7 @@ private:
             bestSafe ? "its flight is safe" : "the least unsafe flight");
         r.path = escapes[*best];
         r.speed = cruise;
+        return bestSafe ? std::string{} : fmt::format("no flight is safe; {}", r.reason);
     }
 
     /// The school's step over the last @p dt to @p t, measured against where the vehicles truly
@@ -1921,6 +1941,8 @@ const char *toString(EventType type)
         return "coverage";
     case EventType::NetBelief:
         return "net_belief";
+    case EventType::UnsafeFlight:
+        return "unsafe_flight";
     case EventType::StartHeading:
         return "start_heading";
     }

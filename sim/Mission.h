@@ -50,6 +50,7 @@ enum class EventType
     Coverage,           ///< "coverage": a vehicle's sweep of the net planned, started, cut, rerouted or done
     NetBelief,          ///< "net_belief": a vehicle's belief of the deforming net rebuilt from its current estimate
     StartHeading,       ///< "start_heading": a finned vehicle starts at another heading than towards its first goal
+    UnsafeFlight,       ///< "unsafe_flight": no flight a finned vehicle can make is safe (once per run of such cycles)
 };
 
 /** @brief "global_plan", "replan", ... */
@@ -189,6 +190,9 @@ struct VehicleOutcome
     std::vector<LegRoute> routes;             ///< the routes flown, per leg and replan
     int cycles{0};
     int fallbacks{0};
+    /// a finned vehicle's cycles whose flight check found no safe flight (it flew the least
+    /// unsafe; none: not checked so, a fully actuated vehicle)
+    std::optional<int> unsafeFlightCycles;
     int globalReplans{0};
     std::vector<double> planningMs;           ///< per cycle
     double globalPlanningS{0.0};              ///< wall time in the global planner

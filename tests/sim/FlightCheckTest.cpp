@@ -205,6 +205,15 @@ TEST(FlightCheck, JudgesTheClearanceOfTheFlightAndTheMovingObstaclesOverTheCommi
     EXPECT_TRUE(
         judgeFlight(*world, line(request.position + Vec3(0, 6.5, 0), Vec3(0, 0, 0), 10), 0.1, 5.0, required, request, s)
             .safe);
+    // Judged over 7 s instead (a vehicle that needs longer to get out of the way), the flight
+    // east reaches it: 8 - 1 - 7 = 0 m against 0.2 needed, first less at 6.9 s.
+    FlightRequirements longer = required;
+    longer.movingHorizon = 7.0;
+    const FlightJudgement eastLonger =
+        judgeFlight(*world, line(request.position, Vec3(0, 1, 0), 70), 0.1, 0.0, longer, request, s);
+    EXPECT_FALSE(eastLonger.safe);
+    EXPECT_NEAR(eastLonger.movingClearance, 0.0, 1e-9);
+    EXPECT_NE(eastLonger.reason.find("moving obstacle 6.9 s on"), std::string::npos) << eastLonger.reason;
     // Fast towards it: within 0.2 of its margin inside the commit time.
     const FlightJudgement fast =
         judgeFlight(*world, line(request.position, Vec3(0, 3.5, 0), 20), 0.1, 0.0, required, request, s);
@@ -267,6 +276,56 @@ limits: {time_s: 60, goal_tolerance: 0.5}
         << heading->detail;
     EXPECT_TRUE(v.goals[0].reached);
     EXPECT_TRUE(v.goals[1].reached);
+}
+
+// random_100008 of the REMUS campaign, its first 14 s: auv2 at 1.07 m/s, in a 0.32 m/s current,
+// round a box. When no escape a second on was safe, the build before (9567ef8) kept the plan for
+// the room it would have if the vehicle turned away a second on; each cycle put the turn off by
+// another, and auv2 went 0.65 m into the box at 10.4 s. Now the escape with the most room from
+// where it is flies, and nothing is hit.
+TEST(FinnedVehicle, NeverKeepsAnUnsafePlanForATurnItPutsOff)
+{
+    const LoadResult loaded =
+        loadScenarioFile(std::string(AUVPLAN_SOURCE_DIR) + "/tests/data/regression/random_100008_remus100.yaml");
+    ASSERT_TRUE(loaded.ok()) << loaded.errorText();
+    MissionOptions options;
+    options.deterministic = true;
+    const MissionResult result = runMission(*loaded.scenario, options);
+    ASSERT_EQ(result.vehicles.size(), 2u);
+    for (const VehicleOutcome &v : result.vehicles)
+        EXPECT_FALSE(v.collided) << v.name << ": " << v.collisionDetail;
+    EXPECT_GT(result.vehicles[1].minClearance, 0.0);
+}
+
+// A torpedo in a cage narrower than its turning circle (4 m of radius against about 4.3 m): no
+// flight it can make keeps clear of the net, so it says so (an unsafe_flight event, from the
+// first cycle), once for the run of such cycles, not every cycle (it flies the least unsafe).
+TEST(FinnedVehicle, SaysWhenNoFlightItCanMakeIsSafe)
+{
+    const MissionResult result = flyDeterministic(R"(format: auvplan-scenario/1
+name: torpedo_in_a_small_cage
+vehicle: {radius: 0.5, speed: 1.2, model: remus100}
+planner: {global: {algorithm: RRTstar, time_limit_s: 0.5, seed: 1}}
+world:
+  bounds: {min: [-6, -6, 0], max: [6, 6, 21]}
+  cage: {center: [0, 0], radius: 4, depth: 20, net_clearance: 0.5}
+vehicles:
+  - name: auv1
+    start: [0.0, 0.0, 10.0]
+    goals: [[0.0, 2.5, 10.0], [0.0, -2.5, 10.0]]
+limits: {time_s: 20, goal_tolerance: 0.5}
+)",
+                                                  "small_cage.yaml");
+    ASSERT_EQ(result.vehicles.size(), 1u);
+    std::vector<MissionEvent> unsafe;
+    std::copy_if(result.events.begin(), result.events.end(), std::back_inserter(unsafe),
+                 [](const MissionEvent &e) { return e.type == EventType::UnsafeFlight; });
+    ASSERT_FALSE(unsafe.empty());
+    EXPECT_EQ(unsafe.front().time, 0.0);
+    EXPECT_NE(unsafe.front().detail.find("no flight is safe"), std::string::npos) << unsafe.front().detail;
+    const VehicleOutcome &v = result.vehicles[0];
+    ASSERT_TRUE(v.unsafeFlightCycles.has_value());
+    EXPECT_LT(static_cast<int>(unsafe.size()), *v.unsafeFlightCycles);
 }
 
 } // namespace auvplan::mission
