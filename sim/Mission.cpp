@@ -1186,8 +1186,11 @@ private:
             fallBackFromRefusedPlan(v, request, why, r);
         if (v.turningRadius)
         {
-            // A run of cycles with no safe flight is reported once, when it starts.
+            // A run of cycles with no safe flight is reported once, when it starts. The check is
+            // part of the cycle: its time counts in the cycle's planning time.
+            const Clock::time_point checkStart = Clock::now();
             const std::string unsafe = checkFlight(v, request, r);
+            r.planningTimeS += std::chrono::duration<double>(Clock::now() - checkStart).count();
             if (!unsafe.empty() && !v.flightUnsafe)
                 event(t, v.outcome.name, EventType::UnsafeFlight, unsafe);
             v.flightUnsafe = !unsafe.empty();
