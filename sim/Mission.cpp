@@ -573,7 +573,11 @@ private:
         }
         v.vehicle->step(0.0, 0.0, error);
         if (!spec.model.dynamics->fullyActuated())
+        {
             v.turningRadius = dynamics::fullRudderTurningRadius(*spec.model.dynamics, spec.speed);
+            if (v.turningRadius)
+                v.outcome.unsafeFlightCycles = 0; // its flights are checked (checkFlight)
+        }
         return true;
     }
 
@@ -1194,7 +1198,7 @@ private:
             if (!unsafe.empty() && !v.flightUnsafe)
                 event(t, v.outcome.name, EventType::UnsafeFlight, unsafe);
             v.flightUnsafe = !unsafe.empty();
-            v.outcome.unsafeFlightCycles = v.outcome.unsafeFlightCycles.value_or(0) + (v.flightUnsafe ? 1 : 0);
+            *v.outcome.unsafeFlightCycles += v.flightUnsafe ? 1 : 0;
         }
         const double ms = recordCycle(v, t, r);
         reportCycle(v, t, r);
@@ -1376,7 +1380,7 @@ private:
         const double cruise = v.spec->speed;
         const double escapeS = M_PI * *v.turningRadius / cruise + kFlightExtraS;
         FlightRequirements required = flightRequirementsFor(v, request);
-        required.movingHorizon = kFlightMovingS;
+        required.movingHorizon = std::max(kFlightMovingS, v.settings.commitTime);
         const auto judge = [&](const ExpectedFlight &f, double startS)
         { return judgeFlight(*v.world, f.positions, kFlightSampleS, startS, required, request, v.settings); };
         // A flight that meets an obstacle or leaves the bounds is not safe, whatever follows: a
@@ -1470,7 +1474,7 @@ private:
             if (bestSafe)
                 break;
         }
-        if (!best) // no escape's flight could be predicted: the plan stands
+        if (!best) // no escape's flight could be predicted (not seen: only bad arguments do that): the plan stands
             return fmt::format("no flight is safe; the {} plan stands: {}", local::toString(r.status), planned.reason);
         // escapeArcs' order: per climb, straight on, then each radius to starboard and to port.
         constexpr std::size_t kPerClimb = 1 + 2 * kEscapeRadii.size();

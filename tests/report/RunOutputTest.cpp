@@ -158,5 +158,38 @@ limits: {time_s: 60}
     EXPECT_NEAR(v["current_estimate"][1].get<double>(), 0.15, 0.03);
     EXPECT_DOUBLE_EQ(summary["current"]["max_speed_m_s"].get<double>(), 0.15);
     EXPECT_DOUBLE_EQ(summary["sensors"]["range_m"].get<double>(), 20.0);
+    EXPECT_FALSE(v.contains("unsafe_flight_cycles")); // a fully actuated vehicle's flights are not checked
+}
+
+// A finned vehicle's flights are checked: summary.json says in how many cycles none was safe
+// (a torpedo in a cage narrower than its turning circle: some), as the mission counted them.
+TEST(RunOutput, AFinnedVehicleSaysInHowManyCyclesNoFlightWasSafe)
+{
+    const LoadResult r = loadScenarioText(R"(format: auvplan-scenario/1
+name: torpedo_in_a_small_cage
+vehicle: {radius: 0.5, speed: 1.2, model: remus100}
+planner: {global: {algorithm: waypoints}}
+world:
+  bounds: {min: [-6, -6, 0], max: [6, 6, 21]}
+  cage: {center: [0, 0], radius: 4, depth: 20, net_clearance: 0.5}
+vehicles:
+  - name: auv1
+    start: [0, 0, 10]
+    goals: [[0, 2.5, 10]]
+limits: {time_s: 5}
+)",
+                                          "small_cage.yaml");
+    ASSERT_TRUE(r.ok()) << r.errorText();
+    MissionOptions options;
+    options.deterministic = true;
+    const MissionResult result = runMission(*r.scenario, options);
+    ASSERT_EQ(result.vehicles.size(), 1u);
+    ASSERT_TRUE(result.vehicles[0].unsafeFlightCycles.has_value());
+    EXPECT_GT(*result.vehicles[0].unsafeFlightCycles, 0);
+    const auto dir = std::filesystem::temp_directory_path() / "auvplan-run-output-finned-test";
+    std::filesystem::remove_all(dir);
+    ASSERT_EQ(writeRunFiles(result, *r.scenario, dir.string()), "");
+    const nlohmann::json summary = nlohmann::json::parse(read(dir / "summary.json"));
+    EXPECT_EQ(summary["vehicles"][0]["unsafe_flight_cycles"].get<int>(), *result.vehicles[0].unsafeFlightCycles);
 }
 } // namespace auvplan::mission

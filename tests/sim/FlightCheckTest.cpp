@@ -281,8 +281,9 @@ limits: {time_s: 60, goal_tolerance: 0.5}
 // random_100008 of the REMUS campaign, its first 14 s: auv2 at 1.07 m/s, in a 0.32 m/s current,
 // round a box. When no escape a second on was safe, the build before (9567ef8) kept the plan for
 // the room it would have if the vehicle turned away a second on; each cycle put the turn off by
-// another, and auv2 went 0.65 m into the box at 10.4 s. Now the escape with the most room from
-// where it is flies, and nothing is hit.
+// another, and auv2 went 0.65 m into the box at 10.4 s (and so it did with the moving obstacles
+// judged over 5 s but the plan kept: that is not what saves it). Now the escape with the most
+// room from where it is flies, and nothing is hit.
 TEST(FinnedVehicle, NeverKeepsAnUnsafePlanForATurnItPutsOff)
 {
     const LoadResult loaded =
