@@ -1428,12 +1428,12 @@ private:
         if (planned.safe)
             return {};
         const std::string why = fmt::format("flight check: the {} plan: {}", local::toString(r.status), planned.reason);
-        // The rest of the previous plan when the planner's plan is not already that. (A review
-        // found the premise wrong: a planner's "previous plan" is what it remembers, which may
-        // be what was just refused, so the escape being flown is then not tried. Trying it
-        // whenever it passes, or whenever it keeps as much room as the safest escape, did worse
-        // on the REMUS campaign: 4 of 10 with a collision against 3; docs/vehicle-models.md.)
-        if (r.status != local::LocalPlanStatus::PreviousPlan && !v.outcome.plans.empty())
+        // The rest of what the vehicle flies (the previous cycle's plan, or the escape it is on),
+        // whatever the planner's status: a planner's own "previous plan" is what it remembers,
+        // which may be what was just refused. (Until unsafe plans stopped being kept, trying it
+        // so did worse on the REMUS campaign, 4 of 10 with a contact against 3; since, better:
+        // 2 of 10 against 3, docs/vehicle-models.md.)
+        if (!v.outcome.plans.empty())
         {
             local::Path rest = v.vehicle->remainingPlan();
             const double speed = v.outcome.plans.back().speed;
