@@ -584,12 +584,15 @@ private:
     /// What @p v's expected flights must keep at @p request (flightRequirements): they are
     /// predicted where it believes it is, so kFlightNavigationSigmas of its navigation's error
     /// more from what it could hit (the plan check's half margin is less than the error of a
-    /// generated scenario's navigation: random_100005 grazed a box so).
+    /// generated scenario's navigation: random_100005 grazed a box so), and the moving obstacles over
+    /// kFlightMovingS (or the commit time when longer).
     FlightRequirements flightRequirementsFor(const VehicleRun &v, const local::LocalPlanRequest &request) const
     {
         const double navigation =
             scenario_.sensors ? kFlightNavigationSigmas * scenario_.sensors->navigationNoise : 0.0;
-        return flightRequirements(*v.world, request, v.settings, navigation);
+        FlightRequirements required = flightRequirements(*v.world, request, v.settings, navigation);
+        required.movingHorizon = std::max(kFlightMovingS, v.settings.commitTime);
+        return required;
     }
 
     /**
@@ -1379,8 +1382,7 @@ private:
     {
         const double cruise = v.spec->speed;
         const double escapeS = M_PI * *v.turningRadius / cruise + kFlightExtraS;
-        FlightRequirements required = flightRequirementsFor(v, request);
-        required.movingHorizon = std::max(kFlightMovingS, v.settings.commitTime);
+        const FlightRequirements required = flightRequirementsFor(v, request);
         const auto judge = [&](const ExpectedFlight &f, double startS)
         { return judgeFlight(*v.world, f.positions, kFlightSampleS, startS, required, request, v.settings); };
         // A flight that meets an obstacle or leaves the bounds is not safe, whatever follows: a
