@@ -41,6 +41,25 @@ constexpr double kClimbArcTrigger = 3.0 * M_PI / 180.0;
 /// How much steeper than the climb limit a warm route's chords may be before the horizon takes
 /// more of them (rad; the solver's own tolerance is well inside it).
 constexpr double kClimbSlack = 0.1 * M_PI / 180.0;
+/// The radius a finned vehicle's turning route turns at, over the tightest its fin rows allow
+/// (turnRadius / finUse): a little wider, so the guess meets the rows in a light current too.
+constexpr double kTurningRouteMargin = 1.1;
+/// The steepest a finned vehicle's turning route may climb or dive on average (tan 20 degrees:
+/// the REMUS 100 dives at 22-23 degrees with its pitch at the limit).
+constexpr double kTurningRouteSlope = 0.364;
+/// m: a finned vehicle's turning route comes to its end along a straight part at least this
+/// long (its guidance looks 6 m ahead), going straight on first when the end is close beside it.
+constexpr double kTurningRouteFinal = 6.0;
+/// m: a way round is taken only where it keeps this far from obstacles and the net (in a small
+/// cage a torpedo turning round near the net leaves itself no escape).
+constexpr double kTurningRouteRoom = 1.0;
+/// A finned vehicle keeps to the way round it set out on while it is this close to it (m) and
+/// the horizon's end moved less than kTurningRouteSameEnd (m); searched this far along it (m);
+/// kept as points this far apart (m).
+constexpr double kTurningRouteOn = 1.5;
+constexpr double kTurningRouteSameEnd = 1.0;
+constexpr double kTurningRouteWindow = 4.0;
+constexpr double kTurningRouteSpacing = 0.25;
 
 /// Distance of a clearance term from its bound at @p states (negative: violated).
 double termSlack(const NmpcProblemSpec &spec, const ClearanceTerm &term, const Path &states)
@@ -398,6 +417,8 @@ void NmpcPlanner::setReference(const Path &reference)
     previous_.reset();
     warmStartValid_ = false;
     lastContext_.reset();
+    lastTurn_.reset();
+    turningRoute_.reset();
 }
 
 HorizonContext NmpcPlanner::prepareHorizon(const LocalPlanRequest &request, LocalPlanResult &result)
@@ -519,7 +540,7 @@ HorizonContext NmpcPlanner::prepareHorizon(const LocalPlanRequest &request, Loca
     return ctx;
 }
 
-void NmpcPlanner::fitToLimits(HorizonContext &ctx) const
+void NmpcPlanner::fitToLimits(HorizonContext &ctx)
 {
     const LocalPlannerSettings &s = settings_;
     // The end well above or below the vehicle, more steeply than the limit (the last step to a
@@ -536,10 +557,11 @@ void NmpcPlanner::fitToLimits(HorizonContext &ctx) const
         climbAngle(ctx.end - ctx.start) > *s.maxClimbAngle + trigger &&
         (single || maxClimbAngle(ctx.route) > *s.maxClimbAngle + trigger))
         climbToEnd(ctx);
+    turnFromHeading(ctx);
     // Within a step of its end the vehicle holds or creeps: a straight step, or the hold that
     // the plan check falls back to, does (and an NLP over millimetres would not converge).
     const std::optional<double> turnLimit = s.turnLimit(s.step);
-    if (ctx.climbing || !turnLimit || pathLength(ctx.route) < s.step)
+    if (ctx.climbing || ctx.turning || !turnLimit || pathLength(ctx.route) < s.step)
         return;
     const int cap = std::max(ctx.intervals, std::max(2, 2 * s.horizon));
     if (options_.warmStart && ctx.warm)
@@ -603,13 +625,29 @@ void NmpcPlanner::climbToEnd(HorizonContext &ctx) const
     double bestScore = -std::numeric_limits<double>::infinity();
     for (const Vec3 &side : sides)
     {
-        const auto arc = climbingArc(ctx.start, ctx.end, tangent, 0.5 * s.step, side);
+        const auto arc = climbingArc(ctx.start, ctx.end, tangent, std::max(0.5 * s.step, finTurnRadius()), side);
         if (!arc)
             return;
         const int n = std::clamp(std::max({2, static_cast<int>(std::ceil(arc->sweep / turn - 1e-9)),
                                            resolutionIntervals(arc->points(16), s.step)}),
                                  2, std::max(2, 2 * s.horizon));
-        const Path path = arc->points(n);
+        Path path = arc->points(n);
+        // Longer than n segments may be (the end far above or below a vehicle that climbs
+        // slowly, a finned one): the horizon ends partway round, where n steps end, when that
+        // point is free; the next cycles go on round.
+        if (options_.segmentLengthFactor > 0.0 && pathLength(path) > 0.95 * n * options_.segmentLengthFactor * s.step)
+        {
+            const double share = n * s.step / pathLength(arc->points(64));
+            Path part;
+            for (int k = 0; k <= n; ++k)
+                part.push_back(arc->point(share * k / n));
+            const Vec3 &end = part.back();
+            const double keep = s.vehicleRadius + s.safetyMargin;
+            if (world_->clearance(end, s.vehicleRadius).clearance >= s.safetyMargin + chordAllowance(options_, s) &&
+                std::none_of(ctx.predicted.begin(), ctx.predicted.end(),
+                             [&](const NlpObstacle &o) { return (end - o.center).norm() < o.keepOut + keep; }))
+                path = std::move(part);
+        }
         double room = std::numeric_limits<double>::infinity();
         for (const Vec3 &p : path)
             room = std::min(room, world_->clearance(p, s.vehicleRadius).clearance);
@@ -625,9 +663,156 @@ void NmpcPlanner::climbToEnd(HorizonContext &ctx) const
     if (!best)
         return;
     ctx.route = *best;
+    ctx.end = best->back();
     ctx.intervals = static_cast<int>(best->size()) - 1;
     ctx.climbing = true;
     ctx.warm = false; // the solver starts on the arc, not on the previous solution
+}
+
+double NmpcPlanner::finTurnRadius() const
+{
+    const LocalPlannerSettings &s = settings_;
+    if (s.model != PlanningModel::Dynamic || !s.dynamics || !s.dynamics->turnRadius)
+        return 0.0;
+    return kTurningRouteMargin * *s.dynamics->turnRadius / options_.finUse;
+}
+
+void NmpcPlanner::turnFromHeading(HorizonContext &ctx)
+{
+    const LocalPlannerSettings &s = settings_;
+    const std::optional<double> previousTurn = lastTurn_;
+    const Vec3 target = ctx.end; // the horizon's end before any way round moves it
+    // Only on the way to the reference's end (a goal, a viewpoint): a horizon's end partway
+    // along the reference moves with the vehicle, and the route on from it turns anyway.
+    if (reference_.empty() || (target - reference_.points().back()).norm() > 1e-6)
+    {
+        turningRoute_.reset();
+        return;
+    }
+    if (ctx.climbing || (options_.warmStart && ctx.warm) || s.model != PlanningModel::Dynamic || !s.dynamics ||
+        !s.dynamics->turnRadius || ctx.intervals < 1 ||
+        ctx.current.norm() >= options_.waterSpeedUse * s.dynamics->maxWaterSpeed)
+        return;
+    // Where it moves: over ground when it does (the path's tangent), else where it heads.
+    Vec3 along = Vec3::Zero();
+    if (ctx.velocity && std::hypot(ctx.velocity->x(), ctx.velocity->y()) > 0.2)
+        along = Vec3(ctx.velocity->x(), ctx.velocity->y(), 0.0);
+    else if (ctx.heading && std::hypot(ctx.heading->x(), ctx.heading->y()) > 0.5)
+        along = Vec3(ctx.heading->x(), ctx.heading->y(), 0.0);
+    const Vec3 chord(ctx.end.x() - ctx.start.x(), ctx.end.y() - ctx.start.y(), 0.0);
+    if (along.norm() < 1e-9 || chord.norm() < 1e-3)
+        return;
+    const double radius = finTurnRadius();
+    // The straight guess's first segment as an arc tangent to the motion: radius l / (2 sin theta).
+    const double theta = angleBetween(along, chord);
+    const double first = chord.norm() / ctx.intervals;
+    if (theta < 0.5 * M_PI && first >= 2.0 * std::sin(theta) * radius / kTurningRouteMargin)
+    {
+        lastTurn_.reset(); // lined up: the next way round may go either way
+        turningRoute_.reset();
+        return; // the straight guess turns within the fins already
+    }
+    const double keepClearance = s.safetyMargin + chordAllowance(options_, s);
+    const auto clear = [&](const Vec3 &p)
+    {
+        if (world_->clearance(p, s.vehicleRadius).clearance < keepClearance)
+            return false;
+        const double keep = s.vehicleRadius + s.safetyMargin;
+        return std::none_of(ctx.predicted.begin(), ctx.predicted.end(),
+                            [&](const NlpObstacle &o) { return (p - o.center).norm() < o.keepOut + keep; });
+    };
+    const int cap = std::max(ctx.intervals, 2 * s.horizon);
+    // The way round it set out on, while it is on it and goes to the same end: a way planned
+    // afresh each cycle from where the vehicle is would need a lead or a long sweep again and
+    // again (it turns inside the arc it follows), and it would circle.
+    if (turningRoute_ && (target - turningTarget_).norm() < kTurningRouteSameEnd)
+    {
+        const Polyline committed(*turningRoute_);
+        const double at = committed.project(ctx.start, turningProgress_,
+                                            std::min(committed.length(), turningProgress_ + kTurningRouteWindow));
+        if ((committed.pointAt(at) - ctx.start).norm() <= kTurningRouteOn && committed.length() - at > s.step)
+        {
+            Path rest = committed.between(at, committed.length());
+            rest.front() = ctx.start;
+            const Polyline ahead(rest);
+            const double length = ahead.length();
+            int n = std::max(ctx.intervals, static_cast<int>(std::ceil(length / s.step - 1e-9)));
+            Path route;
+            if (n > cap && clear(ahead.pointAt(cap * s.step)))
+            {
+                n = cap;
+                route = resampleEqually(ahead.between(0.0, cap * s.step), n);
+            }
+            else
+                route = resampleEqually(rest, std::min(n, cap));
+            turningProgress_ = at;
+            ctx.end = route.back();
+            ctx.route = std::move(route);
+            ctx.intervals = static_cast<int>(ctx.route.size()) - 1;
+            ctx.turning = true;
+            return;
+        }
+    }
+    turningRoute_.reset();
+    const Vec3 left(-along.y(), along.x(), 0.0);
+    std::optional<TurningPath> best;
+    double bestRoom = -std::numeric_limits<double>::infinity();
+    bool bestClear = false;
+    for (const Vec3 &side : {left, Vec3(-left)})
+    {
+        const std::optional<TurningPath> way = turningPath(ctx.start, along, ctx.end, radius, side, kTurningRouteFinal);
+        if (!way)
+            continue;
+        const int samples = std::max(2, static_cast<int>(std::ceil(way->horizontalLength() / s.step)));
+        double room = std::numeric_limits<double>::infinity();
+        for (const Vec3 &p : way->points(samples))
+            room = std::min(room, world_->clearance(p, s.vehicleRadius).clearance);
+        const bool isClear = room >= std::max(keepClearance, kTurningRouteRoom);
+        // The shorter of the ways with room (the side it turned to last cycle unless the other
+        // is shorter by a quarter circle: an end behind it is as far either way round, and a
+        // vehicle that changes sides each cycle flies straight on); without room, the most room.
+        const auto length = [&](const TurningPath &p)
+        { return p.horizontalLength() - (previousTurn && *previousTurn == p.turn ? 0.5 * M_PI * radius : 0.0); };
+        const bool better = !best || (isClear && !bestClear) ||
+                            (isClear == bestClear && (isClear ? length(*way) < length(*best) : room > bestRoom));
+        if (better)
+        {
+            best = way;
+            bestRoom = room;
+            bestClear = isClear;
+        }
+    }
+    if (!best || !bestClear)
+        return; // no way round with room: straight at it, as before (a small cage)
+    const double length = best->horizontalLength();
+    // Only to an end it can reach level enough: one far above or below it, it reaches by going
+    // straight at it (it spirals down at its own pitch limit; a way round at the fins' radius
+    // would take it away).
+    if (std::abs(ctx.end.z() - ctx.start.z()) > kTurningRouteSlope * chord.norm())
+        return;
+    int n = std::max(ctx.intervals, static_cast<int>(std::ceil(length / s.step - 1e-9)));
+    Path route;
+    if (n > cap)
+    {
+        // Longer than the horizon holds: it ends where cap steps along the way end (when free).
+        const double cut = cap * s.step;
+        n = cap;
+        if (clear(best->pointAt(cut)))
+        {
+            for (int k = 0; k <= n; ++k)
+                route.push_back(best->pointAt(cut * k / n));
+            ctx.end = route.back();
+        }
+    }
+    if (route.empty())
+        route = best->points(n);
+    ctx.route = std::move(route);
+    ctx.intervals = n;
+    ctx.turning = true;
+    lastTurn_ = best->turn;
+    turningRoute_ = best->points(std::max(2, static_cast<int>(std::ceil(length / kTurningRouteSpacing))));
+    turningProgress_ = 0.0;
+    turningTarget_ = target;
 }
 
 NmpcProblemSpec NmpcPlanner::buildProblem(const HorizonContext &ctx, const NmpcOptions &options) const
@@ -639,8 +824,9 @@ NmpcProblemSpec NmpcPlanner::buildProblem(const HorizonContext &ctx, const NmpcO
     spec.end = ctx.end;
     spec.intervals = std::max(1, ctx.intervals);
     const int n = spec.intervals;
-    spec.initialGuess = (options.warmStart && ctx.warm) || ctx.climbing ? resolveAlong(ctx.route, n)
-                                                                        : straightPath(ctx.start, ctx.end, n);
+    spec.initialGuess = (options.warmStart && ctx.warm) || ctx.climbing || ctx.turning
+                            ? resolveAlong(ctx.route, n)
+                            : straightPath(ctx.start, ctx.end, n);
 
     const CullingRule rule = cullingRuleFor(options, s, n);
     if (rule.bounded)
@@ -707,6 +893,17 @@ std::optional<Path> NmpcPlanner::solveHorizon(HorizonContext &ctx, const LocalPl
             {
                 candidate = straight;
                 cycle.closedForm = true;
+            }
+            else if (ctx.turning)
+            {
+                // A finned vehicle's way round (turnFromHeading) that meets every row is taken as it
+                // is: feasible, if not the shortest (the solver on such a route is slow to converge).
+                const std::vector<double> y = problem.variablesFor(full.initialGuess);
+                if (problem.maxViolation(y.data()) <= kClosedFormTolerance)
+                {
+                    candidate = full.initialGuess;
+                    cycle.closedForm = true;
+                }
             }
         }
         if (!candidate)

@@ -143,6 +143,7 @@ struct HorizonContext
     Path reference;                     ///< the global path's part the horizon covers (x_0 .. x_N)
     bool warm{false};                   ///< route comes from the previous solution
     bool climbing{false};               ///< route is a climbing arc (climbingArc): the initial guess follows it
+    bool turning{false};                ///< route turns from the heading first (turnFromHeading): the guess follows it
     std::vector<NlpObstacle> predicted; ///< spheres from collision prediction
     std::optional<Vec3> heading;
     std::vector<PointOfInterestTarget> pointsOfInterest;
@@ -249,10 +250,18 @@ private:
     /** @brief Room in @p ctx for the vehicle's limits: a climbing arc when its route is steeper
      *         than the climb limit (climbToEnd), enough intervals to turn to an end behind the
      *         heading. */
-    void fitToLimits(HorizonContext &ctx) const;
+    void fitToLimits(HorizonContext &ctx);
     /** @brief A climbing arc to @p ctx's end as its route (ClimbingArc), with the intervals it
      *         needs to keep to the turn limit, on the side with the most room. */
     void climbToEnd(HorizonContext &ctx) const;
+    /** @brief A finned vehicle (the dynamic formulation's fin rows) whose straight way to
+     *         @p ctx's end turns at once more than its fins allow: the route turns from its
+     *         motion first (TurningPath), to the side that is shorter with room, and the horizon
+     *         ends where the route's intervals end when it is longer than they reach. */
+    void turnFromHeading(HorizonContext &ctx);
+    /** @brief The radius a finned vehicle's routes turn at (its fin rows' tightest, a little
+     *         wider); 0 for any other. */
+    double finTurnRadius() const;
     std::optional<Path> solveHorizon(HorizonContext &context, const LocalPlanRequest &request,
                                      const NmpcOptions &options, double deadlineS, LocalPlanResult &result,
                                      NmpcCycle &cycle);
@@ -268,6 +277,13 @@ private:
     bool warmStartValid_{false};
     std::optional<HorizonContext> lastContext_;
     NmpcCycle cycle_;
+    /** The side the last cycle's turning route turned to (TurningPath::turn; turnFromHeading). */
+    std::optional<double> lastTurn_;
+    /** The way round it keeps to (turnFromHeading), the end it was planned to, and how far along
+        it the vehicle is (m). */
+    std::optional<Path> turningRoute_;
+    Vec3 turningTarget_{Vec3::Zero()};
+    double turningProgress_{0.0};
 };
 
 } // namespace auvplan::local

@@ -128,4 +128,98 @@ std::optional<ClimbingArc> climbingArc(const Vec3 &from, const Vec3 &to, double 
     return arc;
 }
 
+Vec3 TurningPath::pointAt(double s) const
+{
+    const double arc = radius * sweep;
+    const double total = horizontalLength();
+    if (s <= 0.0)
+        return from;
+    if (s >= total)
+        return to;
+    Vec3 p;
+    const double along = s;
+    if (s < lead)
+    {
+        p = from + s * forward;
+        p.z() = from.z() + (along / total) * (to.z() - from.z());
+        return p;
+    }
+    s -= lead;
+    if (s <= arc)
+    {
+        const double a = startAngle + turn * s / radius;
+        p = center + radius * Vec3(std::cos(a), std::sin(a), 0.0);
+    }
+    else
+    {
+        const double a = startAngle + turn * sweep;
+        const Vec3 tangent = turn * Vec3(-std::sin(a), std::cos(a), 0.0);
+        p = center + radius * Vec3(std::cos(a), std::sin(a), 0.0) + (s - arc) * tangent;
+    }
+    p.z() = from.z() + (along / total) * (to.z() - from.z());
+    return p;
+}
+
+Path TurningPath::points(int intervals) const
+{
+    intervals = std::max(1, intervals);
+    const double total = horizontalLength();
+    Path path;
+    path.reserve(static_cast<std::size_t>(intervals + 1));
+    for (int i = 0; i <= intervals; ++i)
+        path.push_back(pointAt(total * static_cast<double>(i) / intervals));
+    path.back() = to;
+    return path;
+}
+
+std::optional<TurningPath> turningPath(const Vec3 &from, const Vec3 &heading, const Vec3 &to, double radius,
+                                       const Vec3 &side, double finalStraight)
+{
+    const Vec3 h(heading.x(), heading.y(), 0.0);
+    if (!(radius > 0.0) || h.norm() < 1e-9)
+        return std::nullopt;
+    const Vec3 forward = h.normalized();
+    const Vec3 left(-forward.y(), forward.x(), 0.0); // the angle grows turning this way
+    const double towards = side.x() * left.x() + side.y() * left.y();
+    TurningPath p;
+    p.from = from;
+    p.to = to;
+    p.radius = radius;
+    p.forward = forward;
+    p.turn = towards >= 0.0 ? 1.0 : -1.0;
+    // The point in the frame (along the heading, towards the turn) is (x, y), the circle's centre
+    // after a lead l is (l, r), and the tangent from the point to it is f long when the point is
+    // sqrt(r^2 + f^2) from the centre: l >= x + sqrt(r^2 + f^2 - (y - r)^2) makes it so.
+    const Vec3 d = to - from;
+    const double x = d.x() * forward.x() + d.y() * forward.y();
+    const double y = p.turn * (d.x() * left.x() + d.y() * left.y());
+    const double needed = std::hypot(radius, std::max(0.0, finalStraight));
+    if (std::hypot(x, y - radius) < needed)
+    {
+        if (!(finalStraight > 0.0))
+            return std::nullopt;
+        p.lead = std::max(0.0, x + std::sqrt(std::max(0.0, needed * needed - (y - radius) * (y - radius))));
+    }
+    const Vec3 start = from + p.lead * forward;
+    p.center = start + p.turn * radius * left;
+    const Vec3 r0 = start - p.center;
+    p.startAngle = std::atan2(r0.y(), r0.x());
+    const double dx = to.x() - p.center.x(), dy = to.y() - p.center.y();
+    const double distance = std::hypot(dx, dy);
+    if (distance < radius)
+        return std::nullopt;
+    // The tangent point: its radius makes the angle acos(r / D) with the direction to the point,
+    // behind it in the sense of the turn.
+    const double tangentAngle = std::atan2(dy, dx) - p.turn * std::acos(radius / distance);
+    double sweep = p.turn * (tangentAngle - p.startAngle);
+    sweep = std::fmod(sweep, 2.0 * M_PI);
+    if (sweep < 0.0)
+        sweep += 2.0 * M_PI;
+    if (sweep > 2.0 * M_PI - 1e-9) // a point dead ahead on the tangent: no turn at all
+        sweep = 0.0;
+    p.sweep = sweep;
+    p.straight = std::sqrt(std::max(0.0, distance * distance - radius * radius));
+    return p;
+}
+
 } // namespace auvplan::local

@@ -68,4 +68,42 @@ struct ClimbingArc
 std::optional<ClimbingArc> climbingArc(const Vec3 &from, const Vec3 &to, double climbTangent, double minRadius,
                                        const Vec3 &bulge);
 
+/**
+ * @brief The way a vehicle that turns no tighter than a radius reaches a point from where it is
+ *        and where it heads: an arc from its heading to one side, then straight on to the point
+ *        (point-to-point Dubins, the terminal heading free), in the horizontal plane, z linear
+ *        along the length. Written by hand: OMPL's Dubins space joins two headings; this is the
+ *        free-end case's closed form (the tangent from the point to the turning circle).
+ */
+struct TurningPath
+{
+    Vec3 from{Vec3::Zero()};
+    Vec3 to{Vec3::Zero()};
+    Vec3 center{Vec3::Zero()}; ///< of the turning circle, at the height of the start
+    double radius{0.0};
+    double startAngle{0.0};      ///< of the start about the centre (rad, in the horizontal x-y frame)
+    double sweep{0.0};           ///< rad turned, in [0, 2 pi)
+    double turn{1.0};            ///< +1: the angle grows along the arc (x towards y), -1: it falls
+    double straight{0.0};        ///< horizontal length of the straight part
+    double lead{0.0};            ///< horizontal length straight on along the heading before the arc
+    Vec3 forward{Vec3::UnitX()}; ///< the heading (horizontal unit)
+
+    /** @brief Horizontal length: the lead's, the arc's and the straight part's. */
+    double horizontalLength() const { return lead + radius * sweep + straight; }
+    /** @brief The point at horizontal length @p s along it (clamped; the end exactly at the end). */
+    Vec3 pointAt(double s) const;
+    /** @brief @p intervals + 1 points equally spaced by horizontal length. */
+    Path points(int intervals) const;
+};
+
+/** @brief The way above from @p from heading along @p heading (its horizontal part) to @p to,
+ *         turning at @p radius towards @p side (horizontal; its part along the heading is
+ *         ignored); none when @p to lies inside that turning circle (the other side reaches it),
+ *         the heading is vertical or the radius not positive. With @p finalStraight > 0, the
+ *         straight part is at least that long: a point inside the circle or close outside it is
+ *         reached by going straight on first (TurningPath::lead), the way a vehicle that turns
+ *         no tighter reaches a point close beside it and comes to it lined up. */
+std::optional<TurningPath> turningPath(const Vec3 &from, const Vec3 &heading, const Vec3 &to, double radius,
+                                       const Vec3 &side, double finalStraight = 0.0);
+
 } // namespace auvplan::local

@@ -83,6 +83,8 @@ constexpr std::array<double, 2> kEscapeRadii{1.15, 2.0};
 constexpr double kEscapeClimbShare = 0.5;
 /// The climb of an escape when the scenario sets no climb limit (rad).
 constexpr double kEscapeClimb = 15.0 * M_PI / 180.0;
+/// m a finned vehicle's plan goes on past its goal beyond its braking distance (flyThroughGoal).
+constexpr double kThroughGoalExtraM = 1.0;
 /// The step of the start headings a finned vehicle tries (rad; chooseStartHeading).
 constexpr double kStartHeadingStep = 15.0 * M_PI / 180.0;
 
@@ -1193,6 +1195,8 @@ private:
         if (const std::string why = local::planStartProblem(r.path, v.believed); !why.empty())
             fallBackFromRefusedPlan(v, request, why, r);
         if (v.turningRadius)
+            flyThroughGoal(v, r);
+        if (v.turningRadius)
         {
             // A run of cycles with no safe flight is reported once, when it starts. The check is
             // part of the cycle: its time counts in the cycle's planning time.
@@ -1348,6 +1352,31 @@ private:
         }
         r.status = local::LocalPlanStatus::Failed;
         r.path = hold;
+    }
+
+    /// A finned vehicle's plan that ends at its goal goes on past it, straight on, for as far as
+    /// its guidance would brake in: a torpedo that slows for a goal loses its steering (below
+    /// about 0.5 m/s) before it gets there and passes it by; it flies through the goal instead
+    /// (a torpedo's waypoints are flown through). The plan check and the flight check judge
+    /// what it flies.
+    void flyThroughGoal(const VehicleRun &v, local::LocalPlanResult &r) const
+    {
+        if (v.done || v.sweepPhase != SweepPhase::None || v.leg >= v.spec->goals.size() || r.path.size() < 2 ||
+            (r.path.back() - v.spec->goals[v.leg]).norm() > 1e-6)
+            return;
+        const Vec3 last = r.path.back() - r.path[r.path.size() - 2];
+        if (last.norm() < 1e-6)
+            return;
+        const double speed = std::max(r.speed, v.spec->speed);
+        const double braking = speed * speed / (2.0 * dynamics::LineOfSightGuidance{}.deceleration);
+        const Vec3 beyond = r.path.back() + (braking + kThroughGoalExtraM) * last.normalized();
+        // Only where the plan check would let it go (half the safety margin from obstacles and the net).
+        const unsigned obstacles = environment::kScopeNet | environment::kScopeStatic;
+        if (v.world->segmentClearance(r.path.back(), beyond, v.settings.vehicleRadius, obstacles).clearance <
+                local::kStaticAcceptanceFraction * v.settings.safetyMargin ||
+            environment::boundsMargin(v.world->bounds(), beyond) < 0.0)
+            return;
+        r.path.push_back(beyond);
     }
 
     /// The escape turns of a finned vehicle @p v from @p position heading @p yaw (escapeArcs).

@@ -3,6 +3,7 @@
 
 #include <gtest/gtest.h>
 
+#include <algorithm>
 #include <cmath>
 
 namespace auvplan::local
@@ -95,4 +96,74 @@ TEST(ClimbingArc, AGoalStraightBelowIsAHelixAndAShallowOneNeedsNone)
     EXPECT_GT(natural->radius, 0.5);
     EXPECT_NEAR(natural->horizontalLength(), 1.0 / 0.3, 1e-6);
 }
+
+TEST(TurningPath, TurnsFromTheHeadingAtItsRadiusThenGoesStraightToThePoint)
+{
+    // Heading +x from the origin, a point to the left and behind: the left turn's circle
+    // (centre (0, 4)) does not hold it, so the way turns left, leaves the circle on its
+    // tangent and ends at the point.
+    const Vec3 from(0, 0, 10), to(-6, 6, 14);
+    const auto way = turningPath(from, Vec3(1, 0, 0), to, 4.0, Vec3(0, 1, 0));
+    ASSERT_TRUE(way.has_value());
+    EXPECT_NEAR((way->center - Vec3(0, 4, 10)).norm(), 0.0, 1e-12);
+    const Path points = way->points(200);
+    EXPECT_NEAR((points.back() - to).norm(), 0.0, 1e-12);
+    // It sets off along the heading (its first chord is half its arc's angle off) and never turns
+    // tighter than the radius.
+    EXPECT_NEAR((points[1] - points[0]).head<2>().normalized().dot(Eigen::Vector2d(1, 0)), 1.0, 1e-4);
+    for (std::size_t i = 1; i + 1 < points.size(); ++i)
+    {
+        const Vec3 a = points[i] - points[i - 1], b = points[i + 1] - points[i];
+        const double turn = std::acos(std::clamp(a.head<2>().normalized().dot(b.head<2>().normalized()), -1.0, 1.0));
+        EXPECT_LE(turn, a.head<2>().norm() / 4.0 + 1e-6) << "at " << i;
+    }
+    // The straight part is the tangent: the last direction is at right angles to the radius
+    // where it leaves the circle, and the length is the arc and the tangent's.
+    const double tangent = std::sqrt((to - way->center).head<2>().squaredNorm() - 16.0);
+    EXPECT_NEAR(way->straight, tangent, 1e-9);
+    EXPECT_NEAR(way->horizontalLength(), 4.0 * way->sweep + tangent, 1e-9);
+    // z linear along the length: half way along, half way down.
+    EXPECT_NEAR(way->pointAt(0.5 * way->horizontalLength()).z(), 12.0, 1e-9);
+}
+
+TEST(TurningPath, APointInsideTheTurningCircleIsReachedTheOtherWayRound)
+{
+    const Vec3 from(0, 0, 0), to(1, 2, 0); // inside the left circle (centre (0, 4), radius 4)
+    EXPECT_FALSE(turningPath(from, Vec3(1, 0, 0), to, 4.0, Vec3(0, 1, 0)).has_value());
+    const auto right = turningPath(from, Vec3(1, 0, 0), to, 4.0, Vec3(0, -1, 0));
+    ASSERT_TRUE(right.has_value());
+    EXPECT_GT(right->sweep, M_PI); // round to the right, most of a circle
+    EXPECT_NEAR((right->points(100).back() - to).norm(), 0.0, 1e-12);
+    // A point dead ahead: no turn at all.
+    const auto ahead = turningPath(from, Vec3(1, 0, 0), Vec3(10, 0, 0), 4.0, Vec3(0, 1, 0));
+    ASSERT_TRUE(ahead.has_value());
+    EXPECT_NEAR(ahead->sweep, 0.0, 1e-9);
+    EXPECT_NEAR(ahead->horizontalLength(), 10.0, 1e-9);
+}
+
+TEST(TurningPath, APointCloseBesideIsReachedByGoingOnFirstAndComingInStraight)
+{
+    // Heading +x, the point 2 m on and 5 m to the left: inside the left circle (centre (0, 6.7)).
+    const Vec3 from(0, 0, 5), to(2, 5, 5);
+    const double r = 6.7, f = 6.0;
+    const auto way = turningPath(from, Vec3(1, 0, 0), to, r, Vec3(0, 1, 0), f);
+    ASSERT_TRUE(way.has_value());
+    EXPECT_GT(way->lead, 0.0);
+    // The lead puts the point sqrt(r^2 + f^2) from the circle's centre: the straight part is f.
+    EXPECT_NEAR((to - way->center).head<2>().norm(), std::hypot(r, f), 1e-9);
+    EXPECT_NEAR(way->straight, f, 1e-9);
+    const Path points = way->points(400);
+    EXPECT_NEAR((points.back() - to).norm(), 0.0, 1e-12);
+    EXPECT_NEAR(points[1].y(), 0.0, 1e-12); // straight on along the heading first
+    for (std::size_t i = 1; i + 1 < points.size(); ++i)
+    {
+        const Vec3 a = points[i] - points[i - 1], b = points[i + 1] - points[i];
+        const double turn = std::acos(std::clamp(a.head<2>().normalized().dot(b.head<2>().normalized()), -1.0, 1.0));
+        EXPECT_LE(turn, a.head<2>().norm() / r + 1e-6) << "at " << i;
+    }
+    // Without a final straight part it has no way there on that side; a point far ahead needs no lead.
+    EXPECT_FALSE(turningPath(from, Vec3(1, 0, 0), to, r, Vec3(0, 1, 0)).has_value());
+    EXPECT_NEAR(turningPath(from, Vec3(1, 0, 0), Vec3(30, 1, 5), r, Vec3(0, 1, 0), f)->lead, 0.0, 1e-12);
+}
+
 } // namespace auvplan::local

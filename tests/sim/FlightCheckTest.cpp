@@ -329,4 +329,55 @@ limits: {time_s: 20, goal_tolerance: 0.5}
     EXPECT_LT(static_cast<int>(unsafe.size()), *v.unsafeFlightCycles);
 }
 
+// A goal close beside a torpedo, inside the circle it turns on: turning towards it at once never
+// leaves that circle (the orbit of pure pursuit). Before the turning route the REMUS 100 here,
+// its second goal 2 m on and 5 m beside the first, circled it 3.6-4.8 m off until it was
+// declared stuck at 143.65 s (--deterministic). Now its plans go straight on first, turn back
+// at the fins' radius and come to the goal along 6 m of straight line, and go on past it for
+// as far as its guidance would brake in (a torpedo that slows for its goal loses its steering):
+// it reaches it.
+TEST(FinnedVehicle, ReachesAGoalInsideItsTurningCircleByGoingOnFirstAndFliesThroughIt)
+{
+    const MissionResult result = flyDeterministic(R"(format: auvplan-scenario/1
+name: goal_beside_a_torpedo
+planner:
+  horizon: 9
+  step: 1.2
+  rate_hz: 5
+  global: {algorithm: RRTstar, time_limit_s: 1, seed: 1, clearance: 0.2}
+  local: {algorithm: nmpc, safety_margin: 0.05}
+world:
+  bounds: {min: [-40, -40, 0], max: [40, 40, 30]}
+  cage: {center: [0, 0], radius: 35, depth: 28, net_clearance: 1}
+vehicles:
+  - name: auv1
+    start: [-10, 0, 10]
+    goals: [[10, 0, 10], [12, 5, 10]]
+    radius: 0.5
+    speed: 1.2
+    model: remus100
+limits: {time_s: 150, goal_tolerance: 0.5}
+)",
+                                                  "goal_beside.yaml");
+    ASSERT_EQ(result.vehicles.size(), 1u);
+    const VehicleOutcome &v = result.vehicles[0];
+    EXPECT_FALSE(v.collided) << v.collisionDetail;
+    ASSERT_EQ(v.goals.size(), 2u);
+    EXPECT_TRUE(v.goals[0].reached);
+    EXPECT_TRUE(v.goals[1].reached);
+    // The plans that end at a goal go on past it, straight on, at least the braking distance
+    // (1.2^2 / (2 * 0.2) = 3.6 m).
+    int through = 0;
+    for (const PlanRecord &plan : v.plans)
+        for (const Vec3 &goal : {Vec3(10, 0, 10), Vec3(12, 5, 10)})
+            if (plan.path.size() >= 3 && (plan.path[plan.path.size() - 2] - goal).norm() < 1e-9)
+            {
+                ++through;
+                EXPECT_GE((plan.path.back() - goal).norm(), 3.6);
+                const Vec3 in = goal - plan.path[plan.path.size() - 3], on = plan.path.back() - goal;
+                EXPECT_NEAR(in.normalized().dot(on.normalized()), 1.0, 1e-9);
+            }
+    EXPECT_GT(through, 0);
+}
+
 } // namespace auvplan::mission
