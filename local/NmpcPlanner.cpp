@@ -632,10 +632,11 @@ void NmpcPlanner::climbToEnd(HorizonContext &ctx) const
                                            resolutionIntervals(arc->points(16), s.step)}),
                                  2, std::max(2, 2 * s.horizon));
         Path path = arc->points(n);
-        // Longer than n segments may be (the end far above or below a vehicle that climbs
-        // slowly, a finned one): the horizon ends partway round, where n steps end, when that
-        // point is free; the next cycles go on round.
-        if (options_.segmentLengthFactor > 0.0 && pathLength(path) > 0.95 * n * options_.segmentLengthFactor * s.step)
+        // A finned vehicle's arc (at its fins' radius) longer than n segments may be: the
+        // horizon ends partway round, where n steps end, when that point is free; the next
+        // cycles go on round. (Any other vehicle's arc keeps its end, as before.)
+        if (finTurnRadius() > 0.0 && options_.segmentLengthFactor > 0.0 &&
+            pathLength(path) > 0.95 * n * options_.segmentLengthFactor * s.step)
         {
             const double share = n * s.step / pathLength(arc->points(64));
             Path part;

@@ -1357,8 +1357,10 @@ private:
     /// A finned vehicle's plan that ends at its goal goes on past it, straight on, for as far as
     /// its guidance would brake in: a torpedo that slows for a goal loses its steering (below
     /// about 0.5 m/s) before it gets there and passes it by; it flies through the goal instead
-    /// (a torpedo's waypoints are flown through). The plan check and the flight check judge
-    /// what it flies.
+    /// (a torpedo's waypoints are flown through). The extension is held here to what the plan
+    /// check asks of a path's static clearance (half the safety margin from obstacles and the
+    /// net) and the bounds; the flight check then judges what the vehicle flies, moving
+    /// obstacles included (when only the extension fails it, the whole plan gives way).
     void flyThroughGoal(const VehicleRun &v, local::LocalPlanResult &r) const
     {
         if (v.done || v.sweepPhase != SweepPhase::None || v.leg >= v.spec->goals.size() || r.path.size() < 2 ||
