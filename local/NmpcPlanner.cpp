@@ -497,18 +497,7 @@ HorizonContext NmpcPlanner::prepareHorizon(const LocalPlanRequest &request, Loca
     result.predictedCollisions = collisions;
 
     // Algorithm 4: move x_N past anything it would sit in (static or predicted).
-    const double keep = s.vehicleRadius + s.safetyMargin;
-    // x_N must lie outside the NLP's keep-out (safety margin plus the chord allowance), or its
-    // segment could not satisfy the clearance samples next to it.
-    const double keepClearance = s.safetyMargin + chordAllowance(options_, s);
-    const auto collides = [&](int index)
-    {
-        const Vec3 &p = initial[static_cast<std::size_t>(index)];
-        if (world_->clearance(p, s.vehicleRadius).clearance < keepClearance)
-            return true;
-        return std::any_of(ctx.predicted.begin(), ctx.predicted.end(),
-                           [&](const NlpObstacle &o) { return (p - o.center).norm() < o.keepOut + keep; });
-    };
+    const auto collides = [&](int index) { return !canEndAt(initial[static_cast<std::size_t>(index)], ctx); };
     const int extended = extendHorizon(initial, horizon, collides, maxIndex);
     cycle_.horizonExtension = extended - horizon;
     ctx.end = initial[static_cast<std::size_t>(extended)];
@@ -538,6 +527,18 @@ HorizonContext NmpcPlanner::prepareHorizon(const LocalPlanRequest &request, Loca
     ctx.intervals = std::clamp(resolutionIntervals(ctx.route, s.step), 1, maxIntervals);
     fitToLimits(ctx);
     return ctx;
+}
+
+bool NmpcPlanner::canEndAt(const Vec3 &p, const HorizonContext &ctx) const
+{
+    const LocalPlannerSettings &s = settings_;
+    // Outside the NLP's keep-out (safety margin plus the chord allowance), or the end's segment
+    // could not satisfy the clearance samples next to it; and outside every predicted sphere.
+    if (world_->clearance(p, s.vehicleRadius).clearance < s.safetyMargin + chordAllowance(options_, s))
+        return false;
+    const double keep = s.vehicleRadius + s.safetyMargin;
+    return std::none_of(ctx.predicted.begin(), ctx.predicted.end(),
+                        [&](const NlpObstacle &o) { return (p - o.center).norm() < o.keepOut + keep; });
 }
 
 void NmpcPlanner::fitToLimits(HorizonContext &ctx)
@@ -642,11 +643,7 @@ void NmpcPlanner::climbToEnd(HorizonContext &ctx) const
             Path part;
             for (int k = 0; k <= n; ++k)
                 part.push_back(arc->point(share * k / n));
-            const Vec3 &end = part.back();
-            const double keep = s.vehicleRadius + s.safetyMargin;
-            if (world_->clearance(end, s.vehicleRadius).clearance >= s.safetyMargin + chordAllowance(options_, s) &&
-                std::none_of(ctx.predicted.begin(), ctx.predicted.end(),
-                             [&](const NlpObstacle &o) { return (end - o.center).norm() < o.keepOut + keep; }))
+            if (canEndAt(part.back(), ctx))
                 path = std::move(part);
         }
         double room = std::numeric_limits<double>::infinity();
@@ -714,14 +711,6 @@ void NmpcPlanner::turnFromHeading(HorizonContext &ctx)
         return; // the straight guess turns within the fins already
     }
     const double keepClearance = s.safetyMargin + chordAllowance(options_, s);
-    const auto clear = [&](const Vec3 &p)
-    {
-        if (world_->clearance(p, s.vehicleRadius).clearance < keepClearance)
-            return false;
-        const double keep = s.vehicleRadius + s.safetyMargin;
-        return std::none_of(ctx.predicted.begin(), ctx.predicted.end(),
-                            [&](const NlpObstacle &o) { return (p - o.center).norm() < o.keepOut + keep; });
-    };
     const int cap = std::max(ctx.intervals, 2 * s.horizon);
     // The way round it set out on, while it is on it and goes to the same end: a way planned
     // afresh each cycle from where the vehicle is would need a lead or a long sweep again and
@@ -739,7 +728,7 @@ void NmpcPlanner::turnFromHeading(HorizonContext &ctx)
             const double length = ahead.length();
             int n = std::max(ctx.intervals, static_cast<int>(std::ceil(length / s.step - 1e-9)));
             Path route;
-            if (n > cap && clear(ahead.pointAt(cap * s.step)))
+            if (n > cap && canEndAt(ahead.pointAt(cap * s.step), ctx))
             {
                 n = cap;
                 route = resampleEqually(ahead.between(0.0, cap * s.step), n);
@@ -798,7 +787,7 @@ void NmpcPlanner::turnFromHeading(HorizonContext &ctx)
         // Longer than the horizon holds: it ends where cap steps along the way end (when free).
         const double cut = cap * s.step;
         n = cap;
-        if (clear(best->pointAt(cut)))
+        if (canEndAt(best->pointAt(cut), ctx))
         {
             for (int k = 0; k <= n; ++k)
                 route.push_back(best->pointAt(cut * k / n));

@@ -251,6 +251,9 @@ private:
      *         than the climb limit (climbToEnd), enough intervals to turn to an end behind the
      *         heading. */
     void fitToLimits(HorizonContext &ctx);
+    /** @brief Whether the horizon may end at @p p (Algorithm 4's test): outside the NLP's
+     *         keep-out from obstacles and the net, and outside @p ctx's predicted spheres. */
+    bool canEndAt(const Vec3 &p, const HorizonContext &ctx) const;
     /** @brief A climbing arc to @p ctx's end as its route (ClimbingArc), with the intervals it
      *         needs to keep to the turn limit, on the side with the most room. */
     void climbToEnd(HorizonContext &ctx) const;
