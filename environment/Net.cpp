@@ -32,7 +32,7 @@ constexpr double kCalibrationTolerance = 1e-4;    ///< relative error of the los
 constexpr double kCalibrationMinFactor = 1e-3;    ///< the load factor's bounds
 constexpr double kCalibrationMaxFactor = 1e3;
 constexpr int kCalibrationNarrowSteps = 24;          ///< bisection steps for the narrowest wall at most
-constexpr double kCalibrationNarrowTolerance = 2e-3; ///< ... until k is known within 0.2 %
+constexpr double kCalibrationNarrowTolerance = 2e-3; ///< ... until S = k U^2 is known within 0.2 %
 
 double wrapAngle(double a)
 {
@@ -258,26 +258,35 @@ std::shared_ptr<const NetShape> NetShape::solve(const Cage &cage, const NetFlow 
         }
         // Never narrower than kFullScaleNarrowest of the radius: the model reaches a large loss
         // in a deep, light cage only by swinging the upstream wall past the axis (it has no hoop
-        // stiffness), which no cage does. Then the largest k that keeps it (bisection in ln k).
+        // stiffness), which no cage does. Then the largest k that keeps it. The loads scale with
+        // S = k U^2 alone (the direction and the profile fixed), so the search runs in ln S on a
+        // lattice of unit cells that does not depend on the speed: the cell whose lower end keeps
+        // the limit, then bisection in it. Every speed the limit binds at gets the same S and the
+        // same shape, so the shape never jitters with the speed (an envelope of sampled speeds
+        // holds the shape at any speed between them).
         if (shape->narrowestShare() < kFullScaleNarrowest)
         {
-            double hi = std::log(shape->loadFactor());
-            double lo = std::max(std::log(kCalibrationMinFactor), hi - 3.0);
-            std::shared_ptr<NetShape> kept = solveStrips(cage, flow, options, std::exp(lo));
-            if (kept->narrowestShare() < kFullScaleNarrowest && lo > std::log(kCalibrationMinFactor))
+            const double u2 = flow.speed * flow.speed;
+            const double lnU2 = std::log(u2);
+            const double lowest = std::log(kCalibrationMinFactor) + lnU2;
+            const auto trial = [&](double lnS) { return solveStrips(cage, flow, options, std::exp(lnS) / u2); };
+            double hi = std::ceil(std::log(shape->loadFactor()) + lnU2);
+            double lo = hi - 1.0;
+            std::shared_ptr<NetShape> kept = trial(lo);
+            while (kept->narrowestShare() < kFullScaleNarrowest && lo > lowest)
             {
                 hi = lo;
-                lo = std::log(kCalibrationMinFactor);
-                kept = solveStrips(cage, flow, options, std::exp(lo));
+                lo = std::max(lowest, lo - 1.0);
+                kept = trial(lo);
             }
             for (int i = 0; i < kCalibrationNarrowSteps && hi - lo > kCalibrationNarrowTolerance; ++i)
             {
                 const double mid = 0.5 * (lo + hi);
-                auto trial = solveStrips(cage, flow, options, std::exp(mid));
-                if (trial->narrowestShare() >= kFullScaleNarrowest)
+                auto candidate = trial(mid);
+                if (candidate->narrowestShare() >= kFullScaleNarrowest)
                 {
                     lo = mid;
-                    kept = trial;
+                    kept = candidate;
                 }
                 else
                     hi = mid;

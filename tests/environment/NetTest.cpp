@@ -203,6 +203,16 @@ TEST(Net, TheFullScaleLossFollowsTheLoadRatioUnlessTheWallWouldPassHalfItsRadius
     EXPECT_LT(held->narrowestShare(), kFullScaleNarrowest + 0.01);
     EXPECT_LT(held->volumeLoss(), fullScaleVolumeLoss(netLoadRatio(deep, flowAlongX(0.25))) - 0.1);
     EXPECT_GT(held->wallRadius(M_PI, 8.0), 0.5 * deep.radius - 0.05);
+    // Held at the limit, the loads k U^2 are the same at every speed, so is the shape: an envelope
+    // of speeds sampled 5 mm/s apart then holds the shape at any speed between them. (A search in
+    // ln k from each speed's own k left the shape jittering by a centimetre from speed to speed.)
+    for (const double speed : {0.2512, 0.3, 0.4377})
+    {
+        const auto again = NetShape::solve(deep, flowAlongX(speed));
+        ASSERT_TRUE(again->calibrationLimited()) << speed;
+        EXPECT_LT(again->maxNodeDistance(*held), 1e-9) << speed;
+        EXPECT_NEAR(again->loadFactor() * speed * speed, held->loadFactor() * 0.25 * 0.25, 1e-12) << speed;
+    }
 
     // The curve: 20 % of the reference cage at 0.13 m/s by construction, never past L_inf.
     EXPECT_NEAR(fullScaleVolumeLoss(fullScaleLoadRatioScale() * std::log(2.0)), 0.20, 1e-12);
