@@ -1,6 +1,11 @@
 #include "environment/Net.h"
 
 #include <Eigen/Geometry>
+#include <fcl/geometry/bvh/BVH_model.h>
+#include <fcl/geometry/shape/sphere.h>
+#include <fcl/math/bv/OBBRSS.h>
+#include <fcl/narrowphase/collision_object.h>
+#include <fcl/narrowphase/distance.h>
 
 #include <algorithm>
 #include <cmath>
@@ -761,6 +766,71 @@ LocalCage NetShape::inscribed(const Vec3 &centre, double radius, double maxSlope
     }
     best.bottom = std::isfinite(shallowest) ? shallowest - 0.01 : cage_.depth;
     return best;
+}
+
+/// The strip mesh's triangles in FCL's BVH; the wall's come first, then the bottom's fan.
+struct NetMeshIndex
+{
+    std::shared_ptr<fcl::BVHModel<fcl::OBBRSSd>> model;
+    std::unique_ptr<fcl::CollisionObjectd> object;
+    int wallTriangles{0};
+};
+
+namespace
+{
+/// The radius of the sphere FCL measures from (a point has no FCL shape of its own).
+constexpr double kSurfaceQueryRadius = 1e-9;
+} // namespace
+
+std::optional<NetShape::SurfaceDistance> NetShape::surfaceDistance(const Vec3 &p) const
+{
+    if (rigid_ || strips_ == 0)
+        return std::nullopt;
+    std::call_once(
+        meshIndex_.once,
+        [this]
+        {
+            auto index = std::make_shared<NetMeshIndex>();
+            std::vector<Vec3> vertices(nodes_.begin(), nodes_.end());
+            const int centre = static_cast<int>(vertices.size());
+            vertices.push_back(bottomCentre_);
+            const auto node = [&](int j, int k) { return j * (segments_ + 1) + k; };
+            std::vector<fcl::Triangle> triangles;
+            triangles.reserve(static_cast<std::size_t>(strips_) * (2 * segments_ + 1));
+            for (int j = 0; j < strips_; ++j)
+            {
+                const int jn = (j + 1) % strips_;
+                for (int k = 0; k < segments_; ++k)
+                {
+                    const auto a = static_cast<std::size_t>(node(j, k));
+                    const auto b = static_cast<std::size_t>(node(jn, k));
+                    const auto c = static_cast<std::size_t>(node(j, k + 1));
+                    const auto d = static_cast<std::size_t>(node(jn, k + 1));
+                    triangles.emplace_back(a, b, d);
+                    triangles.emplace_back(a, d, c);
+                }
+            }
+            index->wallTriangles = static_cast<int>(triangles.size());
+            for (int j = 0; j < strips_; ++j)
+                triangles.emplace_back(static_cast<std::size_t>(centre), static_cast<std::size_t>(node(j, segments_)),
+                                       static_cast<std::size_t>(node((j + 1) % strips_, segments_)));
+            index->model = std::make_shared<fcl::BVHModel<fcl::OBBRSSd>>();
+            index->model->beginModel(static_cast<int>(triangles.size()), static_cast<int>(vertices.size()));
+            index->model->addSubModel(vertices, triangles);
+            index->model->endModel();
+            index->model->computeLocalAABB();
+            index->object = std::make_unique<fcl::CollisionObjectd>(index->model, fcl::Transform3d::Identity());
+            meshIndex_.index = std::move(index);
+        });
+    const NetMeshIndex &index = *meshIndex_.index;
+    fcl::Transform3d tf = fcl::Transform3d::Identity();
+    tf.translation() = p;
+    fcl::CollisionObjectd query(std::make_shared<fcl::Sphered>(kSurfaceQueryRadius), tf);
+    fcl::DistanceRequestd request;
+    fcl::DistanceResultd result;
+    // The mesh goes first: FCL names its triangle in b1.
+    fcl::distance(index.object.get(), &query, request, result);
+    return SurfaceDistance{std::max(0.0, result.min_distance) + kSurfaceQueryRadius, result.b1 >= index.wallTriangles};
 }
 
 Vec3 NetShape::bottomNode(int j, double u) const

@@ -40,6 +40,8 @@
 
 #include <functional>
 #include <memory>
+#include <mutex>
+#include <optional>
 #include <string>
 #include <tuple>
 #include <vector>
@@ -111,6 +113,8 @@ struct LocalCage
     double depth{0.0};  ///< z where the wall's radius is `radius`
 };
 
+struct NetMeshIndex; // FCL's BVH over a shape's strip mesh (Net.cpp)
+
 /** @brief One shape of the net. Immutable; queries are thread-safe. */
 class NetShape
 {
@@ -156,6 +160,27 @@ public:
 
     /** @brief Like cageBottomMargin(), on the displaced bottom. */
     double bottomMargin(const Vec3 &p, double vehicleRadius) const;
+
+    /** @brief The exact distance from a point to the net and whether the bottom is nearest. */
+    struct SurfaceDistance
+    {
+        double distance{0.0}; ///< m, >= 0
+        bool bottom{false};   ///< the nearest triangle is the bottom's fan, not the wall
+    };
+
+    /**
+     * @brief The exact distance from @p p to the net's surface as its nodes make it: the wall's
+     *        strip mesh (two triangles per cell between neighbouring strips, the mesh volume()
+     *        integrates) and the bottom's fan from its centre to the ring. FCL's BVH (OBBRSS) over
+     *        those triangles, built on first use (thread-safe). Empty for the rigid net (whose
+     *        margins are exact) and for an envelope (it keeps no strips).
+     *
+     *        wallMargin() and bottomMargin() are first-order: exact for a cylinder and planes, but
+     *        where a strongly deformed wall curves towards the point (the side walls' lower part,
+     *        which the strips sweep downstream) they may say up to several decimetres more than
+     *        this (docs/net.md, "Queries"). The true world measures with this.
+     */
+    std::optional<SurfaceDistance> surfaceDistance(const Vec3 &p) const;
 
     /** @brief The wall's radius around the cage axis at azimuth @p theta (rad) and @p depth. */
     double wallRadius(double theta, double depth) const;
@@ -261,8 +286,19 @@ private:
     /// The strips on either side of azimuth @p theta and the share of the way to the second.
     std::tuple<int, int, double> stripsAround(double theta) const;
 
+    /// The BVH of the strip mesh, built on first use (a copy starts without one).
+    struct LazyIndex
+    {
+        LazyIndex() = default;
+        LazyIndex(const LazyIndex &) {}
+        LazyIndex &operator=(const LazyIndex &) { return *this; }
+        std::once_flag once;
+        std::shared_ptr<const NetMeshIndex> index;
+    };
+
     Cage cage_;
     NetModelOptions options_;
+    mutable LazyIndex meshIndex_;
     bool rigid_{true};
     double loadFactor_{1.0};
     bool calibrationLimited_{false};

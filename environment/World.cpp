@@ -38,6 +38,32 @@ constexpr double kEnvelopeSampleS = 60.0;
 /// Sphere tracing along a segment against a deformed net: the smallest step and the
 /// clearance it gives away (m).
 constexpr double kNetTraceTolerance = 1e-3;
+/// A shape with strips (the truth) is measured exactly (NetShape::surfaceDistance) where the
+/// first-order distance to its surface is below this (m); beyond, the first-order one stands.
+constexpr double kExactNetBand = 3.0;
+
+/// The margin to the net of @p shape at @p p (NetShape::wallMargin's sense: beyond the
+/// vehicle's radius and the net clearance) and whether the wall or the bottom is nearest. A
+/// shape with strips is measured exactly near its surface, its sign (inside or out) from the
+/// tables; an envelope, first-order.
+std::pair<double, ContactKind> netMargin(const NetShape &shape, const Vec3 &p, double radius)
+{
+    const double wall = shape.wallMargin(p, radius);
+    const double bottom = shape.bottomMargin(p, radius);
+    const double keep = radius + shape.cage().netClearance;
+    double margin = std::min(wall, bottom);
+    ContactKind kind = wall <= bottom ? ContactKind::NetWall : ContactKind::NetBottom;
+    if (std::abs(margin + keep) < kExactNetBand)
+    {
+        if (const auto exact = shape.surfaceDistance(p))
+        {
+            const bool inside = wall + keep > 0.0 && bottom + keep > 0.0;
+            margin = (inside ? exact->distance : -exact->distance) - keep;
+            kind = exact->bottom ? ContactKind::NetBottom : ContactKind::NetWall;
+        }
+    }
+    return {margin, kind};
+}
 
 /// The first and last kBeliefSpeedStep step of an envelope of @p speeds (outward, 1e-9 of a step forgiven).
 std::pair<long, long> gridSteps(const NetSpeedRange &speeds)
@@ -440,9 +466,8 @@ ClearanceResult World::staticWorldClearance(const Vec3 &p, double radius, unsign
     {
         if (netDeforms_)
         {
-            const auto shape = net_->at(t);
-            result.consider(shape->wallMargin(p, radius), ContactKind::NetWall);
-            result.consider(shape->bottomMargin(p, radius), ContactKind::NetBottom);
+            const auto [margin, kind] = netMargin(*net_->at(t), p, radius);
+            result.consider(margin, kind);
         }
         else
         {
@@ -500,8 +525,8 @@ ClearanceResult World::segmentClearance(const Vec3 &a, const Vec3 &b, double rad
     result.consider(atB.clearance, atB.kind, atB.index);
     if (netDeforms_ && (scope & kScopeNet))
     {
-        // Sphere tracing on the 1-Lipschitz net clearance: from a point of clearance c, no
-        // point closer than c - (best - tolerance) can be below best - tolerance.
+        // Sphere tracing on the net clearance (1-Lipschitz where exact): from a point of
+        // clearance c, no point closer than c - (best - tolerance) can be below best - tolerance.
         const auto shape = net_->at(t);
         const double length = (b - a).norm();
         double s = 0.0;
@@ -510,13 +535,11 @@ ClearanceResult World::segmentClearance(const Vec3 &a, const Vec3 &b, double rad
         for (;;)
         {
             const Vec3 p = length > 0.0 ? Vec3(a + (s / length) * (b - a)) : a;
-            const double wall = shape->wallMargin(p, radius);
-            const double bottom = shape->bottomMargin(p, radius);
-            const double c = std::min(wall, bottom);
+            const auto [c, nearest] = netMargin(*shape, p, radius);
             if (c < best)
             {
                 best = c;
-                kind = wall <= bottom ? ContactKind::NetWall : ContactKind::NetBottom;
+                kind = nearest;
             }
             if (s >= length)
                 break;
@@ -559,14 +582,14 @@ bool World::segmentIsFree(const Vec3 &a, const Vec3 &b, double radius, double ma
     }
     if (netDeforms_)
     {
-        // Sphere tracing (the net clearance is 1-Lipschitz): from a point with clearance
-        // c >= margin every point closer than c - margin is free too.
+        // Sphere tracing (the net clearance is 1-Lipschitz where exact): from a point with
+        // clearance c >= margin every point closer than c - margin is free too.
         const auto shape = net_->at(0.0);
         const double length = (b - a).norm();
         for (double s = 0.0; s < length;)
         {
             const Vec3 p = a + (s / length) * (b - a);
-            const double c = std::min(shape->wallMargin(p, radius), shape->bottomMargin(p, radius)) - margin;
+            const double c = netMargin(*shape, p, radius).first - margin;
             if (c < kNetTraceTolerance)
                 return false;
             s += c;

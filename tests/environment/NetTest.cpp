@@ -25,6 +25,13 @@ Cage netCage(double radius = 20.0, double depth = 15.0, double weight = 40000.0,
     return cage;
 }
 
+/// @p cage with the mechanical model: Loland's loads as they are (the default is full_scale).
+Cage mechanical(Cage cage)
+{
+    cage.net->calibration = NetCalibration::Mechanical;
+    return cage;
+}
+
 NetFlow flowAlongX(double speed)
 {
     NetFlow f;
@@ -205,7 +212,7 @@ TEST(Net, TheFullScaleLossFollowsTheLoadRatioUnlessTheWallWouldPassHalfItsRadius
     EXPECT_GT(held->wallRadius(M_PI, 8.0), 0.5 * deep.radius - 0.05);
     // Held at the limit, the loads k U^2 are the same at every speed, so is the shape: an envelope
     // of speeds sampled 5 mm/s apart then holds the shape at any speed between them. (A search in
-    // ln k from each speed's own k left the shape jittering by a centimetre from speed to speed.)
+    // ln k from each speed's own k moved its nodes by 2-4 mm from speed to speed.)
     for (const double speed : {0.2512, 0.3, 0.4377})
     {
         const auto again = NetShape::solve(deep, flowAlongX(speed));
@@ -225,7 +232,7 @@ TEST(Net, AStripInWeakCurrentMatchesTheSmallDeflectionClosedForm)
     // At small deflection the upstream strip's tilt is tan a(s) = (f (H - s) + D_b) / w, with
     // f = rho U^2 / 2 C_D(0) b per metre and D_b the bottom's share of drag, so that the ring
     // moves delta = f H^2 / (2 w) + D_b H / w downstream.
-    const Cage cage = netCage(20.0, 15.0, 40000.0);
+    const Cage cage = mechanical(netCage(20.0, 15.0, 40000.0));
     const double U = 0.03;
     const auto shape = NetShape::solve(cage, flowAlongX(U));
     const int K = shape->strips();
@@ -252,7 +259,7 @@ TEST(Net, AStripInWeakCurrentMatchesTheSmallDeflectionClosedForm)
 
 TEST(Net, TheCurrentPushesTheUpstreamWallInTheDownstreamWallOutAndLiftsTheBottom)
 {
-    const Cage cage = netCage();
+    const Cage cage = mechanical(netCage());
     const auto shape = NetShape::solve(cage, flowAlongX(0.3));
     EXPECT_FALSE(shape->isRigid());
     EXPECT_LT(shape->wallRadius(M_PI, 10.0), cage.radius - 1.0); // upstream, pushed in
@@ -271,8 +278,8 @@ TEST(Net, TheCurrentPushesTheUpstreamWallInTheDownstreamWallOutAndLiftsTheBottom
         previous = loss;
     }
     const double base = NetShape::solve(cage, flowAlongX(0.2))->volumeLoss();
-    EXPECT_LT(NetShape::solve(netCage(20, 15, 80000.0), flowAlongX(0.2))->volumeLoss(), base);
-    EXPECT_LT(NetShape::solve(netCage(20, 15, 40000.0, 0.15), flowAlongX(0.2))->volumeLoss(), base);
+    EXPECT_LT(NetShape::solve(mechanical(netCage(20, 15, 80000.0)), flowAlongX(0.2))->volumeLoss(), base);
+    EXPECT_LT(NetShape::solve(mechanical(netCage(20, 15, 40000.0, 0.15)), flowAlongX(0.2))->volumeLoss(), base);
     // A current across the other way mirrors the shape.
     NetFlow reverse = flowAlongX(0.3);
     reverse.direction = Eigen::Vector2d(-1.0, 0.0);
@@ -284,7 +291,7 @@ TEST(Net, AStronglyDeformedWallIsTheFirstCrossingOfEachRay)
     // A light net in a 0.5 m/s current: the upstream sections fold back on themselves. Along
     // every azimuth the table stops at the first strip chord the ray meets, so that nothing of
     // the net lies between the axis and the table's radius.
-    const Cage cage = netCage(20.0, 20.0, 20000.0);
+    const Cage cage = mechanical(netCage(20.0, 20.0, 20000.0));
     const auto shape = NetShape::solve(cage, flowAlongX(0.5));
     int checked = 0;
     for (const double depth : {4.0, 8.0, 12.0})
@@ -333,7 +340,9 @@ TEST(Net, AStronglyDeformedWallIsTheFirstCrossingOfEachRay)
 
 TEST(Net, TheWallClearanceIsTheDistanceToTheNetWithinFiveCentimetres)
 {
-    const Cage cage = netCage();
+    // The first-order distance on a mechanical net at 0.3 m/s (8.5 % of the volume lost), above
+    // the bottom's corner; where a net deforms more it may say more (the next test).
+    const Cage cage = mechanical(netCage());
     const auto shape = NetShape::solve(cage, flowAlongX(0.3));
     std::mt19937 rng(11);
     std::uniform_real_distribution<double> azimuth(0.0, 360.0), depth(1.0, 9.0), offset(-2.0, 2.0);
@@ -346,6 +355,69 @@ TEST(Net, TheWallClearanceIsTheDistanceToTheNetWithinFiveCentimetres)
         const double brute = meshDistance(*shape, p);
         EXPECT_NEAR(std::abs(margin), brute, 0.05) << "azimuth " << a << " depth " << z;
     }
+}
+
+// The first-order distance is not a bound where a wall deforms strongly: on the side walls,
+// which the strips sweep downstream, the surface curves towards the point and the first-order
+// distance says up to 0.4 m more than the mesh's (a calibrated net at 0.2 m/s, 20 % of the volume
+// lost). The true world measures the exact distance to the strip mesh and the bottom's fan there,
+// so that the safety check never credits a vehicle with room the net does not leave.
+TEST(Net, TheTrueWorldMeasuresTheExactDistanceToTheMeshWhereTheFirstOrderOneSaysMore)
+{
+    Cage cage = netCage(20.0, 15.0, 40000.0);
+    cage.net->calibration = NetCalibration::FullScale;
+    WorldDescription d;
+    d.bounds = {Vec3(-30, -30, 0), Vec3(30, 30, 20)};
+    d.cage = cage;
+    CurrentSpec current;
+    current.velocity = Vec3(0.2, 0.0, 0.0);
+    d.current = current;
+    const World truth(d);
+    const auto shape = truth.netShape(0.0);
+    ASSERT_GT(shape->volumeLoss(), 0.15);
+    const auto bruteDistance = [&](const Vec3 &p)
+    {
+        double best = meshDistance(*shape, p);
+        for (int j = 0; j < shape->strips(); ++j)
+            best = std::min(best, triangleDistance(p, shape->bottomNode(j, 0.0), shape->bottomNode(j, 1.0),
+                                                   shape->bottomNode((j + 1) % shape->strips(), 1.0)));
+        return best;
+    };
+    std::mt19937 rng(5);
+    std::uniform_real_distribution<double> azimuth(0.0, 360.0), depth(0.5, 14.5), inwards(0.0, 2.0);
+    int generous = 0;
+    for (int i = 0; i < 300; ++i)
+    {
+        const double a = azimuth(rng), z = depth(rng);
+        const Vec3 p = atAzimuth(cage, a, shape->wallRadius(a * M_PI / 180.0, z) - inwards(rng), z);
+        if (p.z() >= shape->bottomDepth(p.x(), p.y()))
+            continue; // below the lifted bottom: outside the net
+        const double brute = bruteDistance(p);
+        const auto exact = shape->surfaceDistance(p);
+        ASSERT_TRUE(exact.has_value());
+        EXPECT_NEAR(exact->distance, brute, 1e-9) << "azimuth " << a << " depth " << z;
+        const double firstOrder = std::min(shape->wallMargin(p, 0.0), shape->bottomMargin(p, 0.0)) + cage.netClearance;
+        generous += firstOrder > brute + 0.1 ? 1 : 0;
+        // The true world: the exact distance beyond the vehicle's radius and the net clearance.
+        EXPECT_NEAR(truth.clearance(p, 0.5, 0.0, kScopeNet).clearance, brute - 0.5 - cage.netClearance, 1e-9);
+    }
+    EXPECT_GE(generous, 2); // where the first-order distance would have said more than 0.1 m too much
+    // Segments: sphere tracing on the exact distance keeps to dense sampling within its tolerance.
+    for (int i = 0; i < 40; ++i)
+    {
+        const double a = azimuth(rng), z = depth(rng);
+        const Vec3 p = atAzimuth(cage, a, shape->wallRadius(a * M_PI / 180.0, z) - 1.5, z);
+        const Vec3 q = p + Vec3(inwards(rng) - 1.0, inwards(rng) - 1.0, inwards(rng) - 1.0);
+        double dense = std::numeric_limits<double>::infinity();
+        for (int k = 0; k <= 400; ++k)
+            dense = std::min(dense, truth.clearance(p + (q - p) * (k / 400.0), 0.5, 0.0, kScopeNet).clearance);
+        const double traced = truth.segmentClearance(p, q, 0.5, kScopeNet, 0.0).clearance;
+        EXPECT_LE(traced, dense + 1e-9);
+        EXPECT_GE(traced, dense - 0.01);
+    }
+    // Rigid nets and envelopes (no strips) have no mesh to measure; their margins stand.
+    EXPECT_FALSE(NetShape::rigid(cage)->surfaceDistance(Vec3(0, 0, 5)).has_value());
+    EXPECT_FALSE(NetShape::envelope({shape})->surfaceDistance(Vec3(0, 0, 5)).has_value());
 }
 
 TEST(Net, TheEnvelopeIsInsideEveryShapeItCovers)
@@ -468,11 +540,16 @@ TEST(Net, TheForecastShapeIsTheTruthWithoutTheGustsInEitherView)
     EXPECT_TRUE(World(still).forecastNetShape(0.0)->isRigid());
 }
 
-TEST(Net, AWorldInACurrentMeasuresTheDeformedNetAndItsPlannersTheEnvelope)
+namespace
+{
+/// A world in a 0.3 m/s current with gusts: the truth measures the deformed net, its planners'
+/// envelope is never more generous than @p generous (m), and the segment queries agree with
+/// dense sampling.
+void expectTheWorldMeasuresTheNetAndItsPlannersTheEnvelope(const Cage &netCageGiven, double generous)
 {
     WorldDescription d;
     d.bounds = {Vec3(-30, -30, 0), Vec3(30, 30, 20)};
-    d.cage = netCage();
+    d.cage = netCageGiven;
     CurrentSpec current;
     current.velocity = Vec3(0.3, 0.0, 0.0);
     current.gaussMarkov = GaussMarkovVariation{0.03, 20.0, 9};
@@ -490,7 +567,8 @@ TEST(Net, AWorldInACurrentMeasuresTheDeformedNetAndItsPlannersTheEnvelope)
     const ClearanceResult c = truth.clearance(upstream, 0.0, 5.0, kScopeNet);
     EXPECT_LT(c.clearance, -0.5);
     EXPECT_EQ(c.kind, ContactKind::NetWall);
-    // The envelope is never more generous than the truth at any time of its span.
+    // The envelope is never more generous than the truth at any time of its span (by more than
+    // the first-order distance's error where the truth's mesh curves towards the point).
     std::mt19937 rng(2);
     std::uniform_real_distribution<double> u(-22.0, 26.0), z(0.0, 15.0), time(0.0, 120.0);
     int near = 0;
@@ -502,7 +580,7 @@ TEST(Net, AWorldInACurrentMeasuresTheDeformedNetAndItsPlannersTheEnvelope)
         if (std::abs(trueClearance) > 0.5)
             continue; // the first-order distance is the distance near the net only
         ++near;
-        EXPECT_LE(envelope.clearance(p, 0.5, 0.0, kScopeNet).clearance, trueClearance + 0.01) << t;
+        EXPECT_LE(envelope.clearance(p, 0.5, 0.0, kScopeNet).clearance, trueClearance + generous) << t;
         const double theta = std::atan2(p.y() - cage.center.y(), p.x() - cage.center.x());
         EXPECT_LE(envelope.netShape()->wallRadius(theta, p.z()), truth.netShape(t)->wallRadius(theta, p.z()) + 1e-9);
     }
@@ -536,6 +614,23 @@ TEST(Net, AWorldInACurrentMeasuresTheDeformedNetAndItsPlannersTheEnvelope)
                 EXPECT_TRUE(envelope.segmentIsFree(a, end, 0.5, 0.0));
             }
         }
+    }
+}
+} // namespace
+
+TEST(Net, AWorldInACurrentMeasuresTheDeformedNetAndItsPlannersTheEnvelope)
+{
+    // The planners' envelope measures first-order, the truth exactly: on the mechanical net (8.5 %
+    // of the volume lost) they agree within 1 cm near the net; on the calibrated one (20 %, its
+    // side walls swept far downstream) the first-order distance says up to 0.11 m more here, less
+    // than the default safety margin of 0.2 m (docs/net.md, "Queries").
+    for (const auto &[calibration, generous] :
+         {std::pair{NetCalibration::FullScale, 0.15}, std::pair{NetCalibration::Mechanical, 0.01}})
+    {
+        SCOPED_TRACE(toString(calibration));
+        Cage cage = netCage();
+        cage.net->calibration = calibration;
+        expectTheWorldMeasuresTheNetAndItsPlannersTheEnvelope(cage, generous);
     }
 }
 
