@@ -121,8 +121,9 @@ void addCampaignCommand(CLI::App &app, int &exitCode)
         "keeps 60 % of the radius)");
     command
         ->add_option("--net-calibration", o.netCalibration,
-                     "With --net: world.cage.net.calibration of every net (default mechanical; full_scale: the loads "
-                     "scaled to the full-scale cages' volume loss, docs/net.md; where the heaviest weight, 64 times "
+                     "With --net: world.cage.net.calibration of every net (default full_scale: the loads scaled to "
+                     "the full-scale cages' volume loss, docs/net.md; mechanical: Loland's loads as they are; where "
+                     "the heaviest weight, 64 times "
                      "the lightest, does not keep the wall at 60 % of the radius, it keeps the calibration's half)")
         ->check(CLI::IsMember({"full_scale", "mechanical"}));
     command->add_option("--max-current", o.maxCurrent, "With --sea: the fastest surface current, m/s (default 0.5)")

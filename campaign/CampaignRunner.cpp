@@ -119,8 +119,8 @@ public:
                 "a deforming net in every cage (solidity 0.15-0.3, at least 25 kg/m, weighted so that at the "
                 "strongest current the planners give up at most 10-40 % of the cage and the wall keeps 60 % "
                 "of the radius; calibration " +
-                (args.netCalibration.empty() ? std::string("mechanical") : args.netCalibration) +
-                (args.netCalibration == "full_scale"
+                (args.netCalibration.empty() ? std::string("full_scale") : args.netCalibration) +
+                (args.netCalibration != "mechanical"
                      ? ", where the heaviest weight, 64 times the lightest, does not bring the wall to 60 % it "
                        "keeps the calibration's half radius"
                      : "") +
@@ -135,8 +135,8 @@ public:
         g.sea.enabled = args_.sea;
         g.fish = args_.fish;
         g.net = args_.net;
-        if (args_.netCalibration == "full_scale")
-            g.netCalibration = environment::NetCalibration::FullScale;
+        if (args_.netCalibration == "mechanical")
+            g.netCalibration = environment::NetCalibration::Mechanical;
         if (args_.maxCurrent)
             g.sea.maxCurrent = *args_.maxCurrent;
         if (!args_.seaVehicleModel.empty())

@@ -55,7 +55,7 @@ struct CampaignOptions
     bool sea{false};                       ///< scenarios in the sea (mission::SeaOptions' defaults)
     bool fish{false};                      ///< a school of fish in every cage (GeneratorOptions::fish)
     bool net{false};                       ///< a deforming net in every cage (GeneratorOptions::net)
-    std::string netCalibration;            ///< with net: world.cage.net.calibration (empty: the default, mechanical)
+    std::string netCalibration;            ///< with net: world.cage.net.calibration (empty: the default, full_scale)
     std::optional<double> maxCurrent;      ///< m/s, the sea's fastest surface current (default 0.5)
     std::string seaVehicleModel;           ///< the sea's vehicle model (default bluerov2_heavy)
     std::string planningModel;             ///< with sea: planner.local.model (empty: the default, dynamic)

@@ -111,7 +111,7 @@ struct GeneratorOptions
     /** With net: `world.cage.net.calibration` of every net (the weight is drawn with it). With
         full_scale, a deep, narrow cage may stay held at the calibration's half-radius limit up to
         the heaviest weight the generator tries (64 times the lightest); it then keeps that. */
-    environment::NetCalibration netCalibration{environment::NetCalibration::Mechanical};
+    environment::NetCalibration netCalibration{environment::NetCalibration::FullScale};
     /** planner.local.solver of every scenario (issue 18); none: the default (fast), left out of the file. */
     std::optional<local::NlpBackend> solver;
 

@@ -90,10 +90,10 @@ const char *toString(NetCalibration calibration);
 
 struct NetSpec
 {
-    double solidity{0.25};                                  ///< Sn of the netting, 0 < Sn < 1
-    double sinkerWeightN{40000.0};                          ///< total submerged weight holding the net down, N
-    NetBeliefMode belief{NetBeliefMode::CurrentEstimate};   ///< what the vehicles plan on
-    NetCalibration calibration{NetCalibration::Mechanical}; ///< how the loads are scaled (docs/net.md)
+    double solidity{0.25};                                 ///< Sn of the netting, 0 < Sn < 1
+    double sinkerWeightN{40000.0};                         ///< total submerged weight holding the net down, N
+    NetBeliefMode belief{NetBeliefMode::CurrentEstimate};  ///< what the vehicles plan on
+    NetCalibration calibration{NetCalibration::FullScale}; ///< how the loads are scaled (docs/net.md)
 
     /** @brief Empty when valid, else every problem. */
     std::string validate() const;

@@ -5,6 +5,10 @@
 # (the planners' envelope), at 0.25 m/s along the net (SOLAQUA inspections: 0.1-0.3 m/s,
 # standoff 0.5-2.0 m), its camera counting a patch within 1.5 +- 0.5 m at an incidence of 30
 # degrees or less (docs/coverage.md). Then it returns to where it started.
+# The net is the mechanical model (Loland's loads as they are: 3.8 % of the volume lost), not the
+# default full-scale calibration: calibrated, a 0.2 m/s current lifts this net's upstream wall to
+# within 0.8 m of the surface over its top 3 m and folds its lower edge, which no camera inside the
+# cage sees 1.5 +- 0.5 m off at 30 degrees (80 % coverage with the bounds widened; docs/net.md).
 format: auvplan-scenario/1
 name: case8_net_coverage
 description: >-
@@ -36,7 +40,7 @@ world:
     radius: 25
     depth: 15
     net_clearance: 0.3
-    net: {solidity: 0.25, sinker_weight_n: 40000}
+    net: {solidity: 0.25, sinker_weight_n: 40000, calibration: mechanical}
 
 vehicles:
   - name: auv1

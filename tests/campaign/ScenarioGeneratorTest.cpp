@@ -292,6 +292,9 @@ TEST(ScenarioGenerator, ANetIsWeightedForItsSiteAndStartsAndGoalsKeepToItsEnvelo
     GeneratorOptions options;
     options.sea.enabled = true;
     options.net = true;
+    // The mechanical model, whose wall the weight alone keeps at 60 % of the radius (the default,
+    // full_scale, is the next test's).
+    options.netCalibration = environment::NetCalibration::Mechanical;
     GeneratorOptions rigidOptions = options;
     rigidOptions.net = false;
     int heavier = 0;
@@ -358,16 +361,17 @@ TEST(ScenarioGenerator, ANetIsWeightedForItsSiteAndStartsAndGoalsKeepToItsEnvelo
     EXPECT_THROW(generateScenario(1, still), std::invalid_argument); // a net needs the sea
 }
 
-// With --net-calibration full_scale the nets are drawn for the calibrated shapes: the weight is
-// chosen with them (at these seeds' currents the calibrated net deforms more, so some sites need
-// more), and the key round-trips through the file.
+// By default (full_scale) the nets are drawn for the calibrated shapes: the weight is chosen with
+// them (at these seeds' currents the calibrated net deforms more than the mechanical one, so some
+// sites need more), and the key round-trips through the file.
 TEST(ScenarioGenerator, AFullScaleNetIsWeightedForItsCalibratedShape)
 {
-    GeneratorOptions mechanical;
-    mechanical.sea.enabled = true;
-    mechanical.net = true;
-    GeneratorOptions calibrated = mechanical;
-    calibrated.netCalibration = environment::NetCalibration::FullScale;
+    GeneratorOptions calibrated;
+    calibrated.sea.enabled = true;
+    calibrated.net = true;
+    EXPECT_EQ(calibrated.netCalibration, environment::NetCalibration::FullScale);
+    GeneratorOptions mechanical = calibrated;
+    mechanical.netCalibration = environment::NetCalibration::Mechanical;
     int heavier = 0;
     int limited = 0;
     for (std::uint64_t seed = 1; seed <= 4; ++seed)

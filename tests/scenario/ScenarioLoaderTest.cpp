@@ -820,14 +820,14 @@ TEST(ScenarioLoader, TheNetBeliefDefaultsToTheCurrentEstimateLoadsEnvelopeRoundT
     expectSingleError(number, lineOf(number, "belief: [1]"), "world.cage.net.belief", "");
 }
 
-TEST(ScenarioLoader, TheNetCalibrationDefaultsToMechanicalLoadsFullScaleRoundTripsAndRefusesOthers)
+TEST(ScenarioLoader, TheNetCalibrationDefaultsToFullScaleMechanicalRoundTripsAndRefusesOthers)
 {
     const std::string cage = "  cage:\n    center: [15, 0]\n    radius: 30\n    depth: 10\n    net:\n"
                              "      solidity: 0.2\n";
     const std::string plain = with("  points_of_interest:", cage + "  points_of_interest:");
     const LoadResult byDefault = loadScenarioText(plain, "x.yaml");
     ASSERT_TRUE(byDefault.ok()) << byDefault.errorText();
-    EXPECT_EQ(byDefault.scenario->world->cage()->net->calibration, environment::NetCalibration::Mechanical);
+    EXPECT_EQ(byDefault.scenario->world->cage()->net->calibration, environment::NetCalibration::FullScale);
     for (const auto &[word, mode] : {std::pair{"full_scale", environment::NetCalibration::FullScale},
                                      std::pair{"mechanical", environment::NetCalibration::Mechanical}})
     {

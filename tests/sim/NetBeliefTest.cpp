@@ -24,7 +24,9 @@ using environment::NetSpeedRange;
 using environment::World;
 using environment::WorldPtr;
 
-/// A 20 m cage, 15 m deep, whose net a 0.3 m/s current along x (gusts of 0.03 m/s) deforms.
+/// A 20 m cage, 15 m deep, whose net a 0.3 m/s current along x (gusts of 0.03 m/s) deforms: the
+/// mechanical model, whose shape changes with every speed (the default, full_scale, holds this
+/// cage at its half-radius limit from about 0.1 m/s, one shape for every speed there).
 environment::WorldDescription netWorld()
 {
     environment::WorldDescription d;
@@ -34,6 +36,7 @@ environment::WorldDescription netWorld()
     cage.depth = 15.0;
     cage.netClearance = 1.0;
     cage.net = environment::NetSpec{};
+    cage.net->calibration = environment::NetCalibration::Mechanical;
     d.cage = cage;
     environment::CurrentSpec current;
     current.velocity = Vec3(0.3, 0.0, 0.0);
@@ -269,16 +272,18 @@ TEST(NetBelief, AMissionPlansOnEachVehiclesOwnBeliefAndTheEnvelopeStaysSelectabl
     }
     EXPECT_EQ(estimate.net->belief, environment::NetBeliefMode::CurrentEstimate);
     EXPECT_EQ(envelope.net->belief, environment::NetBeliefMode::Envelope);
-    // Its own belief: around what it estimated of the 0.35 m/s current (gusts of 0.01 m/s), and
-    // less of the cage given up than the envelope over the mission.
+    // Its own belief: around what it estimated of the 0.35 m/s current (gusts of 0.01 m/s), and no
+    // more of the cage given up than the envelope over the mission. Calibrated (the default), case
+    // 7's net is held at its half-radius limit at every speed of either, one shape, so the two give
+    // up the same (the mechanical model's own belief gives up less: TwoVehicles... above).
     const auto &ownBelief = estimate.vehicles.front().netBelief;
     ASSERT_TRUE(ownBelief.has_value());
     EXPECT_GE(ownBelief->speeds.low, 0.35 - 0.03 - 1e-9);
     EXPECT_LE(ownBelief->speeds.high, 0.35 + 0.03 + 1e-9);
     EXPECT_LT(ownBelief->speeds.high - ownBelief->speeds.low, 0.06 - 1e-9);
-    EXPECT_LE(ownBelief->lossMean, ownBelief->lossMax);
+    EXPECT_LE(ownBelief->lossMean, ownBelief->lossMax + 1e-12); // a mean of equal losses may round up
     EXPECT_DOUBLE_EQ(estimate.net->plannedLossMax, ownBelief->lossMax);
-    EXPECT_LT(estimate.net->plannedLossMax, envelope.net->plannedLossMax - 0.01);
+    EXPECT_NEAR(estimate.net->plannedLossMax, envelope.net->plannedLossMax, 1e-9);
     EXPECT_FALSE(envelope.vehicles.front().netBelief.has_value());
     EXPECT_DOUBLE_EQ(envelope.net->plannedLossMean, envelope.net->plannedLossMax);
 }
@@ -319,7 +324,9 @@ TEST(PlanCheck, APlanAwayFromADeformingNetIsAcceptedInsideTheMargin)
 // clearance steps inward first. In the default mission in a deforming net with 1,000 fish, the
 // approximate path to leg 1's viewpoint ended 0.195 m from the believed net (the clearance is
 // 0.2 m), and the leg failed on that: "invalid start". Stepping inward, the leg fails for its
-// own reason, which is the right one: its goal lies where the vehicle believes the net is.
+// own reason, which is the right one: its goal lies where the vehicle believes the net is. The
+// net is the mechanical model this was found on (the default, full_scale, puts that goal inside
+// the true net, which the loader refuses).
 TEST(NetBelief, ARouteCloserToTheBelievedNetThanTheClearanceStepsInwardFirst)
 {
     std::ifstream file(std::string(AUVPLAN_SOURCE_DIR) + "/scenarios/default_inspection.yaml");
@@ -330,8 +337,8 @@ TEST(NetBelief, ARouteCloserToTheBelievedNetThanTheClearanceStepsInwardFirst)
     ASSERT_NE(yaml.find(cage), std::string::npos);
     yaml.replace(yaml.find(cage), cage.size(),
                  "cage: {center: [0, 0], radius: 20, depth: 20, net_clearance: 1.0, net: {solidity: 0.25, "
-                 "sinker_weight_n: 40000}}\n  fish: {count: 1000, body_length: 0.5, speed_bl_s: 0.6, depth: [2, 12], "
-                 "reaction_distance: 3.0}");
+                 "sinker_weight_n: 40000, calibration: mechanical}}\n  fish: {count: 1000, body_length: 0.5, "
+                 "speed_bl_s: 0.6, depth: [2, 12], reaction_distance: 3.0}");
     const LoadResult loaded = loadScenarioText(yaml, "default_net_fish.yaml");
     ASSERT_TRUE(loaded.ok()) << loaded.errorText();
     MissionOptions options;
@@ -365,7 +372,7 @@ planner: {horizon: 12, step: 1.0, rate_hz: 5.0, global: {algorithm: RRTstar, tim
 world:
   current: {velocity: [0.1, 0.0, 0.0], tidal: {amplitude: 0.25, period_s: 1200, phase: 0.0}}
   bounds: {min: [-21, -21, 0], max: [24, 21, 21]}
-  cage: {center: [0, 0], radius: 20, depth: 20, net_clearance: 1.0, net: {solidity: 0.25, sinker_weight_n: 40000}}
+  cage: {center: [0, 0], radius: 20, depth: 20, net_clearance: 1.0, net: {solidity: 0.25, sinker_weight_n: 40000, calibration: mechanical}}
 vehicles:
   - {name: auv1, start: [-10.0, -6.0, 10.0], goals: [[-10.0, 6.0, 10.0]]}
 limits: {time_s: 600, goal_tolerance: 0.5}

@@ -2,7 +2,9 @@
 # belief (its current estimate, 120 s of forecast ahead) is rebuilt as the tide rises, and the
 # upstream wall it passes comes within half the safety margin. Until d6f71c4 every plan away
 # from the net was refused there by the net's 1 mm sphere-tracing tolerance; the vehicle stayed,
-# and its global planner refused the start ("invalid start") 11 s in.
+# and its global planner refused the start ("invalid start") 11 s in. Its net is the mechanical
+# model it was found with (`calibration: mechanical`; not the default full_scale,
+# docs/net.md).
 format: auvplan-scenario/1
 name: belief_rising_tide
 vehicle: {radius: 0.5, speed: 0.12, model: bluerov2_heavy}
@@ -21,7 +23,7 @@ world:
     radius: 20
     depth: 20
     net_clearance: 1.0
-    net: {solidity: 0.25, sinker_weight_n: 40000}
+    net: {solidity: 0.25, sinker_weight_n: 40000, calibration: mechanical}
 vehicles:
   - name: auv1
     start: [-11.0, -6.0, 10.0]
