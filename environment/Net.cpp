@@ -782,81 +782,46 @@ namespace
 constexpr double kSurfaceQueryRadius = 1e-9;
 } // namespace
 
-std::shared_ptr<const NetMeshIndex> NetShape::buildMeshIndex() const
-{
-    auto index = std::make_shared<NetMeshIndex>();
-    std::vector<Vec3> vertices;
-    std::vector<fcl::Triangle> triangles;
-    const auto quad = [&](std::size_t a, std::size_t b, std::size_t c, std::size_t d)
-    {
-        triangles.emplace_back(a, b, d);
-        triangles.emplace_back(a, d, c);
-    };
-    if (strips_ > 0)
-    {
-        // The strips' nodes: two triangles per cell between neighbouring strips, then the
-        // bottom's fan from its centre to the ring.
-        vertices.assign(nodes_.begin(), nodes_.end());
-        const auto centre = vertices.size();
-        vertices.push_back(bottomCentre_);
-        const auto node = [&](int j, int k) { return static_cast<std::size_t>(j * (segments_ + 1) + k); };
-        for (int j = 0; j < strips_; ++j)
-            for (int k = 0; k < segments_; ++k)
-                quad(node(j, k), node((j + 1) % strips_, k), node(j, k + 1), node((j + 1) % strips_, k + 1));
-        index->wallTriangles = static_cast<int>(triangles.size());
-        for (int j = 0; j < strips_; ++j)
-            triangles.emplace_back(centre, node(j, segments_), node((j + 1) % strips_, segments_));
-    }
-    else
-    {
-        // An envelope's tables: the wall's radius at every azimuth and row, the bottom's depth at
-        // every azimuth and radius out to past the widest wall; two triangles per cell.
-        const Eigen::Vector2d O = cage_.center;
-        const double dz = options_.tableDepthStep;
-        const auto at = [&](int i, double rho, double z)
-        {
-            const Eigen::Vector2d q = O + rho * directions_[static_cast<std::size_t>(i)];
-            return Vec3(q.x(), q.y(), z);
-        };
-        for (int k = 0; k < rows_; ++k)
-            for (int i = 0; i < angles_; ++i)
-                vertices.push_back(
-                    at(i, wall_[static_cast<std::size_t>(k * angles_ + i)], std::min(k * dz, cage_.depth)));
-        const auto wall = [&](int k, int i) { return static_cast<std::size_t>(k * angles_ + i % angles_); };
-        for (int k = 0; k + 1 < rows_; ++k)
-            for (int i = 0; i < angles_; ++i)
-                quad(wall(k, i), wall(k, i + 1), wall(k + 1, i), wall(k + 1, i + 1));
-        index->wallTriangles = static_cast<int>(triangles.size());
-        const double step = options_.tableRadialStep;
-        const int last = std::min(columns_ - 1, static_cast<int>(std::ceil((maxRadius_ + 1.0) / step)));
-        const auto first = vertices.size();
-        vertices.push_back(at(0, 0.0, bottom_[0])); // the centre (every azimuth's column 0)
-        for (int i = 0; i < angles_; ++i)
-            for (int m = 1; m <= last; ++m)
-                vertices.push_back(at(i, m * step, bottom_[static_cast<std::size_t>(i * columns_ + m)]));
-        const auto bottom = [&](int i, int m)
-        { return m == 0 ? first : first + 1 + static_cast<std::size_t>((i % angles_) * last + (m - 1)); };
-        for (int i = 0; i < angles_; ++i)
-        {
-            triangles.emplace_back(bottom(i, 0), bottom(i, 1), bottom(i + 1, 1));
-            for (int m = 1; m < last; ++m)
-                quad(bottom(i, m), bottom(i + 1, m), bottom(i, m + 1), bottom(i + 1, m + 1));
-        }
-    }
-    index->model = std::make_shared<fcl::BVHModel<fcl::OBBRSSd>>();
-    index->model->beginModel(static_cast<int>(triangles.size()), static_cast<int>(vertices.size()));
-    index->model->addSubModel(vertices, triangles);
-    index->model->endModel();
-    index->model->computeLocalAABB();
-    index->object = std::make_unique<fcl::CollisionObjectd>(index->model, fcl::Transform3d::Identity());
-    return index;
-}
-
 std::optional<NetShape::SurfaceDistance> NetShape::surfaceDistance(const Vec3 &p) const
 {
-    if (rigid_ || wall_.empty())
+    if (rigid_ || strips_ == 0)
         return std::nullopt;
-    std::call_once(meshIndex_.once, [this] { meshIndex_.index = buildMeshIndex(); });
+    std::call_once(
+        meshIndex_.once,
+        [this]
+        {
+            auto index = std::make_shared<NetMeshIndex>();
+            std::vector<Vec3> vertices(nodes_.begin(), nodes_.end());
+            const int centre = static_cast<int>(vertices.size());
+            vertices.push_back(bottomCentre_);
+            const auto node = [&](int j, int k) { return j * (segments_ + 1) + k; };
+            std::vector<fcl::Triangle> triangles;
+            triangles.reserve(static_cast<std::size_t>(strips_) * (2 * segments_ + 1));
+            for (int j = 0; j < strips_; ++j)
+            {
+                const int jn = (j + 1) % strips_;
+                for (int k = 0; k < segments_; ++k)
+                {
+                    const auto a = static_cast<std::size_t>(node(j, k));
+                    const auto b = static_cast<std::size_t>(node(jn, k));
+                    const auto c = static_cast<std::size_t>(node(j, k + 1));
+                    const auto d = static_cast<std::size_t>(node(jn, k + 1));
+                    triangles.emplace_back(a, b, d);
+                    triangles.emplace_back(a, d, c);
+                }
+            }
+            index->wallTriangles = static_cast<int>(triangles.size());
+            for (int j = 0; j < strips_; ++j)
+                triangles.emplace_back(static_cast<std::size_t>(centre), static_cast<std::size_t>(node(j, segments_)),
+                                       static_cast<std::size_t>(node((j + 1) % strips_, segments_)));
+            index->model = std::make_shared<fcl::BVHModel<fcl::OBBRSSd>>();
+            index->model->beginModel(static_cast<int>(triangles.size()), static_cast<int>(vertices.size()));
+            index->model->addSubModel(vertices, triangles);
+            index->model->endModel();
+            index->model->computeLocalAABB();
+            index->object = std::make_unique<fcl::CollisionObjectd>(index->model, fcl::Transform3d::Identity());
+            meshIndex_.index = std::move(index);
+        });
     const NetMeshIndex &index = *meshIndex_.index;
     fcl::Transform3d tf = fcl::Transform3d::Identity();
     tf.translation() = p;

@@ -171,10 +171,9 @@ public:
     /**
      * @brief The exact distance from @p p to the net's surface as its nodes make it: the wall's
      *        strip mesh (two triangles per cell between neighbouring strips, the mesh volume()
-     *        integrates) and the bottom's fan from its centre to the ring; for an envelope (no
-     *        strips), the surface of its tables (two triangles per table cell, the wall's and the
-     *        bottom's). FCL's BVH (OBBRSS) over those triangles, built on first use (thread-safe).
-     *        Empty for the rigid net, whose margins are exact.
+     *        integrates) and the bottom's fan from its centre to the ring. FCL's BVH (OBBRSS) over
+     *        those triangles, built on first use (thread-safe). Empty for the rigid net (whose
+     *        margins are exact) and for an envelope (it keeps no strips).
      *
      *        wallMargin() and bottomMargin() are first-order: exact for a cylinder and planes, but
      *        where a strongly deformed wall curves towards the point (the side walls' lower part,
@@ -274,8 +273,6 @@ private:
                                                  double loadFactor);
     void buildTables();
     void computeVolume();
-    /// FCL's BVH over the strip mesh, or over an envelope's tables (surfaceDistance()).
-    std::shared_ptr<const NetMeshIndex> buildMeshIndex() const;
 
     /// A table's bilinear value at a point and its two partial derivatives.
     struct TableSample

@@ -44,22 +44,22 @@ constexpr double kExactNetBand = 3.0;
 
 /// The margin to the net of @p shape at @p p (NetShape::wallMargin's sense: beyond the
 /// vehicle's radius and the net clearance) and whether the wall or the bottom is nearest. A
-/// shape with strips (the truth) is measured exactly near its surface, its sign (inside or out)
-/// from the tables; an envelope too when @p exact (kScopeExactNet), else first-order.
-std::pair<double, ContactKind> netMargin(const NetShape &shape, const Vec3 &p, double radius, bool exact)
+/// shape with strips is measured exactly near its surface, its sign (inside or out) from the
+/// tables; an envelope, first-order.
+std::pair<double, ContactKind> netMargin(const NetShape &shape, const Vec3 &p, double radius)
 {
     const double wall = shape.wallMargin(p, radius);
     const double bottom = shape.bottomMargin(p, radius);
     const double keep = radius + shape.cage().netClearance;
     double margin = std::min(wall, bottom);
     ContactKind kind = wall <= bottom ? ContactKind::NetWall : ContactKind::NetBottom;
-    if ((exact || shape.strips() > 0) && std::abs(margin + keep) < kExactNetBand)
+    if (std::abs(margin + keep) < kExactNetBand)
     {
-        if (const auto surface = shape.surfaceDistance(p))
+        if (const auto exact = shape.surfaceDistance(p))
         {
             const bool inside = wall + keep > 0.0 && bottom + keep > 0.0;
-            margin = (inside ? surface->distance : -surface->distance) - keep;
-            kind = surface->bottom ? ContactKind::NetBottom : ContactKind::NetWall;
+            margin = (inside ? exact->distance : -exact->distance) - keep;
+            kind = exact->bottom ? ContactKind::NetBottom : ContactKind::NetWall;
         }
     }
     return {margin, kind};
@@ -466,7 +466,7 @@ ClearanceResult World::staticWorldClearance(const Vec3 &p, double radius, unsign
     {
         if (netDeforms_)
         {
-            const auto [margin, kind] = netMargin(*net_->at(t), p, radius, (scope & kScopeExactNet) != 0);
+            const auto [margin, kind] = netMargin(*net_->at(t), p, radius);
             result.consider(margin, kind);
         }
         else
@@ -535,7 +535,7 @@ ClearanceResult World::segmentClearance(const Vec3 &a, const Vec3 &b, double rad
         for (;;)
         {
             const Vec3 p = length > 0.0 ? Vec3(a + (s / length) * (b - a)) : a;
-            const auto [c, nearest] = netMargin(*shape, p, radius, (scope & kScopeExactNet) != 0);
+            const auto [c, nearest] = netMargin(*shape, p, radius);
             if (c < best)
             {
                 best = c;
@@ -589,7 +589,7 @@ bool World::segmentIsFree(const Vec3 &a, const Vec3 &b, double radius, double ma
         for (double s = 0.0; s < length;)
         {
             const Vec3 p = a + (s / length) * (b - a);
-            const double c = netMargin(*shape, p, radius, false).first - margin;
+            const double c = netMargin(*shape, p, radius).first - margin;
             if (c < kNetTraceTolerance)
                 return false;
             s += c;

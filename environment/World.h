@@ -56,9 +56,6 @@ enum QueryScope : unsigned
     kScopeNet = 1u << 1,
     kScopeStatic = 1u << 2,
     kScopeMoving = 1u << 3,
-    /// With kScopeNet: a belief of a deforming net (an envelope) measured exactly on its tables'
-    /// surface, not first-order (the plan check; the true net is always measured exactly).
-    kScopeExactNet = 1u << 4,
     kScopeStaticWorld = kScopeBounds | kScopeNet | kScopeStatic, ///< everything that does not move
     kScopeObstacles = kScopeNet | kScopeStatic | kScopeMoving,   ///< what a vehicle can hit
     kScopeAll = kScopeStaticWorld | kScopeMoving,

@@ -56,9 +56,7 @@ PlanCheckResult checkPlan(const environment::World &world, const Path &path, con
     // Static: exact, every segment (a single state: the point itself). A plan keeps at least
     // half the safety margin from obstacles and the net, or, when the vehicle is already
     // closer than that, does not get closer than it is; the centre stays inside the bounds.
-    // A deforming net's belief is measured exactly on its surface here (the planners before it
-    // measure first-order, which can say more near a strongly deformed wall: docs/net.md).
-    const unsigned obstacles = environment::kScopeNet | environment::kScopeStatic | environment::kScopeExactNet;
+    const unsigned obstacles = environment::kScopeNet | environment::kScopeStatic;
     // Where it is, measured as the segments are (a deformed net's sphere tracing keeps a
     // tolerance below the point's clearance): a plan that leaves the net does not then fail by it.
     const double here =
