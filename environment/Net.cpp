@@ -187,12 +187,16 @@ double fullScaleVolumeLoss(double loadRatio)
     return loadRatio > 0.0 ? kFullScaleMaxLoss * (1.0 - std::exp(-loadRatio / q0)) : 0.0;
 }
 
-std::shared_ptr<const NetShape> NetShape::solve(const Cage &cage, const NetFlow &flow, const NetModelOptions &options)
+std::shared_ptr<const NetShape> NetShape::solve(const Cage &cage, const NetFlow &flow, const NetModelOptions &options,
+                                                const std::shared_ptr<const NetShape> &limited)
 {
     if (!cage.net)
         throw std::invalid_argument("NetShape::solve: the cage has no net (world.cage.net)");
     if (!(flow.speed > 0.0) || flow.direction.squaredNorm() == 0.0)
         return rigid(cage, options);
+    if (limited && limited->calibrationLimited() && cage.net->calibration == NetCalibration::FullScale &&
+        fullScaleVolumeLoss(netLoadRatio(cage, flow)) >= limited->volumeLoss())
+        return limited;
     std::shared_ptr<NetShape> shape;
     if (cage.net->calibration == NetCalibration::Mechanical)
         shape = solveStrips(cage, flow, options, 1.0);

@@ -127,9 +127,16 @@ public:
      *         fullScaleVolumeLoss() within 0.01 % of itself (a root of the loss in ln k, some 4-8
      *         solves of the strips; the best one after 30 steps) unless that takes a strip nearer the axis than
      *         kFullScaleNarrowest of the radius (then the largest load that does not:
-     *         calibrationLimited()); with `mechanical` the model's loads as they are. */
+     *         calibrationLimited()); with `mechanical` the model's loads as they are.
+     *
+     *         @p limited, a limited shape of the same cage, direction and profile at another speed:
+     *         where the curve asks at least its loss, the limit binds here too, at the same load
+     *         k U^2 (the search for it does not depend on the speed), so that shape is the answer
+     *         and is given back without a solve (a cache's shortcut for gusts; within the limit's
+     *         bisection tolerance of what a solve gives). */
     static std::shared_ptr<const NetShape> solve(const Cage &cage, const NetFlow &flow,
-                                                 const NetModelOptions &options = {});
+                                                 const NetModelOptions &options = {},
+                                                 const std::shared_ptr<const NetShape> &limited = nullptr);
 
     /** @brief The factor the loads were scaled by (1: mechanical, rigid or still water; an
      *         envelope: the largest of its shapes'). */

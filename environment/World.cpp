@@ -6,6 +6,7 @@
 #include <fcl/narrowphase/collision_object.h>
 
 #include <algorithm>
+#include <array>
 #include <cmath>
 #include <cstdint>
 #include <map>
@@ -291,17 +292,26 @@ struct World::NetState
     std::unique_ptr<CurrentField> current;
     std::shared_ptr<const NetShape> fixed; ///< the rigid shape, or the envelope
     std::shared_ptr<ShapeCache> cache;
+    /// The last limited shape of each direction (along, reversed): solveFor()'s shortcut.
+    mutable std::array<std::shared_ptr<const NetShape>, 2> limited;
 
     /// The net in a current of speed @p speed (m/s, negative: reversed) along its direction.
+    /// A calibrated net held at its half-radius limit has one shape wherever the limit binds: the
+    /// last such shape of each direction is handed to NetShape::solve, which gives it back without
+    /// a solve where the limit binds again (gusts ask a shape for every mm/s).
     std::shared_ptr<const NetShape> solveFor(double speed) const
     {
+        auto &hint = limited[speed < 0.0 ? 1 : 0];
         NetFlow flow;
         const Vec3 &v = current->spec().velocity;
         flow.direction = Eigen::Vector2d(v.x(), v.y()).normalized() * (speed < 0.0 ? -1.0 : 1.0);
         flow.speed = std::abs(speed);
         const CurrentField *field = current.get();
         flow.factor = [field](double depth) { return field->profileFactor(depth); };
-        return NetShape::solve(cage, flow);
+        auto shape = NetShape::solve(cage, flow, {}, hint);
+        if (shape->calibrationLimited())
+            hint = shape;
+        return shape;
     }
 
     /// The shape of @p shapes at @p key, the one for @p speed, solved once (the map starts again

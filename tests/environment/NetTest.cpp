@@ -219,7 +219,15 @@ TEST(Net, TheFullScaleLossFollowsTheLoadRatioUnlessTheWallWouldPassHalfItsRadius
         ASSERT_TRUE(again->calibrationLimited()) << speed;
         EXPECT_LT(again->maxNodeDistance(*held), 1e-9) << speed;
         EXPECT_NEAR(again->loadFactor() * speed * speed, held->loadFactor() * 0.25 * 0.25, 1e-12) << speed;
+        // So a cache may hand the shape it has to solve() (gusts ask a shape for every mm/s):
+        // where the limit binds it comes back as it is, the shape a solve gives.
+        EXPECT_EQ(NetShape::solve(deep, flowAlongX(speed), {}, held).get(), held.get()) << speed;
     }
+    // Where the curve asks less than the limited loss, the hint is no answer: a solve.
+    const auto weak = NetShape::solve(deep, flowAlongX(0.03), {}, held);
+    EXPECT_NE(weak.get(), held.get());
+    EXPECT_FALSE(weak->calibrationLimited());
+    EXPECT_LT(weak->volumeLoss(), held->volumeLoss());
 
     // The curve: 20 % of the reference cage at 0.13 m/s by construction, never past L_inf.
     EXPECT_NEAR(fullScaleVolumeLoss(fullScaleLoadRatioScale() * std::log(2.0)), 0.20, 1e-12);
