@@ -538,8 +538,10 @@ TEST(Net, TheForecastShapeIsTheTruthWithoutTheGustsInEitherView)
     {
         const auto forecast = envelope.forecastNetShape(t);
         ASSERT_TRUE(forecast);
-        EXPECT_GT(forecast->strips(), 0);                                   // material points, unlike the envelope
-        EXPECT_EQ(forecast->maxNodeDistance(*truth.netShape(t)), 0.0) << t; // no gusts: the truth
+        EXPECT_GT(forecast->strips(), 0); // material points, unlike the envelope
+        // No gusts: the truth (within rounding: a calibrated shape held at its half-radius limit
+        // may come from another speed's solve, the same loads k U^2 with k rounded apart).
+        EXPECT_LT(forecast->maxNodeDistance(*truth.netShape(t)), 1e-9) << t;
     }
     EXPECT_EQ(envelope.netShape()->strips(), 0);
     // A rigid net's forecast is the cylinder.
