@@ -540,24 +540,33 @@ void NetShape::buildTables()
     computeVolume();
 }
 
+template <class F> void NetShape::forEachTriangle(F &&f) const
+{
+    // Strip by strip: its cells to the next strip, two triangles each, then its sector of the
+    // bottom's fan. Node indices as in nodes_; nodes_.size() is the bottom's centre.
+    const auto node = [&](int j, int k) { return static_cast<std::size_t>(j) * (segments_ + 1) + k; };
+    const std::size_t centre = nodes_.size();
+    for (int j = 0; j < strips_; ++j)
+    {
+        const int jn = (j + 1) % strips_;
+        for (int k = 0; k < segments_; ++k)
+        {
+            f(node(j, k), node(jn, k), node(jn, k + 1));
+            f(node(j, k), node(jn, k + 1), node(j, k + 1));
+        }
+        f(node(j, segments_), node(jn, segments_), centre);
+    }
+}
+
 void NetShape::computeVolume()
 {
     // Volume of the closed mesh (collar disk at z = 0, wall quads, bottom fan): the sum of
     // the tetrahedra from the collar centre, which lies in the collar's plane.
     const Vec3 o(cage_.center.x(), cage_.center.y(), 0.0);
+    const auto vertex = [&](std::size_t i) -> const Vec3 & { return i < nodes_.size() ? nodes_[i] : bottomCentre_; };
     double signedVolume = 0.0;
-    const auto tet = [&](const Vec3 &a, const Vec3 &b, const Vec3 &c)
-    { signedVolume += (a - o).cross(b - o).dot(c - o) / 6.0; };
-    for (int j = 0; j < strips_; ++j)
-    {
-        const int jn = (j + 1) % strips_;
-        for (int s = 0; s < segments_; ++s)
-        {
-            tet(wallNode(j, s), wallNode(jn, s), wallNode(jn, s + 1));
-            tet(wallNode(j, s), wallNode(jn, s + 1), wallNode(j, s + 1));
-        }
-        tet(wallNode(j, segments_), wallNode(jn, segments_), bottomCentre_);
-    }
+    forEachTriangle([&](std::size_t a, std::size_t b, std::size_t c)
+                    { signedVolume += (vertex(a) - o).cross(vertex(b) - o).dot(vertex(c) - o) / 6.0; });
     volume_ = std::abs(signedVolume);
 }
 
@@ -772,12 +781,11 @@ LocalCage NetShape::inscribed(const Vec3 &centre, double radius, double maxSlope
     return best;
 }
 
-/// The strip mesh's triangles in FCL's BVH; the wall's come first, then the bottom's fan.
+/// The strip mesh's triangles (NetShape::forEachTriangle) in FCL's BVH.
 struct NetMeshIndex
 {
     std::shared_ptr<fcl::BVHModel<fcl::OBBRSSd>> model;
     std::unique_ptr<fcl::CollisionObjectd> object;
-    int wallTriangles{0};
 };
 
 namespace
@@ -796,28 +804,10 @@ std::optional<NetShape::SurfaceDistance> NetShape::surfaceDistance(const Vec3 &p
         {
             auto index = std::make_shared<NetMeshIndex>();
             std::vector<Vec3> vertices(nodes_.begin(), nodes_.end());
-            const int centre = static_cast<int>(vertices.size());
             vertices.push_back(bottomCentre_);
-            const auto node = [&](int j, int k) { return j * (segments_ + 1) + k; };
             std::vector<fcl::Triangle> triangles;
             triangles.reserve(static_cast<std::size_t>(strips_) * (2 * segments_ + 1));
-            for (int j = 0; j < strips_; ++j)
-            {
-                const int jn = (j + 1) % strips_;
-                for (int k = 0; k < segments_; ++k)
-                {
-                    const auto a = static_cast<std::size_t>(node(j, k));
-                    const auto b = static_cast<std::size_t>(node(jn, k));
-                    const auto c = static_cast<std::size_t>(node(j, k + 1));
-                    const auto d = static_cast<std::size_t>(node(jn, k + 1));
-                    triangles.emplace_back(a, b, d);
-                    triangles.emplace_back(a, d, c);
-                }
-            }
-            index->wallTriangles = static_cast<int>(triangles.size());
-            for (int j = 0; j < strips_; ++j)
-                triangles.emplace_back(static_cast<std::size_t>(centre), static_cast<std::size_t>(node(j, segments_)),
-                                       static_cast<std::size_t>(node((j + 1) % strips_, segments_)));
+            forEachTriangle([&](std::size_t a, std::size_t b, std::size_t c) { triangles.emplace_back(a, b, c); });
             index->model = std::make_shared<fcl::BVHModel<fcl::OBBRSSd>>();
             index->model->beginModel(static_cast<int>(triangles.size()), static_cast<int>(vertices.size()));
             index->model->addSubModel(vertices, triangles);
@@ -832,9 +822,11 @@ std::optional<NetShape::SurfaceDistance> NetShape::surfaceDistance(const Vec3 &p
     fcl::CollisionObjectd query(std::make_shared<fcl::Sphered>(kSurfaceQueryRadius), tf);
     fcl::DistanceRequestd request;
     fcl::DistanceResultd result;
-    // The mesh goes first: FCL names its triangle in b1.
+    // The mesh goes first: FCL names its triangle in b1 (forEachTriangle's order: each strip's
+    // last triangle is the bottom's).
     fcl::distance(index.object.get(), &query, request, result);
-    return SurfaceDistance{std::max(0.0, result.min_distance) + kSurfaceQueryRadius, result.b1 >= index.wallTriangles};
+    const bool bottom = result.b1 >= 0 && result.b1 % (2 * segments_ + 1) == 2 * segments_;
+    return SurfaceDistance{std::max(0.0, result.min_distance) + kSurfaceQueryRadius, bottom};
 }
 
 Vec3 NetShape::bottomNode(int j, double u) const

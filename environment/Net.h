@@ -280,6 +280,9 @@ private:
                                                  double loadFactor);
     void buildTables();
     void computeVolume();
+    /// @p f(a, b, c) for every triangle of the closed strip mesh below the collar (node indices;
+    /// nodes_.size() is the bottom's centre): what volume() and surfaceDistance() measure.
+    template <class F> void forEachTriangle(F &&f) const;
 
     /// A table's bilinear value at a point and its two partial derivatives.
     struct TableSample
