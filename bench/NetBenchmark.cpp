@@ -139,6 +139,30 @@ std::vector<NetTimingRow> runNetTimingBenchmark(const NetBenchCage &c, bool quic
         {"the NLP's cylinder over a 6 m ball (inscribed)",
          timeIt([&](int i) { sink += shape->inscribed(points[static_cast<std::size_t>(i) & 4095u], 6.0).radius; },
                 quick ? 200 : 2000, repeats)});
+    // Exact distances (NetShape::surfaceDistance, FCL's BVH), from points within 3 m inside the
+    // wall: where the true world and the plan check measure exactly (kExactNetBand).
+    std::uniform_real_distribution<double> azimuth(-M_PI, M_PI), inwards(0.0, 3.0);
+    std::vector<Vec3> near(4096);
+    for (Vec3 &p : near)
+    {
+        const double theta = azimuth(rng), depth = z(rng);
+        const double rho = std::max(0.0, shape->wallRadius(theta, depth) - inwards(rng));
+        p = Vec3(cage.center.x() + rho * std::cos(theta), cage.center.y() + rho * std::sin(theta), depth);
+    }
+    NetFlow slower = flow;
+    slower.speed = 0.3;
+    const auto envelope = NetShape::envelope({shape, NetShape::solve(cage, slower)});
+    const int exactCalls = quick ? 500 : 5000;
+    for (const auto &[what, measured] :
+         {std::pair{"exact distance to a shape's strip mesh, a point within 3 m (the truth)", shape},
+          std::pair{"exact distance to an envelope's tables, a point within 3 m (the plan check)", envelope}})
+    {
+        measured->surfaceDistance(near.front()); // the BVH is built on first use
+        rows.push_back(
+            {what, timeIt([&](int i)
+                          { sink += measured->surfaceDistance(near[static_cast<std::size_t>(i) & 4095u])->distance; },
+                          exactCalls, repeats)});
+    }
     if (sink == 42.0) // keep the calls
         rows.back().what += " ";
     return rows;

@@ -781,11 +781,15 @@ LocalCage NetShape::inscribed(const Vec3 &centre, double radius, double maxSlope
     return best;
 }
 
-/// The strip mesh's triangles (NetShape::forEachTriangle) in FCL's BVH.
+/// The surface surfaceDistance() measures in FCL's BVH: the strip mesh's triangles
+/// (NetShape::forEachTriangle), or an envelope's tables' cells.
 struct NetMeshIndex
 {
     std::shared_ptr<fcl::BVHModel<fcl::OBBRSSd>> model;
     std::unique_ptr<fcl::CollisionObjectd> object;
+    /// An envelope's: the triangles from this one on are the bottom's (-1: the strip mesh's
+    /// order tells, each strip's last triangle being the bottom's).
+    int firstBottomTriangle{-1};
 };
 
 namespace
@@ -794,38 +798,84 @@ namespace
 constexpr double kSurfaceQueryRadius = 1e-9;
 } // namespace
 
+std::shared_ptr<const NetMeshIndex> NetShape::buildMeshIndex() const
+{
+    auto index = std::make_shared<NetMeshIndex>();
+    std::vector<Vec3> vertices;
+    std::vector<fcl::Triangle> triangles;
+    if (strips_ > 0)
+    {
+        vertices.assign(nodes_.begin(), nodes_.end());
+        vertices.push_back(bottomCentre_);
+        triangles.reserve(static_cast<std::size_t>(strips_) * (2 * segments_ + 1));
+        forEachTriangle([&](std::size_t a, std::size_t b, std::size_t c) { triangles.emplace_back(a, b, c); });
+    }
+    else
+    {
+        // An envelope keeps its tables only: the wall's radius at every azimuth and row, the
+        // bottom's depth at every azimuth and radius out to past the widest wall. Two triangles
+        // per table cell (their bilinear surface's chords).
+        const auto quad = [&](std::size_t a, std::size_t b, std::size_t c, std::size_t d)
+        {
+            triangles.emplace_back(a, b, d);
+            triangles.emplace_back(a, d, c);
+        };
+        const auto at = [&](int i, double rho, double z)
+        {
+            const Eigen::Vector2d q = cage_.center + rho * directions_[static_cast<std::size_t>(i)];
+            return Vec3(q.x(), q.y(), z);
+        };
+        const double dz = options_.tableDepthStep;
+        for (int k = 0; k < rows_; ++k)
+            for (int i = 0; i < angles_; ++i)
+                vertices.push_back(
+                    at(i, wall_[static_cast<std::size_t>(k * angles_ + i)], std::min(k * dz, cage_.depth)));
+        const auto wall = [&](int k, int i) { return static_cast<std::size_t>(k * angles_ + i % angles_); };
+        for (int k = 0; k + 1 < rows_; ++k)
+            for (int i = 0; i < angles_; ++i)
+                quad(wall(k, i), wall(k, i + 1), wall(k + 1, i), wall(k + 1, i + 1));
+        index->firstBottomTriangle = static_cast<int>(triangles.size());
+        const double step = options_.tableRadialStep;
+        const int last = std::min(columns_ - 1, static_cast<int>(std::ceil((maxRadius_ + 1.0) / step)));
+        const std::size_t centre = vertices.size();
+        vertices.push_back(at(0, 0.0, bottom_[0])); // every azimuth's column 0
+        for (int i = 0; i < angles_; ++i)
+            for (int m = 1; m <= last; ++m)
+                vertices.push_back(at(i, m * step, bottom_[static_cast<std::size_t>(i * columns_ + m)]));
+        const auto bottom = [&](int i, int m)
+        { return m == 0 ? centre : centre + 1 + static_cast<std::size_t>((i % angles_) * last + (m - 1)); };
+        for (int i = 0; i < angles_; ++i)
+        {
+            triangles.emplace_back(bottom(i, 0), bottom(i, 1), bottom(i + 1, 1));
+            for (int m = 1; m < last; ++m)
+                quad(bottom(i, m), bottom(i + 1, m), bottom(i, m + 1), bottom(i + 1, m + 1));
+        }
+    }
+    index->model = std::make_shared<fcl::BVHModel<fcl::OBBRSSd>>();
+    index->model->beginModel(static_cast<int>(triangles.size()), static_cast<int>(vertices.size()));
+    index->model->addSubModel(vertices, triangles);
+    index->model->endModel();
+    index->model->computeLocalAABB();
+    index->object = std::make_unique<fcl::CollisionObjectd>(index->model, fcl::Transform3d::Identity());
+    return index;
+}
+
 std::optional<NetShape::SurfaceDistance> NetShape::surfaceDistance(const Vec3 &p) const
 {
-    if (rigid_ || strips_ == 0)
+    if (rigid_ || wall_.empty())
         return std::nullopt;
-    std::call_once(
-        meshIndex_.once,
-        [this]
-        {
-            auto index = std::make_shared<NetMeshIndex>();
-            std::vector<Vec3> vertices(nodes_.begin(), nodes_.end());
-            vertices.push_back(bottomCentre_);
-            std::vector<fcl::Triangle> triangles;
-            triangles.reserve(static_cast<std::size_t>(strips_) * (2 * segments_ + 1));
-            forEachTriangle([&](std::size_t a, std::size_t b, std::size_t c) { triangles.emplace_back(a, b, c); });
-            index->model = std::make_shared<fcl::BVHModel<fcl::OBBRSSd>>();
-            index->model->beginModel(static_cast<int>(triangles.size()), static_cast<int>(vertices.size()));
-            index->model->addSubModel(vertices, triangles);
-            index->model->endModel();
-            index->model->computeLocalAABB();
-            index->object = std::make_unique<fcl::CollisionObjectd>(index->model, fcl::Transform3d::Identity());
-            meshIndex_.index = std::move(index);
-        });
+    std::call_once(meshIndex_.once, [this] { meshIndex_.index = buildMeshIndex(); });
     const NetMeshIndex &index = *meshIndex_.index;
     fcl::Transform3d tf = fcl::Transform3d::Identity();
     tf.translation() = p;
     fcl::CollisionObjectd query(std::make_shared<fcl::Sphered>(kSurfaceQueryRadius), tf);
     fcl::DistanceRequestd request;
     fcl::DistanceResultd result;
-    // The mesh goes first: FCL names its triangle in b1 (forEachTriangle's order: each strip's
-    // last triangle is the bottom's).
+    // The mesh goes first: FCL names its triangle in b1.
     fcl::distance(index.object.get(), &query, request, result);
-    const bool bottom = result.b1 >= 0 && result.b1 % (2 * segments_ + 1) == 2 * segments_;
+    const bool bottom = index.firstBottomTriangle >= 0
+                            ? result.b1 >= index.firstBottomTriangle
+                            : result.b1 >= 0 && result.b1 % (2 * segments_ + 1) == 2 * segments_;
     return SurfaceDistance{std::max(0.0, result.min_distance) + kSurfaceQueryRadius, bottom};
 }
 

@@ -178,14 +178,16 @@ public:
     /**
      * @brief The exact distance from @p p to the net's surface as its nodes make it: the wall's
      *        strip mesh (two triangles per cell between neighbouring strips, the mesh volume()
-     *        integrates) and the bottom's fan from its centre to the ring. FCL's BVH (OBBRSS) over
-     *        those triangles, built on first use (thread-safe). Empty for the rigid net (whose
-     *        margins are exact) and for an envelope (it keeps no strips).
+     *        integrates) and the bottom's fan from its centre to the ring; for an envelope (it
+     *        keeps no strips), the surface of its tables (two triangles per table cell of the wall
+     *        and of the bottom). FCL's BVH (OBBRSS) over those triangles, built on first use
+     *        (thread-safe). Empty for the rigid net, whose margins are exact.
      *
      *        wallMargin() and bottomMargin() are first-order: exact for a cylinder and planes, but
      *        where a strongly deformed wall curves towards the point (the side walls' lower part,
      *        which the strips sweep downstream) they may say up to several decimetres more than
-     *        this (docs/net.md, "Queries"). The true world measures with this.
+     *        this (docs/net.md, "Queries"). The true world measures with this; a planner's plan
+     *        check measures its belief with it (World's kScopeExactNet).
      */
     std::optional<SurfaceDistance> surfaceDistance(const Vec3 &p) const;
 
@@ -283,6 +285,8 @@ private:
     /// @p f(a, b, c) for every triangle of the closed strip mesh below the collar (node indices;
     /// nodes_.size() is the bottom's centre): what volume() and surfaceDistance() measure.
     template <class F> void forEachTriangle(F &&f) const;
+    /// FCL's BVH over the strip mesh, or over an envelope's tables (surfaceDistance()).
+    std::shared_ptr<const NetMeshIndex> buildMeshIndex() const;
 
     /// A table's bilinear value at a point and its two partial derivatives.
     struct TableSample
@@ -296,7 +300,7 @@ private:
     /// The strips on either side of azimuth @p theta and the share of the way to the second.
     std::tuple<int, int, double> stripsAround(double theta) const;
 
-    /// The BVH of the strip mesh, built on first use (a copy starts without one).
+    /// The BVH of surfaceDistance(), built on first use (a copy starts without one).
     struct LazyIndex
     {
         LazyIndex() = default;

@@ -45,22 +45,22 @@ constexpr double kExactNetBand = 3.0;
 
 /// The margin to the net of @p shape at @p p (NetShape::wallMargin's sense: beyond the
 /// vehicle's radius and the net clearance) and whether the wall or the bottom is nearest. A
-/// shape with strips is measured exactly near its surface, its sign (inside or out) from the
-/// tables; an envelope, first-order.
-std::pair<double, ContactKind> netMargin(const NetShape &shape, const Vec3 &p, double radius)
+/// shape with strips (the truth) is measured exactly near its surface, its sign (inside or out)
+/// from the tables; an envelope too when @p exact (kScopeExactNet), else first-order.
+std::pair<double, ContactKind> netMargin(const NetShape &shape, const Vec3 &p, double radius, bool exact)
 {
     const double wall = shape.wallMargin(p, radius);
     const double bottom = shape.bottomMargin(p, radius);
     const double keep = radius + shape.cage().netClearance;
     double margin = std::min(wall, bottom);
     ContactKind kind = wall <= bottom ? ContactKind::NetWall : ContactKind::NetBottom;
-    if (std::abs(margin + keep) < kExactNetBand)
+    if ((exact || shape.strips() > 0) && std::abs(margin + keep) < kExactNetBand)
     {
-        if (const auto exact = shape.surfaceDistance(p))
+        if (const auto surface = shape.surfaceDistance(p))
         {
             const bool inside = wall + keep > 0.0 && bottom + keep > 0.0;
-            margin = (inside ? exact->distance : -exact->distance) - keep;
-            kind = exact->bottom ? ContactKind::NetBottom : ContactKind::NetWall;
+            margin = (inside ? surface->distance : -surface->distance) - keep;
+            kind = surface->bottom ? ContactKind::NetBottom : ContactKind::NetWall;
         }
     }
     return {margin, kind};
@@ -476,7 +476,7 @@ ClearanceResult World::staticWorldClearance(const Vec3 &p, double radius, unsign
     {
         if (netDeforms_)
         {
-            const auto [margin, kind] = netMargin(*net_->at(t), p, radius);
+            const auto [margin, kind] = netMargin(*net_->at(t), p, radius, (scope & kScopeExactNet) != 0);
             result.consider(margin, kind);
         }
         else
@@ -524,7 +524,8 @@ ClearanceResult World::clearance(const Vec3 &p, double radius, double t, unsigne
     return result;
 }
 
-ClearanceResult World::segmentClearance(const Vec3 &a, const Vec3 &b, double radius, unsigned scope, double t) const
+ClearanceResult World::segmentClearance(const Vec3 &a, const Vec3 &b, double radius, unsigned scope, double t,
+                                        double enough) const
 {
     // Bounds and the rigid net are convex regions: the worst point of a segment is one of its
     // endpoints. A deformed net is not convex: its clearance is sampled along the segment
@@ -536,8 +537,10 @@ ClearanceResult World::segmentClearance(const Vec3 &a, const Vec3 &b, double rad
     if (netDeforms_ && (scope & kScopeNet))
     {
         // Sphere tracing on the net clearance (1-Lipschitz where exact): from a point of
-        // clearance c, no point closer than c - (best - tolerance) can be below best - tolerance.
+        // clearance c, no point closer than c - level can be below level, the level being the
+        // smallest clearance so far less the tolerance, or @p enough when that is less.
         const auto shape = net_->at(t);
+        const bool exact = (scope & kScopeExactNet) != 0;
         const double length = (b - a).norm();
         double s = 0.0;
         double best = std::numeric_limits<double>::infinity();
@@ -545,7 +548,7 @@ ClearanceResult World::segmentClearance(const Vec3 &a, const Vec3 &b, double rad
         for (;;)
         {
             const Vec3 p = length > 0.0 ? Vec3(a + (s / length) * (b - a)) : a;
-            const auto [c, nearest] = netMargin(*shape, p, radius);
+            const auto [c, nearest] = netMargin(*shape, p, radius, exact);
             if (c < best)
             {
                 best = c;
@@ -553,9 +556,10 @@ ClearanceResult World::segmentClearance(const Vec3 &a, const Vec3 &b, double rad
             }
             if (s >= length)
                 break;
-            s = std::min(length, s + std::max(kNetTraceTolerance, c - best + kNetTraceTolerance));
+            const double level = std::min(best - kNetTraceTolerance, enough);
+            s = std::min(length, s + std::max(kNetTraceTolerance, c - level));
         }
-        result.consider(best - kNetTraceTolerance, kind);
+        result.consider(std::min(best - kNetTraceTolerance, enough), kind);
     }
     if ((scope & kScopeStatic) && !description_.obstacles.empty())
     {
@@ -599,7 +603,7 @@ bool World::segmentIsFree(const Vec3 &a, const Vec3 &b, double radius, double ma
         for (double s = 0.0; s < length;)
         {
             const Vec3 p = a + (s / length) * (b - a);
-            const double c = netMargin(*shape, p, radius).first - margin;
+            const double c = netMargin(*shape, p, radius, false).first - margin;
             if (c < kNetTraceTolerance)
                 return false;
             s += c;

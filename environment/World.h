@@ -56,6 +56,10 @@ enum QueryScope : unsigned
     kScopeNet = 1u << 1,
     kScopeStatic = 1u << 2,
     kScopeMoving = 1u << 3,
+    /// With kScopeNet: a belief of a deforming net (an envelope) measured exactly on its tables'
+    /// surface (NetShape::surfaceDistance), not first-order: the plan check. The true net is
+    /// always measured exactly near its surface.
+    kScopeExactNet = 1u << 4,
     kScopeStaticWorld = kScopeBounds | kScopeNet | kScopeStatic, ///< everything that does not move
     kScopeObstacles = kScopeNet | kScopeStatic | kScopeMoving,   ///< what a vehicle can hit
     kScopeAll = kScopeStaticWorld | kScopeMoving,
@@ -203,10 +207,14 @@ public:
      *        (swept sphere against spheres, boxes, the net and the bounds).
      *
      * Moving obstacles are not in scope here (they need time); see clearance(). A deforming
-     * net is taken at time @p t (NetView::Truth).
+     * net is taken at time @p t (NetView::Truth). Along a deforming net the clearance is
+     * sphere-traced; once it is known to stay at least @p enough, the tracing stops refining
+     * it: the net's part of the result is then @p enough (a bound, not the smallest), else the
+     * smallest within the tracing tolerance. A check against a threshold passes it (a few
+     * queries a segment instead of one a millimetre where the clearance is constant).
      */
     ClearanceResult segmentClearance(const Vec3 &a, const Vec3 &b, double radius, unsigned scope = kScopeStaticWorld,
-                                     double t = 0.0) const;
+                                     double t = 0.0, double enough = std::numeric_limits<double>::infinity()) const;
 
     /**
      * @brief True when every point of [a, b] has static clearance >= @p margin.

@@ -56,7 +56,10 @@ PlanCheckResult checkPlan(const environment::World &world, const Path &path, con
     // Static: exact, every segment (a single state: the point itself). A plan keeps at least
     // half the safety margin from obstacles and the net, or, when the vehicle is already
     // closer than that, does not get closer than it is; the centre stays inside the bounds.
-    const unsigned obstacles = environment::kScopeNet | environment::kScopeStatic;
+    // A deforming net's belief is measured exactly on its surface here, where the planners
+    // before it measure first-order, which can say more near a strongly deformed wall
+    // (docs/net.md, "Queries"); traced against the threshold, not the smallest clearance.
+    const unsigned obstacles = environment::kScopeNet | environment::kScopeStatic | environment::kScopeExactNet;
     // Where it is, measured as the segments are (a deformed net's sphere tracing keeps a
     // tolerance below the point's clearance): a plan that leaves the net does not then fail by it.
     const double here =
@@ -70,7 +73,8 @@ PlanCheckResult checkPlan(const environment::World &world, const Path &path, con
     {
         const Vec3 &a = path[i];
         const Vec3 &b = path.size() == 1 ? path[i] : path[i + 1];
-        const environment::ClearanceResult c = world.segmentClearance(a, b, settings.vehicleRadius, obstacles);
+        const environment::ClearanceResult c =
+            world.segmentClearance(a, b, settings.vehicleRadius, obstacles, 0.0, required);
         result.staticClearance = std::min(result.staticClearance, c.clearance);
         if (c.clearance < required && why.tellp() == 0)
         {

@@ -19,7 +19,8 @@ struct PlanCheckResult
     bool staticFree{false};      ///< every segment free by the world's exact check
     bool movingFree{false};      ///< predicted clear of moving obstacles over the commit time
     bool withinLimits{true};     ///< turns and climbs within settings.turnLimit / maxClimbAngle
-    double staticClearance{0.0}; ///< smallest exact static clearance along the path (m)
+    double staticClearance{0.0}; ///< smallest exact static clearance along the path (m); along a deforming
+                                 ///< net, at least the required one when it keeps that (not the smallest)
     double movingClearance{0.0}; ///< smallest predicted clearance to moving obstacles (m)
     std::string reason;          ///< what fails, in words
 

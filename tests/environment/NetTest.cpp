@@ -423,9 +423,18 @@ TEST(Net, TheTrueWorldMeasuresTheExactDistanceToTheMeshWhereTheFirstOrderOneSays
         EXPECT_LE(traced, dense + 1e-9);
         EXPECT_GE(traced, dense - 0.01);
     }
-    // Rigid nets and envelopes (no strips) have no mesh to measure; their margins stand.
+    // A rigid net has no mesh to measure (its margins are exact). An envelope (no strips) is
+    // measured on its tables' surface: of one shape, within their sampling of its mesh.
     EXPECT_FALSE(NetShape::rigid(cage)->surfaceDistance(Vec3(0, 0, 5)).has_value());
-    EXPECT_FALSE(NetShape::envelope({shape})->surfaceDistance(Vec3(0, 0, 5)).has_value());
+    const auto one = NetShape::envelope({shape});
+    for (int i = 0; i < 50; ++i)
+    {
+        const double a = azimuth(rng), z = depth(rng);
+        const Vec3 p = atAzimuth(cage, a, shape->wallRadius(a * M_PI / 180.0, z) - inwards(rng), z);
+        if (p.z() >= shape->bottomDepth(p.x(), p.y()))
+            continue;
+        EXPECT_NEAR(one->surfaceDistance(p)->distance, bruteDistance(p), 0.03) << "azimuth " << a << " depth " << z;
+    }
 }
 
 TEST(Net, TheEnvelopeIsInsideEveryShapeItCovers)
@@ -582,6 +591,7 @@ void expectTheWorldMeasuresTheNetAndItsPlannersTheEnvelope(const Cage &netCageGi
     std::mt19937 rng(2);
     std::uniform_real_distribution<double> u(-22.0, 26.0), z(0.0, 15.0), time(0.0, 120.0);
     int near = 0;
+    double worstExact = -1.0, worstFirstOrder = -1.0;
     for (int i = 0; i < 3000; ++i)
     {
         const Vec3 p(u(rng), u(rng) - 2.0, z(rng));
@@ -591,10 +601,18 @@ void expectTheWorldMeasuresTheNetAndItsPlannersTheEnvelope(const Cage &netCageGi
             continue; // the first-order distance is the distance near the net only
         ++near;
         EXPECT_LE(envelope.clearance(p, 0.5, 0.0, kScopeNet).clearance, trueClearance + generous) << t;
+        // Measured exactly on its tables' surface (the plan check), within their sampling of the mesh.
+        const double exact = envelope.clearance(p, 0.5, 0.0, kScopeNet | kScopeExactNet).clearance;
+        EXPECT_LE(exact, trueClearance + 0.02) << t;
+        worstExact = std::max(worstExact, exact - trueClearance);
+        worstFirstOrder =
+            std::max(worstFirstOrder, envelope.clearance(p, 0.5, 0.0, kScopeNet).clearance - trueClearance);
         const double theta = std::atan2(p.y() - cage.center.y(), p.x() - cage.center.x());
         EXPECT_LE(envelope.netShape()->wallRadius(theta, p.z()), truth.netShape(t)->wallRadius(theta, p.z()) + 1e-9);
     }
     EXPECT_GT(near, 50);
+    std::printf("[ generosity ] %s: first-order %.4f m, exact on the tables %.4f m\n",
+                toString(netCageGiven.net->calibration), worstFirstOrder, worstExact);
     // Segments: the sphere-traced check agrees with dense sampling.
     for (int i = 0; i < 100; ++i)
     {
@@ -622,6 +640,24 @@ void expectTheWorldMeasuresTheNetAndItsPlannersTheEnvelope(const Cage &netCageGi
             if (dense > 0.01)
             {
                 EXPECT_TRUE(envelope.segmentIsFree(a, end, 0.5, 0.0));
+            }
+            // The plan check's tracing (exact, against its threshold): the threshold where the
+            // segment keeps it, else the smallest exact clearance.
+            const unsigned exact = kScopeNet | kScopeExactNet;
+            const double enough = 0.05;
+            double denseExact = std::numeric_limits<double>::infinity();
+            for (int s = 0; s <= 400; ++s)
+                denseExact =
+                    std::min(denseExact, envelope.clearance(a + (end - a) * (s / 400.0), 0.5, 0.0, exact).clearance);
+            const double against = envelope.segmentClearance(a, end, 0.5, exact, 0.0, enough).clearance;
+            if (denseExact >= enough + 1e-3)
+            {
+                EXPECT_DOUBLE_EQ(against, enough);
+            }
+            else if (denseExact > -0.5)
+            {
+                EXPECT_LE(against, std::min(denseExact, enough) + 1e-3);
+                EXPECT_GE(against, denseExact - 0.01);
             }
         }
     }

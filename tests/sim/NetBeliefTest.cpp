@@ -320,6 +320,64 @@ TEST(PlanCheck, APlanAwayFromADeformingNetIsAcceptedInsideTheMargin)
     EXPECT_FALSE(towards.staticFree);
 }
 
+// The planners measure a belief of a deforming net first-order (fast), which near a strongly
+// deformed side wall says more than the distance to the belief's surface. The plan check, the
+// gate every plan passes, measures the belief exactly on its tables' surface, so a plan the
+// first-order distance lets come within half the safety margin of the net is refused. Found on
+// the calibrated net (the default): a 20 x 15 m cage in 0.3 m/s, held at its half-radius limit,
+// its side walls swept downstream.
+TEST(PlanCheck, MeasuresABeliefOfADeformedNetExactlyWhereTheFirstOrderDistanceSaysMore)
+{
+    environment::WorldDescription d = netWorld();
+    d.cage->net->calibration = environment::NetCalibration::FullScale;
+    d.netView = environment::NetView::Envelope;
+    d.netEnvelopeSpanS = 120.0;
+    const WorldPtr world = World::create(d);
+    ASSERT_TRUE(world->netDeforms());
+    local::LocalPlannerSettings s;
+    s.deterministic = true;
+    s.vehicleRadius = 0.5;
+    s.safetyMargin = 0.2; // the check asks 0.1 m
+    const unsigned firstOrder = environment::kScopeNet, exact = firstOrder | environment::kScopeExactNet;
+    // Along rays from the axis at the side walls: the point where the first-order distance says
+    // 0.15 m (more than the check asks); refused where the exact one says less than 0.1 m.
+    int refused = 0, accepted = 0;
+    for (double azimuth = 60.0; azimuth <= 120.0; azimuth += 5.0)
+    {
+        for (const double depth : {4.0, 6.0, 8.0, 9.0}) // the bottom's centre is at 11.5 m
+        {
+            const Vec3 direction(std::cos(azimuth * M_PI / 180.0), std::sin(azimuth * M_PI / 180.0), 0.0);
+            const auto net = [&](double rho, unsigned scope)
+            { return world->clearance(rho * direction + Vec3(0, 0, depth), s.vehicleRadius, 0.0, scope).clearance; };
+            double inside = 0.0, outside = 25.0;
+            if (net(inside, firstOrder) < 0.15)
+                continue;
+            for (int i = 0; i < 50; ++i)
+                (net(0.5 * (inside + outside), firstOrder) > 0.15 ? inside : outside) = 0.5 * (inside + outside);
+            const Vec3 end = inside * direction + Vec3(0, 0, depth);
+            local::LocalPlanRequest request;
+            request.position = end - 2.0 * direction; // 2 m further in
+            ASSERT_GT(net(inside - 2.0, exact), 0.5);
+            // The first-order tracing of the segment says it keeps 0.1 m: the planners' view.
+            ASSERT_GE(world->segmentClearance(request.position, end, s.vehicleRadius, firstOrder).clearance, 0.1);
+            const local::PlanCheckResult check = local::checkPlan(*world, {request.position, end}, request, s);
+            if (net(inside, exact) < 0.1 - 1e-3)
+            {
+                ++refused;
+                EXPECT_FALSE(check.staticFree) << "azimuth " << azimuth << " depth " << depth;
+                EXPECT_NE(check.reason.find("net"), std::string::npos) << check.reason;
+            }
+            else if (net(inside, exact) > 0.1 + 2e-3)
+            {
+                ++accepted;
+                EXPECT_TRUE(check.staticFree) << check.reason;
+            }
+        }
+    }
+    EXPECT_GE(refused, 5); // 11 of the 52 rays; the exact clearance down to -0.23 m there
+    EXPECT_GE(accepted, 1);
+}
+
 // A route that starts closer to the net the vehicle believes in than the global planner's
 // clearance steps inward first. In the default mission in a deforming net with 1,000 fish, the
 // approximate path to leg 1's viewpoint ended 0.195 m from the believed net (the clearance is
