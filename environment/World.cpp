@@ -26,13 +26,13 @@ constexpr double kMovingIndexWindow = 20.0;
 
 /// The true net is solved for the current's speed rounded to this many steps per m/s.
 constexpr double kNetSpeedKeysPerMps = 1000.0;
-/// Shapes kept of the true net (the cache starts again when it is full).
+/// Shapes kept of the true net (the one asked for least recently goes when it is full).
 constexpr std::size_t kNetShapeCache = 64;
 /// The envelope's speeds are this far apart (m/s), and the tide is sampled this often (s).
 constexpr double kEnvelopeSpeedStep = 0.01;
 /// An envelope of given speeds (WorldDescription::netEnvelopeSpeeds, a vehicle's belief) takes
-/// the shapes of a grid this fine (m/s), and keeps at most this many of them (the cache starts
-/// again when it is full).
+/// the shapes of a grid this fine (m/s), and keeps at most this many of them (the one asked for
+/// least recently goes when it is full).
 constexpr double kBeliefSpeedStep = 0.005;
 constexpr std::size_t kGridShapeCache = 256;
 constexpr double kEnvelopeSampleS = 60.0;
@@ -280,9 +280,16 @@ struct World::MovingIndex
 /// Solved net shapes by speed, shared by a world and the worlds made from it (withNetEnvelope).
 struct World::ShapeCache
 {
+    /// A shape and when it was last asked for (ShapeCache::clock).
+    struct Entry
+    {
+        std::shared_ptr<const NetShape> shape;
+        std::uint64_t used{0};
+    };
     std::mutex mutex;
-    std::map<long, std::shared_ptr<const NetShape>> shapes; ///< by speed in mm/s (sign: direction)
-    std::map<long, std::shared_ptr<const NetShape>> grid;   ///< by speed in kBeliefSpeedStep steps
+    std::map<long, Entry> shapes; ///< by speed in mm/s (sign: direction)
+    std::map<long, Entry> grid;   ///< by speed in kBeliefSpeedStep steps
+    std::uint64_t clock{0};
 };
 
 /// The deforming net: the truth's shapes by current speed (cached), or the planners' envelope.
@@ -314,18 +321,25 @@ struct World::NetState
         return shape;
     }
 
-    /// The shape of @p shapes at @p key, the one for @p speed, solved once (the map starts again
-    /// when it holds @p limit shapes).
-    std::shared_ptr<const NetShape> lookUp(std::map<long, std::shared_ptr<const NetShape>> &shapes, long key,
-                                           double speed, std::size_t limit)
+    /// The shape of @p shapes at @p key, the one for @p speed, solved once while it is kept:
+    /// a map holding @p limit shapes lets the one asked for least recently go. (Emptied when
+    /// full, as before, a map of 64 truth shapes was solved again and again by gusts that range
+    /// over more mm/s than that: 1,509 solves for 143 speeds in one 300 s scenario.)
+    std::shared_ptr<const NetShape> lookUp(std::map<long, ShapeCache::Entry> &shapes, long key, double speed,
+                                           std::size_t limit)
     {
         std::lock_guard<std::mutex> lock(cache->mutex);
+        const std::uint64_t now = ++cache->clock;
         if (const auto found = shapes.find(key); found != shapes.end())
-            return found->second;
+        {
+            found->second.used = now;
+            return found->second.shape;
+        }
         if (shapes.size() >= limit)
-            shapes.clear();
+            shapes.erase(std::min_element(shapes.begin(), shapes.end(),
+                                          [](const auto &a, const auto &b) { return a.second.used < b.second.used; }));
         auto shape = solveFor(speed);
-        shapes.emplace(key, shape);
+        shapes.emplace(key, ShapeCache::Entry{shape, now});
         return shape;
     }
 

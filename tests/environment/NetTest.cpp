@@ -9,6 +9,7 @@
 
 #include <cmath>
 #include <random>
+#include <set>
 
 namespace auvplan::environment
 {
@@ -527,6 +528,29 @@ TEST(Net, TheInscribedConeHoldsNoNetInItsBallAndGivesALeaningWallItsRoom)
     EXPECT_GT(tested, 1000);
     EXPECT_GT(leaning, 5);
     EXPECT_GT(roomier, 3);
+}
+
+// The truth solves a shape per mm/s of current and keeps 64: the one asked for least recently
+// goes. Emptied when full, as it was, the cache solved the same speeds again and again where the
+// gusts range over more than 64 mm/s (1,509 solves for 143 speeds in one generated scenario).
+TEST(Net, TheTruthKeepsTheShapesItWasAskedForRecently)
+{
+    WorldDescription d;
+    d.bounds = {Vec3(-30, -30, 0), Vec3(30, 30, 20)};
+    d.cage = mechanical(netCage());
+    CurrentSpec current;
+    current.velocity = Vec3(0.3, 0.0, 0.0);
+    current.tidal = TidalVariation{0.1, 600.0, 0.0}; // 0.3 to 0.4 m/s over the first 150 s
+    d.current = current;
+    const World truth(d);
+    const auto first = truth.netShape(0.0);
+    std::set<std::shared_ptr<const NetShape>> seen; // kept alive: no address is used twice
+    for (double t = 0.5; t <= 150.0; t += 0.5)
+    {
+        seen.insert(truth.netShape(t));
+        ASSERT_EQ(truth.netShape(0.0).get(), first.get()) << "solved again at t = " << t;
+    }
+    EXPECT_GT(seen.size(), 90u); // more speeds than the cache holds
 }
 
 TEST(Net, TheForecastShapeIsTheTruthWithoutTheGustsInEitherView)
