@@ -83,6 +83,14 @@ constexpr std::array<double, 2> kEscapeRadii{1.15, 2.0};
 constexpr double kEscapeClimbShare = 0.5;
 /// The climb of an escape when the scenario sets no climb limit (rad).
 constexpr double kEscapeClimb = 15.0 * M_PI / 180.0;
+/// When no escape at the cruise speed is safe and one fails on the moving obstacles alone, the
+/// escapes are tried at the fastest it can go through the water, then at this share of the
+/// cruise speed (never below kEscapeSlowest): a torpedo cannot stop, but it can get ahead of, or
+/// fall behind, what crosses its way (random_100009 of the REMUS campaign: a loitering
+/// torpedo's turns all met a 1.1 m/s school).
+constexpr double kEscapeSlowShare = 0.5;
+/// m/s through the water: the slowest escape (the tracking controller's fins steer down to 0.5).
+constexpr double kEscapeSlowest = 0.6;
 /// m a finned vehicle's plan goes on past its goal beyond its braking distance (flyThroughGoal).
 constexpr double kThroughGoalExtraM = 1.0;
 /// The step of the start headings a finned vehicle tries (rad; chooseStartHeading).
@@ -1382,9 +1390,10 @@ private:
     }
 
     /// The escape turns of a finned vehicle @p v from @p position heading @p yaw (escapeArcs).
-    std::vector<local::Path> escapesFrom(const VehicleRun &v, const Vec3 &position, double yaw, double durationS) const
+    std::vector<local::Path> escapesFrom(const VehicleRun &v, const Vec3 &position, double yaw, double durationS,
+                                         std::optional<double> speed = std::nullopt) const
     {
-        const double cruise = v.spec->speed;
+        const double cruise = speed.value_or(v.spec->speed);
         const double climb = v.settings.maxClimbAngle ? kEscapeClimbShare * *v.settings.maxClimbAngle : kEscapeClimb;
         std::vector<double> radii;
         for (const double k : kEscapeRadii)
@@ -1481,28 +1490,46 @@ private:
             }
         }
         const std::optional<VehicleState> state = v.vehicle->state();
-        const std::vector<local::Path> escapes =
-            escapesFrom(v, v.believed, state ? state->eta[5] : 0.0, kFlightCommitS + escapeS);
+        const double yaw = state ? state->eta[5] : 0.0;
+        // The escapes at the cruise speed first, then faster and slower (kEscapeSlowShare).
+        std::vector<double> speeds{cruise};
+        if (v.holdSpeed && *v.holdSpeed > cruise + 0.1)
+            speeds.push_back(*v.holdSpeed);
+        if (const double slow = std::max(kEscapeSlowest, kEscapeSlowShare * cruise); slow < cruise - 0.1)
+            speeds.push_back(slow);
+        std::vector<std::vector<local::Path>> escapes;
+        for (const double speed : speeds)
+            escapes.push_back(escapesFrom(v, v.believed, yaw, kFlightCommitS + escapeS, speed));
         double bestRoom = -std::numeric_limits<double>::infinity();
-        std::optional<std::size_t> best;
+        std::optional<std::pair<std::size_t, std::size_t>> best; // (speed, escape)
         bool bestSafe = false;
-        // The safe escape with the most room (a safe flight never stops early); when none is
-        // safe, the one whose whole flight keeps the most room.
+        // Another speed gets away from what moves, not from what stands: it is tried only when an
+        // escape at the cruise speed fails on the moving obstacles alone (sprinting at the net
+        // only comes nearer it sooner).
+        bool movingAlone = false;
+        // The safe escape with the most room at the first speed that has one (a safe flight never
+        // stops early); when none is safe at any, the one whose whole flight keeps the most room.
         for (const bool early : {true, false})
         {
-            for (std::size_t i = 0; i < escapes.size(); ++i)
+            for (std::size_t s = 0; s < speeds.size() && !(early && bestSafe) && (s == 0 || movingAlone); ++s)
             {
-                const std::optional<ExpectedFlight> f =
-                    v.vehicle->predictFlight(escapes[i], cruise, kFlightCommitS + escapeS, kFlightSampleS, nullptr,
-                                             early ? breaks : std::function<bool(const Vec3 &, const Vec3 &)>{});
-                if (!f)
-                    continue;
-                const FlightJudgement j = judge(*f, 0.0);
-                if ((!early || j.safe) && j.room > bestRoom)
+                for (std::size_t i = 0; i < escapes[s].size(); ++i)
                 {
-                    bestRoom = j.room;
-                    best = i;
-                    bestSafe = j.safe;
+                    const std::optional<ExpectedFlight> f = v.vehicle->predictFlight(
+                        escapes[s][i], speeds[s], kFlightCommitS + escapeS, kFlightSampleS, nullptr,
+                        early ? breaks : std::function<bool(const Vec3 &, const Vec3 &)>{});
+                    if (!f)
+                        continue;
+                    const FlightJudgement j = judge(*f, 0.0);
+                    if (s == 0 && !j.safe && j.staticClearance >= required.staticClearance &&
+                        j.movingClearance - required.movingClearance <= j.room)
+                        movingAlone = true;
+                    if ((!early || j.safe) && j.room > bestRoom)
+                    {
+                        bestRoom = j.room;
+                        best = std::make_pair(s, i);
+                        bestSafe = j.safe;
+                    }
                 }
             }
             if (bestSafe)
@@ -1512,15 +1539,18 @@ private:
             return fmt::format("no flight is safe; the {} plan stands: {}", local::toString(r.status), planned.reason);
         // escapeArcs' order: per climb, straight on, then each radius to starboard and to port.
         constexpr std::size_t kPerClimb = 1 + 2 * kEscapeRadii.size();
-        const std::size_t way = *best % kPerClimb, level = *best / kPerClimb;
+        const auto [s, i] = *best;
+        const std::size_t way = i % kPerClimb, level = i / kPerClimb;
         r.status = local::LocalPlanStatus::Evade;
         r.reason = fmt::format(
-            "{}; escape turn {}{}{} ({})", why, way == 0 ? "straight on" : (way % 2 == 1 ? "to starboard" : "to port"),
+            "{}; escape turn {}{}{}{} ({})", why,
+            way == 0 ? "straight on" : (way % 2 == 1 ? "to starboard" : "to port"),
             way == 0 ? "" : fmt::format(" at {:.1f} m", kEscapeRadii[(way - 1) / 2] * *v.turningRadius),
             level == 0 ? "" : (level == 1 ? ", diving" : ", climbing"),
+            s == 0 ? "" : fmt::format(", {} to {:.2f} m/s", speeds[s] > cruise ? "speeding up" : "slowing", speeds[s]),
             bestSafe ? "its flight is safe" : "the least unsafe flight");
-        r.path = escapes[*best];
-        r.speed = cruise;
+        r.path = escapes[s][i];
+        r.speed = speeds[s];
         return bestSafe ? std::string{} : fmt::format("no flight is safe; {}", r.reason);
     }
 

@@ -329,6 +329,49 @@ limits: {time_s: 20, goal_tolerance: 0.5}
     EXPECT_LT(static_cast<int>(unsafe.size()), *v.unsafeFlightCycles);
 }
 
+// A torpedo at 1.2 m/s meets a 1.5 m sphere crossing its way from the side at 1.5 m/s, seen
+// only 8 m off. No turn at the cruise speed gets out of the way in time: the build before turned
+// only, and went 0.002 m into it at 14.89 s (--deterministic; 0.28 m at the deepest). Now, when
+// every escape at the cruise speed fails on the moving obstacle alone, its escapes are tried at
+// full speed and at half speed too: it speeds up out of the way and hits nothing.
+TEST(FinnedVehicle, GetsOutOfTheWayOfAFastCrossingObstacleByChangingSpeed)
+{
+    const MissionResult result = flyDeterministic(R"(format: auvplan-scenario/1
+name: crossing_torpedo
+planner:
+  global: {algorithm: RRTstar, time_limit_s: 0.5, seed: 1}
+world:
+  bounds: {min: [-40, -40, 0], max: [40, 40, 30]}
+  cage: {center: [0, 0], radius: 35, depth: 28, net_clearance: 1}
+  moving_obstacles:
+    - radius: 1.5
+      motion:
+        constant_velocity: {start: [-5.0, -23.25, 10], velocity: [0.0, 1.5, 0]}
+vehicles:
+  - name: auv1
+    start: [-20, 0, 10]
+    goals: [[20, 0, 10]]
+    radius: 0.4
+    speed: 1.2
+    model: remus100
+sensors: {range: 8, position_noise: 0.02, rate_hz: 5, navigation_noise: 0, navigation_tau_s: 10, dvl_noise: 0.02}
+limits: {time_s: 25, goal_tolerance: 0.5}
+)",
+                                                  "crossing.yaml");
+    ASSERT_EQ(result.vehicles.size(), 1u);
+    const VehicleOutcome &v = result.vehicles[0];
+    EXPECT_FALSE(v.collided) << v.collisionDetail;
+    EXPECT_GT(v.minClearance, 0.0);
+    const auto changed = std::count_if(result.events.begin(), result.events.end(),
+                                       [](const MissionEvent &e)
+                                       {
+                                           return e.type == EventType::Fallback &&
+                                                  (e.detail.find(", speeding up to 2.50 m/s") != std::string::npos ||
+                                                   e.detail.find(", slowing to") != std::string::npos);
+                                       });
+    EXPECT_GT(changed, 0);
+}
+
 // A goal close beside a torpedo, inside the circle it turns on: turning towards it at once never
 // leaves that circle (the orbit of pure pursuit). Before the turning route the REMUS 100 here,
 // its second goal 2 m on and 5 m beside the first, circled it 3.6-4.8 m off until it was
