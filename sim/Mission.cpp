@@ -95,6 +95,17 @@ constexpr double kEscapeSlowest = 0.6;
 constexpr double kThroughGoalExtraM = 1.0;
 /// The step of the start headings a finned vehicle tries (rad; chooseStartHeading).
 constexpr double kStartHeadingStep = 15.0 * M_PI / 180.0;
+/// A finned vehicle done with its goals loiters on a level circle (loiterCircle) of the first of
+/// these multiples of its full-rudder radius that fits (the NLP's fin rows turn no tighter than
+/// 1 / fin_use = 1.43 times it) ...
+constexpr std::array<double, 2> kLoiterRadii{2.0, 1.6};
+/// ... whose every point, and the way onto it, keeps this much (m) more than the safety margin
+/// and twice the navigation noise from obstacles, the net and the bounds ...
+constexpr double kLoiterRoom = 1.0;
+/// ... its centre the nearest such to the circle it would fly on from its heading, searched this
+/// far (m) on a grid of kLoiterGrid (m).
+constexpr double kLoiterSearch = 25.0;
+constexpr double kLoiterGrid = 1.0;
 
 /// Where a vehicle is with its coverage sweep (planner.inspection: coverage).
 enum class SweepPhase
@@ -1089,7 +1100,10 @@ private:
             if (goToShelter(v, t))
                 return;
             holdUntilNextPlan(v, t);
-            v.localPlanner->setReference({v.believed});
+            if (std::optional<local::Path> circle = loiterCircle(v, t))
+                v.localPlanner->setReference(*circle);
+            else
+                v.localPlanner->setReference({v.believed});
             return;
         }
         v.replansThisLeg = 0;
@@ -1387,6 +1401,97 @@ private:
             environment::boundsMargin(v.world->bounds(), beyond) < 0.0)
             return;
         r.path.push_back(beyond);
+    }
+
+    /**
+     * Where a finned vehicle @p v done with its goals at @p t keeps station: it cannot hover, and
+     * holding the point where it is sent it on through that point and round in loops as wide as
+     * the cage, into the net beside a goal near it (random_100003 of the REMUS campaign). Instead
+     * it loiters on a level circle at its depth (kLoiterRadii, kLoiterRoom): the one it would fly
+     * on from its heading when that keeps clear, else the nearest centre that does, from where it
+     * is straight onto it, the way round it keeps as it turns now; laps enough for the rest of
+     * the mission time at its cruise speed (and a half more). None when it is not finned or no
+     * circle fits (it holds where it is, as before).
+     */
+    std::optional<local::Path> loiterCircle(const VehicleRun &v, double t) const
+    {
+        const std::optional<VehicleState> state = v.vehicle->state();
+        if (!v.turningRadius || !state)
+            return std::nullopt;
+        const Vec3 from = v.believed;
+        const double yaw = state->eta[5];
+        const Vec3 heading(std::cos(yaw), std::sin(yaw), 0.0), starboard(-heading.y(), heading.x(), 0.0);
+        const double navigation =
+            scenario_.sensors ? kFlightNavigationSigmas * scenario_.sensors->navigationNoise : 0.0;
+        const double need = v.settings.safetyMargin + navigation + kLoiterRoom;
+        const double radius = v.settings.vehicleRadius;
+        const environment::World &world = *v.world;
+        constexpr int kPerLap = 36;
+        const auto ringClear = [&](const Vec3 &c, double r)
+        {
+            for (int k = 0; k < kPerLap; ++k)
+            {
+                const double a = 2.0 * M_PI * k / kPerLap;
+                if (world.clearance(c + r * Vec3(std::cos(a), std::sin(a), 0.0), radius, t).clearance < need)
+                    return false;
+            }
+            return true;
+        };
+        for (const double factor : kLoiterRadii)
+        {
+            const double r = factor * *v.turningRadius;
+            // The circles it would fly on from its heading, to starboard and to port, first.
+            std::optional<Vec3> centre;
+            double sign = 1.0; // clockwise seen from above (NED: to starboard)
+            for (const double side : {1.0, -1.0})
+                if (!centre && ringClear(from + side * r * starboard, r))
+                {
+                    centre = from + side * r * starboard;
+                    sign = side;
+                }
+            if (!centre)
+            {
+                // Else the nearest centre on a grid round them whose circle and way onto it keep clear.
+                double nearest = std::numeric_limits<double>::infinity();
+                const int n = static_cast<int>(std::ceil(kLoiterSearch / kLoiterGrid));
+                for (int i = -n; i <= n; ++i)
+                    for (int j = -n; j <= n; ++j)
+                    {
+                        const Vec3 c = from + kLoiterGrid * Vec3(i, j, 0.0);
+                        const double d =
+                            std::min((c - (from + r * starboard)).norm(), (c - (from - r * starboard)).norm());
+                        if (d >= nearest || (c - from).head<2>().norm() < 1e-9 || !ringClear(c, r))
+                            continue;
+                        const Vec3 out = (from - c).normalized();
+                        if (world.segmentClearance(from, c + r * out, radius).clearance < need)
+                            continue;
+                        nearest = d;
+                        centre = c;
+                    }
+                if (centre)
+                {
+                    const Vec3 out = from - *centre;
+                    sign = out.x() * heading.y() - out.y() * heading.x() >= 0.0 ? 1.0 : -1.0;
+                }
+            }
+            if (!centre)
+                continue;
+            const Vec3 out = (from - *centre).normalized();
+            const double start = std::atan2(out.y(), out.x());
+            const double lap = 2.0 * M_PI * r;
+            const double span = std::max(60.0, scenario_.limits.timeS - t);
+            const int laps = std::min(500, static_cast<int>(std::ceil(1.5 * span * v.spec->speed / lap)));
+            local::Path circle{from};
+            for (int k = 0; k <= laps * kPerLap; ++k)
+            {
+                const double a = start + sign * 2.0 * M_PI * k / kPerLap;
+                const Vec3 p = *centre + r * Vec3(std::cos(a), std::sin(a), 0.0);
+                if ((p - circle.back()).norm() > 1e-9)
+                    circle.push_back(p);
+            }
+            return circle;
+        }
+        return std::nullopt;
     }
 
     /// The escape turns of a finned vehicle @p v from @p position heading @p yaw (escapeArcs).

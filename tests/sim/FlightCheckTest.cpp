@@ -12,6 +12,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <limits>
 #include <regex>
 #include <vector>
 
@@ -370,6 +371,49 @@ limits: {time_s: 25, goal_tolerance: 0.5}
                                                    e.detail.find(", slowing to") != std::string::npos);
                                        });
     EXPECT_GT(changed, 0);
+}
+
+// A torpedo done with its goal 6 m from the net wall while another vehicle flies on: it cannot
+// hover, and holding the point where it was sent it on through that point and round in loops as
+// wide as the cage; the build before came within 0.028 m of the net clearance at 62.85 s
+// (--deterministic). Now it loiters on a circle that keeps a metre more than its margins from it.
+TEST(FinnedVehicle, LoitersOnACircleClearOfTheNetWhenDone)
+{
+    const MissionResult result = flyDeterministic(R"(format: auvplan-scenario/1
+name: torpedo_done_by_the_net
+planner: {global: {algorithm: RRTstar, time_limit_s: 0.5, seed: 1}}
+world:
+  bounds: {min: [-16, -16, 0], max: [16, 16, 21]}
+  current: {velocity: [0.0, 0.2, 0.0]}
+  cage: {center: [0, 0], radius: 15, depth: 20, net_clearance: 1.0}
+vehicles:
+  - name: auv1
+    start: [-8.0, 0.0, 6.0]
+    goals: [[9.0, 0.0, 6.0]]
+    radius: 0.4
+    speed: 1.2
+    model: remus100
+  - name: auv2
+    start: [0.0, -8.0, 15.0]
+    goals: [[0.0, 8.0, 15.0], [0.0, -8.0, 15.0], [0.0, 8.0, 15.0], [0.0, -8.0, 15.0]]
+    radius: 0.4
+    speed: 1.0
+    model: remus100
+limits: {time_s: 120, goal_tolerance: 0.5}
+)",
+                                                  "done_by_the_net.yaml");
+    ASSERT_EQ(result.vehicles.size(), 2u);
+    const VehicleOutcome &v = result.vehicles[0];
+    EXPECT_FALSE(v.collided) << v.collisionDetail;
+    ASSERT_TRUE(v.goals[0].reached);
+    EXPECT_GE(result.simulatedTime, 119.0); // the other vehicle flies on: it loiters for 90 s and more
+    // From 10 s after its goal (on its way onto the circle) to the end: a metre and more beyond
+    // the net clearance (the build before: 0.028 m).
+    double nearest = std::numeric_limits<double>::infinity();
+    for (const TrajectorySample &s : v.trajectory)
+        if (s.time >= v.goals[0].time + 10.0)
+            nearest = std::min(nearest, 15.0 - s.position.head<2>().norm() - 0.4 - 1.0);
+    EXPECT_GE(nearest, 1.0);
 }
 
 // A goal close beside a torpedo, inside the circle it turns on: turning towards it at once never
