@@ -603,6 +603,13 @@ private:
         return true;
     }
 
+    /// m a finned vehicle's flights and loiter circle keep from what it could hit for its
+    /// navigation's error: kFlightNavigationSigmas of it (none without sensors).
+    double navigationAllowance() const
+    {
+        return scenario_.sensors ? kFlightNavigationSigmas * scenario_.sensors->navigationNoise : 0.0;
+    }
+
     /// What @p v's expected flights must keep at @p request (flightRequirements): they are
     /// predicted where it believes it is, so kFlightNavigationSigmas of its navigation's error
     /// more from what it could hit (the plan check's half margin is less than the error of a
@@ -610,9 +617,7 @@ private:
     /// kFlightMovingS (or the commit time when longer).
     FlightRequirements flightRequirementsFor(const VehicleRun &v, const local::LocalPlanRequest &request) const
     {
-        const double navigation =
-            scenario_.sensors ? kFlightNavigationSigmas * scenario_.sensors->navigationNoise : 0.0;
-        FlightRequirements required = flightRequirements(*v.world, request, v.settings, navigation);
+        FlightRequirements required = flightRequirements(*v.world, request, v.settings, navigationAllowance());
         required.movingHorizon = std::max(kFlightMovingS, v.settings.commitTime);
         return required;
     }
@@ -1421,9 +1426,7 @@ private:
         const Vec3 from = v.believed;
         const double yaw = state->eta[5];
         const Vec3 heading(std::cos(yaw), std::sin(yaw), 0.0), starboard(-heading.y(), heading.x(), 0.0);
-        const double navigation =
-            scenario_.sensors ? kFlightNavigationSigmas * scenario_.sensors->navigationNoise : 0.0;
-        const double need = v.settings.safetyMargin + navigation + kLoiterRoom;
+        const double need = v.settings.safetyMargin + navigationAllowance() + kLoiterRoom;
         const double radius = v.settings.vehicleRadius;
         const environment::World &world = *v.world;
         constexpr int kPerLap = 36;
@@ -1602,9 +1605,7 @@ private:
             speeds.push_back(*v.holdSpeed);
         if (const double slow = std::max(kEscapeSlowest, kEscapeSlowShare * cruise); slow < cruise - 0.1)
             speeds.push_back(slow);
-        std::vector<std::vector<local::Path>> escapes;
-        for (const double speed : speeds)
-            escapes.push_back(escapesFrom(v, v.believed, yaw, kFlightCommitS + escapeS, speed));
+        std::vector<std::vector<local::Path>> escapes; // per speed, made when that speed is first tried
         double bestRoom = -std::numeric_limits<double>::infinity();
         std::optional<std::pair<std::size_t, std::size_t>> best; // (speed, escape)
         bool bestSafe = false;
@@ -1618,6 +1619,8 @@ private:
         {
             for (std::size_t s = 0; s < speeds.size() && !(early && bestSafe) && (s == 0 || movingAlone); ++s)
             {
+                if (escapes.size() == s)
+                    escapes.push_back(escapesFrom(v, v.believed, yaw, kFlightCommitS + escapeS, speeds[s]));
                 for (std::size_t i = 0; i < escapes[s].size(); ++i)
                 {
                     const std::optional<ExpectedFlight> f = v.vehicle->predictFlight(
