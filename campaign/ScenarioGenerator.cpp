@@ -51,6 +51,9 @@ constexpr double kNetNarrowest = 0.6;
 /// m/s above the site's strongest current that a generated net is weighted for: the planners'
 /// envelopes round their speeds up to 0.005 m/s (World::envelopeGrid).
 constexpr double kNetSpeedMargin = 0.01;
+/// The speeds (shares 1/n ... n/n of the strongest) at which the generator measures how far a
+/// deformed net's wall gets from the cage axis, to draw the bounds round it.
+constexpr int kNetBoundsSpeeds = 4;
 /// Rounds of the whole layout before static obstacles are dropped one by one.
 constexpr int kLayoutRounds = 6;
 
@@ -929,11 +932,35 @@ private:
         }
         net.sinkerWeightN = std::ceil(weight / 100.0) * 100.0;
         net_ = net;
+        if (seaCurrent_)
+            holdDeformedNet(net, speed + kNetSpeedMargin);
         netDescription_ = fmt::format(
             " A deforming net: solidity {:g}, sinker weight {:.0f} N ({:.0f} kg/m in water), {:.0f} % of the cage "
             "given up to the planners at the strongest current ({:.2f} m/s).",
             net.solidity, net.sinkerWeightN, net.sinkerWeightN / (kGravity * 2.0 * kPi * cage_.radius), 100.0 * loss,
             speed);
+    }
+
+    /// Widens the bounds (drawn round the rigid cage) to hold the deformed wall: the downstream
+    /// wall bulges beyond the rigid radius, and a vehicle inside the net must not leave the bounds
+    /// there. The farthest the wall gets from the axis at kNetBoundsSpeeds shares of @p strongest
+    /// (m/s), taken in every direction, since the current may turn.
+    void holdDeformedNet(const environment::NetSpec &net, double strongest)
+    {
+        const auto field = std::make_shared<environment::CurrentField>(*seaCurrent_);
+        environment::NetFlow flow;
+        flow.direction = seaCurrent_->velocity.head<2>().normalized();
+        flow.factor = [field](double depth) { return field->profileFactor(depth); };
+        const Cage cage{cage_.centre.head<2>(), cage_.radius, cage_.depth, cage_.netClearance, net};
+        double farthest = cage_.radius;
+        for (int i = 1; i <= kNetBoundsSpeeds; ++i)
+        {
+            flow.speed = strongest * i / kNetBoundsSpeeds;
+            farthest = std::max(farthest, environment::NetShape::solve(cage, flow)->maxRadius());
+        }
+        const double half = std::ceil(100.0 * (farthest + 1.0)) / 100.0;
+        bounds_.min.head<2>() = cm(Vec3(cage_.centre.x() - half, cage_.centre.y() - half, 0.0)).head<2>();
+        bounds_.max.head<2>() = cm(Vec3(cage_.centre.x() + half, cage_.centre.y() + half, 0.0)).head<2>();
     }
 
     // --- the file -----------------------------------------------------------------------

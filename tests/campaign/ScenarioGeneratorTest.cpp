@@ -137,6 +137,42 @@ double wallGap(const environment::Cage &cage, const Vec3 &p)
 {
     return cage.radius - std::hypot(p.x() - cage.center.x(), p.y() - cage.center.y());
 }
+/// Every node of the wall lies inside the world's bounds, with the bounds' metre to spare, at eight
+/// speeds up to the strongest of the site's current: a vehicle inside the deformed net is inside
+/// the bounds. (In the current's direction: the model's net is the same turned with it.) Returns
+/// how far the wall gets beyond the rigid cage's radius (m).
+double expectTheBoundsHoldTheNet(const environment::World &world)
+{
+    const environment::Cage &cage = *world.cage();
+    const auto &current = world.description().current;
+    EXPECT_TRUE(current.has_value());
+    if (!current)
+        return 0.0;
+    const auto field = std::make_shared<environment::CurrentField>(*current);
+    environment::NetFlow flow;
+    flow.factor = [field](double depth) { return field->profileFactor(depth); };
+    const environment::Aabb &bounds = world.bounds();
+    double beyond = 0.0;
+    flow.direction = current->velocity.head<2>().normalized();
+    for (int i = 1; i <= 8; ++i)
+    {
+        flow.speed = (field->maxSpeed() + 0.01) * i / 8.0;
+        const auto shape = environment::NetShape::solve(cage, flow);
+        for (int j = 0; j < shape->strips(); ++j)
+            for (int k = 0; k <= shape->segments(); ++k)
+            {
+                const Vec3 &p = shape->wallNode(j, k);
+                for (int a = 0; a < 2; ++a)
+                {
+                    EXPECT_GE(p[a] - bounds.min[a], 0.99) << "strip " << j << " node " << k << " at " << flow.speed;
+                    EXPECT_GE(bounds.max[a] - p[a], 0.99) << "strip " << j << " node " << k << " at " << flow.speed;
+                }
+                beyond = std::max(beyond, std::hypot(p.x() - cage.center.x(), p.y() - cage.center.y()) - cage.radius);
+            }
+    }
+    return beyond;
+}
+
 } // namespace
 
 TEST(ScenarioWriter, EveryShippedScenarioRoundTrips)
@@ -353,6 +389,7 @@ TEST(ScenarioGenerator, ANetIsWeightedForItsSiteAndStartsAndGoalsKeepToItsEnvelo
         ASSERT_TRUE(again.world->cage()->net.has_value());
         EXPECT_DOUBLE_EQ(again.world->cage()->net->sinkerWeightN, net.sinkerWeightN);
         EXPECT_FALSE(generateScenario(seed, rigidOptions).scenario.world->cage()->net.has_value());
+        expectTheBoundsHoldTheNet(world);
     }
     EXPECT_GT(heavier, 0);  // some sites need more than the lightest weight
     EXPECT_GE(deformed, 2); // and the nets do deform
@@ -374,6 +411,7 @@ TEST(ScenarioGenerator, AFullScaleNetIsWeightedForItsCalibratedShape)
     mechanical.netCalibration = environment::NetCalibration::Mechanical;
     int heavier = 0;
     int limited = 0;
+    int bulging = 0;
     for (std::uint64_t seed = 1; seed <= 4; ++seed)
     {
         SCOPED_TRACE(seed);
@@ -407,7 +445,10 @@ TEST(ScenarioGenerator, AFullScaleNetIsWeightedForItsCalibratedShape)
                     ASSERT_GE(shape->wallRadius(2.0 * M_PI * (i + 0.5) / 90, z), 0.6 * cage.radius - 1e-9);
         const Scenario again = reload(g.scenario);
         EXPECT_EQ(again.world->cage()->net->calibration, environment::NetCalibration::FullScale);
+        // The bounds hold the deformed wall, which bulges beyond the rigid cage's box.
+        bulging += expectTheBoundsHoldTheNet(*g.scenario.world) > 1.0 ? 1 : 0;
     }
+    EXPECT_GT(bulging, 0); // a wall bulging more than the rigid box's metre (checked above)
     EXPECT_GT(heavier, 0); // the calibrated net deforms more at the same weight
     EXPECT_LT(limited, 4); // and most cages are not held at the limit
 }
