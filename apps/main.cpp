@@ -9,9 +9,27 @@
 
 #include <cstdio>
 #include <exception>
+#include <malloc.h>
+
+namespace
+{
+/// MUMPS (under Ipopt) allocates its factorisation's work space and frees it again at every
+/// Ipopt iteration. With glibc's default thresholds each free gives the top of the heap back to
+/// the system (brk) and the next factorisation takes it again, page by fresh page: on the
+/// built-in mission flown by a REMUS 100 a fifth of the run's time (docs/benchmarks.md, "Memory
+/// given back"). Keep up to 256 MB of freed memory for reuse, and serve allocations below 32 MB
+/// (glibc's largest mmap threshold) from the heap. What the process holds at its peak does not
+/// change; results do not depend on it.
+void keepFreedMemoryForReuse()
+{
+    mallopt(M_TRIM_THRESHOLD, 256 * 1024 * 1024);
+    mallopt(M_MMAP_THRESHOLD, 32 * 1024 * 1024);
+}
+} // namespace
 
 int main(int argc, char **argv)
 {
+    keepFreedMemoryForReuse();
     CLI::App app{"auvplan: path planning for autonomous underwater vehicles in fish farms", "auvplan"};
     app.require_subcommand(1);
     app.set_version_flag("--version", "auvplan " AUVPLAN_VERSION);
