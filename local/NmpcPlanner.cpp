@@ -667,6 +667,30 @@ void NmpcPlanner::climbToEnd(HorizonContext &ctx) const
     ctx.warm = false; // the solver starts on the arc, not on the previous solution
 }
 
+namespace
+{
+/// True when every point of @p path lies within kStraightTolerance of the chord from its first
+/// point to its last.
+bool isStraight(const Path &path)
+{
+    constexpr double kStraightTolerance = 1e-6;
+    if (path.size() < 2)
+        return false;
+    const Vec3 a = path.front();
+    const Vec3 chord = path.back() - a;
+    const double length = chord.norm();
+    if (length < kStraightTolerance)
+        return false;
+    const Vec3 unit = chord / length;
+    return std::all_of(path.begin(), path.end(),
+                       [&](const Vec3 &p)
+                       {
+                           const Vec3 d = p - a;
+                           return (d - d.dot(unit) * unit).norm() <= kStraightTolerance;
+                       });
+}
+} // namespace
+
 double NmpcPlanner::finTurnRadius() const
 {
     const LocalPlannerSettings &s = settings_;
@@ -687,9 +711,8 @@ void NmpcPlanner::turnFromHeading(HorizonContext &ctx)
         turningRoute_.reset();
         return;
     }
-    if (ctx.climbing || (options_.warmStart && ctx.warm) || s.model != PlanningModel::Dynamic || !s.dynamics ||
-        !s.dynamics->turnRadius || ctx.intervals < 1 ||
-        ctx.current.norm() >= options_.waterSpeedUse * s.dynamics->maxWaterSpeed)
+    if (ctx.climbing || s.model != PlanningModel::Dynamic || !s.dynamics || !s.dynamics->turnRadius ||
+        ctx.intervals < 1 || ctx.current.norm() >= options_.waterSpeedUse * s.dynamics->maxWaterSpeed)
         return;
     // Where it moves: over ground when it does (the path's tangent), else where it heads.
     Vec3 along = Vec3::Zero();
@@ -709,6 +732,23 @@ void NmpcPlanner::turnFromHeading(HorizonContext &ctx)
         lastTurn_.reset(); // lined up: the next way round may go either way
         turningRoute_.reset();
         return; // the straight guess turns within the fins already
+    }
+    // A warm start keeps the previous solution: it follows a way round already, or turns as the
+    // solver found it may, or is the straight line at the end that the vehicle turns onto.
+    // Not when that straight line leads to an end inside the circle the vehicle turns on
+    // towards it (the NLP's first fin row is relaxed to what its guess needs, so the straight
+    // guess always meets the rows, and is flown in closed form): a vehicle that turned inside
+    // it and passed the end got the same line from the next place each cycle, and orbited the
+    // goal (the built-in mission flown by a REMUS 100: goal [-15, 0, 10] passed 0.9-1.9 m off,
+    // lap after lap, until it was given up).
+    if (options_.warmStart && ctx.warm)
+    {
+        const Vec3 left(-along.y(), along.x(), 0.0);
+        const Vec3 towards = left.dot(chord) >= 0.0 ? left.normalized() : Vec3(-left.normalized());
+        const Vec3 centre = ctx.start + radius * towards;
+        const bool inside = std::hypot(ctx.end.x() - centre.x(), ctx.end.y() - centre.y()) < radius;
+        if (!inside || !(previous_ && isStraight(*previous_)))
+            return;
     }
     const double keepClearance = s.safetyMargin + chordAllowance(options_, s);
     const int cap = std::max(ctx.intervals, 2 * s.horizon);
@@ -740,6 +780,7 @@ void NmpcPlanner::turnFromHeading(HorizonContext &ctx)
             ctx.route = std::move(route);
             ctx.intervals = static_cast<int>(ctx.route.size()) - 1;
             ctx.turning = true;
+            ctx.warm = false; // the solver starts on the way round, not on the previous solution
             return;
         }
     }
@@ -799,6 +840,7 @@ void NmpcPlanner::turnFromHeading(HorizonContext &ctx)
     ctx.route = std::move(route);
     ctx.intervals = n;
     ctx.turning = true;
+    ctx.warm = false;
     lastTurn_ = best->turn;
     turningRoute_ = best->points(std::max(2, static_cast<int>(std::ceil(length / kTurningRouteSpacing))));
     turningProgress_ = 0.0;

@@ -885,6 +885,53 @@ TEST(NmpcPlanner, AnEmergencyEvadeTurnsNoMoreThanItMust)
             }
 }
 
+// A finned vehicle flies the straight plan at its goal in closed form (the NLP's first fin row
+// is relaxed to what the straight guess needs). One that turned inside that line and passed the
+// goal, with the goal now inside the circle it turns on towards it, used to get the same straight
+// line from there, warm-started on the last one: lap after lap it passed the goal 1-2 m off (the
+// built-in mission flown by a REMUS 100, goal [-15, 0, 10], given up after eight replans). Now
+// that plan goes round (turnFromHeading), as a cold cycle's does.
+TEST(NmpcPlanner, AFinnedVehicleThatPassedItsGoalGoesRoundInsteadOfAimingStraightAtIt)
+{
+    WorldDescription d;
+    d.bounds = {Vec3(-40, -40, 0), Vec3(40, 40, 20)};
+    const auto world = environment::World::create(std::move(d));
+    LocalPlannerSettings s = testSettings();
+    s.model = PlanningModel::Dynamic;
+    s.dynamics = dynamics::translationalModel(dynamics::remus100(), std::nullopt);
+    s.dynamics->turnRadius = dynamics::fullRudderTurningRadius(dynamics::remus100(), 1.2);
+    ASSERT_TRUE(s.dynamics->turnRadius.has_value());
+    s.speed = 1.2;
+    s.horizon = 12;
+    s.step = 1.0;
+    s.deterministic = true;
+    NmpcPlanner planner(world, s);
+    const Vec3 goal(0, 0, 5);
+    planner.setReference({Vec3(-12, 0, 5), goal});
+    LocalPlanRequest request;
+    request.time = 0.0;
+    request.position = Vec3(-6, 0, 5);
+    request.heading = Vec3::UnitX();
+    request.velocity = Vec3(1.2, 0, 0);
+    const LocalPlanResult lined = planner.plan(request);
+    ASSERT_EQ(lined.status, LocalPlanStatus::ClosedForm) << lined.reason;
+    ASSERT_LT((lined.path.back() - goal).norm(), 1e-9);
+    // 2 s on: it turned inside the line and passed the goal on its right, the goal now behind it
+    // on its left, 2.5 m away: inside the circle it turns on towards it.
+    request.time = 0.2;
+    request.position = Vec3(0.5, -2.4, 5);
+    request.heading = Vec3(1, -0.3, 0).normalized();
+    request.velocity = 1.2 * *request.heading;
+    const LocalPlanResult passed = planner.plan(request);
+    ASSERT_GE(passed.path.size(), 3u) << toString(passed.status) << ": " << passed.reason;
+    // Not the straight line at the goal: its first step turns no more than the fins allow at
+    // once (the straight line's turns 118 degrees), and it goes on round.
+    const Vec3 first = passed.path[1] - passed.path[0];
+    const double turn = std::acos(std::clamp(first.normalized().dot(*request.heading), -1.0, 1.0));
+    EXPECT_LT(turn, 0.6) << toString(passed.status);
+    EXPECT_GT(pathLength(passed.path), 2.0 * (goal - request.position).norm());
+}
+
 TEST(NmpcPlanner, ReportsStuckWhenThereIsNoProgress)
 {
     const auto world = worldWith({Box{Vec3(1, -10, 0), Vec3(2, 10, 10)}});
