@@ -9,7 +9,9 @@
 
 #include <cstdio>
 #include <exception>
+#ifdef __GLIBC__
 #include <malloc.h>
+#endif
 
 namespace
 {
@@ -18,12 +20,14 @@ namespace
 /// the system (brk) and the next factorisation takes it again, page by fresh page: on the
 /// built-in mission flown by a REMUS 100 a fifth of the run's time (docs/benchmarks.md, "Memory
 /// given back"). Keep up to 256 MB of freed memory for reuse, and serve allocations below 32 MB
-/// (glibc's largest mmap threshold) from the heap. What the process holds at its peak does not
-/// change; results do not depend on it.
+/// (the ceiling of glibc's own adaptive threshold) from the heap. The process's peak stays about
+/// the same; results do not depend on it. It overrides GLIBC_TUNABLES' malloc thresholds.
 void keepFreedMemoryForReuse()
 {
-    mallopt(M_TRIM_THRESHOLD, 256 * 1024 * 1024);
+#ifdef __GLIBC__
+    mallopt(M_TRIM_THRESHOLD, 256 * 1024 * 1024); // a failure leaves glibc's default: only slower
     mallopt(M_MMAP_THRESHOLD, 32 * 1024 * 1024);
+#endif
 }
 } // namespace
 

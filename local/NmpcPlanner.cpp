@@ -28,6 +28,8 @@ using Clock = std::chrono::steady_clock;
 constexpr double kClosedFormTolerance = 1e-9;
 /// Feasibility tolerance for a solver point that did not converge.
 constexpr double kFeasibleTolerance = 1e-6;
+/// m: a plan whose points all lie this close to its chord is straight (isStraight).
+constexpr double kStraightTolerance = 1e-6;
 /// Violation of the whole NLP accepted in a solution (Ipopt's default constr_viol_tol).
 constexpr double kAcceptedViolation = 1e-4;
 /// Predicted collision points closer than this to an existing one are the same conflict (m).
@@ -188,6 +190,26 @@ std::vector<MovingObstacleEstimate> relevantMovingObstacles(const std::vector<Mo
     }
     return out;
 }
+/// True when every point of @p path lies within kStraightTolerance of the chord from its first
+/// point to its last.
+bool isStraight(const Path &path)
+{
+    if (path.size() < 2)
+        return false;
+    const Vec3 a = path.front();
+    const Vec3 chord = path.back() - a;
+    const double length = chord.norm();
+    if (length < kStraightTolerance)
+        return false;
+    const Vec3 unit = chord / length;
+    return std::all_of(path.begin(), path.end(),
+                       [&](const Vec3 &p)
+                       {
+                           const Vec3 d = p - a;
+                           return (d - d.dot(unit) * unit).norm() <= kStraightTolerance;
+                       });
+}
+
 } // namespace
 
 NmpcOptions NmpcOptions::thesis()
@@ -667,30 +689,6 @@ void NmpcPlanner::climbToEnd(HorizonContext &ctx) const
     ctx.warm = false; // the solver starts on the arc, not on the previous solution
 }
 
-namespace
-{
-/// True when every point of @p path lies within kStraightTolerance of the chord from its first
-/// point to its last.
-bool isStraight(const Path &path)
-{
-    constexpr double kStraightTolerance = 1e-6;
-    if (path.size() < 2)
-        return false;
-    const Vec3 a = path.front();
-    const Vec3 chord = path.back() - a;
-    const double length = chord.norm();
-    if (length < kStraightTolerance)
-        return false;
-    const Vec3 unit = chord / length;
-    return std::all_of(path.begin(), path.end(),
-                       [&](const Vec3 &p)
-                       {
-                           const Vec3 d = p - a;
-                           return (d - d.dot(unit) * unit).norm() <= kStraightTolerance;
-                       });
-}
-} // namespace
-
 double NmpcPlanner::finTurnRadius() const
 {
     const LocalPlannerSettings &s = settings_;
@@ -735,11 +733,12 @@ void NmpcPlanner::turnFromHeading(HorizonContext &ctx)
     }
     // A warm start keeps the previous solution: it follows a way round already, or turns as the
     // solver found it may, or is the straight line at the end that the vehicle turns onto.
-    // Not when that straight line leads to an end inside the circle the vehicle turns on
+    // Not when that straight line (the plan this planner returned last: the mission's flight
+    // check may have flown another) leads to an end inside the circle the vehicle turns on
     // towards it (the NLP's first fin row is relaxed to what its guess needs, so the straight
     // guess always meets the rows, and is flown in closed form): a vehicle that turned inside
     // it and passed the end got the same line from the next place each cycle, and orbited the
-    // goal (the built-in mission flown by a REMUS 100: goal [-15, 0, 10] passed 0.9-1.9 m off,
+    // goal (the built-in mission flown by a REMUS 100: goal [-15, 0, 10] passed 0.9-2.2 m off,
     // lap after lap, until it was given up).
     if (options_.warmStart && ctx.warm)
     {

@@ -139,8 +139,8 @@ double wallGap(const environment::Cage &cage, const Vec3 &p)
 }
 /// Every node of the wall lies inside the world's bounds, with the bounds' metre to spare, at eight
 /// speeds up to the strongest of the site's current: a vehicle inside the deformed net is inside
-/// the bounds. (In the current's direction: the model's net is the same turned with it.) Returns
-/// how far the wall gets beyond the rigid cage's radius (m).
+/// the bounds, and at the strongest in the opposite direction (a tide that turns). Returns how far
+/// the wall gets beyond the rigid cage's radius (m).
 double expectTheBoundsHoldTheNet(const environment::World &world)
 {
     const environment::Cage &cage = *world.cage();
@@ -153,10 +153,10 @@ double expectTheBoundsHoldTheNet(const environment::World &world)
     flow.factor = [field](double depth) { return field->profileFactor(depth); };
     const environment::Aabb &bounds = world.bounds();
     double beyond = 0.0;
-    flow.direction = current->velocity.head<2>().normalized();
-    for (int i = 1; i <= 8; ++i)
+    for (int i = 1; i <= 9; ++i)
     {
-        flow.speed = (field->maxSpeed() + 0.01) * i / 8.0;
+        flow.direction = (i <= 8 ? 1.0 : -1.0) * current->velocity.head<2>().normalized();
+        flow.speed = (field->maxSpeed() + 0.01) * std::min(i, 8) / 8.0;
         const auto shape = environment::NetShape::solve(cage, flow);
         for (int j = 0; j < shape->strips(); ++j)
             for (int k = 0; k <= shape->segments(); ++k)

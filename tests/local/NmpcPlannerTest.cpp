@@ -888,7 +888,7 @@ TEST(NmpcPlanner, AnEmergencyEvadeTurnsNoMoreThanItMust)
 // A finned vehicle flies the straight plan at its goal in closed form (the NLP's first fin row
 // is relaxed to what the straight guess needs). One that turned inside that line and passed the
 // goal, with the goal now inside the circle it turns on towards it, used to get the same straight
-// line from there, warm-started on the last one: lap after lap it passed the goal 1-2 m off (the
+// line from there, warm-started on the last one: lap after lap it passed the goal 0.9-2.2 m off (the
 // built-in mission flown by a REMUS 100, goal [-15, 0, 10], given up after eight replans). Now
 // that plan goes round (turnFromHeading), as a cold cycle's does.
 TEST(NmpcPlanner, AFinnedVehicleThatPassedItsGoalGoesRoundInsteadOfAimingStraightAtIt)
@@ -916,7 +916,7 @@ TEST(NmpcPlanner, AFinnedVehicleThatPassedItsGoalGoesRoundInsteadOfAimingStraigh
     const LocalPlanResult lined = planner.plan(request);
     ASSERT_EQ(lined.status, LocalPlanStatus::ClosedForm) << lined.reason;
     ASSERT_LT((lined.path.back() - goal).norm(), 1e-9);
-    // 2 s on: it turned inside the line and passed the goal on its right, the goal now behind it
+    // Later: it turned inside the line and passed the goal on its right, the goal now behind it
     // on its left, 2.5 m away: inside the circle it turns on towards it.
     request.time = 0.2;
     request.position = Vec3(0.5, -2.4, 5);
@@ -924,6 +924,8 @@ TEST(NmpcPlanner, AFinnedVehicleThatPassedItsGoalGoesRoundInsteadOfAimingStraigh
     request.velocity = 1.2 * *request.heading;
     const LocalPlanResult passed = planner.plan(request);
     ASSERT_GE(passed.path.size(), 3u) << toString(passed.status) << ": " << passed.reason;
+    ASSERT_TRUE(planner.lastContext().has_value());
+    EXPECT_TRUE(planner.lastContext()->turning); // the way round, not the warm straight line
     // Not the straight line at the goal: its first step turns no more than the fins allow at
     // once (the straight line's turns 118 degrees), and it goes on round.
     const Vec3 first = passed.path[1] - passed.path[0];
