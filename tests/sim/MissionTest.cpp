@@ -117,6 +117,28 @@ TEST(Mission, CaseStudy6MovingObstaclesAndPointsOfInterest)
     EXPECT_EQ(result.vehicles[0].goals.size(), 3u);
 }
 
+TEST(Mission, TheDefaultMissionInADeformingNetWithASchoolOfFish)
+{
+    // Issue 16: the built-in mission in the contract's net (calibrated: it gives up about an
+    // eighth of the cage at 0.2 m/s) with 1,000 fish: every goal, no collision with the true net
+    // (the safety check measures the mesh), no fish contact, and the vehicle stays inside the
+    // bounds the file widens round the bulging downstream wall.
+    const Scenario scenario = load("scenarios/default_net_fish.yaml");
+    ASSERT_TRUE(scenario.fish.has_value());
+    EXPECT_EQ(scenario.fish->count, 1000);
+    const MissionResult result = expectMissionSucceeds("scenarios/default_net_fish.yaml");
+    ASSERT_TRUE(result.net.has_value());
+    EXPECT_GT(result.net->maxVolumeLoss, 0.05);
+    EXPECT_EQ(result.net->calibration, environment::NetCalibration::FullScale);
+    ASSERT_TRUE(result.fish.has_value());
+    EXPECT_EQ(result.fish->contacts, 0);
+    // The wall the vehicle flew beside bulges beyond the rigid cage, and the bounds hold it.
+    ASSERT_FALSE(result.net->shapes.empty());
+    const environment::NetShape &shape = *result.net->shapes.front().second;
+    EXPECT_GT(shape.maxRadius(), scenario.world->cage()->radius + 1.0);
+    EXPECT_LT(shape.maxRadius(), scenario.world->bounds().max.x());
+}
+
 TEST(Mission, CaseStudy9FarmSiteMeshesAndSonarMap)
 {
     // Issue 19: a feed barge and a collar ring from STL, the seabed from an OctoMap.
