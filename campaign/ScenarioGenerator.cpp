@@ -407,7 +407,7 @@ private:
     {
         WorldDescription d;
         d.bounds = bounds_;
-        d.cage = Cage{cage_.centre.head<2>(), cage_.radius, cage_.depth, cage_.netClearance, net_};
+        d.cage = cageWith(net_);
         d.obstacles = obstacles_;
         if (net_)
         {
@@ -882,6 +882,24 @@ private:
         return smallest / shape.cage().radius;
     }
 
+    /// The flow the site's current (seaCurrent_, present) puts on a net: its direction, its profile
+    /// with depth, and its strongest speed (CurrentField::maxSpeed).
+    environment::NetFlow siteFlow() const
+    {
+        const auto field = std::make_shared<environment::CurrentField>(*seaCurrent_);
+        environment::NetFlow flow;
+        flow.direction = seaCurrent_->velocity.head<2>().normalized();
+        flow.speed = field->maxSpeed();
+        flow.factor = [field](double depth) { return field->profileFactor(depth); };
+        return flow;
+    }
+
+    /// The drawn cage with @p net.
+    Cage cageWith(const std::optional<environment::NetSpec> &net) const
+    {
+        return Cage{cage_.centre.head<2>(), cage_.radius, cage_.depth, cage_.netClearance, net};
+    }
+
     /// The deforming net (GeneratorOptions::net), from a stream of its own: the solidity, and the
     /// lightest sinker weight (at least kLightestSinkerKgPerM) with which the planners give up no
     /// more than a drawn share of the cage at the site's strongest current.
@@ -898,20 +916,16 @@ private:
         double speed = 0.0;
         if (seaCurrent_)
         {
-            const auto field = std::make_shared<environment::CurrentField>(*seaCurrent_);
-            speed = field->maxSpeed();
-            environment::NetFlow flow;
-            flow.direction = seaCurrent_->velocity.head<2>().normalized();
+            environment::NetFlow flow = siteFlow();
+            speed = flow.speed;
             flow.speed = speed + kNetSpeedMargin;
-            flow.factor = [field](double depth) { return field->profileFactor(depth); };
             // Too light: the planners would give up more than the target, or the wall would come
             // closer to the axis than kNetNarrowest of the radius (a collapsed net no farm runs;
             // near that the model's folded sections change fast with the speed).
             const auto tooLight = [&](double w)
             {
                 net.sinkerWeightN = w;
-                const Cage cage{cage_.centre.head<2>(), cage_.radius, cage_.depth, cage_.netClearance, net};
-                const auto shape = environment::NetShape::solve(cage, flow);
+                const auto shape = environment::NetShape::solve(cageWith(net), flow);
                 loss = plannedLoss(*shape);
                 return loss > target || narrowest(*shape) < kNetNarrowest;
             };
@@ -947,11 +961,8 @@ private:
     /// (m/s), taken in every direction, since the current may turn.
     void holdDeformedNet(const environment::NetSpec &net, double strongest)
     {
-        const auto field = std::make_shared<environment::CurrentField>(*seaCurrent_);
-        environment::NetFlow flow;
-        flow.direction = seaCurrent_->velocity.head<2>().normalized();
-        flow.factor = [field](double depth) { return field->profileFactor(depth); };
-        const Cage cage{cage_.centre.head<2>(), cage_.radius, cage_.depth, cage_.netClearance, net};
+        environment::NetFlow flow = siteFlow();
+        const Cage cage = cageWith(net);
         double farthest = cage_.radius;
         for (int i = 1; i <= kNetBoundsSpeeds; ++i)
         {
@@ -985,7 +996,7 @@ private:
                                          seaCurrent_ ? seaCurrent_->velocity.norm() : 0.0, options_.sea.vehicleModel,
                                          seaSensors_ ? ", sensors with range and noise" : "");
         d.bounds = bounds_;
-        d.cage = Cage{cage_.centre.head<2>(), cage_.radius, cage_.depth, cage_.netClearance, net_};
+        d.cage = cageWith(net_);
         d.obstacles = obstacles_;
         d.movingObstacles = moving_;
         d.pointsOfInterest = pois_;

@@ -740,9 +740,9 @@ void NmpcPlanner::turnFromHeading(HorizonContext &ctx)
     // it and passed the end got the same line from the next place each cycle, and orbited the
     // goal (the built-in mission flown by a REMUS 100: goal [-15, 0, 10] passed 0.9-2.2 m off,
     // lap after lap, until it was given up).
+    const Vec3 left(-along.y(), along.x(), 0.0);
     if (options_.warmStart && ctx.warm)
     {
-        const Vec3 left(-along.y(), along.x(), 0.0);
         const Vec3 towards = left.dot(chord) >= 0.0 ? left.normalized() : Vec3(-left.normalized());
         const Vec3 centre = ctx.start + radius * towards;
         const bool inside = std::hypot(ctx.end.x() - centre.x(), ctx.end.y() - centre.y()) < radius;
@@ -784,7 +784,6 @@ void NmpcPlanner::turnFromHeading(HorizonContext &ctx)
         }
     }
     turningRoute_.reset();
-    const Vec3 left(-along.y(), along.x(), 0.0);
     std::optional<TurningPath> best;
     double bestRoom = -std::numeric_limits<double>::infinity();
     bool bestClear = false;
