@@ -183,6 +183,13 @@ class ProgressMonitor
 {
 public:
     void reset() { started_ = false; }
+    /** @brief Progress made another way at @p time (a finned vehicle flying its way round to the
+     *         reference's end): the clock starts again. */
+    void progressed(double time)
+    {
+        if (started_)
+            since_ = time;
+    }
     /** @brief Records @p progress at @p time; returns true when stuck. */
     bool update(double progress, double time, double stuckTime)
     {

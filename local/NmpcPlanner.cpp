@@ -62,6 +62,12 @@ constexpr double kTurningRouteOn = 1.5;
 constexpr double kTurningRouteSameEnd = 1.0;
 constexpr double kTurningRouteWindow = 4.0;
 constexpr double kTurningRouteSpacing = 0.25;
+/// m: the vehicle went on along the way round it keeps to by more than this in a cycle: progress
+/// (the stuck rule waits), as ProgressMonitor's 5 cm along the reference.
+constexpr double kTurningRouteProgress = 0.05;
+/// Ways round to the same end whose flight counts as progress; after that many the stuck rule
+/// runs as for any vehicle (the mission replans, and gives up an end it cannot come to).
+constexpr int kMaxWaysRound = 3;
 
 /// Distance of a clearance term from its bound at @p states (negative: violated).
 double termSlack(const NmpcProblemSpec &spec, const ClearanceTerm &term, const Path &states)
@@ -774,6 +780,7 @@ void NmpcPlanner::turnFromHeading(HorizonContext &ctx)
             }
             else
                 route = resampleEqually(rest, std::min(n, cap));
+            turningAdvanced_ = at > turningProgress_ + kTurningRouteProgress;
             turningProgress_ = at;
             ctx.end = route.back();
             ctx.route = std::move(route);
@@ -842,6 +849,7 @@ void NmpcPlanner::turnFromHeading(HorizonContext &ctx)
     lastTurn_ = best->turn;
     turningRoute_ = best->points(std::max(2, static_cast<int>(std::ceil(length / kTurningRouteSpacing))));
     turningProgress_ = 0.0;
+    waysRound_ = (target - turningTarget_).norm() < kTurningRouteSameEnd ? waysRound_ + 1 : 1;
     turningTarget_ = target;
 }
 
@@ -1063,6 +1071,13 @@ LocalPlanResult NmpcPlanner::solve(const LocalPlanRequest &given)
         return finish(status, e.path);
     };
 
+    // A finned vehicle flying its way round to the reference's end (turnFromHeading) makes no
+    // progress along the reference for the length of a circle (40 s for a REMUS 100): the stuck
+    // rule's 8 s replanned it off its way round again and again, and gave the goal up after eight
+    // (the built-in mission flown by a REMUS 100: 331.8 s, 217.2 s with this).
+    if (turningAdvanced_ && waysRound_ <= kMaxWaysRound)
+        progressMonitor_.progressed(request.time);
+    turningAdvanced_ = false;
     result.stuck = progressMonitor_.update(progress_, request.time, s.stuckTime);
 
     const Path hold{request.position};

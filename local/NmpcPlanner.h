@@ -287,6 +287,8 @@ private:
     std::optional<Path> turningRoute_;
     Vec3 turningTarget_{Vec3::Zero()};
     double turningProgress_{0.0};
+    bool turningAdvanced_{false}; ///< this cycle went on along the way round it keeps to
+    int waysRound_{0};            ///< ways round planned in a row to turningTarget_
 };
 
 } // namespace auvplan::local

@@ -934,6 +934,63 @@ TEST(NmpcPlanner, AFinnedVehicleThatPassedItsGoalGoesRoundInsteadOfAimingStraigh
     EXPECT_GT(pathLength(passed.path), 2.0 * (goal - request.position).norm());
 }
 
+// The way round takes a torpedo away from its goal for most of a circle (40 s for a REMUS 100),
+// with no progress along the reference; the stuck rule's 8 s replanned it off its way round again
+// and again, and gave the goal up after eight (the built-in mission flown by a REMUS 100 took
+// 331.8 s so, 217.2 s since). Flying its way round is progress; flying nowhere still is not.
+TEST(NmpcPlanner, AFinnedVehicleFlyingItsWayRoundIsNotStuck)
+{
+    WorldDescription d;
+    d.bounds = {Vec3(-40, -40, 0), Vec3(40, 40, 20)};
+    const auto world = environment::World::create(std::move(d));
+    LocalPlannerSettings s = testSettings();
+    s.model = PlanningModel::Dynamic;
+    s.dynamics = dynamics::translationalModel(dynamics::remus100(), std::nullopt);
+    s.dynamics->turnRadius = dynamics::fullRudderTurningRadius(dynamics::remus100(), 1.2);
+    ASSERT_TRUE(s.dynamics->turnRadius.has_value());
+    s.speed = 1.2;
+    s.horizon = 12;
+    s.step = 1.0;
+    s.deterministic = true;
+    ASSERT_EQ(s.stuckTime, 8.0);
+    const Vec3 goal(0, 0, 5);
+    // The goal 2.5 m behind it on its left, as in the test above; it flies each plan 0.2 s on.
+    const auto fly = [&](NmpcPlanner &planner, bool alongThePlan, double until)
+    {
+        planner.setReference({Vec3(-12, 0, 5), goal});
+        LocalPlanRequest request;
+        request.position = Vec3(0.5, -2.4, 5);
+        request.heading = Vec3(1, -0.3, 0).normalized();
+        bool stuck = false;
+        double turningFor = 0.0; // s from the start on its way round
+        for (double t = 0.0; t <= until + 1e-9 && !stuck; t += 0.2)
+        {
+            request.time = t;
+            request.velocity = s.speed * *request.heading;
+            const LocalPlanResult r = planner.plan(request);
+            stuck = r.stuck;
+            if (turningFor >= t - 1e-9 && planner.lastContext() && planner.lastContext()->turning)
+                turningFor = t + 0.2;
+            if (alongThePlan && r.path.size() >= 2)
+            {
+                const Polyline plan(r.path);
+                const Vec3 next = plan.pointAt(0.2 * s.speed);
+                request.heading = (plan.pointAt(0.2 * s.speed + 0.5) - next).normalized();
+                request.position = next;
+            }
+        }
+        return std::make_pair(stuck, turningFor);
+    };
+    NmpcPlanner flying(world, s);
+    const auto [flyingStuck, flyingTurning] = fly(flying, true, 20.0);
+    EXPECT_GT(flyingTurning, s.stuckTime + 5.0); // on its way round, away from the goal
+    EXPECT_FALSE(flyingStuck);
+    NmpcPlanner standing(world, s); // the same plans, but it never moves along them
+    const auto [standingStuck, standingTurning] = fly(standing, false, 20.0);
+    EXPECT_GT(standingTurning, s.stuckTime); // a way round all the while, and no progress on it
+    EXPECT_TRUE(standingStuck);
+}
+
 TEST(NmpcPlanner, ReportsStuckWhenThereIsNoProgress)
 {
     const auto world = worldWith({Box{Vec3(1, -10, 0), Vec3(2, 10, 10)}});
