@@ -62,12 +62,13 @@ constexpr double kTurningRouteOn = 1.5;
 constexpr double kTurningRouteSameEnd = 1.0;
 constexpr double kTurningRouteWindow = 4.0;
 constexpr double kTurningRouteSpacing = 0.25;
-/// m: the vehicle went on along the way round it keeps to by more than this in a cycle: progress
-/// (the stuck rule waits), as ProgressMonitor's 5 cm along the reference.
+/// m: the vehicle went on along the way round it keeps to by more than this since the last cycle
+/// that kept to it: progress (the stuck rule waits), as ProgressMonitor's 5 cm along the reference.
 constexpr double kTurningRouteProgress = 0.05;
-/// Ways round to the same end whose flight counts as progress; after that many the stuck rule
-/// runs as for any vehicle (the mission replans, and gives up an end it cannot come to).
-constexpr int kMaxWaysRound = 3;
+/// Its ways round to an end count as progress for the flight of this many full ways round (a
+/// circle at their radius and the straight part) from the first; after that the stuck rule runs
+/// as for any vehicle (the mission replans, and gives up an end it cannot come to).
+constexpr double kWayRoundGrace = 1.0;
 
 /// Distance of a clearance term from its bound at @p states (negative: violated).
 double termSlack(const NmpcProblemSpec &spec, const ClearanceTerm &term, const Path &states)
@@ -447,6 +448,11 @@ void NmpcPlanner::setReference(const Path &reference)
     lastContext_.reset();
     lastTurn_.reset();
     turningRoute_.reset();
+    turningAdvanced_ = false;
+    // A new end: its ways round get their own grace from the stuck rule (a replan to the same
+    // end does not).
+    if (reference_.empty() || (reference_.points().back() - wayRoundEnd_).norm() >= kTurningRouteSameEnd)
+        wayRoundSince_.reset();
 }
 
 HorizonContext NmpcPlanner::prepareHorizon(const LocalPlanRequest &request, LocalPlanResult &result)
@@ -849,7 +855,11 @@ void NmpcPlanner::turnFromHeading(HorizonContext &ctx)
     lastTurn_ = best->turn;
     turningRoute_ = best->points(std::max(2, static_cast<int>(std::ceil(length / kTurningRouteSpacing))));
     turningProgress_ = 0.0;
-    waysRound_ = (target - turningTarget_).norm() < kTurningRouteSameEnd ? waysRound_ + 1 : 1;
+    if (!wayRoundSince_ || (target - wayRoundEnd_).norm() >= kTurningRouteSameEnd)
+    {
+        wayRoundSince_ = ctx.time;
+        wayRoundEnd_ = target;
+    }
     turningTarget_ = target;
 }
 
@@ -1072,10 +1082,12 @@ LocalPlanResult NmpcPlanner::solve(const LocalPlanRequest &given)
     };
 
     // A finned vehicle flying its way round to the reference's end (turnFromHeading) makes no
-    // progress along the reference for the length of a circle (40 s for a REMUS 100): the stuck
-    // rule's 8 s replanned it off its way round again and again, and gave the goal up after eight
-    // (the built-in mission flown by a REMUS 100: 331.8 s, 217.2 s with this).
-    if (turningAdvanced_ && waysRound_ <= kMaxWaysRound)
+    // progress along the reference for up to a circle (40 s for a REMUS 100 at 1.2 m/s): the
+    // stuck rule's 8 s replanned it off its way round again and again, and gave the goal up after
+    // eight (the built-in mission flown by a REMUS 100 took 331.8 s so).
+    if (turningAdvanced_ && wayRoundSince_ &&
+        request.time - *wayRoundSince_ <=
+            kWayRoundGrace * (2.0 * M_PI * finTurnRadius() + kTurningRouteFinal) / cruiseSpeed_)
         progressMonitor_.progressed(request.time);
     turningAdvanced_ = false;
     result.stuck = progressMonitor_.update(progress_, request.time, s.stuckTime);

@@ -288,7 +288,10 @@ private:
     Vec3 turningTarget_{Vec3::Zero()};
     double turningProgress_{0.0};
     bool turningAdvanced_{false}; ///< this cycle went on along the way round it keeps to
-    int waysRound_{0};            ///< ways round planned in a row to turningTarget_
+    /** When its first way round to wayRoundEnd_ was planned (s): the stuck rule waits for its
+        ways round to that end for a while from then (kWayRoundGrace). */
+    std::optional<double> wayRoundSince_;
+    Vec3 wayRoundEnd_{Vec3::Zero()};
 };
 
 } // namespace auvplan::local

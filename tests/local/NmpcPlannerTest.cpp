@@ -934,10 +934,11 @@ TEST(NmpcPlanner, AFinnedVehicleThatPassedItsGoalGoesRoundInsteadOfAimingStraigh
     EXPECT_GT(pathLength(passed.path), 2.0 * (goal - request.position).norm());
 }
 
-// The way round takes a torpedo away from its goal for most of a circle (40 s for a REMUS 100),
-// with no progress along the reference; the stuck rule's 8 s replanned it off its way round again
-// and again, and gave the goal up after eight (the built-in mission flown by a REMUS 100 took
-// 331.8 s so, 217.2 s since). Flying its way round is progress; flying nowhere still is not.
+// The way round takes a torpedo away from its goal for most of a circle (40 s for a REMUS 100 at
+// 1.2 m/s), with no progress along the reference; the stuck rule's 8 s replanned it off its way
+// round again and again, and gave the goal up after eight (the built-in mission flown by a REMUS
+// 100 took 331.8 s so). Flying its way round is progress, for one full way round's flight from the
+// first to an end (a new end gets its own); flying nowhere still is not.
 TEST(NmpcPlanner, AFinnedVehicleFlyingItsWayRoundIsNotStuck)
 {
     WorldDescription d;
@@ -953,19 +954,20 @@ TEST(NmpcPlanner, AFinnedVehicleFlyingItsWayRoundIsNotStuck)
     s.step = 1.0;
     s.deterministic = true;
     ASSERT_EQ(s.stuckTime, 8.0);
-    const Vec3 goal(0, 0, 5);
-    // The goal 2.5 m behind it on its left, as in the test above; it flies each plan 0.2 s on.
-    const auto fly = [&](NmpcPlanner &planner, bool alongThePlan, double until)
+    // From 2.5 m past a goal, the goal behind it on its left, as in the test above; it flies each
+    // plan 0.2 s on (or stands). Returns whether it was reported stuck, and how long from t0 its
+    // route was a way round.
+    const auto fly = [&](NmpcPlanner &planner, const Vec3 &goal, bool alongThePlan, double t0, double until)
     {
-        planner.setReference({Vec3(-12, 0, 5), goal});
+        planner.setReference({goal + Vec3(-12, 0, 0), goal});
         LocalPlanRequest request;
-        request.position = Vec3(0.5, -2.4, 5);
+        request.position = goal + Vec3(0.5, -2.4, 0);
         request.heading = Vec3(1, -0.3, 0).normalized();
         bool stuck = false;
-        double turningFor = 0.0; // s from the start on its way round
+        double turningFor = 0.0;
         for (double t = 0.0; t <= until + 1e-9 && !stuck; t += 0.2)
         {
-            request.time = t;
+            request.time = t0 + t;
             request.velocity = s.speed * *request.heading;
             const LocalPlanResult r = planner.plan(request);
             stuck = r.stuck;
@@ -981,14 +983,22 @@ TEST(NmpcPlanner, AFinnedVehicleFlyingItsWayRoundIsNotStuck)
         }
         return std::make_pair(stuck, turningFor);
     };
+    const Vec3 goal(0, 0, 5), other(20, 20, 5);
     NmpcPlanner flying(world, s);
-    const auto [flyingStuck, flyingTurning] = fly(flying, true, 20.0);
+    const auto [flyingStuck, flyingTurning] = fly(flying, goal, true, 0.0, 20.0);
     EXPECT_GT(flyingTurning, s.stuckTime + 5.0); // on its way round, away from the goal
     EXPECT_FALSE(flyingStuck);
     NmpcPlanner standing(world, s); // the same plans, but it never moves along them
-    const auto [standingStuck, standingTurning] = fly(standing, false, 20.0);
+    const auto [standingStuck, standingTurning] = fly(standing, goal, false, 0.0, 20.0);
     EXPECT_GT(standingTurning, s.stuckTime); // a way round all the while, and no progress on it
     EXPECT_TRUE(standingStuck);
+    // Another end, then back to the first: a new end, a new grace. The same end replanned after
+    // one full way round's flight: none.
+    EXPECT_FALSE(fly(flying, other, true, 100.0, 20.0).first);
+    EXPECT_FALSE(fly(flying, goal, true, 200.0, 20.0).first);
+    const auto [lateStuck, lateTurning] = fly(flying, goal, true, 260.0, 20.0);
+    EXPECT_GT(lateTurning, s.stuckTime);
+    EXPECT_TRUE(lateStuck);
 }
 
 TEST(NmpcPlanner, ReportsStuckWhenThereIsNoProgress)
