@@ -139,6 +139,21 @@ TEST(Mission, TheDefaultMissionInADeformingNetWithASchoolOfFish)
     EXPECT_LT(shape.maxRadius(), scenario.world->bounds().max.x());
 }
 
+TEST(Mission, TheDefaultMissionFlownByAREMUS100)
+{
+    // Issue 15: the built-in mission flown by a torpedo (1.2 m/s, a 4.3 m turning circle): every
+    // goal, no collision (the flight check judges every plan by its flight), and no cycle without
+    // a safe flight. Before the way round on warm cycles (2e44225) it orbited goal [-15, 0, 10]
+    // and gave it up; before the stuck rule waited for its ways round, it took 331.8 s.
+    const Scenario scenario = load("scenarios/default_remus100.yaml");
+    ASSERT_EQ(scenario.vehicles.size(), 1u);
+    ASSERT_TRUE(scenario.vehicles[0].model.dynamics.has_value());
+    const MissionResult result = expectMissionSucceeds("scenarios/default_remus100.yaml");
+    ASSERT_EQ(result.vehicles.size(), 1u);
+    EXPECT_EQ(result.vehicles[0].unsafeFlightCycles, std::optional<int>(0));
+    EXPECT_LT(result.simulatedTime, 300.0);
+}
+
 TEST(Mission, CaseStudy9FarmSiteMeshesAndSonarMap)
 {
     // Issue 19: a feed barge and a collar ring from STL, the seabed from an OctoMap.
