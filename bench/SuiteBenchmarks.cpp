@@ -519,7 +519,7 @@ std::vector<MissionRow> runMissionBenchmark(const std::string &auvplanBinary,
     for (const std::string &file : scenarioFiles)
     {
         MissionRow row;
-        std::vector<double> walls;
+        std::vector<double> walls, simulated;
         for (int rep = 0; rep < repetitions; ++rep)
         {
             const std::string out = (outRoot / std::filesystem::path(file).stem()).string();
@@ -544,8 +544,8 @@ std::vector<MissionRow> runMissionBenchmark(const std::string &auvplanBinary,
             if (summary.is_discarded())
                 continue;
             row.scenario = summary.value("scenario", file);
-            row.success = summary.value("success", false);
-            row.simulatedS = summary.value("simulated_time_s", 0.0);
+            row.successes += summary.value("success", false) ? 1 : 0;
+            simulated.push_back(summary.value("simulated_time_s", 0.0));
             row.localP50Ms = summary["planning_ms"].value("p50", 0.0);
             row.localP95Ms = summary["planning_ms"].value("p95", 0.0);
             row.globalPlanningS = 0.0;
@@ -553,6 +553,8 @@ std::vector<MissionRow> runMissionBenchmark(const std::string &auvplanBinary,
                 row.globalPlanningS += v.value("global_planning_s", 0.0);
         }
         row.repetitions = static_cast<int>(walls.size());
+        row.success = row.repetitions > 0 && row.successes == row.repetitions;
+        row.simulatedS = simulated.empty() ? 0.0 : mission::percentiles(simulated).p50;
         row.wallS = mission::percentiles(walls).p50;
         row.realTimeFactor = row.wallS > 0 ? row.simulatedS / row.wallS : 0.0;
         if (progress)
@@ -566,13 +568,14 @@ std::vector<MissionRow> runMissionBenchmark(const std::string &auvplanBinary,
 
 std::string toMarkdown(const std::vector<MissionRow> &rows)
 {
-    std::string out =
-        "| scenario | success | simulated s | wall s (median) | real-time factor | peak RSS MB | global planning s | "
-        "local planning p50 / p95 ms |\n|---|---|---|---|---|---|---|---|\n";
+    std::string out = "| scenario | success | simulated s (median) | wall s (median) | real-time factor | peak RSS MB "
+                      "| global planning s | "
+                      "local planning p50 / p95 ms (last run) |\n|---|---|---|---|---|---|---|---|\n";
     for (const MissionRow &r : rows)
-        out += fmt::format("| {} | {} | {:.1f} | {:.2f} | {:.0f}x | {:.1f} | {:.2f} | {:.2f} / {:.2f} |\n", r.scenario,
-                           r.success ? "yes" : "no", r.simulatedS, r.wallS, r.realTimeFactor, r.peakRssMb,
-                           r.globalPlanningS, r.localP50Ms, r.localP95Ms);
+        out += fmt::format(
+            "| {} | {} | {:.1f} | {:.2f} | {:.0f}x | {:.1f} | {:.2f} | {:.2f} / {:.2f} |\n", r.scenario,
+            r.success ? "yes" : (r.successes == 0 ? "no" : fmt::format("{} of {}", r.successes, r.repetitions)),
+            r.simulatedS, r.wallS, r.realTimeFactor, r.peakRssMb, r.globalPlanningS, r.localP50Ms, r.localP95Ms);
     return out;
 }
 

@@ -138,14 +138,15 @@ std::string toMarkdown(const std::vector<DisturbanceRow> &rows);
 struct MissionRow
 {
     std::string scenario;
-    bool success{false};
-    double simulatedS{0.0};
+    bool success{false};        ///< every repetition succeeded
+    int successes{0};           ///< repetitions that succeeded (real-time runs differ from run to run)
+    double simulatedS{0.0};     ///< median over the repetitions
     double wallS{0.0};          ///< median over the repetitions
-    double realTimeFactor{0.0}; ///< simulated / median wall
+    double realTimeFactor{0.0}; ///< median simulated / median wall
     double peakRssMb{0.0};      ///< maximum resident set size of the process
     double globalPlanningS{0.0};
-    double localP50Ms{0.0};
-    double localP95Ms{0.0};
+    double localP50Ms{0.0}; ///< of the last repetition
+    double localP95Ms{0.0}; ///< of the last repetition
     int repetitions{0};
 };
 
