@@ -934,7 +934,7 @@ TEST(NmpcPlanner, AFinnedVehicleThatPassedItsGoalGoesRoundInsteadOfAimingStraigh
     EXPECT_GT(pathLength(passed.path), 2.0 * (goal - request.position).norm());
 }
 
-// The way round takes a torpedo away from its goal for most of a circle (40 s for a REMUS 100 at
+// The way round takes a torpedo away from its goal for up to a circle (40 s for a REMUS 100 at
 // 1.2 m/s), with no progress along the reference; the stuck rule's 8 s replanned it off its way
 // round again and again, and gave the goal up after eight (the built-in mission flown by a REMUS
 // 100 took 331.8 s so). Flying its way round is progress, for one full way round's flight from the
