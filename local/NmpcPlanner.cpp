@@ -65,10 +65,10 @@ constexpr double kTurningRouteSpacing = 0.25;
 /// m: the vehicle went on along the way round it keeps to by more than this since the last cycle
 /// that kept to it: progress (the stuck rule waits), as ProgressMonitor's 5 cm along the reference.
 constexpr double kTurningRouteProgress = 0.05;
-/// Its ways round to an end count as progress for the flight of this many full ways round (a
-/// circle at their radius and the straight part) from the first; after that the stuck rule runs
-/// as for any vehicle (the mission replans, and gives up an end it cannot come to).
-constexpr double kWayRoundGrace = 1.0;
+/// Ways round planned to an end (one planned afresh after drifting 1.5 m off the last counts too)
+/// whose flight counts as progress; after that many the stuck rule runs as for any vehicle (the
+/// mission replans, which may find a better way in, and gives up an end it cannot come to).
+constexpr int kMaxWaysRound = 3;
 
 /// Distance of a clearance term from its bound at @p states (negative: violated).
 double termSlack(const NmpcProblemSpec &spec, const ClearanceTerm &term, const Path &states)
@@ -452,7 +452,7 @@ void NmpcPlanner::setReference(const Path &reference)
     // A new end: its ways round get their own grace from the stuck rule (a replan to the same
     // end does not).
     if (reference_.empty() || (reference_.points().back() - wayRoundEnd_).norm() >= kTurningRouteSameEnd)
-        wayRoundSince_.reset();
+        waysRound_ = 0;
 }
 
 HorizonContext NmpcPlanner::prepareHorizon(const LocalPlanRequest &request, LocalPlanResult &result)
@@ -855,11 +855,9 @@ void NmpcPlanner::turnFromHeading(HorizonContext &ctx)
     lastTurn_ = best->turn;
     turningRoute_ = best->points(std::max(2, static_cast<int>(std::ceil(length / kTurningRouteSpacing))));
     turningProgress_ = 0.0;
-    if (!wayRoundSince_ || (target - wayRoundEnd_).norm() >= kTurningRouteSameEnd)
-    {
-        wayRoundSince_ = ctx.time;
-        wayRoundEnd_ = target;
-    }
+    // Counted per end: the stuck rule waits while it keeps to one of its first kMaxWaysRound.
+    waysRound_ = (target - wayRoundEnd_).norm() < kTurningRouteSameEnd ? waysRound_ + 1 : 1;
+    wayRoundEnd_ = target;
     turningTarget_ = target;
 }
 
@@ -1084,10 +1082,9 @@ LocalPlanResult NmpcPlanner::solve(const LocalPlanRequest &given)
     // A finned vehicle flying its way round to the reference's end (turnFromHeading) makes no
     // progress along the reference for up to a circle (40 s for a REMUS 100 at 1.2 m/s): the
     // stuck rule's 8 s replanned it off its way round again and again, and gave the goal up after
-    // eight (the built-in mission flown by a REMUS 100 took 331.8 s so).
-    if (turningAdvanced_ && wayRoundSince_ &&
-        request.time - *wayRoundSince_ <=
-            kWayRoundGrace * (2.0 * M_PI * finTurnRadius() + kTurningRouteFinal) / cruiseSpeed_)
+    // eight (the built-in mission flown by a REMUS 100 took 331.8 s so). It waits while the vehicle
+    // keeps to one of its first kMaxWaysRound ways round to this end.
+    if (turningAdvanced_ && waysRound_ >= 1 && waysRound_ <= kMaxWaysRound)
         progressMonitor_.progressed(request.time);
     turningAdvanced_ = false;
     result.stuck = progressMonitor_.update(progress_, request.time, s.stuckTime);

@@ -937,8 +937,8 @@ TEST(NmpcPlanner, AFinnedVehicleThatPassedItsGoalGoesRoundInsteadOfAimingStraigh
 // The way round takes a torpedo away from its goal for up to a circle (40 s for a REMUS 100 at
 // 1.2 m/s), with no progress along the reference; the stuck rule's 8 s replanned it off its way
 // round again and again, and gave the goal up after eight (the built-in mission flown by a REMUS
-// 100 took 331.8 s so). Flying its way round is progress, for one full way round's flight from the
-// first to an end (a new end gets its own); flying nowhere still is not.
+// 100 took 331.8 s so). Flying its way round is progress, on its first three ways round to an end
+// (a new end gets its own three); flying nowhere still is not.
 TEST(NmpcPlanner, AFinnedVehicleFlyingItsWayRoundIsNotStuck)
 {
     WorldDescription d;
@@ -992,8 +992,8 @@ TEST(NmpcPlanner, AFinnedVehicleFlyingItsWayRoundIsNotStuck)
     const auto [standingStuck, standingTurning] = fly(standing, goal, false, 0.0, 20.0);
     EXPECT_GT(standingTurning, s.stuckTime); // a way round all the while, and no progress on it
     EXPECT_TRUE(standingStuck);
-    // Another end, then back to the first: a new end, a new grace. The same end replanned after
-    // one full way round's flight: none.
+    // Another end, then back to the first: a new end, a new grace. The same end replanned once
+    // its three ways round are flown: none.
     EXPECT_FALSE(fly(flying, other, true, 100.0, 20.0).first);
     EXPECT_FALSE(fly(flying, goal, true, 200.0, 20.0).first);
     const auto [lateStuck, lateTurning] = fly(flying, goal, true, 260.0, 20.0);
