@@ -451,7 +451,7 @@ void NmpcPlanner::setReference(const Path &reference)
     turningAdvanced_ = false;
     // A new end: its ways round get their own grace from the stuck rule (a replan to the same
     // end does not).
-    if (reference_.empty() || (reference_.points().back() - wayRoundEnd_).norm() >= kTurningRouteSameEnd)
+    if (reference_.empty() || (reference_.points().back() - turningTarget_).norm() >= kTurningRouteSameEnd)
         waysRound_ = 0;
 }
 
@@ -856,8 +856,7 @@ void NmpcPlanner::turnFromHeading(HorizonContext &ctx)
     turningRoute_ = best->points(std::max(2, static_cast<int>(std::ceil(length / kTurningRouteSpacing))));
     turningProgress_ = 0.0;
     // Counted per end: the stuck rule waits while it keeps to one of its first kMaxWaysRound.
-    waysRound_ = (target - wayRoundEnd_).norm() < kTurningRouteSameEnd ? waysRound_ + 1 : 1;
-    wayRoundEnd_ = target;
+    waysRound_ = (target - turningTarget_).norm() < kTurningRouteSameEnd ? waysRound_ + 1 : 1;
     turningTarget_ = target;
 }
 
@@ -1084,7 +1083,7 @@ LocalPlanResult NmpcPlanner::solve(const LocalPlanRequest &given)
     // stuck rule's 8 s replanned it off its way round again and again, and gave the goal up after
     // eight (the built-in mission flown by a REMUS 100 took 331.8 s so). It waits while the vehicle
     // keeps to one of its first kMaxWaysRound ways round to this end.
-    if (turningAdvanced_ && waysRound_ >= 1 && waysRound_ <= kMaxWaysRound)
+    if (turningAdvanced_ && waysRound_ <= kMaxWaysRound) // advanced: on a way round, so one was counted
         progressMonitor_.progressed(request.time);
     turningAdvanced_ = false;
     result.stuck = progressMonitor_.update(progress_, request.time, s.stuckTime);

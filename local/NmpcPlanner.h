@@ -288,10 +288,9 @@ private:
     Vec3 turningTarget_{Vec3::Zero()};
     double turningProgress_{0.0};
     bool turningAdvanced_{false}; ///< this cycle went on along the way round it keeps to
-    /** Ways round planned to wayRoundEnd_ since the reference's end last changed (0: none): the
+    /** Ways round planned to turningTarget_ since the reference's end last changed (0: none): the
         stuck rule waits while it keeps to one of the first kMaxWaysRound. */
     int waysRound_{0};
-    Vec3 wayRoundEnd_{Vec3::Zero()};
 };
 
 } // namespace auvplan::local

@@ -885,6 +885,31 @@ TEST(NmpcPlanner, AnEmergencyEvadeTurnsNoMoreThanItMust)
             }
 }
 
+namespace
+{
+/// 80 m x 80 m x 20 m of open water.
+environment::WorldPtr openWater()
+{
+    WorldDescription d;
+    d.bounds = {Vec3(-40, -40, 0), Vec3(40, 40, 20)};
+    return environment::World::create(std::move(d));
+}
+
+/// A REMUS 100 at 1.2 m/s under the dynamic formulation, its full-rudder turn known.
+LocalPlannerSettings remusSettings()
+{
+    LocalPlannerSettings s = testSettings();
+    s.model = PlanningModel::Dynamic;
+    s.dynamics = dynamics::translationalModel(dynamics::remus100(), std::nullopt);
+    s.dynamics->turnRadius = dynamics::fullRudderTurningRadius(dynamics::remus100(), 1.2);
+    s.speed = 1.2;
+    s.horizon = 12;
+    s.step = 1.0;
+    s.deterministic = true;
+    return s;
+}
+} // namespace
+
 // A finned vehicle flies the straight plan at its goal in closed form (the NLP's first fin row
 // is relaxed to what the straight guess needs). One that turned inside that line and passed the
 // goal, with the goal now inside the circle it turns on towards it, used to get the same straight
@@ -893,18 +918,9 @@ TEST(NmpcPlanner, AnEmergencyEvadeTurnsNoMoreThanItMust)
 // that plan goes round (turnFromHeading), as a cold cycle's does.
 TEST(NmpcPlanner, AFinnedVehicleThatPassedItsGoalGoesRoundInsteadOfAimingStraightAtIt)
 {
-    WorldDescription d;
-    d.bounds = {Vec3(-40, -40, 0), Vec3(40, 40, 20)};
-    const auto world = environment::World::create(std::move(d));
-    LocalPlannerSettings s = testSettings();
-    s.model = PlanningModel::Dynamic;
-    s.dynamics = dynamics::translationalModel(dynamics::remus100(), std::nullopt);
-    s.dynamics->turnRadius = dynamics::fullRudderTurningRadius(dynamics::remus100(), 1.2);
+    const auto world = openWater();
+    const LocalPlannerSettings s = remusSettings();
     ASSERT_TRUE(s.dynamics->turnRadius.has_value());
-    s.speed = 1.2;
-    s.horizon = 12;
-    s.step = 1.0;
-    s.deterministic = true;
     NmpcPlanner planner(world, s);
     const Vec3 goal(0, 0, 5);
     planner.setReference({Vec3(-12, 0, 5), goal});
@@ -941,18 +957,9 @@ TEST(NmpcPlanner, AFinnedVehicleThatPassedItsGoalGoesRoundInsteadOfAimingStraigh
 // (a new end gets its own three); flying nowhere still is not.
 TEST(NmpcPlanner, AFinnedVehicleFlyingItsWayRoundIsNotStuck)
 {
-    WorldDescription d;
-    d.bounds = {Vec3(-40, -40, 0), Vec3(40, 40, 20)};
-    const auto world = environment::World::create(std::move(d));
-    LocalPlannerSettings s = testSettings();
-    s.model = PlanningModel::Dynamic;
-    s.dynamics = dynamics::translationalModel(dynamics::remus100(), std::nullopt);
-    s.dynamics->turnRadius = dynamics::fullRudderTurningRadius(dynamics::remus100(), 1.2);
+    const auto world = openWater();
+    const LocalPlannerSettings s = remusSettings();
     ASSERT_TRUE(s.dynamics->turnRadius.has_value());
-    s.speed = 1.2;
-    s.horizon = 12;
-    s.step = 1.0;
-    s.deterministic = true;
     ASSERT_EQ(s.stuckTime, 8.0);
     // From 2.5 m past a goal, the goal behind it on its left, as in the test above; it flies each
     // plan 0.2 s on (or stands). Returns whether it was reported stuck, and how long from t0 its
